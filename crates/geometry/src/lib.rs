@@ -1,1 +1,42 @@
-//! placeholder
+//! Geometry for datamule: directed circles, common tangents, safety hulls and path primitives.
+//!
+//! Entry points:
+//! - [`DirectedCircle`]: a data collection circle with its rotation; poses on it (paper §2,
+//!   Assumption 1).
+//! - [`tangent_directed`]: the direction-correct common tangent of two directed circles (Algorithm
+//!   3, step 1); [`common_tangents`] for the four undirected ones.
+//! - [`Line`], [`Arc`], [`Segment`], [`Path`]: what a Dubins car drives, with exact length, pose at
+//!   arc length, curvature, and the joint gaps that measure smoothness (Definition 1, condition 1;
+//!   Definition 3).
+//!
+//! ```
+//! use datamule_geometry::{tangent_directed, DirectedCircle, Path, Rotation, Segment};
+//! use glam::DVec2;
+//! let a = DirectedCircle::new(DVec2::ZERO, 4.0, Rotation::CounterClockwise)?;
+//! let b = DirectedCircle::new(DVec2::new(20.0, 5.0), 6.0, Rotation::Clockwise)?;
+//! let tangent = tangent_directed(&a, &b)?;
+//! // Drive a quarter turn on `a`, leave on the tangent, then a quarter turn on `b`.
+//! let before = a.arc(tangent.depart_angle - a.rotation.sign() * 1.0, 1.0);
+//! let after = b.arc(tangent.arrive_angle, 1.0);
+//! let path = Path::new(vec![Segment::Arc(before), Segment::Line(tangent.line), Segment::Arc(after)]);
+//! assert!(path.max_position_gap() < 1e-9);
+//! assert!(path.max_heading_gap() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+mod angle;
+mod circle;
+mod error;
+mod path;
+mod tangents;
+
+pub use angle::{angle_difference, heading_of, normalize_angle};
+pub use circle::{DirectedCircle, Pose, Rotation};
+pub use error::{GeometryError, TangentError};
+pub use path::{Arc, Line, Path, Segment};
+pub use tangents::{
+    CONCENTRIC_TOLERANCE, Tangent, common_tangents, inner_tangents_circle_circle,
+    outer_tangents_circle_circle, tangent_directed,
+};
