@@ -88,6 +88,7 @@ pub fn tangent_directed(
     let radial_to = -sign_to * normal;
     let start = from.center + from.radius * radial_from;
     let end = to.center + to.radius * radial_to;
+    debug_assert!(direction.dot(end - start) >= -1e-9 * (1.0 + distance));
     Ok(Tangent {
         line: Line {
             from: start,
@@ -95,10 +96,6 @@ pub fn tangent_directed(
         },
         depart_angle: radial_from.y.atan2(radial_from.x),
         arrive_angle: radial_to.y.atan2(radial_to.x),
-    })
-    .map(|tangent| {
-        debug_assert!(direction.dot(end - start) >= -1e-9 * (1.0 + distance));
-        tangent
     })
 }
 
