@@ -8,8 +8,8 @@ use crate::generators::{model_and_distance, rate_model};
 /// Relative tolerance for `δ · r(d) = g` (one division and one multiplication).
 const RELATIVE_TOLERANCE: f64 = 1e-12;
 
+// The default 256 cases; deep sweeps with `PROPTEST_CASES`.
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
     fn rate_never_rises_with_distance(
