@@ -1,1 +1,42 @@
-//! placeholder
+//! datamule: path planning for data-collecting Dubins-car teams that read priority, moving
+//! sensor nodes in a field with obstacles (the facade over the algorithm crates).
+//!
+//! Entry points:
+//! - [`Scenario`]: a validated scenario, read from RON or JSON ([`Scenario::from_ron_str`],
+//!   [`Scenario::from_path`]); [`ScenarioFile`] is the serde input model, and validation
+//!   reports every [`ScenarioProblem`] at once (paper §2, Assumption 1, Definition 2).
+//! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1), with the paper's
+//!   measurements in [`Metrics`] (§4).
+//!
+//! ```
+//! let text = r#"(
+//!     field: (width: 100.0, height: 100.0),
+//!     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+//!     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+//!     sensors: [
+//!         (id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1),
+//!         (id: "N1", center: (50.0, 50.0), radius: 20.0, rotation: cw, priority: 2),
+//!     ],
+//! )"#;
+//! // The duplicate id, the radius outside [4, 8] m and the concentric circles are all reported.
+//! let Err(datamule::ScenarioError::Invalid(problems)) = datamule::Scenario::from_ron_str(text)
+//! else { panic!("expected problems") };
+//! assert_eq!(problems.len(), 3);
+//! ```
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+/// The plan JSON schema.
+pub mod plan_file;
+/// Scenario files and their validation.
+pub mod scenario;
+pub mod verify;
+
+pub use plan_file::{
+    AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
+    SegmentRole, VisitRecord,
+};
+pub use scenario::{
+    EndNode, Field, Format, Obstacle, Preset, Robot, Scenario, ScenarioError, ScenarioFile,
+    ScenarioProblem, SensorNode, StartNode, Subject,
+};

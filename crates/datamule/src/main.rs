@@ -1,1 +1,2 @@
+//! The `datamule` command line.
 fn main() {}

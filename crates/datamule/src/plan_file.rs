@@ -1,0 +1,312 @@
+//! The plan file (JSON, schema `datamule-plan` version 1): what `datamule plan` writes for each
+//! number of agents, self-contained so that it can be verified and drawn on its own.
+//!
+//! The schema is documented in `docs/plan-format.md`. Units: metres, seconds, radians, bytes.
+//! Field order is fixed by the struct order below, floats are written as they are (shortest
+//! round-trip form), so the same scenario and seed give byte-identical files.
+
+use datamule_geometry::{Arc, Line, Segment};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::{Preset, ScenarioFile};
+
+/// The value of [`PlanFile::format`].
+pub const PLAN_FORMAT: &str = "datamule-plan";
+/// The schema version written by this crate, the value of [`PlanFile::version`].
+pub const PLAN_VERSION: u32 = 1;
+
+/// A complete plan for `k` agents on one scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanFile {
+    /// Always [`PLAN_FORMAT`] (`"datamule-plan"`).
+    pub format: String,
+    /// The schema version, [`PLAN_VERSION`] (1).
+    pub version: u32,
+    /// The scenario the plan was made for, as read (with its defaults filled in).
+    pub scenario: ScenarioFile,
+    /// The number of agents `k`; the plan uses the scenario's first `k` start nodes.
+    pub k: usize,
+    /// The seed the planner ran with.
+    pub seed: u64,
+    /// The parameter preset the planner ran with.
+    pub preset: Preset,
+    /// One entry per agent, in start-node order.
+    pub agents: Vec<AgentPlan>,
+    /// The paper's measurements (section 4) and Algorithm 2's estimate.
+    pub metrics: Metrics,
+}
+
+/// One agent's sub-path `P_l`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentPlan {
+    /// The agent's index `l - 1` (0-based), also the index of its start node.
+    pub agent: usize,
+    /// The id of the start node the agent starts on.
+    pub start: String,
+    /// The id of the end node the agent uploads at.
+    pub end: String,
+    /// The ids of the sensor nodes in visiting order (Algorithm 2's sub-permutation).
+    pub sequence: Vec<String>,
+    /// Algorithm 2's estimate of this agent's collection time `L_s / v`, seconds.
+    pub estimated_time: f64,
+    /// Everything the robot drives, in order, each with its times; consecutive segments join
+    /// (position and heading) and `end_time` of one is `start_time` of the next.
+    pub segments: Vec<SegmentRecord>,
+    /// One visit per sensor node of `sequence`, in the same order.
+    pub visits: Vec<VisitRecord>,
+    /// The upload at the end node.
+    pub end_visit: VisitRecord,
+    /// `t_full`, the time the upload completes, seconds.
+    pub t_full: f64,
+}
+
+/// What a segment is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SegmentRole {
+    /// Driving on the start circle before leaving it.
+    Start,
+    /// A common tangent between two circles (or a circle and a hull).
+    Travel,
+    /// An arc along an obstacle's safety hull.
+    Obstacle,
+    /// Driving on a sensor node's data collection circle (download and any extra loops).
+    Visit,
+    /// Driving on the end node's circle while uploading.
+    Upload,
+}
+
+/// One timed piece of a sub-path: a `line` or an `arc`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SegmentRecord {
+    /// A straight piece from `from` to `to`.
+    Line {
+        /// What the piece is for.
+        role: SegmentRole,
+        /// Start point `[x, y]`, metres.
+        from: [f64; 2],
+        /// End point `[x, y]`, metres.
+        to: [f64; 2],
+        /// When the robot is at `from`, seconds.
+        start_time: f64,
+        /// When the robot is at `to`, seconds.
+        end_time: f64,
+    },
+    /// A circular piece: centre, radius, start polar angle, signed sweep (positive is
+    /// counter-clockwise; `|sweep|` may exceed `2π` for extra loops).
+    Arc {
+        /// What the piece is for.
+        role: SegmentRole,
+        /// Centre `[x, y]`, metres.
+        center: [f64; 2],
+        /// Radius, metres.
+        radius: f64,
+        /// Polar angle of the start point, radians.
+        start_angle: f64,
+        /// Signed angle travelled, radians.
+        sweep: f64,
+        /// When the robot is at the start point, seconds.
+        start_time: f64,
+        /// When the robot is at the end point, seconds.
+        end_time: f64,
+    },
+}
+
+/// A stay on a node's circle: a download at a sensor node or the upload at the end node.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VisitRecord {
+    /// The node's id.
+    pub node: String,
+    /// When the robot joins the circle, seconds.
+    pub arrival: f64,
+    /// When the robot leaves the circle (for the upload: when it ends), seconds.
+    pub leave: f64,
+    /// The robot's polar angle on the circle when it joins, radians.
+    pub arrival_angle: f64,
+    /// The constant robot-node distance during the transfer, metres.
+    pub distance: f64,
+    /// The transmission zone of `distance` (1-based, Table 1).
+    pub zone: u8,
+    /// The transmission rate `r(distance)`, bytes/s.
+    pub rate: f64,
+    /// The data moved, bytes (`g_i` for a sensor node, the sum carried for the end node).
+    pub data: f64,
+    /// The transfer time `data / rate` (Eq. 3), seconds; the transfer ends at
+    /// `arrival + download_time`.
+    pub download_time: f64,
+    /// Full loops of the circle driven while the robot waits to leave on its departure tangent.
+    pub loops: u32,
+}
+
+/// The paper's three measurements (section 4) and Algorithm 2's estimate (Fig. 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metrics {
+    /// The full collection time, `max_l t_full`, seconds (Fig. 3).
+    pub full_time: f64,
+    /// The smallest priority value among the sensor nodes (the top priority).
+    pub top_priority: u32,
+    /// The time by which every top-priority node has been read: the latest
+    /// `arrival + download_time` over those nodes, seconds (Fig. 3).
+    pub priority_time: f64,
+    /// Visits per transmission zone over all sensor-node visits: entry `z - 1` counts zone `z`
+    /// (Table 2); the length is the scenario's number of zones.
+    pub zone_counts: Vec<u32>,
+    /// Algorithm 2's estimate `max_l L_l / v`, seconds (Fig. 2).
+    pub estimated_time: f64,
+    /// Algorithm 2's team cost `J = max_s J_s` (Eq. 11), metres.
+    pub cluster_cost: f64,
+}
+
+/// Why a plan file could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanFileError {
+    /// The text is not plan JSON: fix it at the given line and column.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Parse {
+        /// The file name (or `<json>`).
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// The `format` field is not `"datamule-plan"`: this is not a plan file.
+    #[error("{origin}: format is `{found}`, expected `datamule-plan`")]
+    WrongFormat {
+        /// The file name.
+        origin: String,
+        /// The value found.
+        found: String,
+    },
+    /// The schema version is not one this build reads: regenerate the plan.
+    #[error("{origin}: plan version {found} is not supported (this build reads version 1)")]
+    UnsupportedVersion {
+        /// The file name.
+        origin: String,
+        /// The version found.
+        found: u32,
+    },
+}
+
+impl PlanFile {
+    /// Parses plan JSON and checks `format` and `version`. `origin` names the text in errors.
+    ///
+    /// # Errors
+    /// [`PlanFileError::Parse`] (with line and column), [`PlanFileError::WrongFormat`],
+    /// [`PlanFileError::UnsupportedVersion`].
+    pub fn from_json_str(text: &str, origin: &str) -> Result<PlanFile, PlanFileError> {
+        let plan: PlanFile = serde_json::from_str(text).map_err(|error| {
+            let message = error.to_string();
+            let message = match message.rfind(" at line ") {
+                Some(pos) => message[..pos].to_string(),
+                None => message,
+            };
+            PlanFileError::Parse {
+                origin: origin.to_string(),
+                line: error.line(),
+                column: error.column(),
+                message,
+            }
+        })?;
+        if plan.format != PLAN_FORMAT {
+            return Err(PlanFileError::WrongFormat {
+                origin: origin.to_string(),
+                found: plan.format,
+            });
+        }
+        if plan.version != PLAN_VERSION {
+            return Err(PlanFileError::UnsupportedVersion {
+                origin: origin.to_string(),
+                found: plan.version,
+            });
+        }
+        Ok(plan)
+    }
+
+    /// The plan as pretty JSON, ending with a newline (deterministic).
+    pub fn to_json_string(&self) -> String {
+        // Serialising these plain structs cannot fail (no maps, no non-string keys); a
+        // non-finite float would be written as `null`.
+        let mut text = serde_json::to_string_pretty(self).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+}
+
+impl SegmentRecord {
+    /// A record of `segment` driven from `start_time` at speed `speed` (m/s).
+    pub fn from_segment(segment: &Segment, role: SegmentRole, start_time: f64, speed: f64) -> Self {
+        let end_time = start_time + segment.length() / speed;
+        match segment {
+            Segment::Line(line) => SegmentRecord::Line {
+                role,
+                from: line.from.to_array(),
+                to: line.to.to_array(),
+                start_time,
+                end_time,
+            },
+            Segment::Arc(arc) => SegmentRecord::Arc {
+                role,
+                center: arc.center.to_array(),
+                radius: arc.radius,
+                start_angle: arc.start_angle,
+                sweep: arc.sweep,
+                start_time,
+                end_time,
+            },
+        }
+    }
+
+    /// The geometric segment.
+    pub fn segment(&self) -> Segment {
+        match *self {
+            SegmentRecord::Line { from, to, .. } => Segment::Line(Line {
+                from: DVec2::from_array(from),
+                to: DVec2::from_array(to),
+            }),
+            SegmentRecord::Arc {
+                center,
+                radius,
+                start_angle,
+                sweep,
+                ..
+            } => Segment::Arc(Arc {
+                center: DVec2::from_array(center),
+                radius,
+                start_angle,
+                sweep,
+            }),
+        }
+    }
+
+    /// What the segment is for.
+    pub fn role(&self) -> SegmentRole {
+        match *self {
+            SegmentRecord::Line { role, .. } | SegmentRecord::Arc { role, .. } => role,
+        }
+    }
+
+    /// When the robot starts the segment, seconds.
+    pub fn start_time(&self) -> f64 {
+        match *self {
+            SegmentRecord::Line { start_time, .. } | SegmentRecord::Arc { start_time, .. } => {
+                start_time
+            }
+        }
+    }
+
+    /// When the robot ends the segment, seconds.
+    pub fn end_time(&self) -> f64 {
+        match *self {
+            SegmentRecord::Line { end_time, .. } | SegmentRecord::Arc { end_time, .. } => end_time,
+        }
+    }
+}
