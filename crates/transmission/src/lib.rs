@@ -30,8 +30,8 @@
 //!   Table 1 lists 25.000 for zone 1 (labelled kB/s). The text is chosen because it is the
 //!   explicit parameter statement, and because with 0.5 MB per node it gives contact times of
 //!   2-8 s, comparable with one loop of a 4-8 m circle at 4 m/s (6.3-12.6 s), which fits the
-//!   paper's remark that most nodes are read without extra loops; at 25 kB/s every read would
-//!   take 20-80 s, i.e. several loops. Table 1 stays reproducible with
+//!   paper's remark (Sect. 5) that around several nodes the robot makes no extra round trip;
+//!   at 25 kB/s every read would take 20-80 s, i.e. several loops at every node. Table 1 stays reproducible with
 //!   `RateModel::new(TABLE_1_BASE_RATE, 4.0)` (the zone bounds do not depend on `r1`, and the
 //!   rates scale linearly).
 //! - **Beyond the last zone** the rate is zero; [`RateModel::contact_time`] then returns
