@@ -30,6 +30,53 @@ pub enum GeometryError {
         /// The offending value.
         value: f64,
     },
+    /// An obstacle of a list has no points: give each obstacle at least one vertex.
+    #[error("obstacle {obstacle} has no points")]
+    EmptyObstacleAt {
+        /// Index of the obstacle in the input list.
+        obstacle: usize,
+    },
+    /// A coordinate of an obstacle point is NaN or infinite: pass finite coordinates.
+    #[error("point {point} of obstacle {obstacle} has a non-finite coordinate ({value})")]
+    ObstacleNotFinite {
+        /// Index of the obstacle in the input list (0 for [`crate::safety_hull`]).
+        obstacle: usize,
+        /// Index of the point inside the obstacle.
+        point: usize,
+        /// The offending coordinate.
+        value: f64,
+    },
+    /// A corner index is not one of the hull's corners: use `0..hull.corners.len()`.
+    #[error("corner {corner} is out of range (the hull has {n_corners} corners)")]
+    CornerOutOfRange {
+        /// The offending index.
+        corner: usize,
+        /// How many corners the hull has.
+        n_corners: usize,
+    },
+}
+
+/// Why a tangent between a directed circle and a safety hull (or two hulls) does not exist.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HullTangentError {
+    /// The circle (or the other hull) overlaps the hull, so no crossing tangent exists (opposite
+    /// rotations): pick equal rotations or move the circle away from the obstacle.
+    #[error("shapes overlap (gap {gap} < 0), so no crossing tangent exists")]
+    Overlap {
+        /// Distance between the shapes' boundaries, negative when they overlap.
+        gap: f64,
+    },
+    /// One shape contains the other, so no outer tangent exists (equal rotations): move the
+    /// circle out of the hull.
+    #[error("one shape contains the other, so no outer tangent exists")]
+    Containment,
+    /// No corner circle gives a tangent that stays outside the hull (numerically degenerate
+    /// input, for example a circle that touches the hull along an arc).
+    #[error("no supporting tangent found (smallest violation {violation})")]
+    NoSupportingTangent {
+        /// How far the best candidate line entered a hull.
+        violation: f64,
+    },
 }
 
 /// Why the direction-correct tangent of two directed circles does not exist.

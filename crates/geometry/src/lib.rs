@@ -29,12 +29,16 @@
 mod angle;
 mod circle;
 mod error;
+mod hull;
 mod path;
 mod tangents;
 
 pub use angle::{angle_difference, heading_of, normalize_angle};
 pub use circle::{DirectedCircle, Pose, Rotation};
-pub use error::{GeometryError, TangentError};
+pub use error::{GeometryError, HullTangentError, TangentError};
+pub use hull::{
+    MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, safety_hull, safety_hulls,
+};
 pub use path::{Arc, Line, Path, Segment};
 pub use tangents::{
     CONCENTRIC_TOLERANCE, Tangent, common_tangents, inner_tangents_circle_circle,

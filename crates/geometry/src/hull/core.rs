@@ -1,0 +1,303 @@
+//! Distances from points, lines and arcs to a convex set: a point, a segment or a polygon.
+//!
+//! Point–polygon, line–polygon and set–set distances come from parry2d; arcs (which parry has no
+//! shape for) use exact arc–segment and arc–point distances. Depths inside a polygon are exact
+//! maxima of the edges' signed line distances (parry's EPA is not used).
+
+use glam::DVec2;
+use parry2d_f64::math::Pose;
+use parry2d_f64::query::{self, PointQuery};
+use parry2d_f64::shape::{Ball, ConvexPolygon, Segment as ParrySegment, Shape};
+
+use crate::Arc;
+
+/// A convex set given by its counter-clockwise vertices.
+#[derive(Debug, Clone)]
+pub(crate) enum Core {
+    /// No vertices (only reachable through hand-edited fields): infinitely far from everything.
+    Empty,
+    /// One vertex.
+    Point(DVec2),
+    /// Two vertices.
+    Segment(DVec2, DVec2),
+    /// Three or more vertices, with the outward edge normals and edge offsets.
+    Polygon {
+        shape: ConvexPolygon,
+        vertices: Vec<DVec2>,
+        normals: Vec<DVec2>,
+    },
+}
+
+impl Core {
+    /// The convex set of clean counter-clockwise vertices.
+    pub(crate) fn new(vertices: &[DVec2]) -> Core {
+        match vertices {
+            [] => Core::Empty,
+            [point] => Core::Point(*point),
+            [a, b] => Core::Segment(*a, *b),
+            _ => match ConvexPolygon::from_convex_polyline_unmodified(vertices.to_vec()) {
+                Some(shape) => {
+                    let n = vertices.len();
+                    let normals = (0..n)
+                        .map(|i| super::build::outward_normal(vertices[i], vertices[(i + 1) % n]))
+                        .collect();
+                    Core::Polygon {
+                        shape,
+                        vertices: vertices.to_vec(),
+                        normals,
+                    }
+                }
+                // Repeated vertices: fall back to the widest segment, never panic.
+                None => Core::Segment(vertices[0], vertices[vertices.len() / 2]),
+            },
+        }
+    }
+
+    /// Signed distance from `p`: positive outside, negative inside (polygons only).
+    pub(crate) fn signed_distance_to_point(&self, p: DVec2) -> f64 {
+        match self {
+            Core::Empty => f64::INFINITY,
+            Core::Point(q) => p.distance(*q),
+            Core::Segment(a, b) => distance_point_segment(p, *a, *b),
+            Core::Polygon {
+                shape,
+                vertices,
+                normals,
+            } => {
+                let depth = max_edge_offset(vertices, normals, p);
+                if depth <= 0.0 {
+                    depth
+                } else {
+                    shape.distance_to_point(&Pose::IDENTITY, p, false)
+                }
+            }
+        }
+    }
+
+    /// Distance between two convex sets (0 when they intersect).
+    pub(crate) fn distance_to_core(&self, other: &Core) -> f64 {
+        match (self, other) {
+            (Core::Empty, _) | (_, Core::Empty) => f64::INFINITY,
+            _ => self.with_shape(|pose_a, shape_a| {
+                other.with_shape(|pose_b, shape_b| parry_distance(pose_a, shape_a, pose_b, shape_b))
+            }),
+        }
+    }
+
+    /// The smallest signed distance of any point of the segment `a → b`.
+    pub(crate) fn min_signed_on_line(&self, a: DVec2, b: DVec2) -> f64 {
+        if let Core::Empty = self {
+            return f64::INFINITY;
+        }
+        if a == b {
+            return self.signed_distance_to_point(a);
+        }
+        let segment = ParrySegment::new(a, b);
+        let distance =
+            self.with_shape(|pose, shape| parry_distance(&Pose::IDENTITY, &segment, pose, shape));
+        match self {
+            Core::Polygon {
+                vertices, normals, ..
+            } if distance <= 0.0 => min_max_affine(vertices, normals, a, b),
+            _ => distance,
+        }
+    }
+
+    /// The smallest signed distance of any point of `arc`.
+    pub(crate) fn min_signed_on_arc(&self, arc: &Arc) -> f64 {
+        match self {
+            Core::Empty => f64::INFINITY,
+            Core::Point(q) => distance_point_arc(*q, arc),
+            Core::Segment(a, b) => distance_arc_segment(arc, *a, *b),
+            Core::Polygon {
+                vertices, normals, ..
+            } => {
+                let n = vertices.len();
+                let distance = (0..n)
+                    .map(|i| distance_arc_segment(arc, vertices[i], vertices[(i + 1) % n]))
+                    .fold(f64::INFINITY, f64::min);
+                let start = arc.pose_at(0.0).position;
+                if distance > 0.0 && max_edge_offset(vertices, normals, start) > 0.0 {
+                    distance
+                } else {
+                    min_max_sinusoid(vertices, normals, arc)
+                }
+            }
+        }
+    }
+
+    fn with_shape<T>(&self, f: impl FnOnce(&Pose, &dyn Shape) -> T) -> T {
+        match self {
+            Core::Empty | Core::Point(_) => {
+                let centre = match self {
+                    Core::Point(q) => *q,
+                    _ => DVec2::ZERO,
+                };
+                f(&Pose::from_translation(centre), &Ball::new(0.0))
+            }
+            Core::Segment(a, b) => f(&Pose::IDENTITY, &ParrySegment::new(*a, *b)),
+            Core::Polygon { shape, .. } => f(&Pose::IDENTITY, shape),
+        }
+    }
+}
+
+/// Distance from `p` to the segment `a → b`.
+pub(crate) fn distance_point_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let length_squared = d.length_squared();
+    if length_squared == 0.0 {
+        return p.distance(a);
+    }
+    let t = ((p - a).dot(d) / length_squared).clamp(0.0, 1.0);
+    p.distance(a + t * d)
+}
+
+/// Distance from `p` to the arc.
+pub(crate) fn distance_point_arc(p: DVec2, arc: &Arc) -> f64 {
+    let offset = p - arc.center;
+    let from_centre = offset.length();
+    if from_centre > 0.0 && arc.contains_angle(offset.y.atan2(offset.x)) {
+        return (from_centre - arc.radius).abs();
+    }
+    if from_centre == 0.0 {
+        return arc.radius;
+    }
+    let start = arc.pose_at(0.0).position;
+    let end = arc.end_pose().position;
+    p.distance(start).min(p.distance(end))
+}
+
+/// Exact distance between an arc and the segment `a → b` (0 when they cross).
+pub(crate) fn distance_arc_segment(arc: &Arc, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let length_squared = d.length_squared();
+    if length_squared == 0.0 {
+        return distance_point_arc(a, arc);
+    }
+    // Crossing points of the segment and the circle, if on the arc.
+    let f = a - arc.center;
+    let half_b = f.dot(d);
+    let c = f.length_squared() - arc.radius * arc.radius;
+    let discriminant = half_b * half_b - length_squared * c;
+    if discriminant >= 0.0 {
+        let root = discriminant.sqrt();
+        for t in [
+            (-half_b - root) / length_squared,
+            (-half_b + root) / length_squared,
+        ] {
+            if (0.0..=1.0).contains(&t) {
+                let q = a + t * d - arc.center;
+                if arc.contains_angle(q.y.atan2(q.x)) {
+                    return 0.0;
+                }
+            }
+        }
+    }
+    let start = arc.pose_at(0.0).position;
+    let end = arc.end_pose().position;
+    let mut best = distance_point_segment(start, a, b)
+        .min(distance_point_segment(end, a, b))
+        .min(distance_point_arc(a, arc))
+        .min(distance_point_arc(b, arc));
+    // Interior–interior critical pairs: the circle points whose radius is normal to the segment.
+    let normal = d.perp() / length_squared.sqrt();
+    for side in [1.0, -1.0] {
+        let direction = side * normal;
+        if arc.contains_angle(direction.y.atan2(direction.x)) {
+            let q = arc.center + arc.radius * direction;
+            let t = (q - a).dot(d) / length_squared;
+            if (0.0..=1.0).contains(&t) {
+                best = best.min(q.distance(a + t * d));
+            }
+        }
+    }
+    best
+}
+
+fn parry_distance(pose_a: &Pose, a: &dyn Shape, pose_b: &Pose, b: &dyn Shape) -> f64 {
+    match query::distance(pose_a, a, pose_b, b) {
+        Ok(result) => result.distance,
+        // Every pair used here (ball, segment, convex polygon) is supported; be conservative.
+        Err(_) => 0.0,
+    }
+}
+
+/// `max_e n_e · (p − v_e)`: the exact signed distance for points inside the polygon.
+fn max_edge_offset(vertices: &[DVec2], normals: &[DVec2], p: DVec2) -> f64 {
+    vertices
+        .iter()
+        .zip(normals)
+        .map(|(v, n)| n.dot(p - *v))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The minimum over `t ∈ [0, 1]` of `max_e n_e · (a + t (b − a) − v_e)`.
+///
+/// The function is convex and piecewise affine, so its minimum is at an end or where two edge
+/// functions cross.
+fn min_max_affine(vertices: &[DVec2], normals: &[DVec2], a: DVec2, b: DVec2) -> f64 {
+    let at = |t: f64| max_edge_offset(vertices, normals, a.lerp(b, t));
+    let lines: Vec<(f64, f64)> = vertices
+        .iter()
+        .zip(normals)
+        .map(|(v, n)| (n.dot(a - *v), n.dot(b - a)))
+        .collect();
+    let mut best = at(0.0).min(at(1.0));
+    for (i, &(offset_i, slope_i)) in lines.iter().enumerate() {
+        for &(offset_j, slope_j) in &lines[i + 1..] {
+            let slope = slope_i - slope_j;
+            if slope != 0.0 {
+                let t = (offset_j - offset_i) / slope;
+                if (0.0..=1.0).contains(&t) {
+                    best = best.min(at(t));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The minimum over the arc of `max_e n_e · (p(θ) − v_e)`.
+///
+/// Each edge function is `g_e + R cos(θ − φ_e)`, so the minimum of their maximum is at an end
+/// of the arc, at a single function's minimum, or where two functions cross.
+fn min_max_sinusoid(vertices: &[DVec2], normals: &[DVec2], arc: &Arc) -> f64 {
+    let at = |angle: f64| {
+        max_edge_offset(
+            vertices,
+            normals,
+            arc.center + arc.radius * DVec2::from_angle(angle),
+        )
+    };
+    let mut best = at(arc.start_angle).min(at(arc.end_angle()));
+    let consider = |angle: f64, best: &mut f64| {
+        if arc.contains_angle(angle) {
+            *best = best.min(at(angle));
+        }
+    };
+    let offsets: Vec<f64> = vertices
+        .iter()
+        .zip(normals)
+        .map(|(v, n)| n.dot(arc.center - *v))
+        .collect();
+    for (i, n_i) in normals.iter().enumerate() {
+        let minimum = -*n_i;
+        consider(minimum.y.atan2(minimum.x), &mut best);
+        for j in i + 1..normals.len() {
+            // R (n_i − n_j) · u(θ) = g_j − g_i.
+            let w = arc.radius * (*n_i - normals[j]);
+            let amplitude = w.length();
+            if amplitude == 0.0 {
+                continue;
+            }
+            let ratio = (offsets[j] - offsets[i]) / amplitude;
+            if ratio.abs() <= 1.0 {
+                let psi = w.y.atan2(w.x);
+                let spread = ratio.acos();
+                consider(psi + spread, &mut best);
+                consider(psi - spread, &mut best);
+            }
+        }
+    }
+    best
+}
