@@ -1,0 +1,198 @@
+//! Algorithm 5: the ant colony that picks one alternative per leg to minimise `t_full`.
+
+use rand::{Rng, RngCore};
+
+use crate::walk::{Walk, WalkError, Walker};
+use crate::{DynamicError, DynamicParams};
+
+/// The shortest alternative length used in η = 1/length, metres, so touching circles (a
+/// zero-length tangent) get a large but finite heuristic.
+pub const MIN_HEURISTIC_LENGTH: f64 = 1e-6;
+
+/// The best choice the colony found, with its walk.
+#[derive(Debug, Clone)]
+pub(crate) struct Solution {
+    pub choice: Vec<usize>,
+    pub walk: Walk,
+}
+
+/// Runs Algorithm 5.
+///
+/// # Algorithm
+/// 1. η = 1/length of each alternative, τ = `initial_pheromone` (per leg, per alternative).
+/// 2. For each of N_c cycles: normalise τ per leg by its maximum (Eq. 15); each of m ants picks,
+///    for every leg with several alternatives, a uniformly random one when `q > q0`, else one
+///    with probability ∝ τ^α η^β (Eq. 16); walks the choice from `t = 0` to get `t_full`.
+/// 3. Every ant with a feasible walk deposits Δτ = 1/t_travel + 1/t_visit_i + 1/t_visit_j
+///    (Eq. 17) on the alternative it chose for each leg i→j; τ ← τ^(n) + Σ Δτ. There is no
+///    evaporation beyond the normalisation, as in the paper.
+/// 4. The best walk of each cycle is kept; the result is the best of those (first found on ties).
+pub(crate) fn solve_aco(
+    rng: &mut impl RngCore,
+    walker: &Walker<'_>,
+    params: &DynamicParams,
+) -> Result<Solution, DynamicError> {
+    let legs = walker.legs();
+    let speed = walker.problem().speed;
+    let n_ants = params.ants_for(legs.len() + 1);
+    let heuristic: Vec<Vec<f64>> = legs
+        .iter()
+        .map(|leg| {
+            leg.iter()
+                .map(|alt| (1.0 / alt.length.max(MIN_HEURISTIC_LENGTH)).powf(params.beta))
+                .collect()
+        })
+        .collect();
+    let mut pheromone: Vec<Vec<f64>> = legs
+        .iter()
+        .map(|leg| vec![params.initial_pheromone; leg.len()])
+        .collect();
+    let mut best: Option<Solution> = None;
+    let mut first_infeasible: Option<DynamicError> = None;
+    let mut choice = vec![0; legs.len()];
+    let mut weights = Vec::new();
+    for _cycle in 0..params.n_cycles {
+        normalise(&mut pheromone);
+        let mut deposits: Vec<Vec<f64>> = legs.iter().map(|leg| vec![0.0; leg.len()]).collect();
+        let mut cycle_best: Option<Solution> = None;
+        for _ant in 0..n_ants {
+            for (leg_index, leg) in legs.iter().enumerate() {
+                choice[leg_index] = if leg.len() == 1 {
+                    0
+                } else if rng.random::<f64>() > params.q0 {
+                    rng.random_range(0..leg.len())
+                } else {
+                    weights.clear();
+                    weights.extend(
+                        pheromone[leg_index]
+                            .iter()
+                            .zip(&heuristic[leg_index])
+                            .map(|(tau, eta)| tau.powf(params.alpha) * eta),
+                    );
+                    roulette(rng, &weights)
+                };
+            }
+            let walk = match walker.walk(&choice) {
+                Ok(walk) => walk,
+                Err(WalkError::Infeasible(error)) => {
+                    first_infeasible.get_or_insert(error);
+                    continue;
+                }
+                Err(WalkError::Fatal(error)) => return Err(error),
+            };
+            deposit(&mut deposits, &choice, &walk, walker, speed, params);
+            if cycle_best
+                .as_ref()
+                .is_none_or(|current| walk.t_full < current.walk.t_full)
+            {
+                cycle_best = Some(Solution {
+                    choice: choice.clone(),
+                    walk,
+                });
+            }
+        }
+        for (tau_leg, deposit_leg) in pheromone.iter_mut().zip(&deposits) {
+            for (tau, delta) in tau_leg.iter_mut().zip(deposit_leg) {
+                *tau += delta;
+            }
+        }
+        if let Some(candidate) = cycle_best
+            && best
+                .as_ref()
+                .is_none_or(|current| candidate.walk.t_full < current.walk.t_full)
+        {
+            best = Some(candidate);
+        }
+    }
+    best.ok_or_else(|| {
+        first_infeasible.unwrap_or(DynamicError::InvalidParameter {
+            what: "n_cycles",
+            value: 0.0,
+        })
+    })
+}
+
+/// Eq. (15): τ^(n) = τ / max τ, per leg.
+fn normalise(pheromone: &mut [Vec<f64>]) {
+    for leg in pheromone {
+        let max = leg.iter().copied().fold(0.0, f64::max);
+        if max > 0.0 && max.is_finite() {
+            for tau in leg.iter_mut() {
+                *tau /= max;
+            }
+        }
+    }
+}
+
+/// Eq. (17) for every leg of one ant's walk.
+fn deposit(
+    deposits: &mut [Vec<f64>],
+    choice: &[usize],
+    walk: &Walk,
+    walker: &Walker<'_>,
+    speed: f64,
+    params: &DynamicParams,
+) {
+    let floor = params.deposit_time_floor;
+    let inverse = |time: f64| 1.0 / time.max(floor);
+    for (leg_index, &alternative) in choice.iter().enumerate() {
+        let travel = walker.legs()[leg_index][alternative].length / speed;
+        let visit_from = walk.stays[leg_index].visit.dwell;
+        let visit_to = walk.stays[leg_index + 1].visit.dwell;
+        deposits[leg_index][alternative] +=
+            inverse(travel) + inverse(visit_from) + inverse(visit_to);
+    }
+}
+
+/// Index drawn with probability proportional to `weights` (uniform when they sum to zero or
+/// overflow).
+fn roulette(rng: &mut impl RngCore, weights: &[f64]) -> usize {
+    let total: f64 = weights.iter().sum();
+    if !(total.is_finite() && total > 0.0) {
+        return rng.random_range(0..weights.len());
+    }
+    let target = rng.random::<f64>() * total;
+    let mut cumulative = 0.0;
+    for (index, weight) in weights.iter().enumerate() {
+        cumulative += weight;
+        if target < cumulative {
+            return index;
+        }
+    }
+    weights.len() - 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn normalise_makes_the_largest_one() {
+        let mut pheromone = vec![vec![2.0, 4.0, 1.0], vec![0.5]];
+        normalise(&mut pheromone);
+        assert_eq!(pheromone, vec![vec![0.5, 1.0, 0.25], vec![1.0]]);
+    }
+
+    #[test]
+    fn roulette_follows_the_weights() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let weights = [1.0, 0.0, 3.0];
+        let mut counts = [0usize; 3];
+        for _ in 0..4000 {
+            counts[roulette(&mut rng, &weights)] += 1;
+        }
+        assert_eq!(counts[1], 0);
+        let ratio = counts[2] as f64 / counts[0] as f64;
+        assert!((ratio - 3.0).abs() < 0.4, "ratio {ratio}");
+    }
+
+    #[test]
+    fn roulette_with_zero_weights_is_uniform_in_range() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..100 {
+            assert!(roulette(&mut rng, &[0.0, 0.0]) < 2);
+        }
+    }
+}

@@ -1,0 +1,362 @@
+//! Algorithm 3 end to end: alternatives for every leg, the time-dependent choice, and the
+//! timed sub-path.
+
+use std::f64::consts::TAU;
+
+use datamule_geometry::{Arc, DirectedCircle, Path, SafetyHull, Segment};
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::aco::{Solution, solve_aco};
+use crate::alternatives::{alternatives_between, check_hulls};
+use crate::exact::solve_exact;
+use crate::route::MIN_SEGMENT_LENGTH;
+use crate::walk::{Stay, Walker};
+use crate::{Alternative, DynamicError, DynamicParams, Solver, SubPathProblem};
+
+/// Relative tolerance when comparing a circle radius with `Rmin` and a node speed with `v`.
+pub const RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// What a timed segment belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PathPart {
+    /// Driving on circle `circle` of the sequence (0 = start, then the sensors, last = end).
+    OnCircle {
+        /// Index of the circle in the sequence.
+        circle: usize,
+    },
+    /// Between circle `leg` and circle `leg + 1`, on the chosen alternative.
+    Leg {
+        /// Index of the leg.
+        leg: usize,
+    },
+}
+
+/// A segment with the times the robot starts and ends it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TimedSegment {
+    /// The geometry.
+    pub segment: Segment,
+    /// When the robot starts it, seconds.
+    pub start_time: f64,
+    /// When the robot ends it (`start_time + length / v`), seconds.
+    pub end_time: f64,
+    /// What it belongs to.
+    pub part: PathPart,
+}
+
+/// The robot's stay on one circle of the sequence, with the radio numbers that decided it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VisitReport {
+    /// The node id.
+    pub id: String,
+    /// When the robot joins the circle (0 at the start circle), seconds.
+    pub arrival_time: f64,
+    /// When it leaves (at the end circle, when the upload completes), seconds.
+    pub leave_time: f64,
+    /// Where it joins, polar angle in `[0, 2π)`.
+    pub arrival_angle: f64,
+    /// Where it leaves (or ends), polar angle in `[0, 2π)`.
+    pub departure_angle: f64,
+    /// The constant robot-node distance during the stay, metres (phase chord).
+    pub distance: f64,
+    /// The transmission zone of that distance (Table 1), `None` at the start circle or out of
+    /// range with nothing to transfer.
+    pub zone: Option<u8>,
+    /// The rate in that zone, bytes/s (0 at the start circle).
+    pub rate: f64,
+    /// Transfer time: download at a sensor, upload at the end node, 0 at the start. Seconds.
+    pub download_time: f64,
+    /// Extra loops before the departure (sensors), full loops during the upload (end node).
+    pub loops: u32,
+}
+
+/// A planned sub-path: timed segments, per-visit reports and `t_full`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubPath {
+    /// Every segment in driving order, zero-length ones dropped; each starts when the previous
+    /// ends.
+    pub segments: Vec<TimedSegment>,
+    /// The stay on the start circle.
+    pub start_visit: VisitReport,
+    /// The stays at the sensor nodes, in visiting order.
+    pub visits: Vec<VisitReport>,
+    /// The stay on the end circle (the upload).
+    pub end_visit: VisitReport,
+    /// When the upload at the end node completes, seconds.
+    pub t_full: f64,
+    /// Total length driven, metres (`t_full · v` up to rounding).
+    pub length: f64,
+    /// The alternative chosen for each leg (index into that leg's alternatives, shortest
+    /// first).
+    pub chosen: Vec<usize>,
+    /// How many alternatives each leg had.
+    pub alternatives_per_leg: Vec<usize>,
+    /// The chosen alternatives themselves, one per leg.
+    pub legs: Vec<Alternative>,
+    /// Which solver decided ([`Solver::Aco`] or [`Solver::Exact`]).
+    pub solver: Solver,
+}
+
+impl SubPath {
+    /// The untimed path, for smoothness checks.
+    pub fn path(&self) -> Path {
+        Path::new(self.segments.iter().map(|timed| timed.segment).collect())
+    }
+}
+
+/// Plans one sub-path (Algorithm 3): alternatives per leg (Algorithm 4), then the choice that
+/// minimises `t_full` (Algorithm 5, or exact), with a `ChaCha8Rng` seeded from `params.seed`.
+///
+/// # Parameters
+/// - `problem`: the visiting sequence with its timing and radio model.
+/// - `hulls`: the safety hulls (merged) the path must stay out of.
+/// - `params`: alternatives, solver and colony parameters.
+///
+/// # Returns
+/// A [`SubPath`] whose segments join with continuous position and heading, curve at most
+/// `1 / Rmin`, stay out of every hull, and are timed at speed `v`; every download completes
+/// before the robot leaves the node.
+///
+/// # Errors
+/// Input errors ([`DynamicError::InvalidSpeed`], [`DynamicError::SpeedMismatch`],
+/// [`DynamicError::CircleTooTight`], [`DynamicError::HullTooSharp`],
+/// [`DynamicError::EmptyHull`], [`DynamicError::CircleBlocked`],
+/// [`DynamicError::InvalidInput`], [`DynamicError::InvalidParameter`]);
+/// [`DynamicError::NoAlternative`] naming both nodes of a leg that cannot be driven;
+/// [`DynamicError::OutOfRange`] when every choice reaches some node out of radio range.
+///
+/// # Algorithm
+/// 1. Validate; reject circles that enter a hull (the robot drives whole loops on them).
+/// 2. For each leg, [`crate::leg_alternatives`].
+/// 3. Choose: exact branch and bound if `solver` is [`Solver::Exact`], or [`Solver::Auto`] with
+///    the product of the alternative counts at most `exact_limit`; the colony otherwise.
+/// 4. Walk the choice from `t = 0` and emit the timed segments and visit reports.
+///
+/// # Examples
+/// ```
+/// use datamule_aco_dynamic::{plan_sub_path, DynamicParams, EndStop, SensorStop, StartStop, SubPathProblem};
+/// use datamule_geometry::{DirectedCircle, Rotation};
+/// use datamule_timing::NodeMotion;
+/// use datamule_transmission::{RateModel, PAPER_NODE_DATA};
+/// use glam::DVec2;
+/// let v = 4.0;
+/// let circle = |x: f64, y: f64, rotation| DirectedCircle::new(DVec2::new(x, y), 4.0, rotation);
+/// let problem = SubPathProblem::new(
+///     v,
+///     RateModel::paper(4.0)?,
+///     StartStop { id: "start".into(), circle: circle(0.0, 0.0, Rotation::CounterClockwise)?, start_angle: 0.0 },
+///     vec![SensorStop {
+///         id: "n1".into(),
+///         motion: NodeMotion::new(circle(40.0, 0.0, Rotation::Clockwise)?, 0.0, v)?,
+///         data_bytes: PAPER_NODE_DATA,
+///     }],
+///     EndStop { id: "end".into(), motion: NodeMotion::new(circle(80.0, 0.0, Rotation::CounterClockwise)?, 1.0, v)? },
+/// );
+/// let sub_path = plan_sub_path(&problem, &[], &DynamicParams::new())?;
+/// assert_eq!(sub_path.alternatives_per_leg, vec![1, 1]);
+/// assert!((sub_path.t_full - sub_path.length / v).abs() < 1e-9);
+/// let visit = &sub_path.visits[0];
+/// assert!(visit.leave_time - visit.arrival_time >= visit.download_time - 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn plan_sub_path(
+    problem: &SubPathProblem,
+    hulls: &[SafetyHull],
+    params: &DynamicParams,
+) -> Result<SubPath, DynamicError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    plan_sub_path_with_rng(&mut rng, problem, hulls, params)
+}
+
+/// [`plan_sub_path`] with the caller's random number generator (only the colony draws from it).
+///
+/// # Errors
+/// As [`plan_sub_path`].
+pub fn plan_sub_path_with_rng(
+    rng: &mut impl RngCore,
+    problem: &SubPathProblem,
+    hulls: &[SafetyHull],
+    params: &DynamicParams,
+) -> Result<SubPath, DynamicError> {
+    params.validate()?;
+    validate(problem, hulls)?;
+    let ids = problem.ids();
+    let circles = problem.circles();
+    let mut legs = Vec::with_capacity(circles.len() - 1);
+    for (leg, pair) in circles.windows(2).enumerate() {
+        let alternatives = alternatives_between(&pair[0], &pair[1], hulls, &params.alternatives)
+            .map_err(|reason| DynamicError::NoAlternative {
+                from: ids[leg].to_owned(),
+                to: ids[leg + 1].to_owned(),
+                reason,
+            })?;
+        legs.push(alternatives);
+    }
+    let walker = Walker::new(problem, &legs)?;
+    let combinations = legs
+        .iter()
+        .try_fold(1u64, |product, leg| product.checked_mul(leg.len() as u64));
+    let use_exact = match params.solver {
+        Solver::Exact => true,
+        Solver::Aco => false,
+        Solver::Auto => {
+            params.exact_limit > 0 && combinations.is_some_and(|count| count <= params.exact_limit)
+        }
+    };
+    let solution = if use_exact {
+        solve_exact(&walker)?
+    } else {
+        solve_aco(rng, &walker, params)?
+    };
+    Ok(assemble(
+        problem,
+        &legs,
+        solution,
+        if use_exact { Solver::Exact } else { Solver::Aco },
+    ))
+}
+
+/// Checks everything no choice of alternatives can fix.
+fn validate(problem: &SubPathProblem, hulls: &[SafetyHull]) -> Result<(), DynamicError> {
+    let speed = problem.speed;
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(DynamicError::InvalidSpeed { speed });
+    }
+    if !problem.start.start_angle.is_finite() {
+        return Err(DynamicError::InvalidInput {
+            what: "start angle",
+            value: problem.start.start_angle,
+        });
+    }
+    let r_min = problem.rates.r_min();
+    let ids = problem.ids();
+    let circles = problem.circles();
+    for (id, circle) in ids.iter().zip(&circles) {
+        // The fields are public, so re-validate.
+        DirectedCircle::new(circle.center, circle.radius, circle.rotation).map_err(|_| {
+            DynamicError::InvalidInput {
+                what: "circle",
+                value: circle.radius,
+            }
+        })?;
+        if circle.radius < r_min * (1.0 - RELATIVE_TOLERANCE) {
+            return Err(DynamicError::CircleTooTight {
+                node: (*id).to_owned(),
+                radius: circle.radius,
+                r_min,
+            });
+        }
+    }
+    let motions = problem
+        .stops
+        .iter()
+        .map(|stop| (&stop.id, &stop.motion))
+        .chain(std::iter::once((&problem.end.id, &problem.end.motion)));
+    for (id, motion) in motions {
+        if (motion.speed() - speed).abs() > RELATIVE_TOLERANCE * speed {
+            return Err(DynamicError::SpeedMismatch {
+                node: id.clone(),
+                node_speed: motion.speed(),
+                speed,
+            });
+        }
+    }
+    for stop in &problem.stops {
+        if !(stop.data_bytes.is_finite() && stop.data_bytes >= 0.0) {
+            return Err(DynamicError::InvalidInput {
+                what: "data bytes",
+                value: stop.data_bytes,
+            });
+        }
+    }
+    check_hulls(hulls)?;
+    for (index, hull) in hulls.iter().enumerate() {
+        if !(hull.corner_radius >= r_min * (1.0 - RELATIVE_TOLERANCE)) {
+            return Err(DynamicError::HullTooSharp {
+                hull: index,
+                corner_radius: hull.corner_radius,
+                r_min,
+            });
+        }
+    }
+    for (id, circle) in ids.iter().zip(&circles) {
+        let loop_arc = Segment::Arc(circle.arc(0.0, TAU));
+        if let Some(hull) = hulls.iter().position(|hull| hull.enters(&loop_arc)) {
+            return Err(DynamicError::CircleBlocked {
+                node: (*id).to_owned(),
+                hull,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Turns the chosen walk into timed segments and reports.
+fn assemble(
+    problem: &SubPathProblem,
+    legs: &[Vec<Alternative>],
+    solution: Solution,
+    solver: Solver,
+) -> SubPath {
+    let speed = problem.speed;
+    let ids = problem.ids();
+    let mut segments = Vec::new();
+    let mut time = 0.0;
+    let mut push = |segment: Segment, part: PathPart, segments: &mut Vec<TimedSegment>| {
+        let length = segment.length();
+        if length <= MIN_SEGMENT_LENGTH {
+            return;
+        }
+        let start_time = time;
+        time += length / speed;
+        segments.push(TimedSegment {
+            segment,
+            start_time,
+            end_time: time,
+            part,
+        });
+    };
+    let stays = &solution.walk.stays;
+    for (circle, stay) in stays.iter().enumerate() {
+        let arc: Arc = stay.visit.arc();
+        push(Segment::Arc(arc), PathPart::OnCircle { circle }, &mut segments);
+        if let Some(&choice) = solution.choice.get(circle) {
+            for piece in &legs[circle][choice].segments {
+                push(*piece, PathPart::Leg { leg: circle }, &mut segments);
+            }
+        }
+    }
+    let report = |index: usize, stay: &Stay| VisitReport {
+        id: ids[index].to_owned(),
+        arrival_time: stay.visit.arrival_time,
+        leave_time: stay.visit.departure_time,
+        arrival_angle: stay.visit.arrival_angle,
+        departure_angle: stay.visit.departure_angle,
+        distance: stay.visit.distance,
+        zone: stay.zone,
+        rate: stay.rate,
+        download_time: stay.visit.download_time,
+        loops: stay.visit.loops,
+    };
+    let last = stays.len() - 1;
+    SubPath {
+        length: segments.iter().map(|timed| timed.segment.length()).sum(),
+        segments,
+        start_visit: report(0, &stays[0]),
+        visits: (1..last).map(|index| report(index, &stays[index])).collect(),
+        end_visit: report(last, &stays[last]),
+        t_full: solution.walk.t_full,
+        alternatives_per_leg: legs.iter().map(Vec::len).collect(),
+        legs: solution
+            .choice
+            .iter()
+            .zip(legs)
+            .map(|(&choice, leg)| leg[choice].clone())
+            .collect(),
+        chosen: solution.choice,
+        solver,
+    }
+}

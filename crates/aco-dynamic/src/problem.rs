@@ -1,0 +1,95 @@
+//! The input of one sub-path: a visiting sequence of moving nodes (Algorithm 3's Σ).
+
+use datamule_geometry::DirectedCircle;
+use datamule_timing::NodeMotion;
+use datamule_transmission::RateModel;
+use serde::{Deserialize, Serialize};
+
+/// The start node: the robot is on `circle` at polar angle `start_angle` at `t = 0` and has
+/// nothing to download there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StartStop {
+    /// The node id used in reports and error messages.
+    pub id: String,
+    /// The start circle, travelled in its rotation.
+    pub circle: DirectedCircle,
+    /// Where the robot is at `t = 0`, polar angle in radians.
+    pub start_angle: f64,
+}
+
+/// A sensor node to read: its motion on its data collection circle and the data it holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensorStop {
+    /// The node id used in reports and error messages.
+    pub id: String,
+    /// The node's circle, initial angle and speed (the robot's speed, Assumption 1).
+    pub motion: NodeMotion,
+    /// The data `g_i` to download, bytes, finite and `>= 0`.
+    pub data_bytes: f64,
+}
+
+/// The end node, which receives everything the robot collected; it moves on its circle too.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EndStop {
+    /// The node id used in reports and error messages.
+    pub id: String,
+    /// The end node's circle, initial angle and speed.
+    pub motion: NodeMotion,
+}
+
+/// One sub-permutation `(Start, n_1, ..., n_q, End)` with everything its timing needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubPathProblem {
+    /// The robot's speed `v`, m/s.
+    pub speed: f64,
+    /// The staircase rate model (its `r_min` is the robot's minimum turning radius).
+    pub rates: RateModel,
+    /// Where the robot starts.
+    pub start: StartStop,
+    /// The sensor nodes in visiting order (may be empty).
+    pub stops: Vec<SensorStop>,
+    /// Where the robot uploads.
+    pub end: EndStop,
+}
+
+impl SubPathProblem {
+    /// A problem from its parts (validated by [`crate::plan_sub_path`]).
+    pub fn new(
+        speed: f64,
+        rates: RateModel,
+        start: StartStop,
+        stops: Vec<SensorStop>,
+        end: EndStop,
+    ) -> Self {
+        Self {
+            speed,
+            rates,
+            start,
+            stops,
+            end,
+        }
+    }
+
+    /// The node ids in visiting order: start, sensors, end.
+    pub fn ids(&self) -> Vec<&str> {
+        let mut ids = Vec::with_capacity(self.stops.len() + 2);
+        ids.push(self.start.id.as_str());
+        ids.extend(self.stops.iter().map(|stop| stop.id.as_str()));
+        ids.push(self.end.id.as_str());
+        ids
+    }
+
+    /// The circles in visiting order: start, sensors, end.
+    pub fn circles(&self) -> Vec<DirectedCircle> {
+        let mut circles = Vec::with_capacity(self.stops.len() + 2);
+        circles.push(self.start.circle);
+        circles.extend(self.stops.iter().map(|stop| *stop.motion.circle()));
+        circles.push(*self.end.motion.circle());
+        circles
+    }
+
+    /// Σ g_i, the bytes uploaded at the end node.
+    pub fn total_data(&self) -> f64 {
+        self.stops.iter().map(|stop| stop.data_bytes).sum()
+    }
+}

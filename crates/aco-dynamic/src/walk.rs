@@ -1,0 +1,216 @@
+//! The time-dependent walk of Algorithm 5: from `t = 0` along one choice of alternatives, each
+//! arrival time fixing a node's phase, hence distance, rate, download time and loops.
+
+use datamule_timing::{NodeMotion, Visit};
+use datamule_transmission::TransmissionError;
+
+use crate::{Alternative, DynamicError, SubPathProblem};
+
+/// One stay on a circle of the sequence, with the radio numbers that decided it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Stay {
+    /// The timing of the stay (arrival, loops, departure, on-circle arc).
+    pub visit: Visit,
+    /// Zone index, `None` at the start circle or when nothing is transferred out of range.
+    pub zone: Option<u8>,
+    /// Transfer rate, bytes/s (zero at the start circle).
+    pub rate: f64,
+}
+
+/// The outcome of one walk.
+#[derive(Debug, Clone)]
+pub(crate) struct Walk {
+    /// Stays in order: start, sensors, end.
+    pub stays: Vec<Stay>,
+    /// `t_full`, when the upload at the end node completes.
+    pub t_full: f64,
+}
+
+/// Why a walk failed.
+#[derive(Debug, Clone)]
+pub(crate) enum WalkError {
+    /// This choice reaches a node out of radio range; another choice may not.
+    Infeasible(DynamicError),
+    /// Bad input that no choice can fix.
+    Fatal(DynamicError),
+}
+
+/// Everything a walk needs, built once per sub-path.
+pub(crate) struct Walker<'a> {
+    problem: &'a SubPathProblem,
+    legs: &'a [Vec<Alternative>],
+    start_motion: NodeMotion,
+    total_data: f64,
+}
+
+impl<'a> Walker<'a> {
+    /// A walker over the legs' alternatives (`legs.len() == stops + 1`).
+    pub fn new(
+        problem: &'a SubPathProblem,
+        legs: &'a [Vec<Alternative>],
+    ) -> Result<Self, DynamicError> {
+        let start_motion = NodeMotion::new(problem.start.circle, 0.0, problem.speed).map_err(
+            |source| DynamicError::Timing {
+                node: problem.start.id.clone(),
+                source,
+            },
+        )?;
+        Ok(Self {
+            problem,
+            legs,
+            start_motion,
+            total_data: problem.total_data(),
+        })
+    }
+
+    /// The legs' alternatives.
+    pub fn legs(&self) -> &[Vec<Alternative>] {
+        self.legs
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &SubPathProblem {
+        self.problem
+    }
+
+    /// The whole walk for `choice` (one alternative index per leg).
+    pub fn walk(&self, choice: &[usize]) -> Result<Walk, WalkError> {
+        let mut stays = Vec::with_capacity(self.legs.len() + 1);
+        let first = &self.legs[0][choice[0]];
+        let start = self.start_stay(first.depart_angle)?;
+        let mut time = start.visit.departure_time + first.length / self.problem.speed;
+        let mut angle = first.arrive_angle;
+        stays.push(start);
+        for (stop_index, &alternative_index) in choice.iter().enumerate().skip(1) {
+            let alternative = &self.legs[stop_index][alternative_index];
+            let stay =
+                self.sensor_stay(stop_index - 1, angle, time, alternative.depart_angle)?;
+            time = stay.visit.departure_time + alternative.length / self.problem.speed;
+            angle = alternative.arrive_angle;
+            stays.push(stay);
+        }
+        let end = self.end_stay(angle, time)?;
+        let t_full = end.visit.departure_time;
+        stays.push(end);
+        Ok(Walk { stays, t_full })
+    }
+
+    /// The stay on the start circle, leaving at `depart_angle`.
+    pub fn start_stay(&self, depart_angle: f64) -> Result<Stay, WalkError> {
+        let visit = self
+            .start_motion
+            .start(self.problem.start.start_angle, depart_angle)
+            .map_err(|source| {
+                WalkError::Fatal(DynamicError::Timing {
+                    node: self.problem.start.id.clone(),
+                    source,
+                })
+            })?;
+        Ok(Stay {
+            visit,
+            zone: None,
+            rate: 0.0,
+        })
+    }
+
+    /// The stay at sensor `stop` (0-based), joined at `arrival_angle` at `arrival_time` and
+    /// left at `depart_angle`.
+    pub fn sensor_stay(
+        &self,
+        stop: usize,
+        arrival_angle: f64,
+        arrival_time: f64,
+        depart_angle: f64,
+    ) -> Result<Stay, WalkError> {
+        let sensor = &self.problem.stops[stop];
+        let timing = |source| {
+            WalkError::Fatal(DynamicError::Timing {
+                node: sensor.id.clone(),
+                source,
+            })
+        };
+        let distance = sensor
+            .motion
+            .phase_distance(arrival_angle, arrival_time)
+            .map_err(timing)?;
+        let (zone, rate, download_time) =
+            self.transfer(&sensor.id, sensor.data_bytes, distance)?;
+        let visit = sensor
+            .motion
+            .visit(arrival_angle, arrival_time, download_time, depart_angle)
+            .map_err(timing)?;
+        Ok(Stay { visit, zone, rate })
+    }
+
+    /// The stay on the end circle, joined at `arrival_angle` at `arrival_time`; it lasts the
+    /// upload of everything collected.
+    pub fn end_stay(&self, arrival_angle: f64, arrival_time: f64) -> Result<Stay, WalkError> {
+        let end = &self.problem.end;
+        let timing = |source| {
+            WalkError::Fatal(DynamicError::Timing {
+                node: end.id.clone(),
+                source,
+            })
+        };
+        let distance = end
+            .motion
+            .phase_distance(arrival_angle, arrival_time)
+            .map_err(timing)?;
+        let (zone, rate, upload_time) = self.transfer(&end.id, self.total_data, distance)?;
+        let visit = end
+            .motion
+            .finish(arrival_angle, arrival_time, upload_time)
+            .map_err(timing)?;
+        Ok(Stay { visit, zone, rate })
+    }
+
+    /// Zone, rate and transfer time of `bytes` at `distance`. Nothing to transfer takes no
+    /// time even out of range.
+    fn transfer(
+        &self,
+        node: &str,
+        bytes: f64,
+        distance: f64,
+    ) -> Result<(Option<u8>, f64, f64), WalkError> {
+        let rates = &self.problem.rates;
+        let fatal = |source| {
+            WalkError::Fatal(DynamicError::Transmission {
+                node: node.to_owned(),
+                source,
+            })
+        };
+        let zone = rates.zone(distance).map_err(fatal)?;
+        let rate = zone.map_or(0.0, |zone| zone.rate);
+        if bytes == 0.0 {
+            return Ok((zone.map(|zone| zone.index), rate, 0.0));
+        }
+        match rates.contact_time(bytes, distance) {
+            Ok(time) => Ok((zone.map(|zone| zone.index), rate, time)),
+            Err(TransmissionError::OutOfRange { distance, max }) => {
+                Err(WalkError::Infeasible(DynamicError::OutOfRange {
+                    node: node.to_owned(),
+                    distance,
+                    max,
+                }))
+            }
+            Err(source) => Err(fatal(source)),
+        }
+    }
+
+    /// A lower bound on the time from leaving circle `circle` (0 = start) to `t_full`: the
+    /// shortest alternative of every remaining leg at speed `v`, every remaining download
+    /// and the upload at the base (largest) rate.
+    pub fn remaining_bound(&self, circle: usize) -> f64 {
+        let speed = self.problem.speed;
+        let base_rate = self.problem.rates.base_rate();
+        let travel: f64 = self.legs[circle..]
+            .iter()
+            .map(|leg| leg.iter().map(|alt| alt.length).fold(f64::INFINITY, f64::min) / speed)
+            .sum();
+        let downloads: f64 = self.problem.stops[circle.min(self.problem.stops.len())..]
+            .iter()
+            .map(|stop| stop.data_bytes / base_rate)
+            .sum();
+        travel + downloads + self.total_data / base_rate
+    }
+}
