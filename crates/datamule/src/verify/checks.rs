@@ -1,0 +1,613 @@
+//! The checks of Definition 1 over the verifier's plain model ([`ScenarioModel`],
+//! [`PlanModel`]); each appends the violations it finds.
+
+use std::f64::consts::FRAC_PI_2;
+
+use super::distance::distance_segment_polygon;
+use super::model::{
+    AgentPlanModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase, TimedSegment,
+};
+use super::{
+    CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, DISTANCE_TOLERANCE, HEADING_TOLERANCE,
+    HULL_TOLERANCE, MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions,
+    Violation, time_tolerance,
+};
+use datamule_geometry::{Segment, angle_difference};
+
+/// What the verifier re-derived for one agent.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AgentOutcome {
+    /// One entry per driven sensor visit.
+    pub visits: Vec<VisitOutcome>,
+    /// The upload at the end circle, if the path ends on one.
+    pub upload: Option<VisitOutcome>,
+}
+
+/// Runs every check of Definition 1 (and the plan's self-consistency) on the plain model.
+///
+/// # Returns
+/// The violations, and per agent what was re-derived (empty for agents whose segments are
+/// missing or malformed).
+pub fn verify_model(
+    scenario: &ScenarioModel,
+    plan: &PlanModel,
+    options: &VerifyOptions,
+) -> (Vec<Violation>, Vec<AgentOutcome>) {
+    let mut violations = Vec::new();
+    let mut outcomes = Vec::with_capacity(plan.agents.len());
+    if plan.agents.len() != scenario.agent_starts.len() {
+        violations.push(Violation::AgentCount {
+            reported: plan.agents.len(),
+            expected: scenario.agent_starts.len(),
+        });
+    }
+    for (agent, agent_plan) in plan.agents.iter().enumerate() {
+        let segments = &agent_plan.segments;
+        if segments.is_empty() {
+            violations.push(Violation::EmptyPath { agent });
+            outcomes.push(AgentOutcome::default());
+            continue;
+        }
+        if !check_well_formed(agent, segments, &mut violations) {
+            // The geometry of a malformed segment is meaningless; report it and go on.
+            outcomes.push(AgentOutcome::default());
+            continue;
+        }
+        check_smooth(agent, segments, scenario.r_min, &mut violations);
+        check_collisions(agent, segments, scenario, &mut violations);
+        let (visits, upload) = check_contact(agent, agent_plan, scenario, options, &mut violations);
+        outcomes.push(AgentOutcome { visits, upload });
+        if let Some(&start) = scenario.agent_starts.get(agent) {
+            check_start(agent, segments, scenario, start, &mut violations);
+        }
+        check_times(agent, agent_plan, scenario.speed, &mut violations);
+    }
+    check_coverage(scenario, plan, &mut violations);
+    (violations, outcomes)
+}
+
+/// Every number finite, every arc radius positive, times ordered.
+pub fn check_well_formed(
+    agent: usize,
+    segments: &[TimedSegment],
+    violations: &mut Vec<Violation>,
+) -> bool {
+    let before = violations.len();
+    for (index, timed) in segments.iter().enumerate() {
+        let numbers: Vec<f64> = match timed.segment {
+            Segment::Line(line) => vec![line.from.x, line.from.y, line.to.x, line.to.y],
+            Segment::Arc(arc) => vec![
+                arc.center.x,
+                arc.center.y,
+                arc.radius,
+                arc.start_angle,
+                arc.sweep,
+            ],
+        };
+        let reason = if numbers.iter().any(|value| !value.is_finite()) {
+            Some("non-finite coordinate".to_string())
+        } else if !(timed.start_time.is_finite() && timed.end_time.is_finite()) {
+            Some("non-finite time".to_string())
+        } else if timed.end_time < timed.start_time {
+            Some(format!(
+                "ends at {} s before it starts at {} s",
+                timed.end_time, timed.start_time
+            ))
+        } else if let Segment::Arc(arc) = timed.segment
+            && arc.radius <= 0.0
+        {
+            Some(format!("arc radius {} is not positive", arc.radius))
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            violations.push(Violation::MalformedSegment {
+                agent,
+                segment: index,
+                reason,
+            });
+        }
+    }
+    violations.len() == before
+}
+
+/// Condition 1: positions and headings continuous at every joint, curvature at most 1/Rmin.
+///
+/// Zero-length segments are skipped at joints (their heading is not defined by geometry).
+pub fn check_smooth(
+    agent: usize,
+    segments: &[TimedSegment],
+    r_min: f64,
+    violations: &mut Vec<Violation>,
+) {
+    let max_curvature = 1.0 / r_min;
+    for (index, timed) in segments.iter().enumerate() {
+        let curvature = timed.segment.curvature();
+        if timed.segment.length() > 0.0
+            && curvature > max_curvature * (1.0 + CURVATURE_RELATIVE_TOLERANCE)
+        {
+            violations.push(Violation::Curvature {
+                agent,
+                segment: index,
+                curvature,
+                max: max_curvature,
+            });
+        }
+    }
+    let mut previous: Option<&TimedSegment> = None;
+    for (index, timed) in segments.iter().enumerate() {
+        if let Some(before) = previous {
+            let end = before.segment.end_pose();
+            let start = timed.segment.start_pose();
+            let gap = (end.position - start.position).length();
+            if gap > POSITION_TOLERANCE {
+                violations.push(Violation::PositionGap {
+                    agent,
+                    segment: index,
+                    gap,
+                });
+            }
+        }
+        // Headings only count between segments that have a direction.
+        if timed.segment.length() > 0.0 {
+            if let Some(before) = previous.filter(|s| s.segment.length() > 0.0) {
+                let gap = angle_difference(
+                    timed.segment.start_pose().heading,
+                    before.segment.end_pose().heading,
+                )
+                .abs();
+                if gap > HEADING_TOLERANCE {
+                    violations.push(Violation::HeadingGap {
+                        agent,
+                        segment: index,
+                        gap,
+                    });
+                }
+            }
+            previous = Some(timed);
+        } else if previous.is_none_or(|s| s.segment.length() == 0.0) {
+            previous = Some(timed);
+        }
+    }
+}
+
+/// Condition 2: no segment enters a safety hull, and every segment keeps `d_safe` from every
+/// raw obstacle (exact distances, see [`super::distance`]).
+pub fn check_collisions(
+    agent: usize,
+    segments: &[TimedSegment],
+    scenario: &ScenarioModel,
+    violations: &mut Vec<Violation>,
+) {
+    for (index, timed) in segments.iter().enumerate() {
+        for hull in &scenario.hulls {
+            let depth = hull.inflation - distance_segment_polygon(&timed.segment, &hull.core);
+            if depth > HULL_TOLERANCE {
+                violations.push(Violation::HullPenetration {
+                    agent,
+                    segment: index,
+                    hull: hull.obstacle,
+                    depth,
+                });
+            }
+        }
+        for (obstacle_index, obstacle) in scenario.obstacles.iter().enumerate() {
+            let clearance = distance_segment_polygon(&timed.segment, obstacle);
+            if clearance < scenario.d_safe - CLEARANCE_TOLERANCE {
+                violations.push(Violation::Clearance {
+                    agent,
+                    segment: index,
+                    obstacle: obstacle_index,
+                    clearance,
+                    d_safe: scenario.d_safe,
+                });
+            }
+        }
+    }
+}
+
+/// What the verifier re-derived about one claimed sensor visit (for the record and metric
+/// checks).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VisitOutcome {
+    /// Index into the agent's claimed visits.
+    pub claim: usize,
+    /// Index of the node in the scenario model.
+    pub node: usize,
+    /// When the driven stay on the circle starts, seconds.
+    pub arrival: f64,
+    /// When it ends, seconds.
+    pub leave: f64,
+    /// The re-simulated robot-node distance at arrival, metres.
+    pub distance: f64,
+    /// Data integrated over the stay, bytes.
+    pub downloaded: f64,
+    /// When the integrated data reaches the node's data, seconds (`None` if it never does).
+    pub completion: Option<f64>,
+}
+
+/// Condition 3: every claimed sensor visit is driven on the node's circle and downloads all
+/// the node's data; the final stay on the end circle uploads everything collected. Returns
+/// what was re-derived per driven visit, and the upload outcome.
+pub fn check_contact(
+    agent: usize,
+    agent_plan: &AgentPlanModel,
+    scenario: &ScenarioModel,
+    options: &VerifyOptions,
+    violations: &mut Vec<Violation>,
+) -> (Vec<VisitOutcome>, Option<VisitOutcome>) {
+    let segments = &agent_plan.segments;
+    let mut collected = 0.0;
+    let mut outcomes = Vec::new();
+    for (claim_index, claim) in agent_plan.visits.iter().enumerate() {
+        let Some(node) = scenario.nodes.get(claim.node) else {
+            continue;
+        };
+        if node.role != NodeRole::Sensor {
+            continue;
+        }
+        collected += node.data;
+        let runs = runs_on_orbit(segments, &node.orbit);
+        let Some(&(first, last)) = best_run(segments, &runs, claim.arrival, claim.leave) else {
+            violations.push(Violation::VisitNotDriven {
+                agent,
+                node: node.id.clone(),
+                arrival: claim.arrival,
+            });
+            continue;
+        };
+        let outcome = simulate_stay(
+            segments,
+            first,
+            last,
+            claim.node,
+            claim_index,
+            scenario,
+            node.data,
+            options,
+        );
+        for (field, reported, expected) in [
+            ("arrival", claim.arrival, outcome.arrival),
+            ("leave", claim.leave, outcome.leave),
+        ] {
+            if !super::within(reported, expected, time_tolerance(expected)) {
+                violations.push(Violation::VisitMismatch {
+                    agent,
+                    node: node.id.clone(),
+                    field,
+                    reported,
+                    expected,
+                });
+            }
+        }
+        if outcome.downloaded < node.data * (1.0 - options.data_tolerance) {
+            violations.push(Violation::DownloadIncomplete {
+                agent,
+                node: node.id.clone(),
+                downloaded: outcome.downloaded,
+                required: node.data,
+            });
+        }
+        outcomes.push(outcome);
+    }
+    let upload = check_end(agent, agent_plan, scenario, options, collected, violations);
+    (outcomes, upload)
+}
+
+/// Re-simulates the stay on segments `first..=last` against the node's motion.
+#[allow(clippy::too_many_arguments)]
+fn simulate_stay(
+    segments: &[TimedSegment],
+    first: usize,
+    last: usize,
+    node: usize,
+    claim: usize,
+    scenario: &ScenarioModel,
+    required: f64,
+    options: &VerifyOptions,
+) -> VisitOutcome {
+    let orbit = &scenario.nodes[node].orbit;
+    let arrival = segments[first].start_time;
+    let distance =
+        (segments[first].segment.start_pose().position - orbit.position_at(arrival)).length();
+    let (downloaded, completion) = integrate_transfer(
+        &segments[first..=last],
+        orbit,
+        &scenario.rates,
+        options.time_step,
+        required,
+    );
+    VisitOutcome {
+        claim,
+        node,
+        arrival,
+        leave: segments[last].end_time,
+        distance,
+        downloaded,
+        completion,
+    }
+}
+
+/// The upload half of condition 3 and the end half of condition 4.
+fn check_end(
+    agent: usize,
+    agent_plan: &AgentPlanModel,
+    scenario: &ScenarioModel,
+    options: &VerifyOptions,
+    collected: f64,
+    violations: &mut Vec<Violation>,
+) -> Option<VisitOutcome> {
+    let segments = &agent_plan.segments;
+    let last_index = segments.len() - 1;
+    let on_end = scenario
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, node)| node.role == NodeRole::End)
+        .find(|(_, node)| on_orbit(&segments[last_index].segment, &node.orbit));
+    let Some((end_index, end_node)) = on_end else {
+        let end = segments[last_index].segment.end_pose().position;
+        violations.push(Violation::WrongEnd {
+            agent,
+            reason: format!(
+                "the last segment ends at ({:.3}, {:.3}) and is not driven on an end circle",
+                end.x, end.y
+            ),
+        });
+        return None;
+    };
+    if let Some(claimed) = agent_plan.end_node
+        && claimed != end_index
+    {
+        let claimed_id = scenario
+            .nodes
+            .get(claimed)
+            .map_or_else(|| format!("#{claimed}"), |node| node.id.clone());
+        violations.push(Violation::WrongEnd {
+            agent,
+            reason: format!(
+                "the plan names end node {claimed_id} but the path ends on {}",
+                end_node.id
+            ),
+        });
+    }
+    let first = (0..=last_index)
+        .rev()
+        .take_while(|&i| on_orbit(&segments[i].segment, &end_node.orbit))
+        .last()
+        .unwrap_or(last_index);
+    let outcome = simulate_stay(
+        segments, first, last_index, end_index, 0, scenario, collected, options,
+    );
+    if outcome.downloaded < collected * (1.0 - options.data_tolerance) {
+        violations.push(Violation::UploadIncomplete {
+            agent,
+            node: end_node.id.clone(),
+            uploaded: outcome.downloaded,
+            required: collected,
+        });
+    }
+    Some(outcome)
+}
+
+/// Condition 4 (start): the first segment starts where the start node is at time 0, heading
+/// along its circle.
+pub fn check_start(
+    agent: usize,
+    segments: &[TimedSegment],
+    scenario: &ScenarioModel,
+    start: usize,
+    violations: &mut Vec<Violation>,
+) {
+    let Some(node) = scenario.nodes.get(start) else {
+        return;
+    };
+    let orbit = &node.orbit;
+    let expected_position = orbit.position_at(0.0);
+    let expected_heading = orbit.angle_at(0.0) + orbit.rotation.sign() * FRAC_PI_2;
+    let first = segments[0].segment.start_pose();
+    let distance = (first.position - expected_position).length();
+    let heading_gap = segments
+        .iter()
+        .find(|s| s.segment.length() > 0.0)
+        .map_or(0.0, |s| {
+            angle_difference(s.segment.start_pose().heading, expected_heading).abs()
+        });
+    if distance > POSITION_TOLERANCE || heading_gap > HEADING_TOLERANCE {
+        violations.push(Violation::WrongStart {
+            agent,
+            node: node.id.clone(),
+            distance,
+            heading_gap,
+        });
+    }
+}
+
+/// Condition 6 (consistency): the first segment starts at 0, each starts when the previous
+/// ends, each lasts `length / v`, and the agent's `t_full` is its last end time.
+pub fn check_times(
+    agent: usize,
+    agent_plan: &AgentPlanModel,
+    speed: f64,
+    violations: &mut Vec<Violation>,
+) {
+    let mut expected_start = 0.0;
+    for (index, timed) in agent_plan.segments.iter().enumerate() {
+        if (timed.start_time - expected_start).abs() > time_tolerance(expected_start) {
+            violations.push(Violation::TimeMismatch {
+                agent,
+                segment: index,
+                what: "start time",
+                reported: timed.start_time,
+                expected: expected_start,
+            });
+        }
+        let expected_duration = timed.segment.length() / speed;
+        let duration = timed.end_time - timed.start_time;
+        if (duration - expected_duration).abs() > time_tolerance(timed.end_time) {
+            violations.push(Violation::TimeMismatch {
+                agent,
+                segment: index,
+                what: "duration",
+                reported: duration,
+                expected: expected_duration,
+            });
+        }
+        expected_start = timed.end_time;
+    }
+    if (agent_plan.t_full - expected_start).abs() > time_tolerance(expected_start) {
+        violations.push(Violation::MetricMismatch {
+            metric: format!("agent {agent} t_full"),
+            reported: agent_plan.t_full,
+            expected: expected_start,
+        });
+    }
+}
+
+/// Condition 5: every sensor node is claimed by exactly one visit, and no visit names a node
+/// that is not a sensor.
+pub fn check_coverage(scenario: &ScenarioModel, plan: &PlanModel, violations: &mut Vec<Violation>) {
+    let mut visitors: Vec<Vec<usize>> = vec![Vec::new(); scenario.nodes.len()];
+    for (agent, agent_plan) in plan.agents.iter().enumerate() {
+        for claim in &agent_plan.visits {
+            match scenario.nodes.get(claim.node) {
+                Some(node) if node.role == NodeRole::Sensor => visitors[claim.node].push(agent),
+                Some(node) => violations.push(Violation::UnknownNode {
+                    agent,
+                    node: node.id.clone(),
+                }),
+                None => violations.push(Violation::UnknownNode {
+                    agent,
+                    node: format!("#{}", claim.node),
+                }),
+            }
+        }
+    }
+    for (node, agents) in scenario.nodes.iter().zip(&visitors) {
+        if node.role != NodeRole::Sensor {
+            continue;
+        }
+        match agents.len() {
+            0 => violations.push(Violation::NodeMissing {
+                node: node.id.clone(),
+            }),
+            1 => {}
+            _ => violations.push(Violation::NodeVisitedTwice {
+                node: node.id.clone(),
+                agents: agents.clone(),
+            }),
+        }
+    }
+}
+
+/// Whether a segment is driven on the orbit's circle in its rotation: an arc with the circle's
+/// centre and radius (within [`ON_CIRCLE_TOLERANCE`]) whose sweep has the rotation's sign.
+/// Zero-length segments lying on the circle count too (they do not interrupt a stay).
+pub fn on_orbit(segment: &Segment, orbit: &Orbit) -> bool {
+    match segment {
+        Segment::Arc(arc) => {
+            (arc.center - orbit.center).length() <= ON_CIRCLE_TOLERANCE
+                && (arc.radius - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+                && (arc.sweep == 0.0 || arc.sweep.signum() == orbit.rotation.sign())
+        }
+        Segment::Line(line) => {
+            line.length() == 0.0
+                && ((line.from - orbit.center).length() - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+        }
+    }
+}
+
+/// The maximal runs `(first, last)` of consecutive segments driven on the orbit's circle.
+pub fn runs_on_orbit(segments: &[TimedSegment], orbit: &Orbit) -> Vec<(usize, usize)> {
+    let mut runs = Vec::new();
+    let mut current: Option<usize> = None;
+    for (index, timed) in segments.iter().enumerate() {
+        let on = on_orbit(&timed.segment, orbit);
+        match (on, current) {
+            (true, None) => current = Some(index),
+            (false, Some(first)) => {
+                runs.push((first, index - 1));
+                current = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(first) = current {
+        runs.push((first, segments.len() - 1));
+    }
+    // A run of only zero-length pieces is a touch, not a stay.
+    runs.retain(|&(first, last)| {
+        segments[first..=last]
+            .iter()
+            .any(|timed| timed.segment.length() > 0.0)
+    });
+    runs
+}
+
+/// Integrates `rate(distance(robot, node))` over the segments' reported times with midpoint
+/// steps of at most `time_step` (exactly splitting each segment's interval), using the node's
+/// re-simulated position at each step. Distances get [`DISTANCE_TOLERANCE`] of slack at zone
+/// bounds.
+///
+/// # Returns
+/// The data transferred (bytes) and the time at which it first reaches `required`
+/// (interpolated within the step), `None` if it never does.
+pub fn integrate_transfer(
+    segments: &[TimedSegment],
+    orbit: &Orbit,
+    rates: &Staircase,
+    time_step: f64,
+    required: f64,
+) -> (f64, Option<f64>) {
+    let total_time: f64 = segments
+        .iter()
+        .map(|s| (s.end_time - s.start_time).max(0.0))
+        .sum();
+    // Bound the work for hostile plans: at most MAX_STEPS_PER_SESSION steps in all.
+    let step = time_step.max(total_time / MAX_STEPS_PER_SESSION as f64);
+    let mut transferred = 0.0;
+    let mut completion = (required <= 0.0).then(|| segments.first().map_or(0.0, |s| s.start_time));
+    for timed in segments {
+        let duration = timed.end_time - timed.start_time;
+        if duration.is_nan() || duration <= 0.0 {
+            continue;
+        }
+        let steps = (duration / step).ceil().max(1.0);
+        let h = duration / steps;
+        // `steps` is at most MAX_STEPS_PER_SESSION + 1 per segment, so the cast is exact.
+        for k in 0..steps as u64 {
+            let t0 = timed.start_time + k as f64 * h;
+            let t = t0 + 0.5 * h;
+            let distance: f64 = (timed.position_at(t) - orbit.position_at(t)).length();
+            let rate = rates.rate((distance - DISTANCE_TOLERANCE).max(0.0));
+            if completion.is_none() && rate > 0.0 && transferred + rate * h >= required {
+                completion = Some(t0 + (required - transferred) / rate);
+            }
+            transferred += rate * h;
+        }
+    }
+    (transferred, completion)
+}
+
+/// The run that overlaps the claimed interval the most (ties: the earliest), or the run that
+/// starts closest to the claimed arrival when none overlaps within tolerance.
+fn best_run<'a>(
+    segments: &[TimedSegment],
+    runs: &'a [(usize, usize)],
+    arrival: f64,
+    leave: f64,
+) -> Option<&'a (usize, usize)> {
+    let overlap = |&(first, last): &(usize, usize)| {
+        let start = segments[first].start_time.max(arrival);
+        let end = segments[last].end_time.min(leave);
+        end - start
+    };
+    let mut best: Option<(&(usize, usize), f64)> = None;
+    for run in runs {
+        let amount = overlap(run);
+        if amount >= -time_tolerance(arrival) && best.is_none_or(|(_, b)| amount > b) {
+            best = Some((run, amount));
+        }
+    }
+    best.map(|(run, _)| run)
+}

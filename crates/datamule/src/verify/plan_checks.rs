@@ -1,0 +1,461 @@
+//! Reading a [`Scenario`] and a [`PlanFile`] into the verifier's model, and the checks on the
+//! plan's own records (visit records, ids, metrics) that only the file has.
+
+use datamule_geometry::{Rotation, safety_hulls};
+
+use super::checks::{AgentOutcome, verify_model};
+use super::distance::convex_hull;
+use super::model::{
+    AgentPlanModel, HullModel, NodeModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase,
+    TimedSegment, VisitClaim,
+};
+use super::{
+    DISTANCE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions, VerifyReport, Violation, time_tolerance,
+};
+use crate::{PlanFile, Scenario, VisitRecord};
+
+/// Relative tolerance for reported rates, data amounts and transfer times (they are computed
+/// from the same formulas, so they agree to rounding).
+const RECORD_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// Verifies `plan` against `scenario` with the default [`VerifyOptions`].
+///
+/// # Returns
+/// A [`VerifyReport`] listing every violation (empty: the plan is viable).
+pub fn verify_plan(scenario: &Scenario, plan: &PlanFile) -> VerifyReport {
+    verify_plan_with(scenario, plan, &VerifyOptions::new())
+}
+
+/// Verifies `plan` against `scenario` with the given options.
+pub fn verify_plan_with(
+    scenario: &Scenario,
+    plan: &PlanFile,
+    options: &VerifyOptions,
+) -> VerifyReport {
+    let mut violations = Vec::new();
+    let k = plan.agents.len();
+    if plan.k != k || k > scenario.starts().len() {
+        violations.push(Violation::AgentCount {
+            reported: plan.k.max(k),
+            expected: k.min(scenario.starts().len()),
+        });
+    }
+    let (model, hull_problem) = scenario_model(scenario, k.min(scenario.starts().len()));
+    violations.extend(hull_problem);
+    let plan_model = plan_model(&model, plan, &mut violations);
+    let (checked, outcomes) = verify_model(&model, &plan_model, options);
+    violations.extend(checked);
+    check_records(&model, scenario, plan, &outcomes, options, &mut violations);
+    VerifyReport { violations }
+}
+
+/// Verifies plan JSON against scenario text (RON or JSON, detected from the content).
+///
+/// # Errors
+/// A message naming what could not be read (the scenario or the plan).
+pub fn verify_plan_json(
+    scenario_text: &str,
+    plan_json: &str,
+) -> Result<VerifyReport, super::VerifyError> {
+    let scenario = Scenario::from_str_auto(scenario_text, None, "<scenario>")?;
+    let plan = PlanFile::from_json_str(plan_json, "<plan>")?;
+    Ok(verify_plan(&scenario, &plan))
+}
+
+/// The verifier's model of `scenario` for a run with its first `k` start nodes.
+///
+/// Nodes are listed sensors first (in file order), then the first `k` start nodes, then the
+/// end nodes. The hulls come from [`safety_hulls`] (the model's definition of Definition 2);
+/// if they cannot be built, the second value says why and the hull check is skipped.
+pub fn scenario_model(scenario: &Scenario, k: usize) -> (ScenarioModel, Option<Violation>) {
+    let speed = scenario.robot().speed;
+    let r_min = scenario.r_min();
+    let mut nodes = Vec::new();
+    for sensor in scenario.sensors() {
+        let circle = sensor.motion.circle();
+        nodes.push(NodeModel {
+            id: sensor.id.clone(),
+            role: NodeRole::Sensor,
+            orbit: orbit(
+                circle.center,
+                circle.radius,
+                circle.rotation,
+                sensor.motion.initial_angle(),
+                speed,
+            ),
+            data: sensor.data,
+        });
+    }
+    let mut agent_starts = Vec::new();
+    for start in scenario.starts().iter().take(k) {
+        agent_starts.push(nodes.len());
+        let circle = &start.circle;
+        nodes.push(NodeModel {
+            id: start.id.clone(),
+            role: NodeRole::Start,
+            orbit: orbit(
+                circle.center,
+                circle.radius,
+                circle.rotation,
+                start.start_angle,
+                speed,
+            ),
+            data: 0.0,
+        });
+    }
+    for end in scenario.end_nodes() {
+        let circle = end.motion.circle();
+        nodes.push(NodeModel {
+            id: end.id.clone(),
+            role: NodeRole::End,
+            orbit: orbit(
+                circle.center,
+                circle.radius,
+                circle.rotation,
+                end.motion.initial_angle(),
+                speed,
+            ),
+            data: 0.0,
+        });
+    }
+    let raw: Vec<Vec<glam::DVec2>> = scenario
+        .obstacles()
+        .iter()
+        .map(|o| o.vertices.clone())
+        .collect();
+    let d_safe = scenario.robot().d_safe;
+    let (hulls, problem) = match safety_hulls(&raw, d_safe, r_min) {
+        Ok(hulls) => (
+            hulls
+                .into_iter()
+                .map(|hull| HullModel {
+                    core: hull.corners,
+                    inflation: hull.corner_radius,
+                    obstacle: hull.sources.first().copied().unwrap_or(0),
+                })
+                .collect(),
+            None,
+        ),
+        Err(error) => (
+            Vec::new(),
+            Some(Violation::HullsUnavailable {
+                reason: error.to_string(),
+            }),
+        ),
+    };
+    let rate = scenario.rate();
+    let model = ScenarioModel {
+        speed,
+        r_min,
+        d_safe,
+        rates: Staircase {
+            base_rate: rate.base_rate(),
+            r_min: rate.r_min(),
+            zones: rate.zones(),
+        },
+        nodes,
+        agent_starts,
+        obstacles: raw.iter().map(|points| convex_hull(points)).collect(),
+        hulls,
+    };
+    (model, problem)
+}
+
+fn orbit(
+    center: glam::DVec2,
+    radius: f64,
+    rotation: Rotation,
+    initial_angle: f64,
+    speed: f64,
+) -> Orbit {
+    Orbit {
+        center,
+        radius,
+        rotation,
+        initial_angle,
+        speed,
+    }
+}
+
+fn node_index(model: &ScenarioModel, id: &str) -> Option<usize> {
+    model.nodes.iter().position(|node| node.id == id)
+}
+
+/// The plan's agents as the model sees them; unknown node ids are reported and skipped.
+fn plan_model(
+    model: &ScenarioModel,
+    plan: &PlanFile,
+    violations: &mut Vec<Violation>,
+) -> PlanModel {
+    let mut agents = Vec::new();
+    for (agent, agent_plan) in plan.agents.iter().enumerate() {
+        let segments = agent_plan
+            .segments
+            .iter()
+            .map(|record| TimedSegment {
+                segment: record.segment(),
+                start_time: record.start_time(),
+                end_time: record.end_time(),
+            })
+            .collect();
+        let mut visits = Vec::new();
+        for record in &agent_plan.visits {
+            match node_index(model, &record.node) {
+                Some(node) => visits.push(VisitClaim {
+                    node,
+                    arrival: record.arrival,
+                    leave: record.leave,
+                }),
+                None => violations.push(Violation::UnknownNode {
+                    agent,
+                    node: record.node.clone(),
+                }),
+            }
+        }
+        let end_node = node_index(model, &agent_plan.end)
+            .filter(|&index| model.nodes[index].role == NodeRole::End);
+        if end_node.is_none() {
+            violations.push(Violation::WrongEnd {
+                agent,
+                reason: format!("`{}` is not an end node of the scenario", agent_plan.end),
+            });
+        }
+        agents.push(AgentPlanModel {
+            segments,
+            visits,
+            end_node,
+            t_full: agent_plan.t_full,
+        });
+    }
+    PlanModel {
+        agents,
+        metrics: Vec::new(),
+    }
+}
+
+/// Condition 6 on the file's own records: ids, visit records and the metrics.
+fn check_records(
+    model: &ScenarioModel,
+    scenario: &Scenario,
+    plan: &PlanFile,
+    outcomes: &[AgentOutcome],
+    options: &VerifyOptions,
+    violations: &mut Vec<Violation>,
+) {
+    let mut zone_counts = vec![0_u32; usize::from(model.rates.zones)];
+    let top_priority = scenario.top_priority();
+    let mut priority_time: f64 = 0.0;
+    for (agent, (agent_plan, outcome)) in plan.agents.iter().zip(outcomes).enumerate() {
+        if agent_plan.agent != agent {
+            violations.push(Violation::RecordMismatch {
+                agent,
+                field: "agent",
+                reported: agent_plan.agent.to_string(),
+                expected: agent.to_string(),
+            });
+        }
+        if let Some(start) = scenario.starts().get(agent)
+            && agent_plan.start != start.id
+        {
+            violations.push(Violation::RecordMismatch {
+                agent,
+                field: "start",
+                reported: agent_plan.start.clone(),
+                expected: start.id.clone(),
+            });
+        }
+        let visited: Vec<&str> = agent_plan.visits.iter().map(|v| v.node.as_str()).collect();
+        let sequence: Vec<&str> = agent_plan.sequence.iter().map(String::as_str).collect();
+        if visited != sequence {
+            violations.push(Violation::RecordMismatch {
+                agent,
+                field: "sequence",
+                reported: sequence.join(","),
+                expected: visited.join(","),
+            });
+        }
+        let mut collected = 0.0;
+        for visit in &outcome.visits {
+            let Some(record) = agent_plan
+                .visits
+                .iter()
+                .filter(|r| node_index(model, &r.node).is_some())
+                .nth(visit.claim)
+            else {
+                continue;
+            };
+            let node = &model.nodes[visit.node];
+            collected += node.data;
+            let zone =
+                check_visit_record(agent, record, node.data, visit, model, options, violations);
+            if let Some(zone) = zone {
+                zone_counts[usize::from(zone) - 1] += 1;
+            }
+            let priority = scenario
+                .sensor_by_id(&node.id)
+                .map(|(_, sensor)| sensor.priority);
+            if priority.is_some() && priority == top_priority {
+                priority_time = priority_time.max(visit.completion.unwrap_or(f64::INFINITY));
+            }
+        }
+        if let Some(upload) = &outcome.upload {
+            let record = &agent_plan.end_visit;
+            if record.node != agent_plan.end {
+                violations.push(Violation::RecordMismatch {
+                    agent,
+                    field: "end_visit.node",
+                    reported: record.node.clone(),
+                    expected: agent_plan.end.clone(),
+                });
+            }
+            let _ =
+                check_visit_record(agent, record, collected, upload, model, options, violations);
+        }
+    }
+    let t_full_max = plan.agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+    let driven_max = plan
+        .agents
+        .iter()
+        .filter_map(|a| a.segments.last().map(|s| s.end_time()))
+        .fold(0.0, f64::max);
+    let estimated_max = plan
+        .agents
+        .iter()
+        .map(|a| a.estimated_time)
+        .fold(0.0, f64::max);
+    let metrics = &plan.metrics;
+    let mut compare = |metric: &str, reported: f64, expected: f64, tolerance: f64| {
+        if !super::within(reported, expected, tolerance) {
+            violations.push(Violation::MetricMismatch {
+                metric: metric.to_string(),
+                reported,
+                expected,
+            });
+        }
+    };
+    compare(
+        "full_time",
+        metrics.full_time,
+        driven_max,
+        time_tolerance(driven_max),
+    );
+    if (t_full_max - driven_max).abs() > time_tolerance(driven_max) {
+        compare(
+            "max agent t_full",
+            t_full_max,
+            driven_max,
+            time_tolerance(driven_max),
+        );
+    }
+    compare(
+        "estimated_time",
+        metrics.estimated_time,
+        estimated_max,
+        time_tolerance(estimated_max),
+    );
+    if let Some(top) = top_priority {
+        compare(
+            "top_priority",
+            f64::from(metrics.top_priority),
+            f64::from(top),
+            0.0,
+        );
+        compare(
+            "priority_time",
+            metrics.priority_time,
+            priority_time,
+            options.time_step + time_tolerance(priority_time),
+        );
+    }
+    if metrics.zone_counts != zone_counts {
+        let reported: u32 = metrics.zone_counts.iter().sum();
+        let expected: u32 = zone_counts.iter().sum();
+        violations.push(Violation::RecordMismatch {
+            agent: 0,
+            field: "metrics.zone_counts",
+            reported: format!("{:?} ({reported} visits)", metrics.zone_counts),
+            expected: format!("{zone_counts:?} ({expected} visits)"),
+        });
+    }
+}
+
+/// The fields of one visit record against what was re-derived.
+fn check_visit_record(
+    agent: usize,
+    record: &VisitRecord,
+    data: f64,
+    outcome: &super::checks::VisitOutcome,
+    model: &ScenarioModel,
+    options: &VerifyOptions,
+    violations: &mut Vec<Violation>,
+) -> Option<u8> {
+    let node = &model.nodes[outcome.node].id;
+    let mut compare = |field: &'static str, reported: f64, expected: f64, tolerance: f64| {
+        if !super::within(reported, expected, tolerance) {
+            violations.push(Violation::VisitMismatch {
+                agent,
+                node: node.clone(),
+                field,
+                reported,
+                expected,
+            });
+        }
+    };
+    let relative = |value: f64| RECORD_RELATIVE_TOLERANCE * (1.0 + value.abs());
+    compare(
+        "arrival",
+        record.arrival,
+        outcome.arrival,
+        time_tolerance(outcome.arrival),
+    );
+    compare(
+        "leave",
+        record.leave,
+        outcome.leave,
+        time_tolerance(outcome.leave),
+    );
+    compare(
+        "distance",
+        record.distance,
+        outcome.distance,
+        POSITION_TOLERANCE,
+    );
+    compare("data", record.data, data, relative(data));
+    // At a zone bound (up to DISTANCE_TOLERANCE) either neighbouring zone is accepted; the
+    // rate and transfer time must then be those of the reported zone.
+    let below = model
+        .rates
+        .zone((record.distance - DISTANCE_TOLERANCE).max(0.0));
+    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
+    let zone = if Some(record.zone) == above {
+        above
+    } else {
+        below
+    };
+    compare(
+        "zone",
+        f64::from(record.zone),
+        zone.map_or(0.0, f64::from),
+        0.0,
+    );
+    let rate = zone.map_or(0.0, |zone| model.rates.zone_rate(zone));
+    compare("rate", record.rate, rate, relative(rate));
+    if rate > 0.0 {
+        let transfer = data / rate;
+        compare(
+            "download_time",
+            record.download_time,
+            transfer,
+            relative(transfer),
+        );
+    }
+    if let Some(completion) = outcome.completion {
+        compare(
+            "arrival + download_time",
+            record.arrival + record.download_time,
+            completion,
+            options.time_step + time_tolerance(completion),
+        );
+    }
+    zone
+}

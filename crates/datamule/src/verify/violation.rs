@@ -1,0 +1,268 @@
+//! The typed violations of Definition 1 the verifier reports, and the report itself.
+
+use std::fmt;
+
+/// One way a plan breaks Definition 1 (or disagrees with itself), with where it happens.
+///
+/// `agent` is the 0-based agent index, `segment` the 0-based index into that agent's segment
+/// list, `node` the scenario's node id. Lengths in metres, times in seconds, data in bytes.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Violation {
+    /// Condition 1: the end of `segment - 1` and the start of `segment` are apart.
+    #[error("agent {agent} segment {segment}: position jumps by {gap:.6} m at the joint")]
+    PositionGap {
+        /// Agent index.
+        agent: usize,
+        /// Index of the segment after the joint.
+        segment: usize,
+        /// Distance between the two poses, metres.
+        gap: f64,
+    },
+    /// Condition 1 (Definition 3): the heading changes abruptly at the joint before `segment`.
+    #[error("agent {agent} segment {segment}: heading jumps by {gap:.6} rad at the joint")]
+    HeadingGap {
+        /// Agent index.
+        agent: usize,
+        /// Index of the segment after the joint.
+        segment: usize,
+        /// Absolute heading change, radians.
+        gap: f64,
+    },
+    /// Condition 1: an arc is tighter than the minimum turning radius.
+    #[error("agent {agent} segment {segment}: curvature {curvature:.6} exceeds 1/Rmin = {max:.6}")]
+    Curvature {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// Curvature of the arc, 1/m.
+        curvature: f64,
+        /// The bound `1 / Rmin`.
+        max: f64,
+    },
+    /// A segment is degenerate (non-finite numbers, negative or zero radius).
+    #[error("agent {agent} segment {segment}: malformed segment ({reason})")]
+    MalformedSegment {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Condition 2: a segment enters a safety hull.
+    #[error(
+        "agent {agent} segment {segment}: enters the safety hull of obstacle {hull} by {depth:.6} m"
+    )]
+    HullPenetration {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// Obstacle (hull) index.
+        hull: usize,
+        /// Penetration depth, metres.
+        depth: f64,
+    },
+    /// Condition 2: a segment comes closer than `d_safe` to a raw obstacle.
+    #[error(
+        "agent {agent} segment {segment}: clearance {clearance:.6} m to obstacle {obstacle} is below d_safe = {d_safe}"
+    )]
+    Clearance {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// Obstacle index.
+        obstacle: usize,
+        /// Distance from the segment to the obstacle, metres.
+        clearance: f64,
+        /// The required clearance.
+        d_safe: f64,
+    },
+    /// Condition 3: the robot does not stay on the node's circle long enough (or close enough)
+    /// to download all its data.
+    #[error("agent {agent} node {node}: downloaded {downloaded:.1} of {required:.1} bytes")]
+    DownloadIncomplete {
+        /// Agent index.
+        agent: usize,
+        /// Node id.
+        node: String,
+        /// Data integrated along the re-simulated visit, bytes.
+        downloaded: f64,
+        /// Data stored on the node, bytes.
+        required: f64,
+    },
+    /// Condition 3: the upload at the end node does not finish.
+    #[error("agent {agent} end node {node}: uploaded {uploaded:.1} of {required:.1} bytes")]
+    UploadIncomplete {
+        /// Agent index.
+        agent: usize,
+        /// End node id.
+        node: String,
+        /// Data integrated on the end circle, bytes.
+        uploaded: f64,
+        /// Data the agent collected, bytes.
+        required: f64,
+    },
+    /// A claimed visit is not driven: the robot never follows the node's circle in its
+    /// rotation at the reported times.
+    #[error(
+        "agent {agent} node {node}: claimed visit at t = {arrival:.3} s is not on the node's circle"
+    )]
+    VisitNotDriven {
+        /// Agent index.
+        agent: usize,
+        /// Node id.
+        node: String,
+        /// Reported arrival time.
+        arrival: f64,
+    },
+    /// A visit record disagrees with the driven plan or with the rate model (arrival, leave,
+    /// distance, zone, rate, data, download time).
+    #[error("agent {agent} node {node}: reported {field} {reported:.6}, re-derived {expected:.6}")]
+    VisitMismatch {
+        /// Agent index.
+        agent: usize,
+        /// Node id.
+        node: String,
+        /// Which field of the visit record.
+        field: &'static str,
+        /// The reported value.
+        reported: f64,
+        /// The value re-derived from the segments, the scenario and the rate model.
+        expected: f64,
+    },
+    /// A record names the wrong thing (agent index, start node id, end node id, sequence).
+    #[error("agent {agent}: {field} is `{reported}`, expected `{expected}`")]
+    RecordMismatch {
+        /// Agent index (position in the plan's agent list).
+        agent: usize,
+        /// Which field.
+        field: &'static str,
+        /// The reported value.
+        reported: String,
+        /// The value expected from the scenario or the rest of the plan.
+        expected: String,
+    },
+    /// The scenario's safety hulls could not be built, so hull penetration was not checked.
+    #[error("safety hulls could not be built: {reason}")]
+    HullsUnavailable {
+        /// Why.
+        reason: String,
+    },
+    /// Condition 4: the sub-path does not start at its agent's start pose.
+    #[error(
+        "agent {agent}: starts {distance:.6} m / {heading_gap:.6} rad away from its start pose on node {node}"
+    )]
+    WrongStart {
+        /// Agent index.
+        agent: usize,
+        /// Start node id.
+        node: String,
+        /// Distance from the start point, metres.
+        distance: f64,
+        /// Heading difference, radians.
+        heading_gap: f64,
+    },
+    /// Condition 4: the sub-path does not end on an end node's circle.
+    #[error("agent {agent}: does not end on an end node's circle ({reason})")]
+    WrongEnd {
+        /// Agent index.
+        agent: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The agent has no segments at all.
+    #[error("agent {agent}: empty sub-path")]
+    EmptyPath {
+        /// Agent index.
+        agent: usize,
+    },
+    /// Condition 5: no sub-path visits this sensor node.
+    #[error("node {node}: not visited by any agent")]
+    NodeMissing {
+        /// Node id.
+        node: String,
+    },
+    /// Condition 5: more than one visit of this sensor node.
+    #[error("node {node}: visited more than once (by agents {agents:?})")]
+    NodeVisitedTwice {
+        /// Node id.
+        node: String,
+        /// The visiting agents, one entry per visit.
+        agents: Vec<usize>,
+    },
+    /// The plan names a node that is not a sensor node of the scenario.
+    #[error("agent {agent}: visit of unknown or non-sensor node {node}")]
+    UnknownNode {
+        /// Agent index.
+        agent: usize,
+        /// The name the plan uses.
+        node: String,
+    },
+    /// The plan has a different number of agents than the scenario.
+    #[error("plan has {reported} agents, scenario has {expected}")]
+    AgentCount {
+        /// Agents in the plan.
+        reported: usize,
+        /// Agents in the scenario.
+        expected: usize,
+    },
+    /// Reported segment times disagree with length / v, or do not chain.
+    #[error(
+        "agent {agent} segment {segment}: reported {what} {reported:.6} s, expected {expected:.6} s"
+    )]
+    TimeMismatch {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// `"duration"` or `"start time"`.
+        what: &'static str,
+        /// The reported value.
+        reported: f64,
+        /// The value re-derived from the geometry.
+        expected: f64,
+    },
+    /// A reported metric disagrees with the plan.
+    #[error("metric {metric}: reported {reported:.6}, expected {expected:.6}")]
+    MetricMismatch {
+        /// The metric's name.
+        metric: String,
+        /// The reported value.
+        reported: f64,
+        /// The value re-derived from the plan.
+        expected: f64,
+    },
+}
+
+/// Every violation found in a plan; empty means the plan is viable.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VerifyReport {
+    /// The violations, grouped by check in a fixed order (condition 1 to 6).
+    pub violations: Vec<Violation>,
+}
+
+impl VerifyReport {
+    /// Whether no violation was found (Definition 1 holds).
+    pub fn is_viable(&self) -> bool {
+        self.violations.is_empty()
+    }
+}
+
+impl fmt::Display for VerifyReport {
+    /// `viable` or one violation per line.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.violations.is_empty() {
+            return write!(f, "viable");
+        }
+        for (index, violation) in self.violations.iter().enumerate() {
+            if index > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{violation}")?;
+        }
+        Ok(())
+    }
+}
