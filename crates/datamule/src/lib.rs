@@ -15,13 +15,15 @@
 //!     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
 //!     sensors: [
 //!         (id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1),
-//!         (id: "N1", center: (50.0, 50.0), radius: 20.0, rotation: cw, priority: 2),
+//!         (id: "N1", center: (50.0, 50.0), radius: 6.0, rotation: cw, priority: 2),
+//!         (id: "N3", center: (20.0, 80.0), radius: 20.0, rotation: cw, data: -1.0),
 //!     ],
 //! )"#;
-//! // The duplicate id, the radius outside [4, 8] m and the concentric circles are all reported.
+//! // All four problems are reported: the duplicate id, the concentric circles (no tangent), the
+//! // radius outside [Rmin, 2 Rmin] = [4, 8] m and the negative data.
 //! let Err(datamule::ScenarioError::Invalid(problems)) = datamule::Scenario::from_ron_str(text)
 //! else { panic!("expected problems") };
-//! assert_eq!(problems.len(), 3);
+//! assert_eq!(problems.len(), 4);
 //! ```
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]

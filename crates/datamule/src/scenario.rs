@@ -1081,6 +1081,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
     let speed = model.robot.speed;
     // Start nodes.
     let mut starts = Vec::new();
+    let mut start_circles = Vec::new();
+    let mut end_circles = Vec::new();
+    let mut sensor_circles = Vec::new();
     for (index, spec) in model.agents.iter().enumerate() {
         let subject = Subject::Start {
             index,
@@ -1096,6 +1099,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
             field,
         );
         let angle_ok = finite(problems, &subject, "start_angle", spec.start_angle);
+        if let Some(circle) = circle {
+            start_circles.push((subject.clone(), circle));
+        }
         if let (Some(circle), true) = (circle, angle_ok) {
             starts.push(StartNode {
                 id: spec.id.clone(),
@@ -1122,6 +1128,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
             field,
         );
         let angle_ok = finite(problems, &subject, "initial_angle", spec.initial_angle);
+        if let Some(circle) = circle {
+            end_circles.push((subject.clone(), circle));
+        }
         if let (Some(circle), true, true) = (circle, angle_ok, speed_ok) {
             if let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed) {
                 end_nodes.push(EndNode {
@@ -1154,6 +1163,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
             problems.push(ScenarioProblem::ZeroPriority {
                 subject: subject.clone(),
             });
+        }
+        if let Some(circle) = circle {
+            sensor_circles.push((subject.clone(), circle));
         }
         if let (Some(circle), true, true, true) = (circle, angle_ok, data_ok, speed_ok) {
             if let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed) {
@@ -1191,14 +1203,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
         }
     }
 
-    // Legs: every start → sensor, sensor → sensor and sensor → end leg must have its
-    // direction-correct tangent. Only checked when every circle was valid.
-    let all_circles_valid = starts.len() == model.agents.len()
-        && end_nodes.len() == model.end_nodes.len()
-        && sensors.len() == model.sensors.len();
-    if all_circles_valid {
-        check_legs(problems, model, &starts, &end_nodes, &sensors);
-    }
+    // Legs: every start → sensor, sensor → sensor and sensor → end leg between valid circles
+    // must have its direction-correct tangent.
+    check_legs(problems, &start_circles, &sensor_circles, &end_circles);
 
     Some(Parts {
         field: field?,
@@ -1244,64 +1251,32 @@ fn node_subjects(model: &ScenarioFile) -> Vec<(String, Subject)> {
 
 fn check_legs(
     problems: &mut Vec<ScenarioProblem>,
-    model: &ScenarioFile,
-    starts: &[StartNode],
-    end_nodes: &[EndNode],
-    sensors: &[SensorNode],
+    starts: &[(Subject, DirectedCircle)],
+    sensors: &[(Subject, DirectedCircle)],
+    end_nodes: &[(Subject, DirectedCircle)],
 ) {
-    let start_subject = |index: usize| Subject::Start {
-        index,
-        id: model.agents[index].id.clone(),
+    let mut leg = |from: &(Subject, DirectedCircle), to: &(Subject, DirectedCircle)| {
+        if let Err(reason) = tangent_directed(&from.1, &to.1) {
+            problems.push(ScenarioProblem::ImpossibleLeg {
+                from: from.0.clone(),
+                to: to.0.clone(),
+                reason,
+            });
+        }
     };
-    let end_subject = |index: usize| Subject::End {
-        index,
-        id: model.end_nodes[index].id.clone(),
-    };
-    let sensor_subject = |index: usize| Subject::Sensor {
-        index,
-        id: model.sensors[index].id.clone(),
-    };
-    let mut leg =
-        |from: &DirectedCircle, to: &DirectedCircle, from_subject: Subject, to_subject: Subject| {
-            if let Err(reason) = tangent_directed(from, to) {
-                problems.push(ScenarioProblem::ImpossibleLeg {
-                    from: from_subject,
-                    to: to_subject,
-                    reason,
-                });
-            }
-        };
-    for (start_index, start) in starts.iter().enumerate() {
-        for (sensor_index, sensor) in sensors.iter().enumerate() {
-            leg(
-                &start.circle,
-                sensor.motion.circle(),
-                start_subject(start_index),
-                sensor_subject(sensor_index),
-            );
+    for start in starts {
+        for sensor in sensors {
+            leg(start, sensor);
         }
     }
     for (from_index, from) in sensors.iter().enumerate() {
-        for (to_index, to) in sensors.iter().enumerate() {
-            // The tangent exists one way exactly when it exists the other way (containment and
-            // overlap are symmetric), so each pair is checked once.
-            if to_index <= from_index {
-                continue;
-            }
-            leg(
-                from.motion.circle(),
-                to.motion.circle(),
-                sensor_subject(from_index),
-                sensor_subject(to_index),
-            );
+        // The tangent exists one way exactly when it exists the other way (containment and
+        // overlap are symmetric), so each pair of sensor nodes is checked once.
+        for to in &sensors[from_index + 1..] {
+            leg(from, to);
         }
-        for (end_index, end) in end_nodes.iter().enumerate() {
-            leg(
-                from.motion.circle(),
-                end.motion.circle(),
-                sensor_subject(from_index),
-                end_subject(end_index),
-            );
+        for end in end_nodes {
+            leg(from, end);
         }
     }
 }
