@@ -78,6 +78,17 @@ pub enum DynamicError {
         /// The offending value.
         value: f64,
     },
+    /// A given choice of alternatives does not fit the legs: pass one index per leg, each below
+    /// that leg's alternative count.
+    #[error("choice {index} for leg {leg} is invalid ({count} available)")]
+    InvalidChoice {
+        /// The leg (or, for a wrong length, the shorter of the two lengths).
+        leg: usize,
+        /// The index given (or, for a wrong length, the choice's length).
+        index: usize,
+        /// The number of alternatives of the leg (or, for a wrong length, the number of legs).
+        count: usize,
+    },
     /// No collision-free alternative joins two consecutive circles of the sequence: move the
     /// nodes, reverse a circle's rotation, or raise `max_detour_depth`.
     #[error("no collision-free path from {from} to {to}: {reason}")]

@@ -12,6 +12,7 @@
 //! - [`plan_sub_path`] / [`plan_sub_path_with_rng`]: the time-dependent choice of one
 //!   alternative per leg minimising `t_full` (Algorithm 5: q0 rule, Eqs. 15-17), or an exact
 //!   branch and bound when the instance is small ([`Solver`]), and the timed [`SubPath`].
+//! - [`time_sub_path`]: the timed sub-path of a given choice (one ant's walk of Algorithm 5).
 //! - [`DynamicParams`] (preset [`DynamicParams::paper`]), [`AlternativeParams`]: parameters.
 //! - [`SubPathProblem`], [`StartStop`], [`SensorStop`], [`EndStop`]: the input.
 //! - [`SubPath`], [`TimedSegment`], [`VisitReport`], [`Alternative`], [`Pass`]: the output.
@@ -68,8 +69,8 @@ pub use alternatives::{Alternative, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
 pub use params::{AlternativeParams, AlternativeSource, DynamicParams, Solver};
 pub use plan::{
-    PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
-    plan_sub_path_with_rng,
+    Decision, PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
+    plan_sub_path_with_rng, time_sub_path,
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::{MIN_SEGMENT_LENGTH, WRAP_SNAP};

@@ -12,8 +12,10 @@ use crate::aco::{Solution, solve_aco};
 use crate::alternatives::{alternatives_between, check_hulls};
 use crate::exact::solve_exact;
 use crate::route::MIN_SEGMENT_LENGTH;
-use crate::walk::{Stay, Walker};
-use crate::{Alternative, DynamicError, DynamicParams, Solver, SubPathProblem};
+use crate::walk::{Stay, WalkError, Walker};
+use crate::{
+    Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem,
+};
 
 /// Relative tolerance when comparing a circle radius with `Rmin` and a node speed with `v`.
 pub const RELATIVE_TOLERANCE: f64 = 1e-9;
@@ -96,8 +98,20 @@ pub struct SubPath {
     pub alternatives_per_leg: Vec<usize>,
     /// The chosen alternatives themselves, one per leg.
     pub legs: Vec<Alternative>,
-    /// Which solver decided ([`Solver::Aco`] or [`Solver::Exact`]).
-    pub solver: Solver,
+    /// Who chose the alternatives.
+    pub decided_by: Decision,
+}
+
+/// Who chose the alternatives of a [`SubPath`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Decision {
+    /// The colony of Algorithm 5.
+    Colony,
+    /// The exact branch and bound.
+    Exact,
+    /// The caller, through [`time_sub_path`].
+    Given,
 }
 
 impl SubPath {
@@ -182,19 +196,7 @@ pub fn plan_sub_path_with_rng(
     params: &DynamicParams,
 ) -> Result<SubPath, DynamicError> {
     params.validate()?;
-    validate(problem, hulls)?;
-    let ids = problem.ids();
-    let circles = problem.circles();
-    let mut legs = Vec::with_capacity(circles.len() - 1);
-    for (leg, pair) in circles.windows(2).enumerate() {
-        let alternatives = alternatives_between(&pair[0], &pair[1], hulls, &params.alternatives)
-            .map_err(|reason| DynamicError::NoAlternative {
-                from: ids[leg].to_owned(),
-                to: ids[leg + 1].to_owned(),
-                reason,
-            })?;
-        legs.push(alternatives);
-    }
+    let legs = prepare(problem, hulls, &params.alternatives)?;
     let walker = Walker::new(problem, &legs)?;
     let combinations = legs
         .iter()
@@ -211,12 +213,78 @@ pub fn plan_sub_path_with_rng(
     } else {
         solve_aco(rng, &walker, params)?
     };
-    Ok(assemble(
-        problem,
-        &legs,
-        solution,
-        if use_exact { Solver::Exact } else { Solver::Aco },
-    ))
+    let decision = if use_exact {
+        Decision::Exact
+    } else {
+        Decision::Colony
+    };
+    Ok(assemble(problem, &legs, solution, decision))
+}
+
+/// The sub-path for a given choice of alternatives (one index per leg into the alternatives
+/// [`crate::leg_alternatives`] returns with the same `alternatives` parameters): the walk of
+/// Algorithm 5 for one ant, without any search. Useful to compare choices or to re-time a plan.
+///
+/// # Errors
+/// As [`plan_sub_path`], plus [`DynamicError::InvalidChoice`] for a choice of the wrong length
+/// or with an index out of range, and [`DynamicError::OutOfRange`] when this choice reaches a
+/// node out of radio range.
+pub fn time_sub_path(
+    problem: &SubPathProblem,
+    hulls: &[SafetyHull],
+    alternatives: &AlternativeParams,
+    choice: &[usize],
+) -> Result<SubPath, DynamicError> {
+    alternatives.validate()?;
+    let legs = prepare(problem, hulls, alternatives)?;
+    if choice.len() != legs.len() {
+        return Err(DynamicError::InvalidChoice {
+            leg: choice.len().min(legs.len()),
+            index: choice.len(),
+            count: legs.len(),
+        });
+    }
+    for (leg, (&index, alternatives)) in choice.iter().zip(&legs).enumerate() {
+        if index >= alternatives.len() {
+            return Err(DynamicError::InvalidChoice {
+                leg,
+                index,
+                count: alternatives.len(),
+            });
+        }
+    }
+    let walker = Walker::new(problem, &legs)?;
+    let walk = walker.walk(choice).map_err(|error| match error {
+        WalkError::Infeasible(error) | WalkError::Fatal(error) => error,
+    })?;
+    let solution = Solution {
+        choice: choice.to_vec(),
+        walk,
+    };
+    Ok(assemble(problem, &legs, solution, Decision::Given))
+}
+
+/// Validates the problem and enumerates the alternatives of every leg.
+fn prepare(
+    problem: &SubPathProblem,
+    hulls: &[SafetyHull],
+    params: &AlternativeParams,
+) -> Result<Vec<Vec<Alternative>>, DynamicError> {
+    validate(problem, hulls)?;
+    let ids = problem.ids();
+    let circles = problem.circles();
+    let mut legs = Vec::with_capacity(circles.len() - 1);
+    for (leg, pair) in circles.windows(2).enumerate() {
+        let alternatives = alternatives_between(&pair[0], &pair[1], hulls, params).map_err(
+            |reason| DynamicError::NoAlternative {
+                from: ids[leg].to_owned(),
+                to: ids[leg + 1].to_owned(),
+                reason,
+            },
+        )?;
+        legs.push(alternatives);
+    }
+    Ok(legs)
 }
 
 /// Checks everything no choice of alternatives can fix.
@@ -299,7 +367,7 @@ fn assemble(
     problem: &SubPathProblem,
     legs: &[Vec<Alternative>],
     solution: Solution,
-    solver: Solver,
+    decided_by: Decision,
 ) -> SubPath {
     let speed = problem.speed;
     let ids = problem.ids();
@@ -331,11 +399,12 @@ fn assemble(
     }
     let report = |index: usize, stay: &Stay| VisitReport {
         id: ids[index].to_owned(),
+        // The start node has no transfer, hence no meaningful distance.
         arrival_time: stay.visit.arrival_time,
         leave_time: stay.visit.departure_time,
         arrival_angle: stay.visit.arrival_angle,
         departure_angle: stay.visit.departure_angle,
-        distance: stay.visit.distance,
+        distance: if index == 0 { 0.0 } else { stay.visit.distance },
         zone: stay.zone,
         rate: stay.rate,
         download_time: stay.visit.download_time,
@@ -357,6 +426,6 @@ fn assemble(
             .map(|(&choice, leg)| leg[choice].clone())
             .collect(),
         chosen: solution.choice,
-        solver,
+        decided_by,
     }
 }

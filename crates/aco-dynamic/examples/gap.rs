@@ -1,0 +1,2 @@
+//! ACO vs exact gap (placeholder).
+fn main() {}

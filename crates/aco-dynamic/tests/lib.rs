@@ -1,0 +1,9 @@
+//! Integration tests of datamule-aco-dynamic (public API only).
+
+mod checker;
+mod errors;
+mod example1;
+mod generators;
+mod obstacles;
+mod properties;
+mod solvers;
