@@ -1,0 +1,7 @@
+//! The cross-crate suite: verifier mutation tests, the hostile-input corpus, the property suite
+//! (random scenarios → plan → verifier) and determinism.
+
+mod suite {
+    pub mod fixtures;
+    pub mod mutation;
+}

@@ -1,0 +1,329 @@
+//! Mutation tests: corrupt a viable plan and expect the verifier to name the right violation.
+
+use datamule::verify::{VerifyReport, Violation, verify_plan};
+use datamule::{PlanFile, Scenario, SegmentRecord, SegmentRole};
+
+use super::fixtures::{
+    BuildOptions, ONE_SENSOR, TWO_AGENTS, build_plan, one_sensor_plan, two_agent_plan,
+};
+
+/// Verifies `plan` and checks that some violation matches `expected` (or, with `None`, that
+/// the plan is viable).
+fn check(scenario: &Scenario, plan: &PlanFile, expected: Option<(&str, fn(&Violation) -> bool)>) {
+    let report = verify_plan(scenario, plan);
+    match expected {
+        None => assert!(report.is_viable(), "expected viable, got:\n{report}"),
+        Some((what, matches)) => assert!(
+            report.violations.iter().any(matches),
+            "expected {what}, got:\n{report}"
+        ),
+    }
+}
+
+fn index_of(plan: &PlanFile, agent: usize, role: SegmentRole, nth: usize) -> usize {
+    plan.agents[agent]
+        .segments
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.role() == role)
+        .nth(nth)
+        .map(|(i, _)| i)
+        .expect("fixture has the segment")
+}
+
+#[test]
+fn hand_built_plans_are_viable() {
+    let (scenario, plan) = one_sensor_plan();
+    check(&scenario, &plan, None);
+    let (scenario, plan) = two_agent_plan();
+    check(&scenario, &plan, None);
+}
+
+#[test]
+fn viable_report_reads_viable() {
+    let (scenario, plan) = one_sensor_plan();
+    assert_eq!(verify_plan(&scenario, &plan).to_string(), "viable");
+}
+
+#[test]
+fn moved_joint_is_a_position_gap() {
+    let (scenario, mut plan) = two_agent_plan();
+    let line = index_of(&plan, 0, SegmentRole::Travel, 1);
+    if let SegmentRecord::Line { to, .. } = &mut plan.agents[0].segments[line] {
+        to[1] += 0.5;
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("position gap after agent 0's second tangent", |v| {
+            matches!(v, Violation::PositionGap { agent: 0, gap, .. } if (*gap - 0.5).abs() < 1e-3)
+        })),
+    );
+}
+
+#[test]
+fn flipped_arc_sweep_is_a_heading_gap_and_an_undriven_visit() {
+    let (scenario, mut plan) = one_sensor_plan();
+    let visit = index_of(&plan, 0, SegmentRole::Visit, 0);
+    if let SegmentRecord::Arc { sweep, .. } = &mut plan.agents[0].segments[visit] {
+        *sweep = -*sweep;
+    }
+    let report = verify_plan(&scenario, &plan);
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::HeadingGap { agent: 0, segment, .. } if *segment == visit)),
+        "{report}"
+    );
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::VisitNotDriven { agent: 0, node, .. } if node == "N1")),
+        "{report}"
+    );
+}
+
+#[test]
+fn tightened_arc_breaks_the_curvature_bound() {
+    let (scenario, mut plan) = one_sensor_plan();
+    let start = index_of(&plan, 0, SegmentRole::Start, 0);
+    if let SegmentRecord::Arc { radius, .. } = &mut plan.agents[0].segments[start] {
+        *radius = 2.0; // Rmin is 4 m
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("curvature 1/2 > 1/4 on the start arc", |v| {
+            matches!(v, Violation::Curvature { agent: 0, segment: 0, curvature, .. } if (*curvature - 0.5).abs() < 1e-12)
+        })),
+    );
+}
+
+#[test]
+fn segment_pushed_into_a_hull_is_a_penetration_and_a_clearance_violation() {
+    let (scenario, mut plan) = two_agent_plan();
+    let line = index_of(&plan, 1, SegmentRole::Travel, 1);
+    // Route agent 1's last tangent through the obstacle's centroid.
+    if let SegmentRecord::Line { from, to, .. } = &mut plan.agents[1].segments[line] {
+        *from = [100.0, 150.0];
+        *to = [110.0, 80.0];
+    }
+    let report = verify_plan(&scenario, &plan);
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::HullPenetration { agent: 1, segment, hull: 0, depth } if *segment == line && *depth > 1.0
+        )),
+        "{report}"
+    );
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::Clearance { agent: 1, segment, obstacle: 0, clearance, .. } if *segment == line && *clearance == 0.0
+        )),
+        "{report}"
+    );
+}
+
+#[test]
+fn downloads_cut_short_are_exactly_the_ones_that_needed_loops() {
+    let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("valid");
+    let sequences: &[&[&str]] = &[&["N1", "N2"], &["N3"]];
+    let full = build_plan(&scenario, sequences, BuildOptions::default());
+    let mut needed_loops: Vec<String> = full
+        .agents
+        .iter()
+        .flat_map(|a| a.visits.iter())
+        .filter(|v| v.loops > 0)
+        .map(|v| v.node.clone())
+        .collect();
+    needed_loops.sort();
+    // N2 holds 2 MB: at any rate of Table 1 that needs more than one loop of its 7 m circle.
+    assert!(needed_loops.contains(&"N2".to_string()));
+    let cut = build_plan(&scenario, sequences, BuildOptions { skip_loops: true });
+    let report = verify_plan(&scenario, &cut);
+    let mut incomplete: Vec<String> = report
+        .violations
+        .iter()
+        .filter_map(|v| match v {
+            Violation::DownloadIncomplete {
+                node,
+                downloaded,
+                required,
+                ..
+            } => {
+                assert!(downloaded < required);
+                Some(node.clone())
+            }
+            _ => None,
+        })
+        .collect();
+    incomplete.sort();
+    assert_eq!(incomplete, needed_loops, "{report}");
+}
+
+#[test]
+fn more_data_than_the_stay_allows_is_incomplete() {
+    let (_, plan) = one_sensor_plan();
+    // The same plan against a scenario whose node stores ten times more.
+    let heavier = ONE_SENSOR.replace("data: 500000.0", "data: 5000000.0");
+    let scenario = Scenario::from_ron_str(&heavier).expect("valid");
+    check(
+        &scenario,
+        &plan,
+        Some(("N1 incomplete", |v| {
+            matches!(v, Violation::DownloadIncomplete { node, .. } if node == "N1")
+        })),
+    );
+}
+
+#[test]
+fn shortened_upload_is_incomplete() {
+    let (scenario, mut plan) = two_agent_plan();
+    let last = plan.agents[1].segments.len() - 1;
+    if let SegmentRecord::Arc {
+        sweep,
+        start_time,
+        end_time,
+        ..
+    } = &mut plan.agents[1].segments[last]
+    {
+        *sweep *= 0.5;
+        *end_time = *start_time + 0.5 * (*end_time - *start_time);
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("agent 1's upload incomplete", |v| {
+            matches!(v, Violation::UploadIncomplete { agent: 1, node, .. } if node == "E1")
+        })),
+    );
+}
+
+#[test]
+fn dropped_node_is_missing() {
+    let (scenario, mut plan) = two_agent_plan();
+    plan.agents[0].visits.remove(0);
+    plan.agents[0].sequence.remove(0);
+    let report = verify_plan(&scenario, &plan);
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::NodeMissing { node } if node == "N1")),
+        "{report}"
+    );
+    assert!(
+        !report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::NodeMissing { node } if node != "N1")),
+        "{report}"
+    );
+}
+
+#[test]
+fn node_visited_by_two_agents_is_reported_with_both() {
+    let (scenario, mut plan) = two_agent_plan();
+    let stolen = plan.agents[0].visits[0].clone();
+    plan.agents[1].visits.push(stolen);
+    plan.agents[1].sequence.push("N1".to_string());
+    let report = verify_plan(&scenario, &plan);
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::NodeVisitedTwice { node, agents } if node == "N1" && agents == &vec![0, 1]
+        )),
+        "{report}"
+    );
+    // Agent 1 never drives N1's circle.
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::VisitNotDriven { agent: 1, node, .. } if node == "N1"
+        )),
+        "{report}"
+    );
+}
+
+#[test]
+fn shifted_start_is_a_wrong_start() {
+    let (_, plan) = one_sensor_plan();
+    let moved = ONE_SENSOR.replace("start_angle: 1.0", "start_angle: 1.5");
+    let scenario = Scenario::from_ron_str(&moved).expect("valid");
+    check(
+        &scenario,
+        &plan,
+        Some(("agent 0 starts away from S1", |v| {
+            matches!(v, Violation::WrongStart { agent: 0, node, distance, .. } if node == "S1" && *distance > 1.0)
+        })),
+    );
+}
+
+#[test]
+fn path_cut_before_the_end_circle_is_a_wrong_end() {
+    let (scenario, mut plan) = one_sensor_plan();
+    plan.agents[0].segments.pop();
+    check(
+        &scenario,
+        &plan,
+        Some(("agent 0 does not end on E1", |v| {
+            matches!(v, Violation::WrongEnd { agent: 0, .. })
+        })),
+    );
+}
+
+#[test]
+fn stretched_segment_time_is_a_time_mismatch() {
+    let (scenario, mut plan) = one_sensor_plan();
+    if let SegmentRecord::Line { end_time, .. } = &mut plan.agents[0].segments[1] {
+        *end_time += 1.0;
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("duration of segment 1", |v| {
+            matches!(v, Violation::TimeMismatch { agent: 0, segment: 1, what: "duration", .. })
+        })),
+    );
+}
+
+#[test]
+fn wrong_full_time_is_a_metric_mismatch() {
+    let (scenario, mut plan) = two_agent_plan();
+    plan.metrics.full_time += 3.0;
+    check(
+        &scenario,
+        &plan,
+        Some(("full_time", |v| {
+            matches!(v, Violation::MetricMismatch { metric, .. } if metric == "full_time")
+        })),
+    );
+}
+
+#[test]
+fn wrong_zone_in_a_visit_record_is_a_visit_mismatch() {
+    let (scenario, mut plan) = two_agent_plan();
+    plan.agents[1].visits[0].zone += 1;
+    check(
+        &scenario,
+        &plan,
+        Some(("zone of N3", |v| {
+            matches!(v, Violation::VisitMismatch { agent: 1, node, field: "zone", .. } if node == "N3")
+        })),
+    );
+}
+
+#[test]
+fn report_lists_every_violation_once_per_line() {
+    let (scenario, mut plan) = two_agent_plan();
+    plan.agents[0].visits.remove(0);
+    plan.agents[0].sequence.remove(0);
+    plan.metrics.full_time += 3.0;
+    let report: VerifyReport = verify_plan(&scenario, &plan);
+    let text = report.to_string();
+    assert_eq!(text.lines().count(), report.violations.len());
+    assert!(text.contains("node N1: not visited by any agent"), "{text}");
+}
