@@ -28,12 +28,15 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// Algorithm 1: scenario to plan, with the paper's measurements.
+pub mod pipeline;
 /// The plan JSON schema.
 pub mod plan_file;
 /// Scenario files and their validation.
 pub mod scenario;
 pub mod verify;
 
+pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
 pub use plan_file::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
     SegmentRole, VisitRecord,

@@ -244,7 +244,16 @@ impl PlanFile {
 impl SegmentRecord {
     /// A record of `segment` driven from `start_time` at speed `speed` (m/s).
     pub fn from_segment(segment: &Segment, role: SegmentRole, start_time: f64, speed: f64) -> Self {
-        let end_time = start_time + segment.length() / speed;
+        SegmentRecord::new(
+            segment,
+            role,
+            start_time,
+            start_time + segment.length() / speed,
+        )
+    }
+
+    /// A record of `segment` driven from `start_time` to `end_time`.
+    pub fn new(segment: &Segment, role: SegmentRole, start_time: f64, end_time: f64) -> Self {
         match segment {
             Segment::Line(line) => SegmentRecord::Line {
                 role,

@@ -13,7 +13,10 @@
 use std::fmt;
 use std::path::Path;
 
-use datamule_geometry::{DirectedCircle, Rotation, tangent_directed};
+use datamule_aco_dynamic::{AlternativeSource, Solver};
+use datamule_geometry::{
+    Arc, DirectedCircle, Rotation, SafetyHull, Segment, safety_hulls, tangent_directed,
+};
 use datamule_timing::NodeMotion;
 use datamule_transmission::{PAPER_BASE_RATE, PAPER_NODE_DATA, PAPER_ZONES, RateModel};
 use glam::DVec2;
@@ -240,10 +243,16 @@ pub struct DynamicOverrides {
     pub alpha: Option<f64>,
     /// `β`, heuristic exponent (paper 2).
     pub beta: Option<f64>,
-    /// `ρ`, evaporation in `[0, 1]` (paper 0.1).
-    pub rho: Option<f64>,
     /// `q0` in `[0, 1]` (paper 0.9).
     pub q0: Option<f64>,
+    /// Which search picks one alternative per leg: `aco` (paper), `exact` or `auto` (exact
+    /// when the product of the alternative counts is at most 4096; the improved preset).
+    pub solver: Option<Solver>,
+    /// Where the alternatives of a leg come from: `tree` (paper, Algorithm 4), `visibility`
+    /// or `both` (the improved preset).
+    pub alternatives: Option<AlternativeSource>,
+    /// Keep at most this many alternatives per leg, the shortest (default 16).
+    pub max_alternatives: Option<usize>,
 }
 
 /// The text format of a scenario file.
@@ -273,6 +282,7 @@ pub struct Scenario {
     end_nodes: Vec<EndNode>,
     sensors: Vec<SensorNode>,
     obstacles: Vec<Obstacle>,
+    hulls: Vec<SafetyHull>,
 }
 
 /// The validated field size, metres.
@@ -493,6 +503,18 @@ pub enum ScenarioProblem {
         subject: Subject,
         /// The obstacle (always [`Subject::Obstacle`]).
         obstacle: Subject,
+    },
+    /// A solver override is out of range: use a value in the stated range.
+    #[error("{subject}: {field} = {value} is out of range (expected {expected})")]
+    SolverOutOfRange {
+        /// Always [`Subject::Solver`].
+        subject: Subject,
+        /// Which override, e.g. `cluster.rho`.
+        field: &'static str,
+        /// The value read.
+        value: f64,
+        /// The allowed range.
+        expected: &'static str,
     },
     /// Two circles are placed so that the direction-correct tangent from one to the other does
     /// not exist, so a robot could never drive that leg: move them apart.
@@ -719,6 +741,7 @@ impl Scenario {
                 end_nodes: parts.end_nodes,
                 sensors: parts.sensors,
                 obstacles: parts.obstacles,
+                hulls: parts.hulls,
             }),
             _ => Err(ScenarioError::Invalid(problems)),
         }
@@ -825,6 +848,12 @@ impl Scenario {
         &self.obstacles
     }
 
+    /// The safety hulls of the obstacles (Definition 2), overlapping ones merged; each hull's
+    /// `sources` lists the obstacle indices it covers.
+    pub fn hulls(&self) -> &[SafetyHull] {
+        &self.hulls
+    }
+
     /// The solver section.
     pub fn solver(&self) -> &SolverSpec {
         &self.model.solver
@@ -898,6 +927,7 @@ struct Parts {
     end_nodes: Vec<EndNode>,
     sensors: Vec<SensorNode>,
     obstacles: Vec<Obstacle>,
+    hulls: Vec<SafetyHull>,
 }
 
 /// Pushes a problem unless `value` is finite; returns whether it is.
@@ -1207,6 +1237,53 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
     // must have its direction-correct tangent.
     check_legs(problems, &start_circles, &sensor_circles, &end_circles);
 
+    // Safety hulls, and no node circle may enter one (the robot drives whole loops on them).
+    let hulls = match (r_min, d_safe_ok) {
+        (Some(r_min), true) => {
+            let polygons: Vec<Vec<DVec2>> = obstacles.iter().map(|o| o.vertices.clone()).collect();
+            safety_hulls(&polygons, model.robot.d_safe, r_min).ok()
+        }
+        _ => None,
+    };
+    if let Some(hulls) = &hulls {
+        // `obstacles` skips invalid ones: map hull sources back to file indices.
+        let file_index: Vec<usize> = model
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(_, spec)| {
+                !spec.vertices.is_empty() && spec.vertices.iter().flatten().all(|c| c.is_finite())
+            })
+            .map(|(index, _)| index)
+            .collect();
+        for (subject, circle) in start_circles
+            .iter()
+            .chain(&sensor_circles)
+            .chain(&end_circles)
+        {
+            let loop_arc = Segment::Arc(Arc {
+                center: circle.center,
+                radius: circle.radius,
+                start_angle: 0.0,
+                sweep: std::f64::consts::TAU,
+            });
+            for hull in hulls {
+                if hull.enters(&loop_arc) {
+                    let index = hull
+                        .sources
+                        .first()
+                        .map_or(0, |&s| file_index.get(s).copied().unwrap_or(s));
+                    problems.push(ScenarioProblem::CircleEntersHull {
+                        subject: subject.clone(),
+                        obstacle: Subject::Obstacle { index },
+                    });
+                }
+            }
+        }
+    }
+
+    check_solver(problems, &model.solver);
+
     Some(Parts {
         field: field?,
         robot: robot?,
@@ -1215,7 +1292,53 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
         end_nodes,
         sensors,
         obstacles,
+        hulls: hulls?,
     })
+}
+
+fn check_solver(problems: &mut Vec<ScenarioProblem>, solver: &SolverSpec) {
+    let mut check = |field: &'static str, value: Option<f64>, ok: fn(f64) -> bool, expected| {
+        if let Some(value) = value {
+            if !ok(value) {
+                problems.push(ScenarioProblem::SolverOutOfRange {
+                    subject: Subject::Solver,
+                    field,
+                    value,
+                    expected,
+                });
+            }
+        }
+    };
+    let count = |value: Option<usize>| value.map(|v| v as f64);
+    let at_least_one: fn(f64) -> bool = |v| v >= 1.0;
+    let exponent: fn(f64) -> bool = |v| v.is_finite() && v >= 0.0;
+    let unit: fn(f64) -> bool = |v| (0.0..=1.0).contains(&v);
+    let fraction: fn(f64) -> bool = |v| v > 0.0 && v <= 1.0;
+    let c = &solver.cluster;
+    check("cluster.cycles", count(c.cycles), at_least_one, ">= 1");
+    check("cluster.teams", count(c.teams), at_least_one, ">= 1");
+    check("cluster.alpha", c.alpha, exponent, "finite, >= 0");
+    check("cluster.beta", c.beta, exponent, "finite, >= 0");
+    check("cluster.rho", c.rho, unit, "[0, 1]");
+    check("cluster.q0", c.q0, unit, "[0, 1]");
+    check(
+        "cluster.candidate_fraction",
+        c.candidate_fraction,
+        fraction,
+        "(0, 1]",
+    );
+    let d = &solver.dynamic;
+    check("dynamic.cycles", count(d.cycles), at_least_one, ">= 1");
+    check("dynamic.ants", count(d.ants), at_least_one, ">= 1");
+    check("dynamic.alpha", d.alpha, exponent, "finite, >= 0");
+    check("dynamic.beta", d.beta, exponent, "finite, >= 0");
+    check("dynamic.q0", d.q0, unit, "[0, 1]");
+    check(
+        "dynamic.max_alternatives",
+        count(d.max_alternatives),
+        at_least_one,
+        ">= 1",
+    );
 }
 
 fn node_subjects(model: &ScenarioFile) -> Vec<(String, Subject)> {
@@ -1451,6 +1574,47 @@ mod tests {
             ScenarioProblem::ImpossibleLeg { from: Subject::Sensor { id, .. }, to: Subject::Sensor { id: to, .. }, .. }
                 if id == "N1" && to == "N2"
         ));
+    }
+
+    #[test]
+    fn circle_entering_a_safety_hull_is_reported() {
+        // The obstacle at (25, 70)-(30, 80) with d_safe 1 reaches x = 19; a circle at x = 14
+        // with radius 6 reaches x = 20.
+        let text = SMALL.replace(
+            "(id: \"N1\", center: (50.0, 50.0), radius: 5.0",
+            "(id: \"N1\", center: (14.0, 75.0), radius: 6.0",
+        );
+        let problems = invalid(&text);
+        assert_eq!(
+            problems,
+            vec![ScenarioProblem::CircleEntersHull {
+                subject: Subject::Sensor {
+                    index: 0,
+                    id: "N1".into()
+                },
+                obstacle: Subject::Obstacle { index: 0 },
+            }]
+        );
+        // 2 m further left it clears the hull.
+        let text = text.replace("center: (14.0, 75.0)", "center: (12.0, 75.0)");
+        assert!(Scenario::from_ron_str(&text).is_ok());
+    }
+
+    #[test]
+    fn solver_overrides_are_range_checked() {
+        let text = SMALL.replace(
+            "cluster: (cycles: 10)",
+            "cluster: (cycles: 0, rho: 1.5), dynamic: (q0: -0.1)",
+        );
+        let problems = invalid(&text);
+        let fields: Vec<&str> = problems
+            .iter()
+            .map(|p| match p {
+                ScenarioProblem::SolverOutOfRange { field, .. } => *field,
+                _ => "other",
+            })
+            .collect();
+        assert_eq!(fields, vec!["cluster.cycles", "cluster.rho", "dynamic.q0"]);
     }
 
     #[test]

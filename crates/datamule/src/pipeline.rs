@@ -1,0 +1,463 @@
+//! Algorithm 1 as one call: a scenario and a number of agents in, a [`PlanFile`] out.
+//!
+//! 1. Algorithm 2 (`datamule-aco-cluster`) clusters the sensor nodes into `k` visiting sequences
+//!    on the Euclidean distances between circle centres (paper §3.1).
+//! 2. Algorithms 3-5 (`datamule-aco-dynamic`) turn every sequence into a timed, smooth,
+//!    collision-free sub-path around the safety hulls (paper §3.2).
+//! 3. The paper's measurements (§4) are taken: the full collection time, the time by which every
+//!    top-priority node has been read, and the visits per transmission zone.
+
+use datamule_aco_cluster::{
+    ClusterError, ClusterParams, ClusterProblem, Clustering, DistanceMatrix,
+    SensorNode as ClusterSensor, cluster_nodes,
+};
+use datamule_aco_dynamic::{
+    AlternativeSource, DynamicError, DynamicParams, EndStop, PathPart, SensorStop, Solver,
+    StartStop, SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
+};
+
+use crate::plan_file::{
+    AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, SegmentRecord, SegmentRole,
+    VisitRecord,
+};
+use crate::scenario::{Preset, Scenario, SolverSpec};
+
+/// What to plan: the number of agents, the seed and the preset.
+///
+/// # Examples
+/// ```
+/// use datamule::{PlanOptions, Preset};
+/// let options = PlanOptions::new(3).seed(7).preset(Preset::Improved);
+/// assert_eq!((options.k, options.seed, options.preset), (3, 7, Preset::Improved));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanOptions {
+    /// The number of agents `k`; the scenario's first `k` start nodes are used.
+    pub k: usize,
+    /// The seed of both colonies (default 0; the CLI passes the scenario's seed unless told).
+    pub seed: u64,
+    /// The parameter preset (default [`Preset::Paper`]).
+    pub preset: Preset,
+}
+
+/// How far a planning run has got, for progress bars.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// Algorithm 2 is about to run.
+    Clustering,
+    /// The sub-path of agent `agent` (0-based) of `agents` is about to be planned.
+    SubPath {
+        /// The agent index.
+        agent: usize,
+        /// The number of agents.
+        agents: usize,
+    },
+    /// The plan is complete.
+    Done,
+}
+
+/// Why a plan could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// `k = 0`: plan with at least one agent.
+    #[error("k = 0: plan with at least one agent")]
+    NoAgents,
+    /// The scenario lists fewer start nodes than agents requested: add start nodes or use fewer
+    /// agents.
+    #[error("{k} agents requested but the scenario lists only {starts} start nodes")]
+    NotEnoughStarts {
+        /// Agents requested.
+        k: usize,
+        /// Start nodes listed.
+        starts: usize,
+    },
+    /// More agents than sensor nodes: every agent needs a node to read.
+    #[error("{k} agents requested but the scenario has only {sensors} sensor nodes")]
+    TooManyAgents {
+        /// Agents requested.
+        k: usize,
+        /// Sensor nodes listed.
+        sensors: usize,
+    },
+    /// Algorithm 2 failed (bad parameters).
+    #[error("clustering (algorithm 2) failed")]
+    Cluster(#[source] ClusterError),
+    /// Algorithms 3-5 failed for one agent's sequence (a leg that cannot be driven, a node out
+    /// of range): change the scenario near the nodes named.
+    #[error("planning the sub-path of agent {agent} (start `{start}`) failed")]
+    SubPath {
+        /// The agent index (0-based).
+        agent: usize,
+        /// Its start node.
+        start: String,
+        /// The planner's error.
+        #[source]
+        source: DynamicError,
+    },
+}
+
+impl PlanOptions {
+    /// Options for `k` agents with seed 0 and the paper preset.
+    pub fn new(k: usize) -> Self {
+        PlanOptions {
+            k,
+            seed: 0,
+            preset: Preset::Paper,
+        }
+    }
+
+    /// Sets the seed (default 0).
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Sets the preset (default [`Preset::Paper`]).
+    pub fn preset(mut self, preset: Preset) -> Self {
+        self.preset = preset;
+        self
+    }
+}
+
+/// Plans `options.k` agents on `scenario` (Algorithm 1).
+///
+/// # Errors
+/// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
+/// [`PlanError::Cluster`], [`PlanError::SubPath`].
+pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, PlanError> {
+    plan_with_progress(scenario, options, &mut |_| {})
+}
+
+/// [`plan`], reporting progress to `progress`.
+///
+/// # Errors
+/// As [`plan`].
+///
+/// # Algorithm
+/// 1. Build the clustering problem: start nodes `0..k`, sensors `k..k+n`, end nodes after,
+///    Euclidean distances between circle centres, `v` and `r1` from the scenario.
+/// 2. Run Algorithm 2 with [`cluster_params`].
+/// 3. For each route, build the sub-path problem (start circle and angle, sensor stops with
+///    their motion and data, the chosen end node) and run Algorithms 3-5 with
+///    [`dynamic_params`] (agent `l` seeded with `seed + 1 + l`).
+/// 4. Record segments, visits and `t_full`; take the metrics.
+pub fn plan_with_progress(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<PlanFile, PlanError> {
+    let k = options.k;
+    let problem = cluster_problem(scenario, k)?;
+    progress(Progress::Clustering);
+    let params = cluster_params(scenario.solver(), options.preset, options.seed);
+    let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
+    let n_prime = problem.n_nodes();
+    let mut agents = Vec::with_capacity(k);
+    for (agent, route) in clustering.routes.iter().enumerate() {
+        progress(Progress::SubPath { agent, agents: k });
+        let sub_problem = sub_path_problem(scenario, k, &route.nodes);
+        let params = dynamic_params(
+            scenario.solver(),
+            options.preset,
+            options.seed.wrapping_add(1 + agent as u64),
+            n_prime,
+        );
+        let sub_path =
+            plan_sub_path(&sub_problem, scenario.hulls(), &params).map_err(|source| {
+                PlanError::SubPath {
+                    agent,
+                    start: scenario.starts()[agent].id.clone(),
+                    source,
+                }
+            })?;
+        let estimated_time = route.length / scenario.robot().speed;
+        agents.push(agent_plan(agent, &sub_problem, &sub_path, estimated_time));
+    }
+    let metrics = metrics(scenario, &clustering, &agents);
+    progress(Progress::Done);
+    Ok(PlanFile {
+        format: PLAN_FORMAT.to_string(),
+        version: PLAN_VERSION,
+        scenario: scenario.model().clone(),
+        k,
+        seed: options.seed,
+        preset: options.preset,
+        agents,
+        metrics,
+    })
+}
+
+/// The clustering problem of Algorithm 2 for the first `k` start nodes.
+///
+/// Node indexing (as `datamule-aco-cluster` documents): start nodes `0..k`, sensor `i` is node
+/// `k + i`, end node `e` is node `k + n + e`. Distances are Euclidean between circle centres.
+///
+/// # Errors
+/// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
+/// [`PlanError::Cluster`].
+pub fn cluster_problem(scenario: &Scenario, k: usize) -> Result<ClusterProblem, PlanError> {
+    if k == 0 {
+        return Err(PlanError::NoAgents);
+    }
+    if k > scenario.starts().len() {
+        return Err(PlanError::NotEnoughStarts {
+            k,
+            starts: scenario.starts().len(),
+        });
+    }
+    if k > scenario.sensors().len() {
+        return Err(PlanError::TooManyAgents {
+            k,
+            sensors: scenario.sensors().len(),
+        });
+    }
+    let centres = scenario.starts()[..k]
+        .iter()
+        .map(|s| s.circle.center)
+        .chain(scenario.sensors().iter().map(|s| s.motion.circle().center))
+        .chain(
+            scenario
+                .end_nodes()
+                .iter()
+                .map(|e| e.motion.circle().center),
+        )
+        .map(|c| c.to_array())
+        .collect::<Vec<_>>();
+    let distances = DistanceMatrix::from_points(&centres).map_err(PlanError::Cluster)?;
+    let sensors = scenario
+        .sensors()
+        .iter()
+        .map(|s| ClusterSensor {
+            data: s.data,
+            priority: s.priority,
+        })
+        .collect();
+    ClusterProblem::new(
+        k,
+        sensors,
+        scenario.end_nodes().len(),
+        distances,
+        scenario.robot().speed,
+        scenario.rate().base_rate(),
+    )
+    .map_err(PlanError::Cluster)
+}
+
+/// Algorithm 2's parameters: the preset ([`ClusterParams::paper`] or
+/// [`ClusterParams::improved`]), then the scenario's overrides, then `seed`.
+pub fn cluster_params(solver: &SolverSpec, preset: Preset, seed: u64) -> ClusterParams {
+    let mut params = match preset {
+        Preset::Paper => ClusterParams::paper(),
+        Preset::Improved => ClusterParams::improved(),
+    };
+    let o = &solver.cluster;
+    if let Some(v) = o.cycles {
+        params = params.cycles(v);
+    }
+    if let Some(v) = o.teams {
+        params = params.teams(Some(v));
+    }
+    if let Some(v) = o.alpha {
+        params = params.alpha(v);
+    }
+    if let Some(v) = o.beta {
+        params = params.beta(v);
+    }
+    if let Some(v) = o.rho {
+        params = params.rho(v);
+    }
+    if let Some(v) = o.q0 {
+        params = params.q0(v);
+    }
+    if let Some(v) = o.candidate_fraction {
+        params = params.candidate_fraction(v);
+    }
+    params.seed(seed)
+}
+
+/// Algorithm 5's parameters: the preset, then the scenario's overrides, then `seed`.
+///
+/// The paper preset is [`DynamicParams::paper`] (always the colony, 50 cycles) with
+/// `m = max(1, n'/4)` ants, `n'` the number of nodes of the field (`n_prime`); the improved preset
+/// is [`DynamicParams::new`] (exact when small) with the alternatives of both the tree and the
+/// visibility graph.
+pub fn dynamic_params(
+    solver: &SolverSpec,
+    preset: Preset,
+    seed: u64,
+    n_prime: usize,
+) -> DynamicParams {
+    let mut params = match preset {
+        Preset::Paper => DynamicParams::paper().n_ants((n_prime / 4).max(1)),
+        Preset::Improved => {
+            let base = DynamicParams::new();
+            base.alternatives(base.alternatives.source(AlternativeSource::Both))
+                .n_ants((n_prime / 4).max(1))
+        }
+    };
+    let o = &solver.dynamic;
+    if let Some(v) = o.cycles {
+        params = params.n_cycles(v);
+    }
+    if let Some(v) = o.ants {
+        params = params.n_ants(v);
+    }
+    if let Some(v) = o.alpha {
+        params = params.alpha(v);
+    }
+    if let Some(v) = o.beta {
+        params = params.beta(v);
+    }
+    if let Some(v) = o.q0 {
+        params = params.q0(v);
+    }
+    if let Some(v) = o.solver {
+        params = params.solver(v);
+    }
+    if let Some(v) = o.alternatives {
+        params = params.alternatives(params.alternatives.source(v));
+    }
+    if let Some(v) = o.max_alternatives {
+        params = params.alternatives(params.alternatives.max_alternatives(v));
+    }
+    params.seed(seed)
+}
+
+/// The paper's solver for Algorithm 5 under `preset` (for reports).
+pub fn dynamic_solver(preset: Preset) -> Solver {
+    match preset {
+        Preset::Paper => Solver::Aco,
+        Preset::Improved => Solver::Auto,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+fn sub_path_problem(scenario: &Scenario, k: usize, route: &[usize]) -> SubPathProblem {
+    let n = scenario.sensors().len();
+    // A route is [Start_l, sensors..., End] in the clustering's node indexing.
+    let start = &scenario.starts()[route[0]];
+    let stops = route[1..route.len() - 1]
+        .iter()
+        .map(|&node| {
+            let sensor = &scenario.sensors()[node - k];
+            SensorStop {
+                id: sensor.id.clone(),
+                motion: sensor.motion,
+                data_bytes: sensor.data,
+            }
+        })
+        .collect();
+    let end_node = route[route.len() - 1] - k - n;
+    let end = &scenario.end_nodes()[end_node];
+    SubPathProblem::new(
+        scenario.robot().speed,
+        *scenario.rate(),
+        StartStop {
+            id: start.id.clone(),
+            circle: start.circle,
+            start_angle: start.start_angle,
+        },
+        stops,
+        EndStop {
+            id: end.id.clone(),
+            motion: end.motion,
+        },
+    )
+}
+
+fn agent_plan(
+    agent: usize,
+    problem: &SubPathProblem,
+    sub_path: &SubPath,
+    estimated_time: f64,
+) -> AgentPlan {
+    let last_circle = problem.stops.len() + 1;
+    let segments = sub_path
+        .segments
+        .iter()
+        .map(|timed| segment_record(timed, last_circle))
+        .collect();
+    let visits = sub_path
+        .visits
+        .iter()
+        .zip(&problem.stops)
+        .map(|(report, stop)| visit_record(report, stop.data_bytes))
+        .collect();
+    AgentPlan {
+        agent,
+        start: problem.start.id.clone(),
+        end: problem.end.id.clone(),
+        sequence: problem.stops.iter().map(|s| s.id.clone()).collect(),
+        estimated_time,
+        segments,
+        visits,
+        end_visit: visit_record(&sub_path.end_visit, problem.total_data()),
+        t_full: sub_path.t_full,
+    }
+}
+
+fn segment_record(timed: &TimedSegment, last_circle: usize) -> SegmentRecord {
+    let role = match timed.part {
+        PathPart::OnCircle { circle: 0 } => SegmentRole::Start,
+        PathPart::OnCircle { circle } if circle == last_circle => SegmentRole::Upload,
+        PathPart::OnCircle { .. } => SegmentRole::Visit,
+        PathPart::Leg { .. } => match timed.segment {
+            datamule_geometry::Segment::Line(_) => SegmentRole::Travel,
+            datamule_geometry::Segment::Arc(_) => SegmentRole::Obstacle,
+        },
+    };
+    SegmentRecord::new(&timed.segment, role, timed.start_time, timed.end_time)
+}
+
+fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
+    VisitRecord {
+        node: report.id.clone(),
+        arrival: report.arrival_time,
+        leave: report.leave_time,
+        arrival_angle: report.arrival_angle,
+        distance: report.distance,
+        zone: report.zone.unwrap_or(0),
+        rate: report.rate,
+        data,
+        download_time: report.download_time,
+        loops: report.loops,
+    }
+}
+
+fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -> Metrics {
+    let speed = scenario.robot().speed;
+    let full_time = agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+    let top_priority = scenario.top_priority().unwrap_or(1);
+    let priority_time = agents
+        .iter()
+        .flat_map(|a| &a.visits)
+        .filter(|visit| {
+            scenario
+                .sensor_by_id(&visit.node)
+                .is_some_and(|(_, s)| s.priority == top_priority)
+        })
+        .map(|visit| visit.arrival + visit.download_time)
+        .fold(0.0, f64::max);
+    let mut zone_counts = vec![0u32; usize::from(scenario.rate().zones())];
+    for visit in agents.iter().flat_map(|a| &a.visits) {
+        if visit.zone >= 1 {
+            if let Some(count) = zone_counts.get_mut(usize::from(visit.zone) - 1) {
+                *count += 1;
+            }
+        }
+    }
+    let estimated_time = clustering
+        .routes
+        .iter()
+        .map(|r| r.length / speed)
+        .fold(0.0, f64::max);
+    Metrics {
+        full_time,
+        top_priority,
+        priority_time,
+        zone_counts,
+        estimated_time,
+        cluster_cost: clustering.cost,
+    }
+}
