@@ -112,7 +112,8 @@ pub struct NodeModel {
 
 /// A safety hull (Definition 2) as the verifier measures it: a convex core polygon inflated by
 /// `inflation`. A point's signed distance to the hull is its distance to the core minus the
-/// inflation, so a piece penetrates by `inflation - distance(piece, core)` when positive.
+/// inflation, so a piece penetrates by `inflation - distance(piece, core)` when positive (the
+/// reported depth is capped at `inflation` once the piece reaches the core polygon).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HullModel {
     /// The convex core polygon (counter-clockwise vertices; one or two for degenerate hulls).
@@ -232,6 +233,61 @@ mod tests {
         assert_eq!(rates.rate(16.0 + 1e-9), 0.0);
         assert_eq!(rates.zone(16.0 + 1e-9), None);
         assert_eq!(rates.rate(f64::NAN), 0.0);
+    }
+
+    #[test]
+    fn staircase_agrees_with_the_transmission_crate() {
+        for zones in [1_u8, 3, 7, 12] {
+            let model = datamule_transmission::RateModel::new(250_000.0, 4.0)
+                .and_then(|m| m.with_zones(zones))
+                .expect("valid model");
+            let rates = Staircase {
+                base_rate: 250_000.0,
+                r_min: 4.0,
+                zones,
+            };
+            // Every bound, just above it, and a fine sweep.
+            let mut distances: Vec<f64> = (0..=4000).map(|i| f64::from(i) * 0.01).collect();
+            for zone in 1..=zones {
+                let bound = (f64::from(zone) + 1.0) / 2.0 * 4.0;
+                distances.extend([bound, bound.next_up(), bound.next_down()]);
+            }
+            for d in distances {
+                let expected = model.rate(d).expect("valid distance");
+                assert_eq!(rates.rate(d), expected, "rate at {d} with {zones} zones");
+                let zone = model.zone(d).expect("valid distance").map(|z| z.index);
+                assert_eq!(rates.zone(d), zone, "zone at {d}");
+                if let Some(index) = zone {
+                    assert_eq!(rates.zone_rate(index), expected);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn orbit_agrees_with_the_timing_crate() {
+        for (rotation, initial_angle) in [
+            (Rotation::Clockwise, 0.3),
+            (Rotation::CounterClockwise, -2.0),
+        ] {
+            let circle =
+                datamule_geometry::DirectedCircle::new(DVec2::new(3.0, -1.0), 6.0, rotation)
+                    .expect("valid circle");
+            let motion =
+                datamule_timing::NodeMotion::new(circle, initial_angle, 4.0).expect("valid");
+            let orbit = Orbit {
+                center: circle.center,
+                radius: 6.0,
+                rotation,
+                initial_angle,
+                speed: 4.0,
+            };
+            for i in 0..100 {
+                let t = f64::from(i) * 0.731;
+                let expected = motion.position_at(t).expect("finite time");
+                assert!((orbit.position_at(t) - expected).length() < 1e-9, "t = {t}");
+            }
+        }
     }
 
     #[test]
