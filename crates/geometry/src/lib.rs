@@ -26,9 +26,15 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+// Lets `generators` name this crate the same way from inside it and from the integration tests.
+#[cfg(feature = "generators")]
+extern crate self as datamule_geometry;
+
 mod angle;
 mod circle;
 mod error;
+#[cfg(feature = "generators")]
+pub mod generators;
 mod hull;
 mod path;
 mod tangents;
@@ -37,7 +43,9 @@ pub use angle::{angle_difference, heading_of, normalize_angle};
 pub use circle::{DirectedCircle, Pose, Rotation};
 pub use error::{GeometryError, HullTangentError, TangentError};
 pub use hull::{
-    MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, safety_hull, safety_hulls,
+    HullHullTangent, HullTangent, MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, SafetyHull,
+    TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, safety_hull, safety_hulls, tangent_circle_hull,
+    tangent_hull_circle, tangent_hull_hull,
 };
 pub use path::{Arc, Line, Path, Segment};
 pub use tangents::{

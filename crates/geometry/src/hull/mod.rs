@@ -8,11 +8,16 @@
 mod build;
 mod core;
 mod query;
+mod tangent;
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 pub use build::{MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, safety_hull, safety_hulls};
+pub use tangent::{
+    HullHullTangent, HullTangent, WRAP_ANGLE_TOLERANCE, tangent_circle_hull, tangent_hull_circle,
+    tangent_hull_hull,
+};
 
 /// How far (metres) a path may reach into a hull's interior and still count as outside.
 ///
