@@ -1,2 +1,216 @@
-//! ACO vs exact gap (placeholder).
-fn main() {}
+//! ACO vs exact gap on random sub-paths, and what the visibility graph adds over the tree.
+//!
+//! ```text
+//! cargo run --release -p datamule-aco-dynamic --example gap -- [cases] [seed]
+//! ```
+//!
+//! Each case is a 200 m x 200 m field with obstacles and one visiting sequence (start, q
+//! sensors in nearest-neighbour order, end), with the paper's robot (v = 4 m/s, Rmin = 4 m),
+//! rates (250 kB/s, 7 zones) and data (0.5 MB per node). For each case it prints the number of
+//! combinations, the exact `t_full`, the colony's gap over 5 seeds (paper parameters), and the
+//! exact `t_full` when the alternatives also come from the visibility graph.
+
+use std::f64::consts::TAU;
+
+use datamule_aco_dynamic::{
+    AlternativeParams, AlternativeSource, DynamicParams, EndStop, SensorStop, Solver, StartStop,
+    SubPathProblem, plan_sub_path,
+};
+use datamule_geometry::{DirectedCircle, Rotation, SafetyHull, Segment, safety_hulls};
+use datamule_timing::NodeMotion;
+use datamule_transmission::{PAPER_NODE_DATA, RateModel};
+use glam::DVec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const SPEED: f64 = 4.0;
+const R_MIN: f64 = 4.0;
+const FIELD: f64 = 200.0;
+const COLONY_SEEDS: u64 = 5;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let cases: usize = args.get(1).map_or(Ok(20), |text| text.parse())?;
+    let seed: u64 = args.get(2).map_or(Ok(1), |text| text.parse())?;
+    println!(
+        "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | cases where Both beats Tree (exact) |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for (field, stops, obstacles) in [("sparse", 3..=7, 6..=14), ("dense", 5..=8, 20..=30)] {
+        for source in [AlternativeSource::Tree, AlternativeSource::Both] {
+            // The same cases for both sources.
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let alternatives = AlternativeParams::paper()
+                .max_alternatives(6)
+                .source(source);
+            let mut combinations = Vec::new();
+            let mut gaps = Vec::new();
+            let mut searched_gaps = Vec::new();
+            let mut improved = 0;
+            let mut solved = 0;
+            for _case in 0..cases {
+                let n_stops = rng.random_range(stops.clone());
+                let n_obstacles = rng.random_range(obstacles.clone());
+                let Some((problem, hulls)) = random_case(&mut rng, n_stops, n_obstacles) else {
+                    continue;
+                };
+                let exact_params = DynamicParams::new()
+                    .alternatives(alternatives)
+                    .solver(Solver::Exact);
+                let Ok(exact) = plan_sub_path(&problem, &hulls, &exact_params) else {
+                    continue;
+                };
+                solved += 1;
+                combinations.push(
+                    exact
+                        .alternatives_per_leg
+                        .iter()
+                        .map(|&n| n as f64)
+                        .product::<f64>(),
+                );
+                for colony_seed in 0..COLONY_SEEDS {
+                    let params = DynamicParams::paper()
+                        .alternatives(alternatives)
+                        .seed(colony_seed);
+                    let colony = plan_sub_path(&problem, &hulls, &params)?;
+                    let gap = (colony.t_full - exact.t_full) / exact.t_full;
+                    assert!(gap >= -1e-12, "the colony beat the exact solver");
+                    gaps.push(gap);
+                    let searched = plan_sub_path(&problem, &hulls, &params.local_search(true))?;
+                    searched_gaps.push((searched.t_full - exact.t_full) / exact.t_full);
+                }
+                if source == AlternativeSource::Both {
+                    let tree =
+                        exact_params.alternatives(alternatives.source(AlternativeSource::Tree));
+                    if let Ok(tree) = plan_sub_path(&problem, &hulls, &tree)
+                        && exact.t_full < tree.t_full - 1e-9
+                    {
+                        improved += 1;
+                    }
+                }
+            }
+            combinations.sort_by(f64::total_cmp);
+            let median = combinations
+                .get(combinations.len() / 2)
+                .copied()
+                .unwrap_or(0.0);
+            let max = combinations.last().copied().unwrap_or(0.0);
+            let (mean, worst, optimal) = summary(&gaps);
+            let (searched_mean, searched_worst, searched_optimal) = summary(&searched_gaps);
+            let improved = if source == AlternativeSource::Both {
+                format!("{improved}/{solved}")
+            } else {
+                "-".to_owned()
+            };
+            println!(
+                "| {field} | {source:?} | {solved}/{cases} | {median:.0} | {max:.0} | {:.3} % | {:.3} % | {optimal}/{} | {:.3} % | {:.3} % | {searched_optimal}/{} | {improved} |",
+                100.0 * mean,
+                100.0 * worst,
+                gaps.len(),
+                100.0 * searched_mean,
+                100.0 * searched_worst,
+                searched_gaps.len(),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Mean gap, worst gap and the number of optimal runs.
+fn summary(gaps: &[f64]) -> (f64, f64, usize) {
+    let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
+    let worst = gaps.iter().copied().fold(0.0, f64::max);
+    (
+        mean,
+        worst,
+        gaps.iter().filter(|gap| **gap <= 1e-12).count(),
+    )
+}
+
+/// A random field and one visiting sequence, or `None` when the circles do not fit.
+fn random_case(
+    rng: &mut ChaCha8Rng,
+    stops: usize,
+    obstacles: usize,
+) -> Option<(SubPathProblem, Vec<SafetyHull>)> {
+    let polygons: Vec<Vec<DVec2>> = (0..obstacles)
+        .map(|_| {
+            let center = DVec2::new(
+                rng.random_range(10.0..FIELD - 10.0),
+                rng.random_range(10.0..FIELD - 10.0),
+            );
+            let size = rng.random_range(2.0..9.0);
+            (0..rng.random_range(1..=5))
+                .map(|_| center + size * DVec2::from_angle(rng.random_range(0.0..TAU)))
+                .collect()
+        })
+        .collect();
+    let hulls = safety_hulls(&polygons, 2.0, R_MIN).ok()?;
+    let mut circles: Vec<DirectedCircle> = Vec::new();
+    let mut attempts = 0;
+    while circles.len() < stops + 2 {
+        attempts += 1;
+        if attempts > 10_000 {
+            return None;
+        }
+        let radius = f64::from(rng.random_range(4u8..=8));
+        let center = DVec2::new(
+            rng.random_range(radius..FIELD - radius),
+            rng.random_range(radius..FIELD - radius),
+        );
+        let rotation = if rng.random::<bool>() {
+            Rotation::CounterClockwise
+        } else {
+            Rotation::Clockwise
+        };
+        let circle = DirectedCircle::new(center, radius, rotation).ok()?;
+        let apart = circles
+            .iter()
+            .all(|other| (other.center - center).length() > other.radius + radius + 2.0);
+        let loop_arc = Segment::Arc(circle.arc(0.0, TAU));
+        if apart && hulls.iter().all(|hull| !hull.enters(&loop_arc)) {
+            circles.push(circle);
+        }
+    }
+    // Nearest-neighbour order from the start, the end last.
+    let end = circles.pop()?;
+    let mut ordered = vec![circles.remove(0)];
+    while !circles.is_empty() {
+        let last = ordered[ordered.len() - 1].center;
+        let (index, _) = circles.iter().enumerate().min_by(|a, b| {
+            (a.1.center - last)
+                .length()
+                .total_cmp(&(b.1.center - last).length())
+        })?;
+        ordered.push(circles.remove(index));
+    }
+    let motion = |circle: DirectedCircle, rng: &mut ChaCha8Rng| {
+        NodeMotion::new(circle, rng.random_range(0.0..TAU), SPEED).ok()
+    };
+    let sensors = ordered[1..]
+        .iter()
+        .enumerate()
+        .map(|(index, circle)| {
+            Some(SensorStop {
+                id: format!("n{}", index + 1),
+                motion: motion(*circle, rng)?,
+                data_bytes: PAPER_NODE_DATA,
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    let problem = SubPathProblem::new(
+        SPEED,
+        RateModel::paper(R_MIN).ok()?,
+        StartStop {
+            id: "start".into(),
+            circle: ordered[0],
+            start_angle: rng.random_range(0.0..TAU),
+        },
+        sensors,
+        EndStop {
+            id: "end".into(),
+            motion: motion(end, rng)?,
+        },
+    );
+    Some((problem, hulls))
+}

@@ -27,6 +27,7 @@ pub(crate) struct Solution {
 ///    (Eq. 17) on the alternative it chose for each leg i→j; τ ← τ^(n) + Σ Δτ. There is no
 ///    evaporation beyond the normalisation, as in the paper.
 /// 4. The best walk of each cycle is kept; the result is the best of those (first found on ties).
+/// 5. Beyond the paper, with `local_search`: [`improve_locally`] on the result.
 pub(crate) fn solve_aco(
     rng: &mut impl RngCore,
     walker: &Walker<'_>,
@@ -104,12 +105,55 @@ pub(crate) fn solve_aco(
             best = Some(candidate);
         }
     }
-    best.ok_or_else(|| {
+    let best = best.ok_or_else(|| {
         first_infeasible.unwrap_or(DynamicError::InvalidParameter {
             what: "n_cycles",
             value: 0.0,
         })
-    })
+    })?;
+    if params.local_search {
+        improve_locally(walker, best)
+    } else {
+        Ok(best)
+    }
+}
+
+/// The largest number of improvement passes of [`improve_locally`].
+pub const MAX_LOCAL_SEARCH_PASSES: usize = 100;
+
+/// Beyond the paper: coordinate descent on a solution. Each pass tries every other alternative
+/// of every leg with the others fixed and keeps any strict improvement of `t_full`; it stops
+/// after a pass without improvement (a local optimum for single-leg changes) or after
+/// [`MAX_LOCAL_SEARCH_PASSES`] passes.
+pub(crate) fn improve_locally(
+    walker: &Walker<'_>,
+    mut solution: Solution,
+) -> Result<Solution, DynamicError> {
+    let legs = walker.legs();
+    for _pass in 0..MAX_LOCAL_SEARCH_PASSES {
+        let mut improved = false;
+        for leg in 0..legs.len() {
+            for alternative in 0..legs[leg].len() {
+                if alternative == solution.choice[leg] {
+                    continue;
+                }
+                let mut choice = solution.choice.clone();
+                choice[leg] = alternative;
+                match walker.walk(&choice) {
+                    Ok(walk) if walk.t_full < solution.walk.t_full => {
+                        solution = Solution { choice, walk };
+                        improved = true;
+                    }
+                    Ok(_) | Err(WalkError::Infeasible(_)) => {}
+                    Err(WalkError::Fatal(error)) => return Err(error),
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(solution)
 }
 
 /// Eq. (15): τ^(n) = τ / max τ, per leg.

@@ -94,9 +94,8 @@ pub fn leg_alternatives(
 ) -> Result<Vec<Alternative>, DynamicError> {
     params.validate()?;
     check_hulls(hulls)?;
-    let name = |circle: &DirectedCircle| {
-        format!("circle at ({}, {})", circle.center.x, circle.center.y)
-    };
+    let name =
+        |circle: &DirectedCircle| format!("circle at ({}, {})", circle.center.x, circle.center.y);
     alternatives_between(from, to, hulls, params).map_err(|reason| DynamicError::NoAlternative {
         from: name(from),
         to: name(to),
@@ -121,7 +120,10 @@ pub(crate) fn alternatives_between(
 ) -> Result<Vec<Alternative>, NoAlternativeReason> {
     let field = Field::new(*from, *to, hulls);
     let mut routes: Vec<Vec<Pass>> = Vec::new();
-    if matches!(params.source, AlternativeSource::Tree | AlternativeSource::Both) {
+    if matches!(
+        params.source,
+        AlternativeSource::Tree | AlternativeSource::Both
+    ) {
         routes.extend(tree_routes(&field, params));
     }
     if matches!(
@@ -339,9 +341,8 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
             if !wrap.iter().all(|piece| field.is_free(piece)) {
                 continue;
             }
-            let cost = partial.cost
-                + wrap.iter().map(Segment::length).sum::<f64>()
-                + link.line.length();
+            let cost =
+                partial.cost + wrap.iter().map(Segment::length).sum::<f64>() + link.line.length();
             let mut passes = partial.passes.clone();
             if let Waypoint::Hull(next_hull, next_rotation) = target {
                 passes.push(Pass {

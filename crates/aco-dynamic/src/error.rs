@@ -27,7 +27,9 @@ pub enum DynamicError {
     },
     /// A data collection circle is tighter than the robot can turn: its radius must be at least
     /// `Rmin` (Assumption 1).
-    #[error("circle of node {node} has radius {radius} m, below the minimum turning radius {r_min} m")]
+    #[error(
+        "circle of node {node} has radius {radius} m, below the minimum turning radius {r_min} m"
+    )]
     CircleTooTight {
         /// The node id.
         node: String,
@@ -38,7 +40,9 @@ pub enum DynamicError {
     },
     /// A safety hull's corners are tighter than the robot can turn: build hulls with
     /// `corner_radius >= Rmin` (Definition 2).
-    #[error("safety hull {hull} has corner radius {corner_radius} m, below the minimum turning radius {r_min} m")]
+    #[error(
+        "safety hull {hull} has corner radius {corner_radius} m, below the minimum turning radius {r_min} m"
+    )]
     HullTooSharp {
         /// Index of the hull.
         hull: usize,

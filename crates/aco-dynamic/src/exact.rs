@@ -1,8 +1,8 @@
 //! The exact choice: depth-first branch and bound over the legs.
 
+use crate::DynamicError;
 use crate::aco::Solution;
 use crate::walk::{WalkError, Walker};
-use crate::DynamicError;
 
 /// Finds the choice of alternatives with the smallest `t_full`.
 ///
@@ -52,10 +52,12 @@ pub(crate) fn solve_exact(walker: &Walker<'_>) -> Result<Solution, DynamicError>
             })?;
             Ok(Solution { choice, walk })
         }
-        None => Err(search.first_infeasible.unwrap_or(DynamicError::InvalidParameter {
-            what: "legs",
-            value: 0.0,
-        })),
+        None => Err(search
+            .first_infeasible
+            .unwrap_or(DynamicError::InvalidParameter {
+                what: "legs",
+                value: 0.0,
+            })),
     }
 }
 

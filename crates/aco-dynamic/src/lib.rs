@@ -64,7 +64,7 @@ mod problem;
 mod route;
 mod walk;
 
-pub use aco::MIN_HEURISTIC_LENGTH;
+pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
 pub use alternatives::{Alternative, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
 pub use params::{AlternativeParams, AlternativeSource, DynamicParams, Solver};

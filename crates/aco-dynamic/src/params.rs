@@ -156,6 +156,10 @@ pub struct DynamicParams {
     /// Times below this many seconds count as this in the deposits of Eq. (17) (default 1 s),
     /// so a zero dwell on the start circle cannot deposit an infinite amount. Finite, `> 0`.
     pub deposit_time_floor: f64,
+    /// Beyond the paper: after the colony, improve its best choice by coordinate descent
+    /// (every other alternative of every leg, the others fixed, until no single change helps).
+    /// Paper: `false`; [`DynamicParams::new`]: `true`.
+    pub local_search: bool,
     /// Seed of the `ChaCha8Rng` created by [`crate::plan_sub_path`].
     pub seed: u64,
 }
@@ -175,14 +179,16 @@ impl DynamicParams {
             beta: 2.0,
             initial_pheromone: 1.0,
             deposit_time_floor: 1.0,
+            local_search: false,
             seed: 0,
         }
     }
 
     /// The planner's default: [`DynamicParams::paper`] with [`Solver::Auto`], so small
-    /// instances (at most 4096 combinations) are solved exactly.
+    /// instances (at most 4096 combinations) are solved exactly, and with the colony's result
+    /// improved by local search.
     pub fn new() -> Self {
-        Self::paper().solver(Solver::Auto)
+        Self::paper().solver(Solver::Auto).local_search(true)
     }
 
     /// Sets [`Self::alternatives`].
@@ -245,6 +251,12 @@ impl DynamicParams {
         self
     }
 
+    /// Sets [`Self::local_search`].
+    pub fn local_search(mut self, on: bool) -> Self {
+        self.local_search = on;
+        self
+    }
+
     /// Sets [`Self::seed`].
     pub fn seed(mut self, seed: u64) -> Self {
         self.seed = seed;
@@ -258,7 +270,8 @@ impl DynamicParams {
 
     pub(crate) fn validate(&self) -> Result<(), DynamicError> {
         self.alternatives.validate()?;
-        let bad = |what: &'static str, value: f64| Err(DynamicError::InvalidParameter { what, value });
+        let bad =
+            |what: &'static str, value: f64| Err(DynamicError::InvalidParameter { what, value });
         if self.n_cycles == 0 {
             return bad("n_cycles", 0.0);
         }

@@ -13,9 +13,7 @@ use crate::alternatives::{alternatives_between, check_hulls};
 use crate::exact::solve_exact;
 use crate::route::MIN_SEGMENT_LENGTH;
 use crate::walk::{Stay, WalkError, Walker};
-use crate::{
-    Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem,
-};
+use crate::{Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem};
 
 /// Relative tolerance when comparing a circle radius with `Rmin` and a node speed with `v`.
 pub const RELATIVE_TOLERANCE: f64 = 1e-9;
@@ -275,13 +273,14 @@ fn prepare(
     let circles = problem.circles();
     let mut legs = Vec::with_capacity(circles.len() - 1);
     for (leg, pair) in circles.windows(2).enumerate() {
-        let alternatives = alternatives_between(&pair[0], &pair[1], hulls, params).map_err(
-            |reason| DynamicError::NoAlternative {
-                from: ids[leg].to_owned(),
-                to: ids[leg + 1].to_owned(),
-                reason,
-            },
-        )?;
+        let alternatives =
+            alternatives_between(&pair[0], &pair[1], hulls, params).map_err(|reason| {
+                DynamicError::NoAlternative {
+                    from: ids[leg].to_owned(),
+                    to: ids[leg + 1].to_owned(),
+                    reason,
+                }
+            })?;
         legs.push(alternatives);
     }
     Ok(legs)
@@ -342,7 +341,7 @@ fn validate(problem: &SubPathProblem, hulls: &[SafetyHull]) -> Result<(), Dynami
     }
     check_hulls(hulls)?;
     for (index, hull) in hulls.iter().enumerate() {
-        if !(hull.corner_radius >= r_min * (1.0 - RELATIVE_TOLERANCE)) {
+        if hull.corner_radius.is_nan() || hull.corner_radius < r_min * (1.0 - RELATIVE_TOLERANCE) {
             return Err(DynamicError::HullTooSharp {
                 hull: index,
                 corner_radius: hull.corner_radius,
@@ -390,7 +389,11 @@ fn assemble(
     let stays = &solution.walk.stays;
     for (circle, stay) in stays.iter().enumerate() {
         let arc: Arc = stay.visit.arc();
-        push(Segment::Arc(arc), PathPart::OnCircle { circle }, &mut segments);
+        push(
+            Segment::Arc(arc),
+            PathPart::OnCircle { circle },
+            &mut segments,
+        );
         if let Some(&choice) = solution.choice.get(circle) {
             for piece in &legs[circle][choice].segments {
                 push(*piece, PathPart::Leg { leg: circle }, &mut segments);
@@ -415,7 +418,9 @@ fn assemble(
         length: segments.iter().map(|timed| timed.segment.length()).sum(),
         segments,
         start_visit: report(0, &stays[0]),
-        visits: (1..last).map(|index| report(index, &stays[index])).collect(),
+        visits: (1..last)
+            .map(|index| report(index, &stays[index]))
+            .collect(),
         end_visit: report(last, &stays[last]),
         t_full: solution.walk.t_full,
         alternatives_per_leg: legs.iter().map(Vec::len).collect(),

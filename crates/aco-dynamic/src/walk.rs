@@ -49,12 +49,13 @@ impl<'a> Walker<'a> {
         problem: &'a SubPathProblem,
         legs: &'a [Vec<Alternative>],
     ) -> Result<Self, DynamicError> {
-        let start_motion = NodeMotion::new(problem.start.circle, 0.0, problem.speed).map_err(
-            |source| DynamicError::Timing {
-                node: problem.start.id.clone(),
-                source,
-            },
-        )?;
+        let start_motion =
+            NodeMotion::new(problem.start.circle, 0.0, problem.speed).map_err(|source| {
+                DynamicError::Timing {
+                    node: problem.start.id.clone(),
+                    source,
+                }
+            })?;
         Ok(Self {
             problem,
             legs,
@@ -83,8 +84,7 @@ impl<'a> Walker<'a> {
         stays.push(start);
         for (stop_index, &alternative_index) in choice.iter().enumerate().skip(1) {
             let alternative = &self.legs[stop_index][alternative_index];
-            let stay =
-                self.sensor_stay(stop_index - 1, angle, time, alternative.depart_angle)?;
+            let stay = self.sensor_stay(stop_index - 1, angle, time, alternative.depart_angle)?;
             time = stay.visit.departure_time + alternative.length / self.problem.speed;
             angle = alternative.arrive_angle;
             stays.push(stay);
@@ -133,8 +133,7 @@ impl<'a> Walker<'a> {
             .motion
             .phase_distance(arrival_angle, arrival_time)
             .map_err(timing)?;
-        let (zone, rate, download_time) =
-            self.transfer(&sensor.id, sensor.data_bytes, distance)?;
+        let (zone, rate, download_time) = self.transfer(&sensor.id, sensor.data_bytes, distance)?;
         let visit = sensor
             .motion
             .visit(arrival_angle, arrival_time, download_time, depart_angle)
@@ -205,7 +204,12 @@ impl<'a> Walker<'a> {
         let base_rate = self.problem.rates.base_rate();
         let travel: f64 = self.legs[circle..]
             .iter()
-            .map(|leg| leg.iter().map(|alt| alt.length).fold(f64::INFINITY, f64::min) / speed)
+            .map(|leg| {
+                leg.iter()
+                    .map(|alt| alt.length)
+                    .fold(f64::INFINITY, f64::min)
+                    / speed
+            })
             .sum();
         let downloads: f64 = self.problem.stops[circle.min(self.problem.stops.len())..]
             .iter()

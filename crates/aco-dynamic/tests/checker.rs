@@ -12,13 +12,28 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
     let r_min = problem.rates.r_min();
     let path = sub_path.path();
     // Definition 1, condition 1 and Definition 3: smooth, headings continuous.
-    assert!(path.max_position_gap() < TOLERANCE, "position gap {}", path.max_position_gap());
-    assert!(path.max_heading_gap() < TOLERANCE, "heading gap {}", path.max_heading_gap());
-    assert!(path.max_curvature() <= 1.0 / r_min * (1.0 + 1e-9), "curvature {}", path.max_curvature());
+    assert!(
+        path.max_position_gap() < TOLERANCE,
+        "position gap {}",
+        path.max_position_gap()
+    );
+    assert!(
+        path.max_heading_gap() < TOLERANCE,
+        "heading gap {}",
+        path.max_heading_gap()
+    );
+    assert!(
+        path.max_curvature() <= 1.0 / r_min * (1.0 + 1e-9),
+        "curvature {}",
+        path.max_curvature()
+    );
     // Definition 1, condition 2: collision-free.
     for (index, timed) in sub_path.segments.iter().enumerate() {
         for (hull_index, hull) in hulls.iter().enumerate() {
-            assert!(!hull.enters(&timed.segment), "segment {index} enters hull {hull_index}");
+            assert!(
+                !hull.enters(&timed.segment),
+                "segment {index} enters hull {hull_index}"
+            );
         }
         assert!(timed.segment.length() > 0.0, "zero-length segment {index}");
     }
@@ -34,10 +49,18 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
     for timed in &sub_path.segments {
         let expected = timed.segment.length() / speed;
         let got = timed.end_time - timed.start_time;
-        assert!((got - expected).abs() <= 1e-9 * (1.0 + expected), "{got} vs {expected}");
+        assert!(
+            (got - expected).abs() <= 1e-9 * (1.0 + expected),
+            "{got} vs {expected}"
+        );
     }
     let last = sub_path.segments.last().expect("segments");
-    assert!((last.end_time - sub_path.t_full).abs() < TOLERANCE, "{} vs {}", last.end_time, sub_path.t_full);
+    assert!(
+        (last.end_time - sub_path.t_full).abs() < TOLERANCE,
+        "{} vs {}",
+        last.end_time,
+        sub_path.t_full
+    );
     assert!((sub_path.length / speed - sub_path.t_full).abs() < TOLERANCE);
     // Each stay: arrival point and time, distance to the moving node, transfer, departure.
     let circles = problem.circles();
@@ -51,8 +74,14 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
         let leave_point = circle.point_at(report.departure_angle);
         // The robot is at the arrival point at the arrival time, and at the leave point at the
         // leave time.
-        assert!((position_at(sub_path, report.arrival_time) - arrival_point).length() < 1e-5, "arrival at {index}");
-        assert!((position_at(sub_path, report.leave_time) - leave_point).length() < 1e-5, "leave at {index}");
+        assert!(
+            (position_at(sub_path, report.arrival_time) - arrival_point).length() < 1e-5,
+            "arrival at {index}"
+        );
+        assert!(
+            (position_at(sub_path, report.leave_time) - leave_point).length() < 1e-5,
+            "leave at {index}"
+        );
         assert!(report.leave_time >= report.arrival_time);
         if index == 0 {
             assert_eq!(report.arrival_time, 0.0);
@@ -62,17 +91,28 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
         let (motion, bytes) = if index + 1 == circles.len() {
             (&problem.end.motion, problem.total_data())
         } else {
-            (&problem.stops[index - 1].motion, problem.stops[index - 1].data_bytes)
+            (
+                &problem.stops[index - 1].motion,
+                problem.stops[index - 1].data_bytes,
+            )
         };
-        let node = motion.position_at(report.arrival_time).expect("finite time");
+        let node = motion
+            .position_at(report.arrival_time)
+            .expect("finite time");
         let distance = (node - arrival_point).length();
-        assert!((distance - report.distance).abs() < 1e-6, "distance {distance} vs {}", report.distance);
+        assert!(
+            (distance - report.distance).abs() < 1e-6,
+            "distance {distance} vs {}",
+            report.distance
+        );
         let zone = problem.rates.zone(report.distance).expect("valid distance");
         assert_eq!(zone.map(|zone| zone.index), report.zone);
         if bytes > 0.0 {
             let rate = zone.expect("in range").rate;
             assert_eq!(report.rate, rate);
-            assert!((report.download_time - bytes / rate).abs() <= 1e-9 * (1.0 + report.download_time));
+            assert!(
+                (report.download_time - bytes / rate).abs() <= 1e-9 * (1.0 + report.download_time)
+            );
         }
         // The transfer completes before the robot leaves (up to the loop tolerance).
         assert!(
@@ -87,9 +127,16 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
     assert!((end.leave_time - sub_path.t_full).abs() < TOLERANCE);
     assert!((end.arrival_time + end.download_time - sub_path.t_full).abs() < TOLERANCE);
     // t_full is the sum of its parts (Example 1's formula): stays and legs at speed v.
-    let stays: f64 = reports.iter().map(|report| report.leave_time - report.arrival_time).sum();
+    let stays: f64 = reports
+        .iter()
+        .map(|report| report.leave_time - report.arrival_time)
+        .sum();
     let legs: f64 = sub_path.legs.iter().map(|leg| leg.length / speed).sum();
-    assert!((stays + legs - sub_path.t_full).abs() < TOLERANCE, "{stays} + {legs} vs {}", sub_path.t_full);
+    assert!(
+        (stays + legs - sub_path.t_full).abs() < TOLERANCE,
+        "{stays} + {legs} vs {}",
+        sub_path.t_full
+    );
     // Every leg's segments are labelled and on-circle segments sit on their circle.
     for timed in &sub_path.segments {
         if let (PathPart::OnCircle { circle }, Segment::Arc(arc)) = (timed.part, timed.segment) {
@@ -112,5 +159,11 @@ pub fn position_at(sub_path: &SubPath, t: f64) -> glam::DVec2 {
             return timed.segment.pose_at(s).position;
         }
     }
-    sub_path.segments.last().expect("segments").segment.end_pose().position
+    sub_path
+        .segments
+        .last()
+        .expect("segments")
+        .segment
+        .end_pose()
+        .position
 }

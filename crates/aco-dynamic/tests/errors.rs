@@ -13,7 +13,11 @@ use crate::generators::{R_MIN, circle, problem};
 fn simple() -> datamule_aco_dynamic::SubPathProblem {
     problem(
         (circle(0.0, 0.0, 4.0, Rotation::CounterClockwise), 0.0),
-        &[(circle(40.0, 0.0, 5.0, Rotation::Clockwise), 0.0, PAPER_NODE_DATA)],
+        &[(
+            circle(40.0, 0.0, 5.0, Rotation::Clockwise),
+            0.0,
+            PAPER_NODE_DATA,
+        )],
         (circle(80.0, 0.0, 4.0, Rotation::CounterClockwise), 0.0),
     )
 }
@@ -69,13 +73,19 @@ fn bad_data_and_angles_are_rejected() {
     problem.stops[0].data_bytes = -1.0;
     assert!(matches!(
         plan_sub_path(&problem, &[], &DynamicParams::new()),
-        Err(DynamicError::InvalidInput { what: "data bytes", .. })
+        Err(DynamicError::InvalidInput {
+            what: "data bytes",
+            ..
+        })
     ));
     let mut problem = simple();
     problem.start.start_angle = f64::NAN;
     assert!(matches!(
         plan_sub_path(&problem, &[], &DynamicParams::new()),
-        Err(DynamicError::InvalidInput { what: "start angle", .. })
+        Err(DynamicError::InvalidInput {
+            what: "start angle",
+            ..
+        })
     ));
 }
 
@@ -109,7 +119,11 @@ fn bad_choice_is_rejected() {
     ));
     assert_eq!(
         time_sub_path(&problem, &[], &params, &[0, 1]),
-        Err(DynamicError::InvalidChoice { leg: 1, index: 1, count: 1 })
+        Err(DynamicError::InvalidChoice {
+            leg: 1,
+            index: 1,
+            count: 1
+        })
     );
 }
 
@@ -117,7 +131,10 @@ fn bad_choice_is_rejected() {
 fn out_of_range_everywhere_is_a_typed_error() {
     // One zone only (d <= Rmin): a node reached farther away can never be read.
     let mut problem = simple();
-    problem.rates = RateModel::paper(R_MIN).expect("valid").with_zones(1).expect("valid");
+    problem.rates = RateModel::paper(R_MIN)
+        .expect("valid")
+        .with_zones(1)
+        .expect("valid");
     // Node 1's circle has radius 5, so chords reach 10 m; the end node's too for the upload.
     match plan_sub_path(&problem, &[], &DynamicParams::new()) {
         Ok(sub_path) => {
@@ -136,12 +153,18 @@ fn out_of_range_everywhere_is_a_typed_error() {
 fn messages_are_lowercase_without_trailing_period() {
     let errors = [
         DynamicError::InvalidSpeed { speed: -1.0 },
-        DynamicError::CircleBlocked { node: "n1".into(), hull: 2 },
+        DynamicError::CircleBlocked {
+            node: "n1".into(),
+            hull: 2,
+        },
         DynamicError::EmptyHull { hull: 0 },
     ];
     for error in errors {
         let message = error.to_string();
-        assert!(message.chars().next().is_some_and(char::is_lowercase), "{message}");
+        assert!(
+            message.chars().next().is_some_and(char::is_lowercase),
+            "{message}"
+        );
         assert!(!message.ends_with('.'));
     }
 }

@@ -24,11 +24,7 @@ fn field() -> (datamule_aco_dynamic::SubPathProblem, Vec<SafetyHull>) {
         DVec2::new(25.0, 2.0),
     ];
     let hulls = vec![safety_hull(&square, 3.0, R_MIN).expect("valid obstacle")];
-    let problem = problem(
-        (start, 1.0),
-        &[(n1, 2.5, PAPER_NODE_DATA)],
-        (end, 0.3),
-    );
+    let problem = problem((start, 1.0), &[(n1, 2.5, PAPER_NODE_DATA)], (end, 0.3));
     (problem, hulls)
 }
 
@@ -46,9 +42,13 @@ fn the_obstacle_blocks_the_only_direction_correct_tangent() {
 fn blocked_leg_has_exactly_two_alternatives_one_per_side() {
     let (problem, hulls) = field();
     let circles = problem.circles();
-    let alternatives =
-        leg_alternatives(&circles[0], &circles[1], &hulls, &AlternativeParams::paper())
-            .expect("viable leg");
+    let alternatives = leg_alternatives(
+        &circles[0],
+        &circles[1],
+        &hulls,
+        &AlternativeParams::paper(),
+    )
+    .expect("viable leg");
     assert_eq!(alternatives.len(), 2);
     let mut sides: Vec<Rotation> = alternatives
         .iter()
@@ -76,8 +76,13 @@ fn blocked_leg_has_exactly_two_alternatives_one_per_side() {
         let direct = tangent_directed(&circles[0], &circles[1]).expect("tangent");
         assert!(alt.length > direct.line.length());
     }
-    let onward = leg_alternatives(&circles[1], &circles[2], &hulls, &AlternativeParams::paper())
-        .expect("viable leg");
+    let onward = leg_alternatives(
+        &circles[1],
+        &circles[2],
+        &hulls,
+        &AlternativeParams::paper(),
+    )
+    .expect("viable leg");
     assert_eq!(onward.len(), 1);
     assert!(onward[0].passes.is_empty());
 }
@@ -92,7 +97,11 @@ fn chosen_path_has_the_smaller_t_full_which_is_the_sum_of_its_parts() {
     for timed in [&first, &second] {
         check_sub_path(&problem, &hulls, timed);
         let formula = t_full_by_the_papers_formula(&problem, timed);
-        assert!((formula - timed.t_full).abs() < 1e-9, "{formula} vs {}", timed.t_full);
+        assert!(
+            (formula - timed.t_full).abs() < 1e-9,
+            "{formula} vs {}",
+            timed.t_full
+        );
     }
     let best = first.t_full.min(second.t_full);
     for solver in [Solver::Exact, Solver::Aco, Solver::Auto] {
@@ -114,17 +123,30 @@ fn t_full_by_the_papers_formula(
     let circles = problem.circles();
     let (to_n1, to_end) = (&sub_path.legs[0], &sub_path.legs[1]);
     let start = &circles[0];
-    let t_start = start.sweep_to(problem.start.start_angle, to_n1.depart_angle) * start.radius / SPEED;
+    let t_start =
+        start.sweep_to(problem.start.start_angle, to_n1.depart_angle) * start.radius / SPEED;
     let arrival = t_start + to_n1.length / SPEED;
     let node = &problem.stops[0].motion;
-    let distance = node.phase_distance(to_n1.arrive_angle, arrival).expect("finite");
-    let download = problem.rates.contact_time(PAPER_NODE_DATA, distance).expect("in range");
-    let visit = node.visit(to_n1.arrive_angle, arrival, download, to_end.depart_angle).expect("visit");
+    let distance = node
+        .phase_distance(to_n1.arrive_angle, arrival)
+        .expect("finite");
+    let download = problem
+        .rates
+        .contact_time(PAPER_NODE_DATA, distance)
+        .expect("in range");
+    let visit = node
+        .visit(to_n1.arrive_angle, arrival, download, to_end.depart_angle)
+        .expect("visit");
     let t_1 = visit.dwell;
     let end_arrival = arrival + t_1 + to_end.length / SPEED;
     let end = &problem.end.motion;
-    let end_distance = end.phase_distance(to_end.arrive_angle, end_arrival).expect("finite");
-    let t_end = problem.rates.contact_time(PAPER_NODE_DATA, end_distance).expect("in range");
+    let end_distance = end
+        .phase_distance(to_end.arrive_angle, end_arrival)
+        .expect("finite");
+    let t_end = problem
+        .rates
+        .contact_time(PAPER_NODE_DATA, end_distance)
+        .expect("in range");
     // Summed in the order of the paper's formula; the planner sums in driving order too.
     ((t_start + to_n1.length / SPEED) + t_1 + to_end.length / SPEED) + t_end
 }

@@ -1,8 +1,8 @@
 //! Blocked chains, touching tangents, enclosed circles, and the visibility graph.
 
 use datamule_aco_dynamic::{
-    AlternativeParams, AlternativeSource, DynamicError, DynamicParams, NoAlternativeReason,
-    Solver, leg_alternatives, plan_sub_path,
+    AlternativeParams, AlternativeSource, DynamicError, DynamicParams, NoAlternativeReason, Solver,
+    leg_alternatives, plan_sub_path,
 };
 use datamule_geometry::{Rotation, SafetyHull, Segment, safety_hull};
 use datamule_transmission::PAPER_NODE_DATA;
@@ -18,7 +18,9 @@ fn disc(x: f64, y: f64) -> SafetyHull {
 }
 
 fn all_free(hulls: &[SafetyHull], segments: &[Segment]) -> bool {
-    segments.iter().all(|piece| hulls.iter().all(|hull| !hull.enters(piece)))
+    segments
+        .iter()
+        .all(|piece| hulls.iter().all(|hull| !hull.enters(piece)))
 }
 
 #[test]
@@ -27,13 +29,23 @@ fn detour_blocked_by_a_second_obstacle_is_detoured_again() {
     let to = circle(100.0, 0.0, 4.0, Rotation::CounterClockwise);
     // The direct tangent runs along y = -4; a wide obstacle sits on it.
     let wide = safety_hull(
-        &[DVec2::new(45.0, -10.0), DVec2::new(55.0, -10.0), DVec2::new(55.0, 2.0), DVec2::new(45.0, 2.0)],
+        &[
+            DVec2::new(45.0, -10.0),
+            DVec2::new(55.0, -10.0),
+            DVec2::new(55.0, 2.0),
+            DVec2::new(45.0, 2.0),
+        ],
         4.0,
         R_MIN,
     )
     .expect("valid obstacle");
-    let first = leg_alternatives(&from, &to, std::slice::from_ref(&wide), &AlternativeParams::paper())
-        .expect("viable");
+    let first = leg_alternatives(
+        &from,
+        &to,
+        std::slice::from_ref(&wide),
+        &AlternativeParams::paper(),
+    )
+    .expect("viable");
     assert_eq!(first.len(), 2);
     // Put a second obstacle in the middle of the first tangent of every detour.
     let mut hulls = vec![wide];
@@ -56,12 +68,30 @@ fn detour_blocked_by_a_second_obstacle_is_detoured_again() {
         assert_eq!(seen.len(), alternative.passes.len());
         assert!(alternative.passes.iter().any(|pass| pass.hull == 0));
     }
-    assert!(alternatives.iter().any(|alt| alt.passes.len() >= 2), "a chain of two detours");
+    assert!(
+        alternatives.iter().any(|alt| alt.passes.len() >= 2),
+        "a chain of two detours"
+    );
     // Depth 1 cannot get past both: the first detours are blocked and not detoured again.
-    let shallow = leg_alternatives(&from, &to, &hulls, &AlternativeParams::paper().max_detour_depth(1));
+    let shallow = leg_alternatives(
+        &from,
+        &to,
+        &hulls,
+        &AlternativeParams::paper().max_detour_depth(1),
+    );
     match shallow {
-        Err(DynamicError::NoAlternative { reason: NoAlternativeReason::Blocked { max_detour_depth: 1 }, .. }) => {}
-        Ok(found) => assert!(found.iter().all(|alt| alt.passes.len() <= 1 && all_free(&hulls, &alt.segments))),
+        Err(DynamicError::NoAlternative {
+            reason:
+                NoAlternativeReason::Blocked {
+                    max_detour_depth: 1,
+                },
+            ..
+        }) => {}
+        Ok(found) => assert!(
+            found
+                .iter()
+                .all(|alt| alt.passes.len() <= 1 && all_free(&hulls, &alt.segments))
+        ),
         Err(other) => panic!("unexpected {other}"),
     }
 }
@@ -72,8 +102,8 @@ fn tangent_touching_a_hull_is_not_blocked() {
     let to = circle(100.0, 0.0, 4.0, Rotation::CounterClockwise);
     // The tangent runs along y = -4; a disc of radius Rmin centred at y = -8 touches it.
     let hulls = vec![disc(50.0, -8.0)];
-    let alternatives = leg_alternatives(&from, &to, &hulls, &AlternativeParams::paper())
-        .expect("viable");
+    let alternatives =
+        leg_alternatives(&from, &to, &hulls, &AlternativeParams::paper()).expect("viable");
     assert_eq!(alternatives.len(), 1);
     assert!(alternatives[0].passes.is_empty());
     assert!((alternatives[0].length - 100.0).abs() < 1e-9);
@@ -88,7 +118,10 @@ fn circle_running_into_a_hull_is_a_typed_error() {
     let hulls = vec![disc(40.0, 6.0)];
     assert_eq!(
         plan_sub_path(&problem, &hulls, &DynamicParams::new()),
-        Err(DynamicError::CircleBlocked { node: "n1".into(), hull: 0 })
+        Err(DynamicError::CircleBlocked {
+            node: "n1".into(),
+            hull: 0
+        })
     );
 }
 
@@ -125,7 +158,10 @@ fn visibility_graph_finds_a_leg_the_tree_cannot() {
     let tree = leg_alternatives(&from, &to, &hulls, &AlternativeParams::paper());
     assert!(matches!(
         tree,
-        Err(DynamicError::NoAlternative { reason: NoAlternativeReason::NoTangent(_), .. })
+        Err(DynamicError::NoAlternative {
+            reason: NoAlternativeReason::NoTangent(_),
+            ..
+        })
     ));
     let params = AlternativeParams::paper().source(AlternativeSource::Visibility);
     let found = leg_alternatives(&from, &to, &hulls, &params).expect("around the hull");
@@ -139,9 +175,23 @@ fn visibility_graph_finds_a_leg_the_tree_cannot() {
         let leave = alternative.segments[0].start_pose();
         let join = alternative.segments[alternative.segments.len() - 1].end_pose();
         assert!((leave.position - from.point_at(alternative.depart_angle)).length() < 1e-9);
-        assert!(datamule_geometry::angle_difference(leave.heading, from.heading_at(alternative.depart_angle)).abs() < 1e-9);
+        assert!(
+            datamule_geometry::angle_difference(
+                leave.heading,
+                from.heading_at(alternative.depart_angle)
+            )
+            .abs()
+                < 1e-9
+        );
         assert!((join.position - to.point_at(alternative.arrive_angle)).length() < 1e-9);
-        assert!(datamule_geometry::angle_difference(join.heading, to.heading_at(alternative.arrive_angle)).abs() < 1e-9);
+        assert!(
+            datamule_geometry::angle_difference(
+                join.heading,
+                to.heading_at(alternative.arrive_angle)
+            )
+            .abs()
+                < 1e-9
+        );
     }
 }
 
@@ -158,7 +208,11 @@ fn visibility_alternatives_are_shortest_first_and_include_the_trees_best() {
         &AlternativeParams::paper().source(AlternativeSource::Visibility),
     )
     .expect("graph");
-    assert!(graph.windows(2).all(|pair| pair[0].length <= pair[1].length));
+    assert!(
+        graph
+            .windows(2)
+            .all(|pair| pair[0].length <= pair[1].length)
+    );
     // The shortest route of the graph is at most as long as the tree's shortest.
     assert!(graph[0].length <= tree[0].length + 1e-9);
     let both = leg_alternatives(
@@ -185,8 +239,17 @@ fn sub_path_around_several_obstacles_is_viable_for_every_source_and_solver() {
         &[(n1, 1.0, PAPER_NODE_DATA), (n2, 4.0, 2.0 * PAPER_NODE_DATA)],
         (end, 2.0),
     );
-    let hulls = vec![disc(30.0, 0.0), disc(85.0, 25.0), disc(75.0, 45.0), disc(20.0, 35.0)];
-    for source in [AlternativeSource::Tree, AlternativeSource::Visibility, AlternativeSource::Both] {
+    let hulls = vec![
+        disc(30.0, 0.0),
+        disc(85.0, 25.0),
+        disc(75.0, 45.0),
+        disc(20.0, 35.0),
+    ];
+    for source in [
+        AlternativeSource::Tree,
+        AlternativeSource::Visibility,
+        AlternativeSource::Both,
+    ] {
         for solver in [Solver::Aco, Solver::Exact] {
             let params = DynamicParams::new()
                 .alternatives(AlternativeParams::paper().source(source))

@@ -61,15 +61,26 @@ fn all_choices(counts: &[usize]) -> Vec<Vec<usize>> {
 fn exact_solver_matches_brute_force() {
     for seed_angle in [0.0, 0.7, 1.9, 3.1, 4.4] {
         let (problem, hulls) = crowded(seed_angle);
-        let alternatives = AlternativeParams::paper().source(AlternativeSource::Both).max_alternatives(4);
-        let params = DynamicParams::new().alternatives(alternatives).solver(Solver::Exact);
+        let alternatives = AlternativeParams::paper()
+            .source(AlternativeSource::Both)
+            .max_alternatives(4);
+        let params = DynamicParams::new()
+            .alternatives(alternatives)
+            .solver(Solver::Exact);
         let exact = plan_sub_path(&problem, &hulls, &params).expect("viable");
         assert_eq!(exact.decided_by, Decision::Exact);
         check_sub_path(&problem, &hulls, &exact);
-        assert!(exact.alternatives_per_leg.iter().product::<usize>() > 8, "a real search");
+        assert!(
+            exact.alternatives_per_leg.iter().product::<usize>() > 8,
+            "a real search"
+        );
         let brute = all_choices(&exact.alternatives_per_leg)
             .into_iter()
-            .map(|choice| time_sub_path(&problem, &hulls, &alternatives, &choice).expect("timed").t_full)
+            .map(|choice| {
+                time_sub_path(&problem, &hulls, &alternatives, &choice)
+                    .expect("timed")
+                    .t_full
+            })
             .fold(f64::INFINITY, f64::min);
         assert_eq!(exact.t_full, brute, "angle {seed_angle}");
     }
@@ -83,20 +94,31 @@ fn colony_never_beats_exact_and_agrees_on_small_cases() {
         let exact = plan_sub_path(
             &problem,
             &hulls,
-            &DynamicParams::new().alternatives(alternatives).solver(Solver::Exact),
+            &DynamicParams::new()
+                .alternatives(alternatives)
+                .solver(Solver::Exact),
         )
         .expect("viable");
         for seed in 0..3 {
             let colony = plan_sub_path(
                 &problem,
                 &hulls,
-                &DynamicParams::paper().alternatives(alternatives).seed(seed).n_ants(4),
+                &DynamicParams::paper()
+                    .alternatives(alternatives)
+                    .seed(seed)
+                    .n_ants(4),
             )
             .expect("viable");
             assert_eq!(colony.decided_by, Decision::Colony);
             check_sub_path(&problem, &hulls, &colony);
-            assert!(colony.t_full >= exact.t_full, "the colony cannot beat the optimum");
-            assert_eq!(colony.t_full, exact.t_full, "angle {seed_angle} seed {seed}");
+            assert!(
+                colony.t_full >= exact.t_full,
+                "the colony cannot beat the optimum"
+            );
+            assert_eq!(
+                colony.t_full, exact.t_full,
+                "angle {seed_angle} seed {seed}"
+            );
         }
     }
 }
@@ -105,16 +127,45 @@ fn colony_never_beats_exact_and_agrees_on_small_cases() {
 fn auto_switches_on_the_product_of_alternative_counts() {
     let (problem, hulls) = crowded(0.7);
     let alternatives = AlternativeParams::paper().max_alternatives(3);
-    let exact = plan_sub_path(&problem, &hulls, &DynamicParams::new().alternatives(alternatives))
-        .expect("viable");
+    let exact = plan_sub_path(
+        &problem,
+        &hulls,
+        &DynamicParams::new().alternatives(alternatives),
+    )
+    .expect("viable");
     assert_eq!(exact.decided_by, Decision::Exact);
-    let product: u64 = exact.alternatives_per_leg.iter().map(|&n| n as u64).product();
-    let below = DynamicParams::new().alternatives(alternatives).exact_limit(product - 1);
-    assert_eq!(plan_sub_path(&problem, &hulls, &below).expect("viable").decided_by, Decision::Colony);
-    let never = DynamicParams::new().alternatives(alternatives).exact_limit(0);
-    assert_eq!(plan_sub_path(&problem, &hulls, &never).expect("viable").decided_by, Decision::Colony);
-    let at = DynamicParams::new().alternatives(alternatives).exact_limit(product);
-    assert_eq!(plan_sub_path(&problem, &hulls, &at).expect("viable").decided_by, Decision::Exact);
+    let product: u64 = exact
+        .alternatives_per_leg
+        .iter()
+        .map(|&n| n as u64)
+        .product();
+    let below = DynamicParams::new()
+        .alternatives(alternatives)
+        .exact_limit(product - 1);
+    assert_eq!(
+        plan_sub_path(&problem, &hulls, &below)
+            .expect("viable")
+            .decided_by,
+        Decision::Colony
+    );
+    let never = DynamicParams::new()
+        .alternatives(alternatives)
+        .exact_limit(0);
+    assert_eq!(
+        plan_sub_path(&problem, &hulls, &never)
+            .expect("viable")
+            .decided_by,
+        Decision::Colony
+    );
+    let at = DynamicParams::new()
+        .alternatives(alternatives)
+        .exact_limit(product);
+    assert_eq!(
+        plan_sub_path(&problem, &hulls, &at)
+            .expect("viable")
+            .decided_by,
+        Decision::Exact
+    );
 }
 
 #[test]
@@ -152,8 +203,12 @@ fn later_arrival_can_make_a_longer_detour_faster() {
     for step in 0..12 {
         let (problem, hulls) = crowded(0.5 * step as f64);
         let alternatives = AlternativeParams::paper().max_alternatives(3);
-        let best = plan_sub_path(&problem, &hulls, &DynamicParams::new().alternatives(alternatives))
-            .expect("viable");
+        let best = plan_sub_path(
+            &problem,
+            &hulls,
+            &DynamicParams::new().alternatives(alternatives),
+        )
+        .expect("viable");
         let shortest = time_sub_path(&problem, &hulls, &alternatives, &vec![0; best.chosen.len()])
             .expect("timed");
         assert!(best.t_full <= shortest.t_full);
