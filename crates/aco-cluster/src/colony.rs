@@ -85,11 +85,14 @@ pub fn cluster_nodes_with_rng(
 }
 
 /// The number of candidates per node for `n_sensors` sensor nodes: `candidate_fraction · n`
-/// rounded, at least 1, at most `max_candidates` and n.
+/// rounded, at most `max_candidates`, at least `min_candidates` and 1, at most n.
 pub fn candidate_count(params: &ClusterParams, n_sensors: usize) -> usize {
     let raw = (params.candidate_fraction * n_sensors as f64).round() as usize;
     let capped = params.max_candidates.map_or(raw, |cap| raw.min(cap));
-    capped.max(1).min(n_sensors.max(1))
+    capped
+        .max(params.min_candidates)
+        .max(1)
+        .min(n_sensors.max(1))
 }
 
 /// The number of ant teams per cycle for `n_nodes` nodes: `teams` or n'/2, at least 1, at most
@@ -208,10 +211,11 @@ impl<'p> Colony<'p> {
         let mut best_cost = f64::INFINITY;
         let mut since_improvement = 0;
         for _cycle in 0..params.cycles {
-            if let Some((start, limit)) = start_time {
-                if !best_routes.is_empty() && start.elapsed().as_secs_f64() >= limit {
-                    break;
-                }
+            if let Some((start, limit)) = start_time
+                && !best_routes.is_empty()
+                && start.elapsed().as_secs_f64() >= limit
+            {
+                break;
             }
             for team in teams.iter_mut() {
                 self.build_team(rng, &mut team.routes);
@@ -298,15 +302,16 @@ impl<'p> Colony<'p> {
         }
         let mut running = k;
         while running > 0 {
-            for agent in 0..k {
+            for (agent, route) in routes.iter_mut().enumerate() {
                 if self.finished[agent] {
                     continue;
                 }
-                let route = &mut routes[agent];
                 let current = route[route.len() - 1];
                 let holds_sensor = route.len() > 1;
+                // End needs a sensor node on the tour, and is barred to the last running ant while
+                // sensor nodes remain.
                 let last_running = running == 1;
-                let end_allowed = holds_sensor && !(last_running && !self.unvisited.is_empty());
+                let end_allowed = holds_sensor && (!last_running || self.unvisited.is_empty());
                 self.collect_feasible(current, end_allowed);
                 let next = self.choose(rng, current);
                 route.push(next);
@@ -506,4 +511,151 @@ fn nearest_neighbour_length(problem: &ClusterProblem) -> f64 {
             .end_nodes()
             .map(|e| distances.get(current, e))
             .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::{DistanceMatrix, SensorNode};
+
+    fn line_problem(n_agents: usize, n_sensors: usize, n_ends: usize) -> ClusterProblem {
+        let n = n_agents + n_sensors + n_ends;
+        // Points on a slightly bent line so that distances are all distinct.
+        let points: Vec<[f64; 2]> = (0..n)
+            .map(|i| [(i * 7 % n) as f64, (i * i % 5) as f64])
+            .collect();
+        let sensors = (0..n_sensors)
+            .map(|i| SensorNode {
+                data: i as f64,
+                priority: 1 + (i % 3) as u32,
+            })
+            .collect();
+        ClusterProblem::new(
+            n_agents,
+            sensors,
+            n_ends,
+            DistanceMatrix::from_points(&points).unwrap(),
+            2.0,
+            4.0,
+        )
+        .unwrap()
+    }
+
+    /// Every team built (not only the returned best) obeys the End rules: no route ends without a
+    /// sensor node, all sensor nodes are visited exactly once, every route finishes at an end node.
+    #[test]
+    fn every_constructed_team_obeys_end_rules() {
+        for (k, n, e) in [(1, 5, 1), (2, 7, 2), (3, 9, 1), (4, 4, 2), (5, 12, 3)] {
+            let problem = line_problem(k, n, e);
+            for params in [
+                ClusterParams::paper(),
+                ClusterParams::improved(),
+                ClusterParams::paper()
+                    .strict_candidate_ends(false)
+                    .rule(ChoiceRule::Acs),
+            ] {
+                let mut colony = Colony::new(&problem, &params);
+                let mut rng = ChaCha8Rng::seed_from_u64(3);
+                let mut routes = vec![Vec::new(); k];
+                for _ in 0..200 {
+                    colony.build_team(&mut rng, &mut routes);
+                    assert!(
+                        crate::cost::check_routes(&problem, &routes).is_ok(),
+                        "{routes:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn candidate_lists_exclude_starts_and_self() {
+        let problem = line_problem(3, 10, 2);
+        let params = ClusterParams::paper();
+        let colony = Colony::new(&problem, &params);
+        assert_eq!(colony.n_candidates, 2); // 20 % of 10
+        for node in 0..problem.n_agents() + problem.n_sensors() {
+            let row =
+                &colony.candidates[node * colony.n_candidates..(node + 1) * colony.n_candidates];
+            for &c in row {
+                assert!(problem.is_sensor(c) && c != node);
+            }
+            // The listed candidates are the closest sensor nodes.
+            let farthest = row
+                .iter()
+                .map(|&c| problem.distances().get(node, c))
+                .fold(0.0, f64::max);
+            let closer = problem
+                .sensor_nodes()
+                .filter(|&s| s != node && problem.distances().get(node, s) < farthest)
+                .count();
+            assert!(closer < colony.n_candidates);
+        }
+    }
+
+    #[test]
+    fn strict_rule_forces_end_when_candidates_are_exhausted() {
+        let problem = line_problem(2, 6, 1);
+        let params = ClusterParams::paper();
+        let mut colony = Colony::new(&problem, &params);
+        // Mark every candidate of sensor node 2 as visited.
+        colony.visited.fill(false);
+        colony.unvisited.clear();
+        colony.unvisited.extend(problem.sensor_nodes());
+        for node in problem.sensor_nodes() {
+            colony.unvisited_pos[node] = node - 2;
+        }
+        let row: Vec<usize> =
+            colony.candidates[2 * colony.n_candidates..3 * colony.n_candidates].to_vec();
+        colony.mark_visited(2);
+        for c in row {
+            colony.mark_visited(c);
+        }
+        colony.collect_feasible(2, true);
+        assert_eq!(colony.feasible, vec![problem.n_nodes() - 1]);
+        // Not allowed to end: the whole tabu set is used.
+        colony.collect_feasible(2, false);
+        let mut feasible = colony.feasible.clone();
+        feasible.sort();
+        let mut expected = colony.unvisited.clone();
+        expected.sort();
+        assert_eq!(feasible, expected);
+        // Non-strict: the whole tabu set plus End.
+        let loose = params.clone().strict_candidate_ends(false);
+        colony.params = &loose;
+        colony.collect_feasible(2, true);
+        assert_eq!(colony.feasible.len(), expected.len() + 1);
+    }
+
+    #[test]
+    fn team_count_and_candidate_count_follow_caps() {
+        let paper = ClusterParams::paper();
+        assert_eq!(team_count(&paper, 43), 21);
+        assert_eq!(team_count(&paper.clone().max_teams(Some(10)), 43), 10);
+        assert_eq!(team_count(&paper, 1), 1);
+        assert_eq!(candidate_count(&paper, 40), 8);
+        assert_eq!(candidate_count(&paper, 2), 1);
+        assert_eq!(
+            candidate_count(&paper.clone().max_candidates(Some(5)), 1000),
+            5
+        );
+        assert_eq!(candidate_count(&ClusterParams::improved(), 7), 7);
+        assert_eq!(candidate_count(&ClusterParams::improved(), 40), 10);
+        assert_eq!(candidate_count(&ClusterParams::improved(), 1000), 15);
+    }
+
+    #[test]
+    fn roulette_follows_weights() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let feasible = [10, 20, 30];
+        let weights = [1.0, 0.0, 3.0];
+        let mut counts = [0usize; 3];
+        for _ in 0..4000 {
+            let pick = roulette(&mut rng, &feasible, &weights);
+            counts[feasible.iter().position(|&f| f == pick).unwrap()] += 1;
+        }
+        assert_eq!(counts[1], 0);
+        let ratio = counts[2] as f64 / counts[0] as f64;
+        assert!((ratio - 3.0).abs() < 0.4, "{counts:?}");
+    }
 }

@@ -45,9 +45,9 @@ pub const DEFAULT_NEIGHBOURS: usize = 12;
 /// let cost = |r: &[usize]| r.windows(2).map(|p| (p[0] as f64 - p[1] as f64).abs()).sum::<f64>();
 /// let all: Vec<usize> = (0..5).collect();
 /// let neighbours = vec![all.clone(); 5];
-/// let mut routes = vec![vec![0, 4, 1, 0], vec![0, 2, 3, 0]];
+/// let mut routes = vec![vec![0, 4, 1, 3, 0], vec![0, 2, 0]]; // costs 12 and 4
 /// let longest = improve_routes(&mut routes, &neighbours, cost);
-/// assert_eq!(longest, 8.0); // whoever holds node 4 travels 8
+/// assert_eq!(longest, 8.0); // whoever holds node 4 travels at least 8
 /// ```
 pub fn improve_routes<F>(routes: &mut [Vec<usize>], neighbours: &[Vec<usize>], route_cost: F) -> f64
 where
@@ -345,13 +345,13 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
                 }
                 for seg_b in 1..=MAX_SEGMENT {
                     // Segment after w: b[j+1 .. j+1+seg_b]; before w: b[j-seg_b .. j].
-                    if j + 1 + seg_b <= len_b - 1 {
+                    if j + 1 + seg_b < len_b {
                         self.build_exchange(a, i, seg_a, b, j + 1, seg_b, false);
                         if self.try_pair(a, b) {
                             return true;
                         }
                     }
-                    if j >= seg_b + 1 {
+                    if j > seg_b {
                         self.build_exchange(a, i, seg_a, b, j - seg_b, seg_b, false);
                         if self.try_pair(a, b) {
                             return true;

@@ -69,6 +69,9 @@ pub struct ClusterParams {
     pub candidate_fraction: f64,
     /// Upper cap on the candidate list size (paper: none).
     pub max_candidates: Option<usize>,
+    /// Lower floor on the candidate list size, applied after the cap (paper: 1). With 20 % of a
+    /// handful of nodes the list holds one node and the ants' first moves are forced.
+    pub min_candidates: usize,
     /// `true` (paper, literal Eq. 14): the end nodes belong to every candidate list, so an ant whose
     /// candidate sensors are all visited and whose End is allowed may only go to End. `false`: the
     /// fall-back to the whole tabu set happens whenever no candidate *sensor* node is left; End stays
@@ -116,6 +119,7 @@ impl ClusterParams {
             initial_pheromone: None,
             candidate_fraction: 0.2,
             max_candidates: None,
+            min_candidates: 1,
             strict_candidate_ends: true,
             rule: ChoiceRule::Paper,
             local_update: 0.0,
@@ -130,7 +134,7 @@ impl ClusterParams {
     }
 
     /// Beyond the paper, deterministic for a seed (iteration-bounded, no time limit): 300 cycles of
-    /// 8 teams, ACS choice rule with ξ = 0.1, candidate lists of 20 % of n capped at 15 with the
+    /// 8 teams, ACS choice rule with ξ = 0.1, candidate lists of 20 % of n, at least 10 and at most 15, with the
     /// non-strict end rule, global-best deposit only, min-max local search on each cycle's best team,
     /// pheromone restart after 60 cycles without improvement.
     pub fn improved() -> Self {
@@ -140,6 +144,7 @@ impl ClusterParams {
             max_teams: None,
             candidate_fraction: 0.2,
             max_candidates: Some(15),
+            min_candidates: 10,
             strict_candidate_ends: false,
             rule: ChoiceRule::Acs,
             local_update: 0.1,
@@ -204,15 +209,15 @@ impl ClusterParams {
         {
             return bad("candidate_fraction", self.candidate_fraction, "in (0, 1]");
         }
-        if let Some(tau) = self.initial_pheromone {
-            if !(tau.is_finite() && tau > 0.0) {
-                return bad("initial_pheromone", tau, "finite and positive");
-            }
+        if let Some(tau) = self.initial_pheromone
+            && !(tau.is_finite() && tau > 0.0)
+        {
+            return bad("initial_pheromone", tau, "finite and positive");
         }
-        if let Some(limit) = self.time_limit {
-            if !(limit.is_finite() && limit > 0.0) {
-                return bad("time_limit", limit, "finite and positive seconds");
-            }
+        if let Some(limit) = self.time_limit
+            && !(limit.is_finite() && limit > 0.0)
+        {
+            return bad("time_limit", limit, "finite and positive seconds");
         }
         if self.restart_after == Some(0) {
             return bad("restart_after", 0.0, "at least 1");
@@ -283,6 +288,11 @@ impl ClusterParams {
     /// Sets [`Self::max_candidates`].
     pub fn max_candidates(mut self, max: Option<usize>) -> Self {
         self.max_candidates = max;
+        self
+    }
+    /// Sets [`Self::min_candidates`].
+    pub fn min_candidates(mut self, min: usize) -> Self {
+        self.min_candidates = min;
         self
     }
     /// Sets [`Self::strict_candidate_ends`].

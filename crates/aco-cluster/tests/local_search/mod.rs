@@ -1,0 +1,74 @@
+//! The min-max local search with a custom cost closure.
+
+use datamule_aco_cluster::improve_routes;
+use proptest::prelude::*;
+
+fn euclid(points: &[[f64; 2]]) -> impl Fn(&[usize]) -> f64 + '_ {
+    move |route: &[usize]| {
+        route
+            .windows(2)
+            .map(|p| (points[p[0]][0] - points[p[1]][0]).hypot(points[p[0]][1] - points[p[1]][1]))
+            .sum()
+    }
+}
+
+fn all_neighbours(n: usize) -> Vec<Vec<usize>> {
+    (0..n)
+        .map(|i| (1..n).filter(|&j| j != i).collect())
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The search keeps every interior node exactly once, keeps first and last nodes, never empties
+    /// a route, never raises the max, and reports the true max.
+    #[test]
+    fn keeps_nodes_and_never_worsens(points in proptest::collection::vec((0.0f64..100.0, 0.0f64..100.0), 4..30), k in 1usize..5, seed in any::<u64>()) {
+        let points: Vec<[f64; 2]> = points.into_iter().map(|(x, y)| [x, y]).collect();
+        let n = points.len();
+        prop_assume!(k < n);
+        // Node 0 is the depot; deal cities 1..n round-robin from a seed-dependent offset.
+        let mut routes: Vec<Vec<usize>> = vec![vec![0]; k];
+        for (idx, city) in (1..n).enumerate() {
+            routes[(idx + seed as usize) % k].push(city);
+        }
+        prop_assume!(routes.iter().all(|r| r.len() >= 2));
+        for r in routes.iter_mut() { r.push(0); }
+        let cost = euclid(&points);
+        let before = routes.iter().map(|r| cost(r)).fold(0.0, f64::max);
+        let after = improve_routes(&mut routes, &all_neighbours(n), &cost);
+        prop_assert!(after <= before + 1e-9);
+        prop_assert!((after - routes.iter().map(|r| cost(r)).fold(0.0, f64::max)).abs() < 1e-9);
+        let mut interior: Vec<usize> = routes.iter().flat_map(|r| r[1..r.len() - 1].to_vec()).collect();
+        interior.sort();
+        prop_assert_eq!(interior, (1..n).collect::<Vec<_>>());
+        for r in &routes {
+            prop_assert!(r.len() >= 3);
+            prop_assert_eq!(r[0], 0);
+            prop_assert_eq!(r[r.len() - 1], 0);
+        }
+    }
+}
+
+#[test]
+fn balances_two_routes_on_a_symmetric_star() {
+    // Depot at the origin, four cities at distance 1 on the axes: the optimum gives each of two
+    // salesmen two adjacent cities, longest tour 2 + √2.
+    let points = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+    let mut routes = vec![vec![0, 1, 3, 2, 0], vec![0, 4, 0]];
+    let longest = improve_routes(&mut routes, &all_neighbours(5), euclid(&points));
+    assert!(
+        (longest - (2.0 + 2f64.sqrt())).abs() < 1e-12,
+        "{longest} {routes:?}"
+    );
+}
+
+#[test]
+fn custom_cost_closure_is_respected() {
+    // A cost that counts only the number of interior nodes: the search must balance the counts.
+    let count = |r: &[usize]| (r.len() - 2) as f64;
+    let mut routes = vec![vec![0, 1, 2, 3, 4, 5, 0], vec![0, 6, 0], vec![0, 7, 0]];
+    let longest = improve_routes(&mut routes, &all_neighbours(8), count);
+    assert_eq!(longest, 3.0);
+}
