@@ -2,6 +2,7 @@
 //! (random scenarios → plan → verifier) and determinism.
 
 mod suite {
+    pub mod corpus;
     pub mod fixtures;
     pub mod mutation;
 }

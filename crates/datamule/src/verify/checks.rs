@@ -247,7 +247,10 @@ pub fn check_contact(
             continue;
         }
         collected += node.data;
-        let runs = runs_on_orbit(segments, &node.orbit);
+        let mut runs = runs_near(segments, &node.orbit, claim.arrival, claim.leave);
+        if runs.is_empty() {
+            runs = runs_on_orbit(segments, &node.orbit);
+        }
         let Some(&(first, last)) = best_run(segments, &runs, claim.arrival, claim.leave) else {
             violations.push(Violation::VisitNotDriven {
                 agent,
@@ -541,6 +544,44 @@ pub fn runs_on_orbit(segments: &[TimedSegment], orbit: &Orbit) -> Vec<(usize, us
             .iter()
             .any(|timed| timed.segment.length() > 0.0)
     });
+    runs
+}
+
+/// The maximal runs on the orbit's circle that touch the time window `[arrival, leave]`,
+/// found by bisection on the segment times (a fast path: when the plan's times are not
+/// ordered this may miss runs, and the caller falls back to [`runs_on_orbit`]).
+fn runs_near(
+    segments: &[TimedSegment],
+    orbit: &Orbit,
+    arrival: f64,
+    leave: f64,
+) -> Vec<(usize, usize)> {
+    let slack = time_tolerance(leave.abs().max(arrival.abs()));
+    let lo = segments.partition_point(|s| s.end_time < arrival - slack);
+    let hi = segments.partition_point(|s| s.start_time <= leave + slack);
+    let mut runs = Vec::new();
+    let mut index = lo;
+    while index < hi.min(segments.len()) {
+        if !on_orbit(&segments[index].segment, orbit) {
+            index += 1;
+            continue;
+        }
+        let mut first = index;
+        while first > 0 && on_orbit(&segments[first - 1].segment, orbit) {
+            first -= 1;
+        }
+        let mut last = index;
+        while last + 1 < segments.len() && on_orbit(&segments[last + 1].segment, orbit) {
+            last += 1;
+        }
+        if segments[first..=last]
+            .iter()
+            .any(|s| s.segment.length() > 0.0)
+        {
+            runs.push((first, last));
+        }
+        index = last + 1;
+    }
     runs
 }
 

@@ -181,6 +181,8 @@ pub struct VisitClaim {
     pub arrival: f64,
     /// Reported departure from the circle, seconds.
     pub leave: f64,
+    /// Index of the visit record in the plan file's list (for messages and record checks).
+    pub record: usize,
 }
 
 /// One agent's sub-path as the plan reports it.

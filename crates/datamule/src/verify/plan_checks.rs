@@ -1,6 +1,8 @@
 //! Reading a [`Scenario`] and a [`PlanFile`] into the verifier's model, and the checks on the
 //! plan's own records (visit records, ids, metrics) that only the file has.
 
+use std::collections::BTreeMap;
+
 use datamule_geometry::{Rotation, safety_hulls};
 
 use super::checks::{AgentOutcome, verify_model};
@@ -42,10 +44,19 @@ pub fn verify_plan_with(
     }
     let (model, hull_problem) = scenario_model(scenario, k.min(scenario.starts().len()));
     violations.extend(hull_problem);
-    let plan_model = plan_model(&model, plan, &mut violations);
+    let ids = node_ids(&model);
+    let plan_model = plan_model(&model, &ids, plan, &mut violations);
     let (checked, outcomes) = verify_model(&model, &plan_model, options);
     violations.extend(checked);
-    check_records(&model, scenario, plan, &outcomes, options, &mut violations);
+    check_records(
+        &model,
+        &plan_model,
+        scenario,
+        plan,
+        &outcomes,
+        options,
+        &mut violations,
+    );
     VerifyReport { violations }
 }
 
@@ -177,13 +188,21 @@ fn orbit(
     }
 }
 
-fn node_index(model: &ScenarioModel, id: &str) -> Option<usize> {
-    model.nodes.iter().position(|node| node.id == id)
+/// Node ids to model indices (ids are unique in a validated scenario; the first wins).
+type NodeIds<'a> = BTreeMap<&'a str, usize>;
+
+fn node_ids(model: &ScenarioModel) -> NodeIds<'_> {
+    let mut ids = BTreeMap::new();
+    for (index, node) in model.nodes.iter().enumerate() {
+        ids.entry(node.id.as_str()).or_insert(index);
+    }
+    ids
 }
 
 /// The plan's agents as the model sees them; unknown node ids are reported and skipped.
 fn plan_model(
     model: &ScenarioModel,
+    ids: &NodeIds<'_>,
     plan: &PlanFile,
     violations: &mut Vec<Violation>,
 ) -> PlanModel {
@@ -199,12 +218,13 @@ fn plan_model(
             })
             .collect();
         let mut visits = Vec::new();
-        for record in &agent_plan.visits {
-            match node_index(model, &record.node) {
+        for (record_index, record) in agent_plan.visits.iter().enumerate() {
+            match ids.get(record.node.as_str()).copied() {
                 Some(node) => visits.push(VisitClaim {
                     node,
                     arrival: record.arrival,
                     leave: record.leave,
+                    record: record_index,
                 }),
                 None => violations.push(Violation::UnknownNode {
                     agent,
@@ -212,7 +232,9 @@ fn plan_model(
                 }),
             }
         }
-        let end_node = node_index(model, &agent_plan.end)
+        let end_node = ids
+            .get(agent_plan.end.as_str())
+            .copied()
             .filter(|&index| model.nodes[index].role == NodeRole::End);
         if end_node.is_none() {
             violations.push(Violation::WrongEnd {
@@ -236,6 +258,7 @@ fn plan_model(
 /// Condition 6 on the file's own records: ids, visit records and the metrics.
 fn check_records(
     model: &ScenarioModel,
+    plan_model: &PlanModel,
     scenario: &Scenario,
     plan: &PlanFile,
     outcomes: &[AgentOutcome],
@@ -276,11 +299,10 @@ fn check_records(
         }
         let mut collected = 0.0;
         for visit in &outcome.visits {
-            let Some(record) = agent_plan
+            let Some(record) = plan_model.agents[agent]
                 .visits
-                .iter()
-                .filter(|r| node_index(model, &r.node).is_some())
-                .nth(visit.claim)
+                .get(visit.claim)
+                .and_then(|claim| agent_plan.visits.get(claim.record))
             else {
                 continue;
             };

@@ -1,0 +1,167 @@
+//! The hostile-input corpus (`tests/corpus/`): every file either gives a typed error whose
+//! message names the culprit, or a plan that the verifier accepts; never a panic, never a hang.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use datamule::verify::verify_plan;
+use datamule::{PlanOptions, Scenario, plan};
+
+/// How long one corpus case may take before it counts as a hang (a bound, not a benchmark).
+pub const CASE_BOUND: Duration = Duration::from_secs(120);
+
+/// What a corpus case must give.
+#[derive(Debug, Clone, Copy)]
+pub enum Expect {
+    /// A typed error whose message (with its sources) contains every one of these substrings.
+    Error(&'static [&'static str]),
+    /// A plan for every `k` up to the number of start nodes, each verified viable.
+    Plan,
+    /// Either a verified plan or an error naming all of these (cases on a legitimate edge,
+    /// such as a circle exactly tangent to a hull, or coordinates near the f64 range).
+    PlanOrError(&'static [&'static str]),
+}
+
+use Expect::{Error, Plan, PlanOrError};
+
+/// Every corpus file with its expected outcome.
+pub const CASES: &[(&str, Expect)] = &[
+    ("empty.ron", Error(&["empty.ron:"])),
+    ("syntax_error.ron", Error(&["syntax_error.ron:5:"])),
+    ("syntax_error.json", Error(&["syntax_error.json:2:"])),
+    ("wrong_type.ron", Error(&["wrong_type.ron:5:56", "float"])),
+    ("wrong_type.json", Error(&["wrong_type.json:2:", "wide"])),
+    ("unknown_field.ron", Error(&["unknown_field.ron:5:", "colour"])),
+    ("missing_sensors.ron", Error(&["sensors"])),
+    ("huge_number.json", Error(&["huge_number.json:2:"])),
+    ("zones_overflow.ron", Error(&["zones_overflow.ron:5:"])),
+    ("nan_radius.ron", Error(&["sensor node `N1` (sensors[0])", "radius is not finite"])),
+    ("infinite_center.ron", Error(&["sensor node `N1` (sensors[0])", "center x is not finite"])),
+    ("nan_obstacle_vertex.ron", Error(&["obstacle 0", "vertex x is not finite"])),
+    ("negative_data.ron", Error(&["sensor node `N1` (sensors[0])", "data must not be negative"])),
+    ("negative_speed.ron", Error(&["robot: speed must be positive"])),
+    ("huge_radius.ron", Error(&["sensor node `N1` (sensors[0])", "assumption 1", "not inside the field"])),
+    ("zero_zones.ron", Error(&["rate: zones must be at least 1"])),
+    ("zero_priority.ron", Error(&["sensor node `N1` (sensors[0])", "priority"])),
+    ("empty_obstacle.ron", Error(&["obstacle 0", "no vertices"])),
+    ("duplicate_ids.ron", Error(&["duplicate id `S1`"])),
+    ("too_many_agents.ron", Error(&["2 agents but only 1 sensor nodes"])),
+    ("no_end_nodes.ron", Error(&["no end nodes"])),
+    ("outside_field.ron", Error(&["sensor node `N1` (sensors[0])", "not inside the field"])),
+    ("coincident_circles.ron", Error(&["`N1`", "`N2`", "concentric"])),
+    ("overlapping_opposite.ron", Error(&["`N1`", "`N2`"])),
+    ("start_inside_hull.ron", Error(&["start node `S1` (agents[0])", "safety hull of obstacle 0"])),
+    ("enclosed_node.ron", Error(&["sensor node `N1` (sensors[0])", "safety hull"])),
+    ("huge_field.ron", PlanOrError(&["`S1`", "`N1`"])),
+    ("huge_data.ron", Error(&["N1", "loops"])),
+    ("point_obstacle.ron", Plan),
+    ("collinear_obstacle.ron", Plan),
+    ("repeated_point_obstacle.ron", Plan),
+    ("circle_tangent_to_hull.ron", PlanOrError(&["`N1`", "obstacle 0"])),
+    ("valid.json", Plan),
+];
+
+/// The outcome of one scenario text: `Ok(number of verified plans)` or the error message with
+/// its sources.
+pub fn run_text(text: &str, path: Option<&Path>, origin: &str) -> Result<usize, String> {
+    let scenario = Scenario::from_str_auto(text, path, origin).map_err(|e| chain(&e))?;
+    let mut plans = 0;
+    for k in 1..=scenario.starts().len().min(scenario.sensors().len()) {
+        let plan_file = plan(&scenario, &PlanOptions::new(k)).map_err(|e| chain(&e))?;
+        let report = verify_plan(&scenario, &plan_file);
+        assert!(
+            report.is_viable(),
+            "{origin}: the planner's plan for k = {k} is not viable:\n{report}"
+        );
+        plans += 1;
+    }
+    Ok(plans)
+}
+
+/// Runs `job` on its own thread; a panic or a run longer than [`CASE_BOUND`] fails the test.
+pub fn bounded<T: Send + 'static>(name: &str, job: impl FnOnce() -> T + Send + 'static) -> T {
+    let (sender, receiver) = mpsc::channel();
+    let handle = std::thread::spawn(move || {
+        let _ = sender.send(job());
+    });
+    match receiver.recv_timeout(CASE_BOUND) {
+        Ok(value) => {
+            let _ = handle.join();
+            value
+        }
+        Err(mpsc::RecvTimeoutError::Timeout) => panic!("{name}: no answer within {CASE_BOUND:?}"),
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            let panic = handle.join().err().map(|payload| {
+                payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default()
+            });
+            panic!("{name}: panicked: {}", panic.unwrap_or_default())
+        }
+    }
+}
+
+fn chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        text.push_str(": ");
+        text.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    text
+}
+
+fn corpus_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("corpus")
+}
+
+fn check(file: &'static str, expected: Expect) {
+    let path = corpus_dir().join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let outcome = bounded(file, move || run_text(&text, Some(&path), file));
+    match (expected, outcome) {
+        (Plan, Ok(plans)) => assert!(plans > 0, "{file}: no plan made"),
+        (Plan, Err(message)) => panic!("{file}: expected a verified plan, got error: {message}"),
+        (PlanOrError(_), Ok(plans)) => assert!(plans > 0, "{file}: no plan made"),
+        (Error(parts) | PlanOrError(parts), Err(message)) => {
+            for part in parts {
+                assert!(message.contains(part), "{file}: `{part}` not in: {message}");
+            }
+        }
+        (Error(parts), Ok(_)) => panic!("{file}: expected an error naming {parts:?}, got a plan"),
+    }
+}
+
+#[test]
+fn every_corpus_file_is_listed() {
+    let mut files: Vec<String> = std::fs::read_dir(corpus_dir())
+        .expect("corpus dir")
+        .filter_map(|entry| entry.ok())
+        .map(|entry| entry.file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".ron") || name.ends_with(".json"))
+        .collect();
+    files.sort();
+    let mut listed: Vec<String> = CASES.iter().map(|(name, _)| name.to_string()).collect();
+    listed.sort();
+    assert_eq!(files, listed);
+}
+
+#[test]
+fn corpus_gives_typed_errors_or_verified_plans() {
+    let mut failures = Vec::new();
+    for &(file, expected) in CASES {
+        if let Err(payload) = std::panic::catch_unwind(|| check(file, expected)) {
+            let message = payload
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            failures.push(message);
+        }
+    }
+    assert!(failures.is_empty(), "{} corpus failures:\n{}", failures.len(), failures.join("\n"));
+}
