@@ -332,12 +332,14 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
             if !link.free {
                 continue;
             }
-            let wrap = field.wrap(
+            let Some(wrap) = field.wrap(
                 hull,
                 rotation,
                 (partial.link.to_corner, partial.link.to_angle),
                 (link.from_corner, link.from_angle),
-            );
+            ) else {
+                continue;
+            };
             if !wrap.iter().all(|piece| field.is_free(piece)) {
                 continue;
             }

@@ -73,4 +73,4 @@ pub use plan::{
     plan_sub_path_with_rng, time_sub_path,
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
-pub use route::{MIN_SEGMENT_LENGTH, WRAP_SNAP};
+pub use route::MIN_SEGMENT_LENGTH;

@@ -1,12 +1,12 @@
 //! Routes of one leg: the tangents and hull wraps between two directed circles through a
-//! sequence of hull passes, built over the hulls' corner circles.
+//! sequence of hull passes, built with `datamule-geometry`'s hull tangents and wraps.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
-use std::f64::consts::TAU;
 
 use datamule_geometry::{
-    DirectedCircle, Line, Rotation, SafetyHull, Segment, TOUCH_TOLERANCE, tangent_directed,
+    DirectedCircle, Line, Rotation, SafetyHull, Segment, TOUCH_TOLERANCE, Tangent,
+    tangent_circle_hull, tangent_directed, tangent_hull_circle, tangent_hull_hull,
 };
 use glam::DVec2;
 
@@ -14,10 +14,6 @@ use crate::{Alternative, Pass};
 
 /// Segments shorter than this (metres) are dropped from alternatives and sub-paths.
 pub const MIN_SEGMENT_LENGTH: f64 = 1e-12;
-
-/// A sweep within this many radians of a full turn counts as zero on a hull corner (the
-/// arrival and departure points coincide up to rounding).
-pub const WRAP_SNAP: f64 = 1e-9;
 
 /// One waypoint of a route: the leg's two circles or a hull passed in a rotation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,49 +98,17 @@ impl<'a> Field<'a> {
     }
 
     /// The segments from `(from_corner, from_angle)` to `(to_corner, to_angle)` around `hull`
-    /// in `rotation`: corner arcs joined by the hull's edges.
+    /// in `rotation` (corner arcs joined by the hull's edges), or `None` for a bad corner.
     pub fn wrap(
         &self,
         hull: usize,
         rotation: Rotation,
         (from_corner, from_angle): (usize, f64),
         (to_corner, to_angle): (usize, f64),
-    ) -> Vec<Segment> {
-        let corners = &self.hulls[hull].corners;
-        let n = corners.len();
-        let mut segments = Vec::new();
-        let snap = |sweep: f64| if sweep > TAU - WRAP_SNAP { 0.0 } else { sweep };
-        if n == 1 {
-            let circle = self.corner_circle(hull, 0, rotation);
-            segments.push(Segment::Arc(
-                circle.arc(from_angle, snap(circle.sweep_to(from_angle, to_angle))),
-            ));
-            return segments;
-        }
-        let mut corner = from_corner;
-        let mut angle = from_angle;
-        // At most one full turn around the corners, plus the last corner again.
-        for _ in 0..=n + 1 {
-            let circle = self.corner_circle(hull, corner, rotation);
-            let next = next_corner(n, corner, rotation);
-            let edge = tangent_directed(&circle, &self.corner_circle(hull, next, rotation));
-            let Ok(edge) = edge else {
-                break;
-            };
-            let to_edge = snap(circle.sweep_to(angle, edge.depart_angle));
-            if corner == to_corner {
-                let to_target = snap(circle.sweep_to(angle, to_angle));
-                if to_target <= to_edge + WRAP_SNAP {
-                    segments.push(Segment::Arc(circle.arc(angle, to_target)));
-                    return segments;
-                }
-            }
-            segments.push(Segment::Arc(circle.arc(angle, to_edge)));
-            segments.push(Segment::Line(edge.line));
-            corner = next;
-            angle = edge.arrive_angle;
-        }
-        segments
+    ) -> Option<Vec<Segment>> {
+        self.hulls[hull]
+            .wrap(rotation, from_corner, from_angle, to_corner, to_angle)
+            .ok()
     }
 
     /// The alternative through `passes`, or `None` if a tangent is missing or a piece enters a
@@ -175,7 +139,7 @@ impl<'a> Field<'a> {
                     pass.rotation,
                     (link.to_corner, link.to_angle),
                     (next.from_corner, next.from_angle),
-                );
+                )?;
                 if !wrap.iter().all(|piece| self.is_free(piece)) {
                     return None;
                 }
@@ -194,26 +158,6 @@ impl<'a> Field<'a> {
         })
     }
 
-    /// The heading-consistent circles a waypoint offers: the leg circle, or the hull's corner
-    /// circles in the pass rotation.
-    fn circles(&self, waypoint: Waypoint) -> Vec<DirectedCircle> {
-        match waypoint {
-            Waypoint::From => vec![self.from],
-            Waypoint::To => vec![self.to],
-            Waypoint::Hull(hull, rotation) => (0..self.hulls[hull].corners.len())
-                .map(|corner| self.corner_circle(hull, corner, rotation))
-                .collect(),
-        }
-    }
-
-    fn corner_circle(&self, hull: usize, corner: usize, rotation: Rotation) -> DirectedCircle {
-        DirectedCircle {
-            center: self.hulls[hull].corners[corner],
-            radius: self.hulls[hull].corner_radius,
-            rotation,
-        }
-    }
-
     fn key(&self, waypoint: Waypoint) -> usize {
         match waypoint {
             Waypoint::From => 0,
@@ -223,42 +167,55 @@ impl<'a> Field<'a> {
         }
     }
 
-    fn compute_link(&self, x: Waypoint, y: Waypoint) -> Option<Link> {
-        let mut best: Option<Link> = None;
-        let x_circles = self.circles(x);
-        let y_circles = self.circles(y);
-        for (from_corner, x_circle) in x_circles.iter().enumerate() {
-            for (to_corner, y_circle) in y_circles.iter().enumerate() {
-                let Ok(tangent) = tangent_directed(x_circle, y_circle) else {
-                    continue;
-                };
-                let heading = DVec2::from_angle(x_circle.heading_at(tangent.depart_angle));
-                let supported = |waypoint: Waypoint, point: DVec2| match waypoint {
-                    Waypoint::Hull(hull, rotation) => {
-                        supports(&self.hulls[hull], rotation, point, heading)
-                    }
-                    _ => true,
-                };
-                if !supported(x, tangent.line.from) || !supported(y, tangent.line.to) {
-                    continue;
-                }
-                let length = tangent.line.length();
-                if best.is_none_or(|current| length < current.line.length()) {
-                    best = Some(Link {
-                        line: tangent.line,
-                        from_corner,
-                        from_angle: tangent.depart_angle,
-                        to_corner,
-                        to_angle: tangent.arrive_angle,
-                        free: false,
-                    });
-                }
-            }
+    fn circle(&self, waypoint: Waypoint) -> Option<&DirectedCircle> {
+        match waypoint {
+            Waypoint::From => Some(&self.from),
+            Waypoint::To => Some(&self.to),
+            Waypoint::Hull(..) => None,
         }
-        best.map(|mut link| {
-            link.free = self.is_free(&Segment::Line(link.line));
-            link
+    }
+
+    /// The supporting direction-correct tangent of `datamule-geometry` for the pair.
+    fn compute_link(&self, x: Waypoint, y: Waypoint) -> Option<Link> {
+        let link = match (x, y) {
+            (Waypoint::Hull(a, rotation_a), Waypoint::Hull(b, rotation_b)) => {
+                let tangent =
+                    tangent_hull_hull(&self.hulls[a], rotation_a, &self.hulls[b], rotation_b)
+                        .ok()?;
+                link_of(tangent.tangent, tangent.from_corner, tangent.to_corner)
+            }
+            (Waypoint::Hull(hull, rotation), other) => {
+                let tangent =
+                    tangent_hull_circle(&self.hulls[hull], rotation, self.circle(other)?).ok()?;
+                link_of(tangent.tangent, tangent.corner, 0)
+            }
+            (other, Waypoint::Hull(hull, rotation)) => {
+                let tangent =
+                    tangent_circle_hull(self.circle(other)?, &self.hulls[hull], rotation).ok()?;
+                link_of(tangent.tangent, 0, tangent.corner)
+            }
+            (a, b) => link_of(
+                tangent_directed(self.circle(a)?, self.circle(b)?).ok()?,
+                0,
+                0,
+            ),
+        };
+        Some(Link {
+            free: self.is_free(&Segment::Line(link.line)),
+            ..link
         })
+    }
+}
+
+/// A link of a tangent and its corners, not yet checked against the hulls.
+fn link_of(tangent: Tangent, from_corner: usize, to_corner: usize) -> Link {
+    Link {
+        line: tangent.line,
+        from_corner,
+        from_angle: tangent.depart_angle,
+        to_corner,
+        to_angle: tangent.arrive_angle,
+        free: false,
     }
 }
 
@@ -267,24 +224,6 @@ pub(crate) fn hull_of(waypoint: Waypoint) -> Option<usize> {
     match waypoint {
         Waypoint::Hull(hull, _) => Some(hull),
         _ => None,
-    }
-}
-
-/// Whether the line through `point` with direction `heading`, touching a corner circle of
-/// `hull` driven in `rotation`, supports the hull: every corner centre lies on the centre side
-/// at least `corner_radius` away (up to [`TOUCH_TOLERANCE`]).
-fn supports(hull: &SafetyHull, rotation: Rotation, point: DVec2, heading: DVec2) -> bool {
-    let inward = rotation.sign() * heading.perp();
-    hull.corners
-        .iter()
-        .all(|corner| (*corner - point).dot(inward) >= hull.corner_radius - TOUCH_TOLERANCE)
-}
-
-/// The next corner (counter-clockwise list) when driving around the hull in `rotation`.
-fn next_corner(n: usize, corner: usize, rotation: Rotation) -> usize {
-    match rotation {
-        Rotation::CounterClockwise => (corner + 1) % n,
-        Rotation::Clockwise => (corner + n - 1) % n,
     }
 }
 
