@@ -8,6 +8,16 @@
 //! - [`Line`], [`Arc`], [`Segment`], [`Path`]: what a Dubins car drives, with exact length, pose at
 //!   arc length, curvature, and the joint gaps that measure smoothness (Definition 1, condition 1;
 //!   Definition 3).
+//! - [`safety_hull`], [`safety_hulls`] → [`SafetyHull`]: the safety convex hull of obstacles
+//!   (§2.2, Definition 2), corner circles of radius `Rmin` round the obstacle grown by `d_safe`;
+//!   overlapping hulls merged. Queries: [`SafetyHull::signed_distance`], [`SafetyHull::enters`]
+//!   (Definition 1 condition 2, within [`TOUCH_TOLERANCE`]), [`SafetyHull::penetration`],
+//!   [`SafetyHull::clearance_to_obstacle`], [`SafetyHull::aabb`].
+//! - [`tangent_circle_hull`], [`tangent_hull_circle`], [`tangent_hull_hull`] and
+//!   [`SafetyHull::wrap`]: arrival and departure tangents round blocking obstacles and the arcs
+//!   along them (Algorithm 4).
+//! - `generators` (feature `generators`): proptest strategies for circles, obstacles, lines and
+//!   arcs.
 //!
 //! ```
 //! use datamule_geometry::{tangent_directed, DirectedCircle, Path, Rotation, Segment};
@@ -21,6 +31,40 @@
 //! let path = Path::new(vec![Segment::Arc(before), Segment::Line(tangent.line), Segment::Arc(after)]);
 //! assert!(path.max_position_gap() < 1e-9);
 //! assert!(path.max_heading_gap() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Going round an obstacle that blocks the tangent (Algorithm 4): arrive on the hull, wrap its
+//! boundary, leave it.
+//!
+//! ```
+//! use datamule_geometry::{
+//!     safety_hull, tangent_circle_hull, tangent_directed, tangent_hull_circle, DirectedCircle,
+//!     Path, Rotation, Segment,
+//! };
+//! use glam::DVec2;
+//! let a = DirectedCircle::new(DVec2::new(-30.0, 0.0), 4.0, Rotation::CounterClockwise)?;
+//! let b = DirectedCircle::new(DVec2::new(30.0, 0.0), 4.0, Rotation::CounterClockwise)?;
+//! let obstacle = [DVec2::new(-3.0, -8.0), DVec2::new(3.0, -8.0), DVec2::new(0.0, 2.0)];
+//! let hull = safety_hull(&obstacle, 2.0, 4.0)?;
+//! // The direct tangent runs along y = -4, through the obstacle's hull.
+//! assert!(hull.enters(&Segment::Line(tangent_directed(&a, &b)?.line)));
+//! // Go round below, counter-clockwise.
+//! let arrive = tangent_circle_hull(&a, &hull, Rotation::CounterClockwise)?;
+//! let depart = tangent_hull_circle(&hull, Rotation::CounterClockwise, &b)?;
+//! let mut pieces = vec![Segment::Line(arrive.tangent.line)];
+//! pieces.extend(hull.wrap(
+//!     Rotation::CounterClockwise,
+//!     arrive.corner,
+//!     arrive.tangent.arrive_angle,
+//!     depart.corner,
+//!     depart.tangent.depart_angle,
+//! )?);
+//! pieces.push(Segment::Line(depart.tangent.line));
+//! assert!(pieces.iter().all(|piece| !hull.enters(piece)));
+//! let path = Path::new(pieces);
+//! assert!(path.max_position_gap() < 1e-9 && path.max_heading_gap() < 1e-9);
+//! assert!(path.max_curvature() <= 1.0 / 4.0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]

@@ -3,7 +3,8 @@
 
 use glam::DVec2;
 
-use super::{SafetyHull, TOUCH_TOLERANCE, core::Core};
+use super::core::{Core, distance_point_arc, distance_point_segment};
+use super::{SafetyHull, TOUCH_TOLERANCE};
 use crate::Segment;
 
 impl SafetyHull {
@@ -36,6 +37,9 @@ impl SafetyHull {
     /// Exact for lines (parry2d segment–polygon distance, and the exact depth inside) and arcs
     /// (arc–segment distances to every edge, any sweep, full circles included).
     pub fn penetration(&self, piece: &Segment) -> f64 {
+        if self.clearly_misses(piece) {
+            return 0.0;
+        }
         (self.corner_radius - min_signed(&self.core(), piece)).max(0.0)
     }
 
@@ -54,7 +58,8 @@ impl SafetyHull {
     /// # Ok::<(), datamule_geometry::GeometryError>(())
     /// ```
     pub fn enters(&self, piece: &Segment) -> bool {
-        min_signed(&self.core(), piece) < self.corner_radius - TOUCH_TOLERANCE
+        !self.clearly_misses(piece)
+            && min_signed(&self.core(), piece) < self.corner_radius - TOUCH_TOLERANCE
     }
 
     /// Distance from the piece to the raw obstacle `conv(obstacle)` (0 when it touches or
@@ -77,6 +82,22 @@ impl SafetyHull {
 
     pub(crate) fn core(&self) -> Core {
         Core::new(&self.corners)
+    }
+
+    /// Whether the piece stays outside a disc that holds the whole hull (a cheap early exit that
+    /// needs no allocation).
+    fn clearly_misses(&self, piece: &Segment) -> bool {
+        if self.corners.is_empty() {
+            return true;
+        }
+        let (low, high) = self.aabb();
+        let centre = 0.5 * (low + high);
+        let radius = 0.5 * low.distance(high);
+        let distance = match piece {
+            Segment::Line(line) => distance_point_segment(centre, line.from, line.to),
+            Segment::Arc(arc) => distance_point_arc(centre, arc),
+        };
+        distance > radius
     }
 }
 
