@@ -28,12 +28,24 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// The HTML animation of a plan.
+pub mod animation;
+/// The `datamule` command line.
+pub mod cli;
+/// Random valid scenarios in the paper's style.
+pub mod generate;
 /// Algorithm 1: scenario to plan, with the paper's measurements.
 pub mod pipeline;
 /// The plan JSON schema.
 pub mod plan_file;
+/// The tables `datamule plan` prints.
+pub mod report;
 /// Scenario files and their validation.
 pub mod scenario;
+/// SVG figures of plans (the paper's Fig. 4).
+pub mod svg;
+/// Sampled trajectories (CSV) for controllers and simulators.
+pub mod trajectory;
 pub mod verify;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};

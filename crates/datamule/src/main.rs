@@ -1,2 +1,20 @@
-//! The `datamule` command line.
-fn main() {}
+//! The `datamule` command line: collects the arguments and calls [`datamule::cli::run`].
+
+use std::error::Error;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let mut stdout = std::io::stdout().lock();
+    match datamule::cli::run(std::env::args_os().skip(1), &mut stdout) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            let mut source = error.source();
+            while let Some(cause) = source {
+                eprintln!("  caused by: {cause}");
+                source = cause.source();
+            }
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -907,7 +907,7 @@ fn strip_json_position(message: &str) -> String {
     }
 }
 
-fn list_problems(problems: &[ScenarioProblem]) -> String {
+pub(crate) fn list_problems(problems: &[ScenarioProblem]) -> String {
     let mut text = match problems.len() {
         1 => "the scenario has 1 problem:".to_string(),
         n => format!("the scenario has {n} problems:"),

@@ -1,0 +1,155 @@
+//! The tables `datamule plan` prints: the paper's Fig. 2 and Fig. 3 numbers and Table 2.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::plan_file::PlanFile;
+
+/// The summary printed by `datamule plan`: a times table (per k: Algorithm 2's estimate, the
+/// planned full collection time, the top-priority collection time) and the zone histogram
+/// (zones down, k across), both aligned, then the files written.
+///
+/// # Examples
+/// ```
+/// use datamule::report::times_table;
+/// let table = times_table(&[]);
+/// assert!(table.lines().next().unwrap().contains("estimate"));
+/// ```
+pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> String {
+    let mut text = String::new();
+    if let Some(first) = plans.first() {
+        let _ = writeln!(
+            text,
+            "{origin}: {} sensor nodes, {} obstacles; preset {}, seed {}",
+            first.scenario.sensors.len(),
+            first.scenario.obstacles.len(),
+            first.preset,
+            first.seed
+        );
+        text.push('\n');
+    }
+    text.push_str("Collection times in seconds (paper Fig. 2 and Fig. 3)\n");
+    text.push_str(&times_table(plans));
+    text.push('\n');
+    text.push_str("Sensor-node visits per transmission zone (paper Table 2)\n");
+    text.push_str(&zone_table(plans));
+    text.push('\n');
+    for plan in plans {
+        let _ = writeln!(
+            text,
+            "k = {}: {}",
+            plan.k,
+            out_dir.join(format!("plan-k{}.json", plan.k)).display()
+        );
+    }
+    text
+}
+
+/// The times table: one row per plan.
+pub fn times_table(plans: &[PlanFile]) -> String {
+    let headers = [
+        "k",
+        "Alg. 2 estimate",
+        "planned t_full",
+        "top-priority time",
+    ];
+    let rows: Vec<Vec<String>> = plans
+        .iter()
+        .map(|plan| {
+            vec![
+                plan.k.to_string(),
+                format!("{:.1}", plan.metrics.estimated_time),
+                format!("{:.1}", plan.metrics.full_time),
+                format!("{:.1}", plan.metrics.priority_time),
+            ]
+        })
+        .collect();
+    aligned(&headers.map(String::from), &rows)
+}
+
+/// The zone histogram: one row per zone, one column per plan, and a total row.
+pub fn zone_table(plans: &[PlanFile]) -> String {
+    let mut headers = vec!["zone".to_string()];
+    headers.extend(plans.iter().map(|plan| format!("k={}", plan.k)));
+    let zones = plans
+        .iter()
+        .map(|plan| plan.metrics.zone_counts.len())
+        .max()
+        .unwrap_or(0);
+    let mut rows: Vec<Vec<String>> = (0..zones)
+        .map(|zone| {
+            let mut row = vec![(zone + 1).to_string()];
+            row.extend(plans.iter().map(|plan| {
+                plan.metrics
+                    .zone_counts
+                    .get(zone)
+                    .copied()
+                    .unwrap_or(0)
+                    .to_string()
+            }));
+            row
+        })
+        .collect();
+    let mut total = vec!["total".to_string()];
+    total.extend(
+        plans
+            .iter()
+            .map(|plan| plan.metrics.zone_counts.iter().sum::<u32>().to_string()),
+    );
+    rows.push(total);
+    aligned(&headers, &rows)
+}
+
+/// Right-aligned columns separated by two spaces, with a rule under the header.
+fn aligned(headers: &[String], rows: &[Vec<String>]) -> String {
+    let widths: Vec<usize> = (0..headers.len())
+        .map(|column| {
+            rows.iter()
+                .filter_map(|row| row.get(column))
+                .chain(std::iter::once(&headers[column]))
+                .map(|cell| cell.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |cells: &[String]| {
+        let mut text = String::new();
+        for (column, width) in widths.iter().enumerate() {
+            let cell = cells.get(column).map_or("", String::as_str);
+            if column > 0 {
+                text.push_str("  ");
+            }
+            let _ = write!(text, "{cell:>width$}");
+        }
+        text.push('\n');
+        text
+    };
+    let mut text = line(headers);
+    let rule_length = widths.iter().sum::<usize>() + 2 * widths.len().saturating_sub(1);
+    text.push_str(&"-".repeat(rule_length));
+    text.push('\n');
+    for row in rows {
+        text.push_str(&line(row));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_are_right_aligned_to_the_widest_cell() {
+        let headers = vec!["k".to_string(), "time".to_string()];
+        let rows = vec![
+            vec!["2".to_string(), "1234.5".to_string()],
+            vec!["10".to_string(), "7.0".to_string()],
+        ];
+        let text = aligned(&headers, &rows);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], " k    time");
+        assert_eq!(lines[1], "----------");
+        assert_eq!(lines[2], " 2  1234.5");
+        assert_eq!(lines[3], "10     7.0");
+    }
+}
