@@ -3,6 +3,9 @@
 
 mod suite {
     pub mod corpus;
+    pub mod determinism;
     pub mod fixtures;
+    pub mod generators;
     pub mod mutation;
+    pub mod properties;
 }

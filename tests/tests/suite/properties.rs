@@ -1,0 +1,78 @@
+//! The property suite: random valid scenarios → plan → the verifier accepts; the verifier
+//! accepts hand-built plans and rejects corrupted ones.
+//!
+//! Case count: 16 by default (so `cargo test` stays fast); set `PROPTEST_CASES` for deep runs,
+//! e.g. `PROPTEST_CASES=2000 cargo test -p datamule-tests --release`.
+
+use datamule::verify::{Violation, verify_plan};
+use datamule::{PlanOptions, Scenario, SegmentRecord, plan};
+use proptest::prelude::*;
+
+use super::fixtures::{BuildOptions, build_plan};
+use super::generators::scenario_file;
+
+/// Cases per property unless `PROPTEST_CASES` says otherwise.
+const DEFAULT_CASES: u32 = 16;
+
+fn config() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_CASES);
+    ProptestConfig::with_cases(cases)
+}
+
+/// Splits the sensors round-robin over the agents (every agent gets at least one).
+fn round_robin(scenario: &Scenario) -> Vec<Vec<String>> {
+    let k = scenario.starts().len();
+    let mut sequences = vec![Vec::new(); k];
+    for (i, sensor) in scenario.sensors().iter().enumerate() {
+        sequences[i % k].push(sensor.id.clone());
+    }
+    sequences
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn planned_paths_pass_the_verifier(file in scenario_file()) {
+        let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
+        let k = scenario.starts().len();
+        let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
+            .expect("generated scenarios can be planned");
+        let report = verify_plan(&scenario, &plan_file);
+        prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
+    }
+
+    #[test]
+    fn hand_built_plans_pass_and_moved_joints_fail(
+        mut file in scenario_file(),
+        shift in 0.01..5.0_f64,
+        pick in any::<prop::sample::Index>(),
+    ) {
+        // The hand-built plans drive straight tangents, so drop the obstacles.
+        file.obstacles.clear();
+        let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
+        let sequences = round_robin(&scenario);
+        let borrowed: Vec<Vec<&str>> = sequences.iter().map(|s| s.iter().map(String::as_str).collect()).collect();
+        let slices: Vec<&[&str]> = borrowed.iter().map(Vec::as_slice).collect();
+        let mut plan_file = build_plan(&scenario, &slices, BuildOptions::default());
+        let report = verify_plan(&scenario, &plan_file);
+        prop_assert!(report.is_viable(), "{}", report);
+
+        // Move the end of one tangent: the joint after it must be reported.
+        let lines: Vec<(usize, usize)> = plan_file.agents.iter().enumerate().flat_map(|(a, agent)| {
+            agent.segments.iter().enumerate().filter(|(_, s)| matches!(s, SegmentRecord::Line { .. })).map(move |(i, _)| (a, i))
+        }).collect();
+        let (agent, index) = *pick.get(&lines);
+        if let SegmentRecord::Line { to, .. } = &mut plan_file.agents[agent].segments[index] {
+            to[0] += shift;
+        }
+        let report = verify_plan(&scenario, &plan_file);
+        prop_assert!(report.violations.iter().any(|v| matches!(
+            v,
+            Violation::PositionGap { agent: a, segment, gap } if *a == agent && *segment == index + 1 && (*gap - shift).abs() < 1e-6
+        )), "{}", report);
+    }
+}
