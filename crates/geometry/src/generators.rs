@@ -35,7 +35,7 @@ pub fn directed_circle(
 }
 
 /// An obstacle: 1 to `max_points` points within `spread` of a centre in the field, sometimes
-/// collinear, sometimes with repeated points.
+/// collinear, sometimes with repeated points, sometimes all within `1e-6 · spread`.
 pub fn obstacle(
     half_size: f64,
     spread: f64,
@@ -63,7 +63,13 @@ pub fn obstacle(
         points.push(centre + offset);
         points
     });
-    prop_oneof![6 => scattered, 2 => collinear, 1 => repeated]
+    // Nearly degenerate: all points within a micrometre-scale patch.
+    let tiny = (
+        point(half_size),
+        prop::collection::vec(point(1e-6 * spread), 1..=max_points),
+    )
+        .prop_map(|(centre, offsets)| offsets.into_iter().map(|o| centre + o).collect::<Vec<_>>());
+    prop_oneof![6 => scattered, 2 => collinear, 1 => repeated, 1 => tiny]
 }
 
 /// `(d_safe, r_min)`: a safety distance in `[0, 8)` and a turning radius in `[0.5, 6)`, so both

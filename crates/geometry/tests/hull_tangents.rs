@@ -31,7 +31,8 @@ fn gap(circle: &DirectedCircle, hull: &SafetyHull) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    // Circles that overlap the hull are skipped (about one case in twenty).
+    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..ProptestConfig::with_cases(128) })]
 
     #[test]
     fn circle_hull_wrap_hull_circle_path_is_smooth_and_stays_outside(

@@ -1,12 +1,14 @@
 //! Distances from points, lines and arcs to a convex set: a point, a segment or a polygon.
 //!
-//! Point–polygon, line–polygon and set–set distances come from parry2d; arcs (which parry has no
-//! shape for) use exact arc–segment and arc–point distances. Depths inside a polygon are exact
-//! maxima of the edges' signed line distances (parry's EPA is not used).
+//! Set–set distances (hull merging, hull–hull overlap) come from parry2d. Points, lines and arcs
+//! use exact per-edge distances (point–segment, segment–segment, arc–segment), because parry's
+//! GJK stops early on small far polygons (1.7e-7 m off at 80 m from a 1 cm square), which is
+//! too close to [`super::TOUCH_TOLERANCE`] for tangents that touch a hull. Depths inside a
+//! polygon are exact maxima of the edges' signed line distances (parry's EPA is not used).
 
 use glam::DVec2;
 use parry2d_f64::math::Pose;
-use parry2d_f64::query::{self, PointQuery};
+use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Segment as ParrySegment, Shape};
 
 use crate::Arc;
@@ -60,15 +62,15 @@ impl Core {
             Core::Point(q) => p.distance(*q),
             Core::Segment(a, b) => distance_point_segment(p, *a, *b),
             Core::Polygon {
-                shape,
-                vertices,
-                normals,
+                vertices, normals, ..
             } => {
                 let depth = max_edge_offset(vertices, normals, p);
                 if depth <= 0.0 {
                     depth
                 } else {
-                    shape.distance_to_point(&Pose::IDENTITY, p, false)
+                    edges(vertices)
+                        .map(|(a, b)| distance_point_segment(p, a, b))
+                        .fold(f64::INFINITY, f64::min)
                 }
             }
         }
@@ -86,20 +88,22 @@ impl Core {
 
     /// The smallest signed distance of any point of the segment `a → b`.
     pub(crate) fn min_signed_on_line(&self, a: DVec2, b: DVec2) -> f64 {
-        if let Core::Empty = self {
-            return f64::INFINITY;
-        }
-        if a == b {
-            return self.signed_distance_to_point(a);
-        }
-        let segment = ParrySegment::new(a, b);
-        let distance =
-            self.with_shape(|pose, shape| parry_distance(&Pose::IDENTITY, &segment, pose, shape));
         match self {
+            Core::Empty => f64::INFINITY,
+            Core::Point(q) => distance_point_segment(*q, a, b),
+            Core::Segment(p, q) => distance_segment_segment(a, b, *p, *q),
             Core::Polygon {
                 vertices, normals, ..
-            } if distance <= 0.0 => min_max_affine(vertices, normals, a, b),
-            _ => distance,
+            } => {
+                let distance = edges(vertices)
+                    .map(|(p, q)| distance_segment_segment(a, b, p, q))
+                    .fold(f64::INFINITY, f64::min);
+                if distance > 0.0 && max_edge_offset(vertices, normals, a) > 0.0 {
+                    distance
+                } else {
+                    min_max_affine(vertices, normals, a, b)
+                }
+            }
         }
     }
 
@@ -112,9 +116,8 @@ impl Core {
             Core::Polygon {
                 vertices, normals, ..
             } => {
-                let n = vertices.len();
-                let distance = (0..n)
-                    .map(|i| distance_arc_segment(arc, vertices[i], vertices[(i + 1) % n]))
+                let distance = edges(vertices)
+                    .map(|(p, q)| distance_arc_segment(arc, p, q))
                     .fold(f64::INFINITY, f64::min);
                 let start = arc.pose_at(0.0).position;
                 if distance > 0.0 && max_edge_offset(vertices, normals, start) > 0.0 {
@@ -139,6 +142,27 @@ impl Core {
             Core::Polygon { shape, .. } => f(&Pose::IDENTITY, shape),
         }
     }
+}
+
+/// The edges `(v_i, v_{i+1})` of a closed polygon.
+fn edges(vertices: &[DVec2]) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+    let n = vertices.len();
+    (0..n).map(move |i| (vertices[i], vertices[(i + 1) % n]))
+}
+
+/// Exact distance between the segments `a → b` and `p → q` (0 when they cross or touch).
+pub(crate) fn distance_segment_segment(a: DVec2, b: DVec2, p: DVec2, q: DVec2) -> f64 {
+    let side = |from: DVec2, to: DVec2, point: DVec2| (to - from).perp_dot(point - from);
+    let (s1, s2) = (side(a, b, p), side(a, b, q));
+    let (s3, s4) = (side(p, q, a), side(p, q, b));
+    let proper = s1 * s2 < 0.0 && s3 * s4 < 0.0;
+    if proper {
+        return 0.0;
+    }
+    distance_point_segment(a, p, q)
+        .min(distance_point_segment(b, p, q))
+        .min(distance_point_segment(p, a, b))
+        .min(distance_point_segment(q, a, b))
 }
 
 /// Distance from `p` to the segment `a → b`.
