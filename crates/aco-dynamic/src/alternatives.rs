@@ -245,7 +245,6 @@ struct Partial {
     cost: f64,
     passes: Vec<Pass>,
     last: Waypoint,
-    link: Link,
 }
 
 impl PartialEq for Partial {
@@ -304,7 +303,6 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
                     _ => Vec::new(),
                 },
                 last: target,
-                link,
             });
             order += 1;
         }
@@ -316,9 +314,16 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
             break;
         }
         expansions += 1;
-        let Waypoint::Hull(hull, rotation) = partial.last else {
+        if partial.last == Waypoint::To {
             routes.push(partial.passes);
             continue;
+        }
+        let before = match partial.passes.len() {
+            0 | 1 => Waypoint::From,
+            n => {
+                let pass = partial.passes[n - 2];
+                Waypoint::Hull(pass.hull, pass.rotation)
+            }
         };
         for &target in &targets {
             if let Waypoint::Hull(next_hull, _) = target
@@ -332,19 +337,10 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
             if !link.free {
                 continue;
             }
-            let Some(wrap) = field.wrap(
-                hull,
-                rotation,
-                (partial.link.to_corner, partial.link.to_angle),
-                (link.from_corner, link.from_angle),
-            ) else {
+            let Some(wrap_length) = field.wrap_length(before, partial.last, target) else {
                 continue;
             };
-            if !wrap.iter().all(|piece| field.is_free(piece)) {
-                continue;
-            }
-            let cost =
-                partial.cost + wrap.iter().map(Segment::length).sum::<f64>() + link.line.length();
+            let cost = partial.cost + wrap_length + link.line.length();
             let mut passes = partial.passes.clone();
             if let Waypoint::Hull(next_hull, next_rotation) = target {
                 passes.push(Pass {
@@ -358,7 +354,6 @@ fn visibility_routes(field: &Field<'_>, params: &AlternativeParams) -> Vec<Vec<P
                 cost,
                 passes,
                 last: target,
-                link,
             });
             order += 1;
         }

@@ -42,6 +42,7 @@ pub(crate) struct Field<'a> {
     pub to: DirectedCircle,
     boxes: Vec<(DVec2, DVec2)>,
     links: RefCell<BTreeMap<(usize, usize), Option<Link>>>,
+    wraps: RefCell<BTreeMap<(usize, usize, usize), Option<f64>>>,
 }
 
 impl<'a> Field<'a> {
@@ -52,6 +53,7 @@ impl<'a> Field<'a> {
             to,
             boxes: hulls.iter().map(SafetyHull::aabb).collect(),
             links: RefCell::new(BTreeMap::new()),
+            wraps: RefCell::new(BTreeMap::new()),
         }
     }
 
@@ -109,6 +111,40 @@ impl<'a> Field<'a> {
         self.hulls[hull]
             .wrap(rotation, from_corner, from_angle, to_corner, to_angle)
             .ok()
+    }
+
+    /// The length of the wrap around hull waypoint `middle` between the links `before → middle`
+    /// and `middle → after`, or `None` when a link is missing or the wrap enters a hull.
+    pub fn wrap_length(&self, before: Waypoint, middle: Waypoint, after: Waypoint) -> Option<f64> {
+        let key = (self.key(before), self.key(middle), self.key(after));
+        if let Some(length) = self.wraps.borrow().get(&key) {
+            return *length;
+        }
+        let length = self.compute_wrap_length(before, middle, after);
+        self.wraps.borrow_mut().insert(key, length);
+        length
+    }
+
+    fn compute_wrap_length(
+        &self,
+        before: Waypoint,
+        middle: Waypoint,
+        after: Waypoint,
+    ) -> Option<f64> {
+        let Waypoint::Hull(hull, rotation) = middle else {
+            return None;
+        };
+        let arrive = self.connect(before, middle)?;
+        let leave = self.connect(middle, after)?;
+        let wrap = self.wrap(
+            hull,
+            rotation,
+            (arrive.to_corner, arrive.to_angle),
+            (leave.from_corner, leave.from_angle),
+        )?;
+        wrap.iter()
+            .all(|piece| self.is_free(piece))
+            .then(|| wrap.iter().map(Segment::length).sum())
     }
 
     /// The alternative through `passes`, or `None` if a tangent is missing or a piece enters a
