@@ -1,7 +1,7 @@
 //! ACO vs exact gap on random sub-paths, and what the visibility graph adds over the tree.
 //!
 //! ```text
-//! cargo run --release -p datamule-aco-dynamic --example gap -- [cases] [seed]
+//! cargo run --release -p datamule-aco-dynamic --example gap -- [cases] [seed] [ants]
 //! ```
 //!
 //! Each case is a 200 m x 200 m field with obstacles and one visiting sequence (start, q
@@ -27,6 +27,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let cases: usize = args.get(1).map_or(Ok(20), |text| text.parse())?;
     let seed: u64 = args.get(2).map_or(Ok(1), |text| text.parse())?;
+    // m: ants per cycle; default `None` = max(1, n'/4) with n' the circles of the sub-path.
+    let ants: Option<usize> = args.get(3).map(|text| text.parse()).transpose()?;
     println!(
         "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | cases where Both beats Tree (exact) |"
     );
@@ -64,9 +66,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .product::<f64>(),
                 );
                 for colony_seed in 0..COLONY_SEEDS {
-                    let params = DynamicParams::paper()
+                    let mut params = DynamicParams::paper()
                         .alternatives(alternatives)
                         .seed(colony_seed);
+                    params.n_ants = ants;
                     let colony = plan_sub_path(&problem, &hulls, &params)?;
                     let gap = (colony.t_full - exact.t_full) / exact.t_full;
                     assert!(gap >= -1e-12, "the colony beat the exact solver");

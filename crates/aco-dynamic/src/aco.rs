@@ -209,8 +209,69 @@ fn roulette(rng: &mut impl RngCore, weights: &[f64]) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::alternatives::alternatives_between;
+    use crate::{AlternativeParams, EndStop, SensorStop, StartStop, SubPathProblem};
+    use datamule_geometry::{DirectedCircle, Rotation};
+    use datamule_timing::NodeMotion;
+    use datamule_transmission::RateModel;
+    use glam::DVec2;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    fn line_problem() -> SubPathProblem {
+        let circle = |x: f64, rotation| {
+            DirectedCircle::new(DVec2::new(x, 0.0), 4.0, rotation).expect("valid circle")
+        };
+        let motion = |x: f64, rotation| {
+            NodeMotion::new(circle(x, rotation), 0.5, 4.0).expect("valid motion")
+        };
+        SubPathProblem::new(
+            4.0,
+            RateModel::paper(4.0).expect("valid rates"),
+            StartStop {
+                id: "s".into(),
+                circle: circle(0.0, Rotation::CounterClockwise),
+                start_angle: -std::f64::consts::FRAC_PI_2,
+            },
+            vec![SensorStop {
+                id: "a".into(),
+                motion: motion(40.0, Rotation::CounterClockwise),
+                data_bytes: 3.0e6,
+            }],
+            EndStop {
+                id: "e".into(),
+                motion: motion(80.0, Rotation::CounterClockwise),
+            },
+        )
+    }
+
+    #[test]
+    fn deposit_is_equation_17_with_the_time_floor() {
+        let problem = line_problem();
+        let circles = problem.circles();
+        let legs: Vec<Vec<_>> = circles
+            .windows(2)
+            .map(|pair| {
+                alternatives_between(&pair[0], &pair[1], &[], &AlternativeParams::paper())
+                    .expect("free leg")
+            })
+            .collect();
+        let walker = Walker::new(&problem, &legs).expect("valid");
+        let walk = walker.walk(&[0, 0]).expect("feasible");
+        // The start angle is the departure point: zero dwell, floored to 1 s.
+        assert_eq!(walk.stays[0].visit.dwell, 0.0);
+        let params = DynamicParams::paper();
+        let mut deposits = vec![vec![0.0], vec![0.0]];
+        deposit(&mut deposits, &[0, 0], &walk, &walker, 4.0, &params);
+        let travel = 40.0 / 4.0;
+        let dwell_a = walk.stays[1].visit.dwell;
+        let dwell_e = walk.stays[2].visit.dwell;
+        assert!(dwell_a > 1.0 && dwell_e > 1.0);
+        let expected_first = 1.0 / travel + 1.0 / 1.0 + 1.0 / dwell_a;
+        let expected_second = 1.0 / travel + 1.0 / dwell_a + 1.0 / dwell_e;
+        assert!((deposits[0][0] - expected_first).abs() < 1e-12);
+        assert!((deposits[1][0] - expected_second).abs() < 1e-12);
+    }
 
     #[test]
     fn normalise_makes_the_largest_one() {

@@ -47,7 +47,9 @@ proptest! {
                 check_sub_path(&problem, &hulls, &colony);
                 prop_assert!(colony.t_full >= exact.t_full);
             }
-            (Err(exact), Err(colony)) => prop_assert_eq!(exact.to_string().is_empty(), colony.to_string().is_empty()),
+            (Err(exact), Err(colony)) => {
+                prop_assert_eq!(std::mem::discriminant(&exact), std::mem::discriminant(&colony));
+            }
             (exact, colony) => prop_assert!(false, "solvers disagree on feasibility: {exact:?} / {colony:?}"),
         }
     }
