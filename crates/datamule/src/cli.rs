@@ -408,18 +408,25 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
         .seed(args.seed)
         .field_size(args.field);
     let model = generate(&params).map_err(CliError::Generate)?;
+    let ron = format!(
+        "// Made by `datamule generate --nodes {} --obstacles {} --agents {} --seed {} --field {}`.\n{}",
+        args.nodes,
+        args.obstacles,
+        args.agents,
+        args.seed,
+        args.field,
+        model.to_ron_string()
+    );
     match &args.out {
         Some(path) => {
             let text = match Format::detect(Some(path), "") {
                 Format::Json => model.to_json_string(),
-                Format::Ron => model.to_ron_string(),
+                Format::Ron => ron,
             };
             write_file(path, &text)?;
             writeln!(out, "wrote {}", path.display()).map_err(CliError::Stdout)
         }
-        None => out
-            .write_all(model.to_ron_string().as_bytes())
-            .map_err(CliError::Stdout),
+        None => out.write_all(ron.as_bytes()).map_err(CliError::Stdout),
     }
 }
 

@@ -118,7 +118,7 @@ impl GenerateParams {
 /// through the integers `4, 5, 6, 7, 8` m (`Rmin..2 Rmin`), so 40 nodes give 8 of each;
 /// rotations and initial angles are random; every node stores 0.5 MB; the end node `E1` sits in
 /// the lower-left corner; start nodes `S1..` and obstacles (random convex polygons, 3 to 6
-/// vertices, 2 to 9 m across) are anywhere.
+/// vertices, 6 to 18 m across) are anywhere.
 ///
 /// # Errors
 /// [`GenerateError::BadCounts`], [`GenerateError::Crowded`], [`GenerateError::Invalid`].
@@ -273,13 +273,13 @@ fn free_spot(
     (clear_of_circles && clear_of_hulls).then_some(center)
 }
 
-/// A random convex polygon around `center`: 3 to 6 vertices at increasing angles, 1 to 4.5 m
+/// A random convex polygon around `center`: 3 to 6 vertices at increasing angles, 3 to 9 m
 /// from the centre.
 fn random_polygon(rng: &mut impl RngCore, center: DVec2) -> Vec<DVec2> {
     let n_vertices = rng.random_range(3..=6);
     let mut angles: Vec<f64> = (0..n_vertices).map(|_| rng.random_range(0.0..TAU)).collect();
     angles.sort_by(f64::total_cmp);
-    let radius = rng.random_range(1.0..4.5);
+    let radius = rng.random_range(3.0..9.0);
     angles
         .iter()
         .map(|a| DVec2::from_array(round_point(center + radius * DVec2::from_angle(*a))))

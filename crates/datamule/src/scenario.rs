@@ -695,6 +695,7 @@ impl ScenarioFile {
     pub fn to_ron_string(&self) -> String {
         let config = ron::ser::PrettyConfig::new()
             .struct_names(false)
+            .depth_limit(2)
             .indentor("  ".to_string())
             .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
         // Serialising plain data structs (no maps with non-string keys) cannot fail.

@@ -3,7 +3,8 @@
 //! its own colour (lines and true SVG arcs), start and end markers, a legend and a scale bar.
 //!
 //! World coordinates are metres with `y` up; the SVG's `y` points down, so `y` is flipped
-//! ([`Frame`]). A counter-clockwise arc in the world is drawn with SVG sweep flag 1.
+//! ([`Frame`]). The flip keeps what is seen: a counter-clockwise arc in the world is
+//! counter-clockwise on screen, which is SVG sweep flag 0 (SVG's flag 1 is clockwise on screen).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use std::fmt::Write as _;
@@ -223,8 +224,8 @@ pub fn segments_path_data(segments: &[Segment], frame: &Frame) -> String {
 pub fn arc_commands(arc: &Arc, frame: &Frame) -> String {
     let mut d = String::new();
     let radius = frame.length(arc.radius);
-    // World counter-clockwise is clockwise on the y-down screen: SVG sweep flag 1.
-    let sweep_flag = u8::from(arc.sweep > 0.0);
+    // World counter-clockwise stays counter-clockwise on screen, which is SVG sweep flag 0.
+    let sweep_flag = u8::from(arc.sweep < 0.0);
     let magnitude = arc.sweep.abs();
     let sign = arc.sweep.signum();
     let mut full_loops = (magnitude / TAU).floor();
@@ -284,8 +285,8 @@ pub fn hull_path(hull: &SafetyHull, frame: &Frame) -> String {
         }
         let _ = write!(d, "L {:.2} {:.2} ", to.x, to.y);
         let next = frame.point(corners[(i + 1) % n] + radius * normal((i + 1) % n));
-        // The corner arc turns counter-clockwise in the world (sweep flag 1 on screen).
-        let _ = write!(d, "A {r:.2} {r:.2} 0 0 1 {:.2} {:.2} ", next.x, next.y);
+        // The corner arc turns counter-clockwise in the world (sweep flag 0 on screen).
+        let _ = write!(d, "A {r:.2} {r:.2} 0 0 0 {:.2} {:.2} ", next.x, next.y);
     }
     d.push('Z');
     d
@@ -432,10 +433,12 @@ fn node_circle(
     let mut svg = String::new();
     let _ = write!(
         svg,
-        r#"<g class="node" data-id="{id}"><circle cx="{:.2}" cy="{:.2}" r="{r:.2}" fill="none" stroke="{stroke}" stroke-width="{stroke_width}"/>"#,
+        r#"<g class="node" data-id="{id}"><circle cx="{:.2}" cy="{:.2}" r="{r:.2}" fill="{stroke}" fill-opacity="{fill_opacity}" stroke="{stroke}" stroke-width="{stroke_width}"/>"#,
         c.x,
         c.y,
-        id = xml_escape(id)
+        id = xml_escape(id),
+        // Highlighted (thick) circles get a light fill.
+        fill_opacity = if stroke_width > 1.5 { 0.12 } else { 0.0 },
     );
     // Rotation mark: an arrowhead on the circle at 45°, pointing along the direction of travel.
     let angle = FRAC_PI_4;
@@ -541,7 +544,7 @@ mod tests {
     }
 
     #[test]
-    fn counter_clockwise_quarter_has_sweep_flag_one_and_small_arc() {
+    fn counter_clockwise_quarter_has_sweep_flag_zero_and_small_arc() {
         let arc = Arc {
             center: DVec2::new(50.0, 50.0),
             radius: 10.0,
@@ -549,11 +552,11 @@ mod tests {
             sweep: FRAC_PI_2,
         };
         // From (60, 50) to (50, 60) in the world: screen (130, 110) to (110, 90).
-        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 0 1 110.00 90.00 ");
+        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 0 0 110.00 90.00 ");
     }
 
     #[test]
-    fn clockwise_three_quarters_uses_the_large_arc_and_sweep_zero() {
+    fn clockwise_three_quarters_uses_the_large_arc_and_sweep_one() {
         let arc = Arc {
             center: DVec2::new(50.0, 50.0),
             radius: 10.0,
@@ -561,7 +564,7 @@ mod tests {
             sweep: -1.5 * PI,
         };
         // Clockwise by 270° from (60, 50) ends at (50, 60).
-        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 1 0 110.00 90.00 ");
+        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 1 1 110.00 90.00 ");
     }
 
     #[test]
@@ -575,7 +578,7 @@ mod tests {
         let d = arc_commands(&arc, &frame());
         // Two loops of two half circles each, then the quarter.
         assert_eq!(d.matches('A').count(), 5);
-        assert!(d.ends_with("A 20.00 20.00 0 0 1 110.00 90.00 "));
+        assert!(d.ends_with("A 20.00 20.00 0 0 0 110.00 90.00 "));
     }
 
     #[test]
@@ -588,7 +591,7 @@ mod tests {
         };
         let d = arc_commands(&arc, &frame());
         assert_eq!(d.matches('A').count(), 2);
-        assert!(d.contains(" 0 0 0 "));
+        assert!(d.contains(" 0 0 1 "));
     }
 
     #[test]
