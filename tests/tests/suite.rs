@@ -6,6 +6,7 @@ mod suite {
     pub mod determinism;
     pub mod fixtures;
     pub mod generators;
+    pub mod large;
     pub mod mutation;
     pub mod properties;
 }

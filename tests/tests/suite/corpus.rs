@@ -32,33 +32,79 @@ pub const CASES: &[(&str, Expect)] = &[
     ("syntax_error.json", Error(&["syntax_error.json:2:"])),
     ("wrong_type.ron", Error(&["wrong_type.ron:5:56", "float"])),
     ("wrong_type.json", Error(&["wrong_type.json:2:", "wide"])),
-    ("unknown_field.ron", Error(&["unknown_field.ron:5:", "colour"])),
+    (
+        "unknown_field.ron",
+        Error(&["unknown_field.ron:5:", "colour"]),
+    ),
     ("missing_sensors.ron", Error(&["sensors"])),
     ("huge_number.json", Error(&["huge_number.json:2:"])),
     ("zones_overflow.ron", Error(&["zones_overflow.ron:5:"])),
-    ("nan_radius.ron", Error(&["sensor node `N1` (sensors[0])", "radius is not finite"])),
-    ("infinite_center.ron", Error(&["sensor node `N1` (sensors[0])", "center x is not finite"])),
-    ("nan_obstacle_vertex.ron", Error(&["obstacle 0", "vertex x is not finite"])),
-    ("negative_data.ron", Error(&["sensor node `N1` (sensors[0])", "data must not be negative"])),
-    ("negative_speed.ron", Error(&["robot: speed must be positive"])),
-    ("huge_radius.ron", Error(&["sensor node `N1` (sensors[0])", "assumption 1", "not inside the field"])),
+    (
+        "nan_radius.ron",
+        Error(&["sensor node `N1` (sensors[0])", "radius is not finite"]),
+    ),
+    (
+        "infinite_center.ron",
+        Error(&["sensor node `N1` (sensors[0])", "center x is not finite"]),
+    ),
+    (
+        "nan_obstacle_vertex.ron",
+        Error(&["obstacle 0", "vertex x is not finite"]),
+    ),
+    (
+        "negative_data.ron",
+        Error(&["sensor node `N1` (sensors[0])", "data must not be negative"]),
+    ),
+    (
+        "negative_speed.ron",
+        Error(&["robot: speed must be positive"]),
+    ),
+    (
+        "huge_radius.ron",
+        Error(&[
+            "sensor node `N1` (sensors[0])",
+            "assumption 1",
+            "not inside the field",
+        ]),
+    ),
     ("zero_zones.ron", Error(&["rate: zones must be at least 1"])),
-    ("zero_priority.ron", Error(&["sensor node `N1` (sensors[0])", "priority"])),
+    (
+        "zero_priority.ron",
+        Error(&["sensor node `N1` (sensors[0])", "priority"]),
+    ),
     ("empty_obstacle.ron", Error(&["obstacle 0", "no vertices"])),
     ("duplicate_ids.ron", Error(&["duplicate id `S1`"])),
-    ("too_many_agents.ron", Error(&["2 agents but only 1 sensor nodes"])),
+    (
+        "too_many_agents.ron",
+        Error(&["2 agents but only 1 sensor nodes"]),
+    ),
     ("no_end_nodes.ron", Error(&["no end nodes"])),
-    ("outside_field.ron", Error(&["sensor node `N1` (sensors[0])", "not inside the field"])),
-    ("coincident_circles.ron", Error(&["`N1`", "`N2`", "concentric"])),
+    (
+        "outside_field.ron",
+        Error(&["sensor node `N1` (sensors[0])", "not inside the field"]),
+    ),
+    (
+        "coincident_circles.ron",
+        Error(&["`N1`", "`N2`", "concentric"]),
+    ),
     ("overlapping_opposite.ron", Error(&["`N1`", "`N2`"])),
-    ("start_inside_hull.ron", Error(&["start node `S1` (agents[0])", "safety hull of obstacle 0"])),
-    ("enclosed_node.ron", Error(&["sensor node `N1` (sensors[0])", "safety hull"])),
+    (
+        "start_inside_hull.ron",
+        Error(&["start node `S1` (agents[0])", "safety hull of obstacle 0"]),
+    ),
+    (
+        "enclosed_node.ron",
+        Error(&["sensor node `N1` (sensors[0])", "safety hull"]),
+    ),
     ("huge_field.ron", PlanOrError(&["`S1`", "`N1`"])),
     ("huge_data.ron", Error(&["N1", "loops"])),
     ("point_obstacle.ron", Plan),
     ("collinear_obstacle.ron", Plan),
     ("repeated_point_obstacle.ron", Plan),
-    ("circle_tangent_to_hull.ron", PlanOrError(&["`N1`", "obstacle 0"])),
+    (
+        "circle_tangent_to_hull.ron",
+        PlanOrError(&["`N1`", "obstacle 0"]),
+    ),
     ("valid.json", Plan),
 ];
 
@@ -163,5 +209,10 @@ fn corpus_gives_typed_errors_or_verified_plans() {
             failures.push(message);
         }
     }
-    assert!(failures.is_empty(), "{} corpus failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} corpus failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

@@ -72,7 +72,8 @@ fn plan_files_round_trip_byte_for_byte() {
     for scenario in scenarios() {
         let k = scenario.starts().len();
         let bytes = plan_bytes(&scenario, k, 3);
-        let parsed = datamule::PlanFile::from_json_str(&bytes, "<plan>").expect("own output parses");
+        let parsed =
+            datamule::PlanFile::from_json_str(&bytes, "<plan>").expect("own output parses");
         assert_eq!(parsed.to_json_string(), bytes);
     }
 }

@@ -70,17 +70,29 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             let next = *sensor.motion.circle();
             let tangent = tangent_directed(&circle, &next).expect("fixture legs exist");
             // Stay on the current circle, then leave on the tangent.
-            let arc = stay_arc(&circle, angle, tangent.depart_angle, stay_needed, speed, options);
+            let arc = stay_arc(
+                &circle,
+                angle,
+                tangent.depart_angle,
+                stay_needed,
+                speed,
+                options,
+            );
             push(&mut segments, Segment::Arc(arc), role, &mut t);
             if let Some(visit) = visits.last_mut() {
                 let visit: &mut VisitRecord = visit;
                 visit.leave = t;
                 visit.loops = loops_of(&arc, &circle, angle, tangent.depart_angle);
             }
-            push(&mut segments, Segment::Line(tangent.line), SegmentRole::Travel, &mut t);
+            push(
+                &mut segments,
+                Segment::Line(tangent.line),
+                SegmentRole::Travel,
+                &mut t,
+            );
             // Arrive at the sensor.
-            let node_angle = sensor.motion.initial_angle()
-                + next.rotation.sign() * speed / next.radius * t;
+            let node_angle =
+                sensor.motion.initial_angle() + next.rotation.sign() * speed / next.radius * t;
             let phase = tangent.arrive_angle - node_angle;
             let distance = 2.0 * next.radius * (0.5 * phase).sin().abs();
             let zone = rate.zone(distance).expect("in range").expect("in range");
@@ -109,13 +121,25 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
         }
         let next = *end.motion.circle();
         let tangent = tangent_directed(&circle, &next).expect("fixture legs exist");
-        let arc = stay_arc(&circle, angle, tangent.depart_angle, stay_needed, speed, options);
+        let arc = stay_arc(
+            &circle,
+            angle,
+            tangent.depart_angle,
+            stay_needed,
+            speed,
+            options,
+        );
         push(&mut segments, Segment::Arc(arc), role, &mut t);
         if let Some(visit) = visits.last_mut() {
             visit.leave = t;
             visit.loops = loops_of(&arc, &circle, angle, tangent.depart_angle);
         }
-        push(&mut segments, Segment::Line(tangent.line), SegmentRole::Travel, &mut t);
+        push(
+            &mut segments,
+            Segment::Line(tangent.line),
+            SegmentRole::Travel,
+            &mut t,
+        );
         let node_angle =
             end.motion.initial_angle() + next.rotation.sign() * speed / next.radius * t;
         let distance = 2.0 * next.radius * (0.5 * (tangent.arrive_angle - node_angle)).sin().abs();
@@ -123,7 +147,12 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
         let upload_time = carried / zone.rate;
         let arrival = t;
         let upload = next.arc(tangent.arrive_angle, upload_time * speed / next.radius);
-        push(&mut segments, Segment::Arc(upload), SegmentRole::Upload, &mut t);
+        push(
+            &mut segments,
+            Segment::Arc(upload),
+            SegmentRole::Upload,
+            &mut t,
+        );
         let end_visit = VisitRecord {
             node: end.id.clone(),
             arrival,
@@ -178,7 +207,11 @@ pub fn one_sensor_plan() -> (Scenario, PlanFile) {
 /// The plan of [`TWO_AGENTS`]: agent 0 reads N1 then N2, agent 1 reads N3.
 pub fn two_agent_plan() -> (Scenario, PlanFile) {
     let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("fixture scenario is valid");
-    let plan = build_plan(&scenario, &[&["N1", "N2"], &["N3"]], BuildOptions::default());
+    let plan = build_plan(
+        &scenario,
+        &[&["N1", "N2"], &["N3"]],
+        BuildOptions::default(),
+    );
     (scenario, plan)
 }
 

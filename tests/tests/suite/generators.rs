@@ -11,11 +11,11 @@
 
 use std::f64::consts::TAU;
 
+use datamule::Preset;
 use datamule::scenario::{
     ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, ObstacleSpec, RateSpec, RobotSpec,
     RotationSpec, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
-use datamule::Preset;
 use proptest::prelude::*;
 
 /// Cell size of the placement grid, metres.
@@ -156,5 +156,39 @@ prop_compose! {
             },
             seed,
         }
+    }
+}
+
+prop_compose! {
+    /// A scenario from [`scenario_file`] whose obstacles (1-6, up to 6 m across each way, with
+    /// `d_safe` up to 6 m) sit on interior grid vertices instead: every vertex is 28 m from the
+    /// four surrounding cell centres, so hulls (at most 6 + (6 − 4)·√2 + 4 < 13 m) stay clear
+    /// of circles (at most 14 m from their cell centre), but they block the diagonal legs, so
+    /// the planner has to detour around them.
+    pub fn cluttered_scenario_file()(base in scenario_file(), n_obstacles in 1..=6_usize)(
+        vertices in Just((0..16_usize).collect::<Vec<usize>>()).prop_shuffle(),
+        shapes in prop::collection::vec(prop::collection::vec((0.0..TAU, 0.0..6.0_f64), 1..=6), n_obstacles),
+        d_safe in 0.5..6.0_f64,
+        base in Just(base),
+    ) -> ScenarioFile {
+        let mut file = base;
+        file.robot.d_safe = d_safe;
+        file.obstacles = shapes
+            .iter()
+            .zip(&vertices)
+            .map(|(points, &vertex)| {
+                let c = [
+                    (1 + vertex % 4) as f64 * CELL,
+                    (1 + vertex / 4) as f64 * CELL,
+                ];
+                ObstacleSpec {
+                    vertices: points
+                        .iter()
+                        .map(|(angle, r)| [c[0] + r * angle.cos(), c[1] + r * angle.sin()])
+                        .collect(),
+                }
+            })
+            .collect();
+        file
     }
 }

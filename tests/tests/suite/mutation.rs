@@ -55,9 +55,10 @@ fn moved_joint_is_a_position_gap() {
     check(
         &scenario,
         &plan,
-        Some(("position gap after agent 0's second tangent", |v| {
-            matches!(v, Violation::PositionGap { agent: 0, gap, .. } if (*gap - 0.5).abs() < 1e-3)
-        })),
+        Some((
+            "position gap after agent 0's second tangent",
+            |v| matches!(v, Violation::PositionGap { agent: 0, gap, .. } if (*gap - 0.5).abs() < 1e-3),
+        )),
     );
 }
 
@@ -70,10 +71,9 @@ fn flipped_arc_sweep_is_a_heading_gap_and_an_undriven_visit() {
     }
     let report = verify_plan(&scenario, &plan);
     assert!(
-        report
-            .violations
-            .iter()
-            .any(|v| matches!(v, Violation::HeadingGap { agent: 0, segment, .. } if *segment == visit)),
+        report.violations.iter().any(
+            |v| matches!(v, Violation::HeadingGap { agent: 0, segment, .. } if *segment == visit)
+        ),
         "{report}"
     );
     assert!(
@@ -95,9 +95,10 @@ fn tightened_arc_breaks_the_curvature_bound() {
     check(
         &scenario,
         &plan,
-        Some(("curvature 1/2 > 1/4 on the start arc", |v| {
-            matches!(v, Violation::Curvature { agent: 0, segment: 0, curvature, .. } if (*curvature - 0.5).abs() < 1e-12)
-        })),
+        Some((
+            "curvature 1/2 > 1/4 on the start arc",
+            |v| matches!(v, Violation::Curvature { agent: 0, segment: 0, curvature, .. } if (*curvature - 0.5).abs() < 1e-12),
+        )),
     );
 }
 
@@ -173,9 +174,10 @@ fn more_data_than_the_stay_allows_is_incomplete() {
     check(
         &scenario,
         &plan,
-        Some(("N1 incomplete", |v| {
-            matches!(v, Violation::DownloadIncomplete { node, .. } if node == "N1")
-        })),
+        Some((
+            "N1 incomplete",
+            |v| matches!(v, Violation::DownloadIncomplete { node, .. } if node == "N1"),
+        )),
     );
 }
 
@@ -196,9 +198,10 @@ fn shortened_upload_is_incomplete() {
     check(
         &scenario,
         &plan,
-        Some(("agent 1's upload incomplete", |v| {
-            matches!(v, Violation::UploadIncomplete { agent: 1, node, .. } if node == "E1")
-        })),
+        Some((
+            "agent 1's upload incomplete",
+            |v| matches!(v, Violation::UploadIncomplete { agent: 1, node, .. } if node == "E1"),
+        )),
     );
 }
 
@@ -256,9 +259,10 @@ fn shifted_start_is_a_wrong_start() {
     check(
         &scenario,
         &plan,
-        Some(("agent 0 starts away from S1", |v| {
-            matches!(v, Violation::WrongStart { agent: 0, node, distance, .. } if node == "S1" && *distance > 1.0)
-        })),
+        Some((
+            "agent 0 starts away from S1",
+            |v| matches!(v, Violation::WrongStart { agent: 0, node, distance, .. } if node == "S1" && *distance > 1.0),
+        )),
     );
 }
 
@@ -285,7 +289,15 @@ fn stretched_segment_time_is_a_time_mismatch() {
         &scenario,
         &plan,
         Some(("duration of segment 1", |v| {
-            matches!(v, Violation::TimeMismatch { agent: 0, segment: 1, what: "duration", .. })
+            matches!(
+                v,
+                Violation::TimeMismatch {
+                    agent: 0,
+                    segment: 1,
+                    what: "duration",
+                    ..
+                }
+            )
         })),
     );
 }
@@ -297,9 +309,10 @@ fn wrong_full_time_is_a_metric_mismatch() {
     check(
         &scenario,
         &plan,
-        Some(("full_time", |v| {
-            matches!(v, Violation::MetricMismatch { metric, .. } if metric == "full_time")
-        })),
+        Some((
+            "full_time",
+            |v| matches!(v, Violation::MetricMismatch { metric, .. } if metric == "full_time"),
+        )),
     );
 }
 
@@ -310,9 +323,10 @@ fn wrong_zone_in_a_visit_record_is_a_visit_mismatch() {
     check(
         &scenario,
         &plan,
-        Some(("zone of N3", |v| {
-            matches!(v, Violation::VisitMismatch { agent: 1, node, field: "zone", .. } if node == "N3")
-        })),
+        Some((
+            "zone of N3",
+            |v| matches!(v, Violation::VisitMismatch { agent: 1, node, field: "zone", .. } if node == "N3"),
+        )),
     );
 }
 

@@ -9,7 +9,7 @@ use datamule::{PlanOptions, Scenario, SegmentRecord, plan};
 use proptest::prelude::*;
 
 use super::fixtures::{BuildOptions, build_plan};
-use super::generators::scenario_file;
+use super::generators::{cluttered_scenario_file, scenario_file};
 
 /// Cases per property unless `PROPTEST_CASES` says otherwise.
 const DEFAULT_CASES: u32 = 16;
@@ -37,6 +37,16 @@ proptest! {
 
     #[test]
     fn planned_paths_pass_the_verifier(file in scenario_file()) {
+        let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
+        let k = scenario.starts().len();
+        let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
+            .expect("generated scenarios can be planned");
+        let report = verify_plan(&scenario, &plan_file);
+        prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
+    }
+
+    #[test]
+    fn planned_paths_around_obstacles_pass_the_verifier(file in cluttered_scenario_file()) {
         let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
         let k = scenario.starts().len();
         let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
