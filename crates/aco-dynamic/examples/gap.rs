@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // m: ants per cycle; default `None` = max(1, n'/4) with n' the circles of the sub-path.
     let ants: Option<usize> = args.get(3).map(|text| text.parse()).transpose()?;
     println!(
-        "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | cases where Both beats Tree (exact) |"
+        "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | cases where Both beats Tree (exact t_full) |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (field, stops, obstacles) in [("sparse", 3..=7, 6..=14), ("dense", 5..=8, 20..=30)] {
@@ -44,6 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut gaps = Vec::new();
             let mut searched_gaps = Vec::new();
             let mut improved = 0;
+            let mut gains = Vec::new();
             let mut solved = 0;
             for _case in 0..cases {
                 let n_stops = rng.random_range(stops.clone());
@@ -80,10 +81,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 if source == AlternativeSource::Both {
                     let tree =
                         exact_params.alternatives(alternatives.source(AlternativeSource::Tree));
-                    if let Ok(tree) = plan_sub_path(&problem, &hulls, &tree)
-                        && exact.t_full < tree.t_full - 1e-9
-                    {
-                        improved += 1;
+                    if let Ok(tree) = plan_sub_path(&problem, &hulls, &tree) {
+                        gains.push((tree.t_full - exact.t_full) / tree.t_full);
+                        if exact.t_full < tree.t_full - 1e-9 {
+                            improved += 1;
+                        }
                     }
                 }
             }
@@ -96,7 +98,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let (mean, worst, optimal) = summary(&gaps);
             let (searched_mean, searched_worst, searched_optimal) = summary(&searched_gaps);
             let improved = if source == AlternativeSource::Both {
-                format!("{improved}/{solved}")
+                let mean_gain = gains.iter().sum::<f64>() / gains.len().max(1) as f64;
+                let best_gain = gains.iter().copied().fold(0.0, f64::max);
+                format!(
+                    "{improved}/{solved} (mean {:.2} %, best {:.2} %)",
+                    100.0 * mean_gain,
+                    100.0 * best_gain
+                )
             } else {
                 "-".to_owned()
             };
