@@ -274,3 +274,62 @@ fn circle_inside_the_hull_or_around_it_has_no_outer_tangent() {
         Err(HullTangentError::Containment)
     );
 }
+
+#[test]
+fn wrap_reads_an_angle_a_hair_past_its_arc_end_as_on_it() {
+    let hull = square_hull();
+    for rotation in [Rotation::CounterClockwise, Rotation::Clockwise] {
+        let exit = hull.exit_angle(0, rotation).unwrap();
+        let next = hull.next_corner(0, rotation);
+        let entry = hull.entry_angle(next, rotation).unwrap();
+        // Start 1e-7 rad past corner 0's exit and stop 1e-7 rad before the next corner's entry.
+        let past = exit + rotation.sign() * 1e-7;
+        let before = entry - rotation.sign() * 1e-7;
+        let wrap = hull.wrap(rotation, 0, past, next, before).unwrap();
+        assert_eq!(wrap.len(), 1, "{wrap:?}");
+        assert!((Path::new(wrap).length() - 10.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn wrap_from_a_corner_back_to_an_earlier_point_of_it_goes_once_round() {
+    let hull = square_hull();
+    let entry = hull.entry_angle(0, Rotation::CounterClockwise).unwrap();
+    let exit = hull.exit_angle(0, Rotation::CounterClockwise).unwrap();
+    let middle = entry + 0.5 * angle_difference(exit, entry);
+    // From the middle of corner 0's arc to its start: the rest of the loop.
+    let wrap = hull
+        .wrap(Rotation::CounterClockwise, 0, middle, 0, entry)
+        .unwrap();
+    let length = Path::new(wrap).length();
+    let full = 40.0 + std::f64::consts::TAU * 2.0;
+    assert!(
+        (length - (full - std::f64::consts::FRAC_PI_4 * 2.0)).abs() < 1e-9,
+        "{length}"
+    );
+    // From the start to the middle: one arc.
+    let short = hull
+        .wrap(Rotation::CounterClockwise, 0, entry, 0, middle)
+        .unwrap();
+    assert_eq!(short.len(), 1);
+    assert!((short[0].length() - std::f64::consts::FRAC_PI_4 * 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn hull_hull_tangent_errors_for_overlap_and_nesting() {
+    let a = square_hull();
+    let b = safety_hull(&[DVec2::new(8.0, 0.0)], 1.0, 2.0).unwrap(); // disc from x = 6, a reaches x = 7
+    assert!(matches!(
+        tangent_hull_hull(&a, Rotation::Clockwise, &b, Rotation::CounterClockwise),
+        Err(HullTangentError::Overlap { .. })
+    ));
+    // Equal rotations: the outer tangent of overlapping hulls exists and supports both.
+    let outer = tangent_hull_hull(&a, Rotation::Clockwise, &b, Rotation::Clockwise).unwrap();
+    assert!(!a.enters(&Segment::Line(outer.tangent.line)));
+    assert!(!b.enters(&Segment::Line(outer.tangent.line)));
+    let nested = safety_hull(&[DVec2::new(1.0, 1.0)], 0.5, 2.0).unwrap();
+    assert_eq!(
+        tangent_hull_hull(&a, Rotation::Clockwise, &nested, Rotation::Clockwise),
+        Err(HullTangentError::Containment)
+    );
+}

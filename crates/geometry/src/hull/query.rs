@@ -10,7 +10,8 @@ use crate::Segment;
 impl SafetyHull {
     /// Signed distance from `p` to the hull's boundary: negative inside, positive outside.
     ///
-    /// Exact: the distance to the corner polygon (parry2d) minus the corner radius.
+    /// Exact: the distance to the corner polygon (per-edge point–segment distances, or the
+    /// largest signed edge-line distance inside) minus the corner radius.
     ///
     /// # Examples
     /// ```
@@ -34,7 +35,7 @@ impl SafetyHull {
     /// How deep (metres) the piece reaches into the hull: the largest `−signed_distance` over its
     /// points, or 0 when it stays outside.
     ///
-    /// Exact for lines (parry2d segment–polygon distance, and the exact depth inside) and arcs
+    /// Exact for lines (per-edge segment–segment distances, and the exact depth inside) and arcs
     /// (arc–segment distances to every edge, any sweep, full circles included).
     pub fn penetration(&self, piece: &Segment) -> f64 {
         if self.clearly_misses(piece) {

@@ -13,6 +13,10 @@ use crate::{
 /// rounding puts a tangent point a hair past the end of its corner arc.
 pub const WRAP_ANGLE_TOLERANCE: f64 = 1e-9;
 
+/// Relative difference (times `1 +` the largest coordinate) under which two candidate tangents
+/// support a hull equally well, as when a tangent runs along an edge and touches two corners.
+const TIE_TOLERANCE: f64 = 1e-10;
+
 /// A tangent between a directed circle and a safety hull travelled in a rotation.
 ///
 /// `corner` is the hull corner whose corner circle the tangent touches; continue with
@@ -140,22 +144,32 @@ impl SafetyHull {
         self.corner_circle(to_corner, rotation)?;
         let n = self.corners.len();
         let mut segments = Vec::new();
-        let push_arc = |circle: &DirectedCircle, from: f64, to: f64, out: &mut Vec<Segment>| {
-            let sweep = boundary_sweep(circle, from, to);
+        let (Some(first_exit), true) = (self.exit_angle(from_corner, rotation), n >= 2) else {
+            // One corner: the hull is its corner circle.
+            let sweep = boundary_sweep(&first, from_angle, to_angle);
+            if sweep > 0.0 {
+                segments.push(Segment::Arc(first.arc(from_angle, sweep)));
+            }
+            return Ok(segments);
+        };
+        let push_arc = |corner: usize,
+                        from: f64,
+                        to: f64,
+                        out: &mut Vec<Segment>|
+         -> Result<(), GeometryError> {
+            let circle = self.corner_circle(corner, rotation)?;
+            let sweep = self.corner_arc_sweep(corner, rotation, from, to);
             if sweep > 0.0 {
                 out.push(Segment::Arc(circle.arc(from, sweep)));
             }
-        };
-        let (Some(first_exit), true) = (self.exit_angle(from_corner, rotation), n >= 2) else {
-            // One corner: the hull is its corner circle.
-            push_arc(&first, from_angle, to_angle, &mut segments);
-            return Ok(segments);
+            Ok(())
         };
         if from_corner == to_corner
             && boundary_sweep(&first, from_angle, to_angle)
-                <= boundary_sweep(&first, from_angle, first_exit)
+                <= self.corner_arc_sweep(from_corner, rotation, from_angle, first_exit)
+                    + WRAP_ANGLE_TOLERANCE
         {
-            push_arc(&first, from_angle, to_angle, &mut segments);
+            push_arc(from_corner, from_angle, to_angle, &mut segments)?;
             return Ok(segments);
         }
         let mut corner = from_corner;
@@ -164,7 +178,7 @@ impl SafetyHull {
         for _ in 0..n {
             let circle = self.corner_circle(corner, rotation)?;
             let exit = self.exit_angle(corner, rotation).unwrap_or(angle);
-            push_arc(&circle, angle, exit, &mut segments);
+            push_arc(corner, angle, exit, &mut segments)?;
             let next = self.next_corner(corner, rotation);
             let next_circle = self.corner_circle(next, rotation)?;
             let entry = self.entry_angle(next, rotation).unwrap_or(exit);
@@ -175,11 +189,32 @@ impl SafetyHull {
             corner = next;
             angle = entry;
             if corner == to_corner {
-                push_arc(&next_circle, angle, to_angle, &mut segments);
+                push_arc(corner, angle, to_angle, &mut segments)?;
                 break;
             }
         }
         Ok(segments)
+    }
+
+    /// The sweep from `from` to `to` on the boundary arc of `corner` (a hull of two or more
+    /// corners). The arc spans the corner's exterior angle (at most a half turn), so a sweep
+    /// beyond halfway between that and a full turn means `to` lies a hair *before* `from`
+    /// (rounding at an arc's end) and counts as 0.
+    fn corner_arc_sweep(&self, corner: usize, rotation: Rotation, from: f64, to: f64) -> f64 {
+        let (Some(entry), Some(exit)) = (
+            self.entry_angle(corner, rotation),
+            self.exit_angle(corner, rotation),
+        ) else {
+            return 0.0;
+        };
+        let sign = rotation.sign();
+        let exterior = crate::normalize_angle(sign * (exit - entry));
+        let sweep = crate::normalize_angle(sign * (to - from));
+        if sweep > exterior + 0.5 * (std::f64::consts::TAU - exterior) {
+            0.0
+        } else {
+            sweep
+        }
     }
 }
 
@@ -345,20 +380,36 @@ fn inside(a: &SafetyHull, b: &SafetyHull) -> bool {
             .all(|corner| a.signed_distance(*corner) + b.corner_radius <= TOUCH_TOLERANCE)
 }
 
-/// The valid candidate with the shortest line, or the error naming the smallest violation.
+/// The candidate with the smallest violation (ties within rounding broken by the shorter line),
+/// or the error naming the smallest violation when even that one enters a hull.
 fn best<T>(candidates: impl Iterator<Item = (Tangent, f64, T)>) -> Result<T, HullTangentError> {
-    let mut best_valid: Option<(f64, T)> = None;
-    let mut smallest_violation = f64::INFINITY;
+    let candidates: Vec<(Tangent, f64, T)> = candidates.collect();
+    let smallest_violation = candidates
+        .iter()
+        .map(|(_, violation, _)| *violation)
+        .fold(f64::INFINITY, f64::min);
+    if smallest_violation > TOUCH_TOLERANCE {
+        return Err(HullTangentError::NoSupportingTangent {
+            violation: smallest_violation,
+        });
+    }
+    let mut chosen: Option<(f64, T)> = None;
     for (tangent, violation, value) in candidates {
-        smallest_violation = smallest_violation.min(violation);
-        if violation <= TOUCH_TOLERANCE {
+        let scale = 1.0
+            + tangent
+                .line
+                .from
+                .abs()
+                .max_element()
+                .max(tangent.line.to.abs().max_element());
+        if violation <= smallest_violation + TIE_TOLERANCE * scale {
             let length = tangent.line.length();
-            if best_valid.as_ref().is_none_or(|(best, _)| length < *best) {
-                best_valid = Some((length, value));
+            if chosen.as_ref().is_none_or(|(best, _)| length < *best) {
+                chosen = Some((length, value));
             }
         }
     }
-    best_valid
+    chosen
         .map(|(_, value)| value)
         .ok_or(HullTangentError::NoSupportingTangent {
             violation: smallest_violation,
