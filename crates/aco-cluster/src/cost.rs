@@ -100,6 +100,58 @@ pub(crate) fn sensor_filter(problem: &ClusterProblem) -> Vec<f64> {
     per_node
 }
 
+/// Precomputed per-node tables for fast, branch-free route costing (used by the local search).
+pub(crate) struct RouteCoster<'p> {
+    size: usize,
+    distances: &'p [f64],
+    /// v·g_i/r1 for sensors, 0 otherwise.
+    collection: Vec<f64>,
+    /// P^F for sensors, 0 otherwise.
+    weight: Vec<f64>,
+    priority_term: bool,
+}
+
+impl<'p> RouteCoster<'p> {
+    pub(crate) fn new(problem: &'p ClusterProblem, filter: &[f64]) -> Self {
+        let nodes = problem.n_nodes();
+        let collection = (0..nodes).map(|n| problem.collection_length(n)).collect();
+        let weight = (0..nodes)
+            .map(|n| if problem.is_sensor(n) { filter[n] } else { 0.0 })
+            .collect();
+        Self {
+            size: nodes,
+            distances: problem.distances().as_slice(),
+            collection,
+            weight,
+            priority_term: problem.priority_term(),
+        }
+    }
+
+    /// J_s of `route` (same value as `route_cost`).
+    #[inline]
+    pub(crate) fn cost(&self, route: &[usize]) -> f64 {
+        let mut length = 0.0;
+        if self.priority_term {
+            let mut weighted = 0.0;
+            for pair in route.windows(2) {
+                length += self.distances[pair[0] * self.size + pair[1]];
+                weighted += length * self.weight[pair[1]];
+                length += self.collection[pair[1]];
+            }
+            if length > 0.0 {
+                length + weighted / length
+            } else {
+                length
+            }
+        } else {
+            for pair in route.windows(2) {
+                length += self.distances[pair[0] * self.size + pair[1]] + self.collection[pair[1]];
+            }
+            length
+        }
+    }
+}
+
 /// Cost parts `(L_s, D_s, J_s)` of one route, unchecked.
 pub(crate) fn route_parts(problem: &ClusterProblem, filter: &[f64], route: &[usize]) -> (f64, f64) {
     let distances = problem.distances();

@@ -5,7 +5,7 @@
 //! J_s, a plain tour length, an obstacle-aware length). Moves are restricted to neighbour lists: a
 //! move is tried only if it puts a node next to one of its listed neighbours.
 
-use crate::cost::{route_cost, sensor_filter};
+use crate::cost::{RouteCoster, route_cost, sensor_filter};
 use crate::problem::ClusterProblem;
 
 /// Relative tolerance under which a cost change does not count as an improvement.
@@ -105,23 +105,20 @@ pub(crate) fn improve_with_neighbours(
     scratch: &mut Vec<usize>,
 ) -> f64 {
     let filter = sensor_filter(problem);
-    let mut best = routes
-        .iter()
-        .map(|r| route_cost(problem, &filter, r))
-        .fold(0.0, f64::max);
+    let coster = RouteCoster::new(problem, &filter);
     loop {
-        improve_routes(routes, neighbours, |r| route_cost(problem, &filter, r));
-        // Try every end node for each route.
+        improve_routes(routes, neighbours, |r| coster.cost(r));
+        // Try every end node for each route; repeat the search if an end changed.
         let mut changed = false;
         if problem.n_ends() > 1 {
             for route in routes.iter_mut() {
                 let last = route.len() - 1;
-                let mut route_best = route_cost(problem, &filter, route);
+                let mut route_best = coster.cost(route);
                 scratch.clear();
                 scratch.extend_from_slice(route);
                 for end in problem.end_nodes() {
                     scratch[last] = end;
-                    let cost = route_cost(problem, &filter, scratch);
+                    let cost = coster.cost(scratch);
                     if is_better(cost, route_best) {
                         route_best = cost;
                         route[last] = end;
@@ -130,13 +127,11 @@ pub(crate) fn improve_with_neighbours(
                 }
             }
         }
-        let now = routes
-            .iter()
-            .map(|r| route_cost(problem, &filter, r))
-            .fold(0.0, f64::max);
-        best = best.min(now);
         if !changed {
-            return now;
+            return routes
+                .iter()
+                .map(|r| route_cost(problem, &filter, r))
+                .fold(0.0, f64::max);
         }
     }
 }
@@ -164,6 +159,10 @@ struct Search<'a, F> {
     neighbours: &'a [Vec<usize>],
     cost_fn: F,
     costs: Vec<f64>,
+    /// Don't-look bits: a node is re-examined only after its route changed.
+    active: Vec<bool>,
+    /// Routes changed since their last intra-route search.
+    dirty: Vec<bool>,
     route_of: Vec<usize>,
     pos_of: Vec<usize>,
     buf_a: Vec<usize>,
@@ -174,6 +173,8 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
     fn new(routes: &'a mut [Vec<usize>], neighbours: &'a [Vec<usize>], mut cost_fn: F) -> Self {
         let costs = routes.iter().map(|r| cost_fn(r)).collect();
         let mut search = Self {
+            active: vec![true; neighbours.len()],
+            dirty: vec![true; routes.len()],
             route_of: vec![NOT_INTERIOR; neighbours.len()],
             pos_of: vec![0; neighbours.len()],
             routes,
@@ -191,33 +192,58 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
 
     fn index_route(&mut self, r: usize) {
         let route = &self.routes[r];
+        self.dirty[r] = true;
         for (pos, &node) in route.iter().enumerate().take(route.len() - 1).skip(1) {
             if node < self.route_of.len() {
                 self.route_of[node] = r;
                 self.pos_of[node] = pos;
+                self.active[node] = true;
             }
         }
     }
 
+    /// Sweeps with don't-look bits until quiet, then re-checks everything; stops when a sweep with
+    /// every node active finds nothing (a true local optimum of the neighbourhood).
     fn run(&mut self) {
         if self.routes.iter().any(|r| r.len() < 3) {
             return;
         }
         loop {
+            self.active.fill(true);
+            self.dirty.fill(true);
+            if !self.sweep() {
+                return;
+            }
+        }
+    }
+
+    /// Applies improving moves while any node is active; returns whether any move was applied.
+    fn sweep(&mut self) -> bool {
+        let mut any = false;
+        loop {
             let mut improved = false;
             for r in 0..self.routes.len() {
-                while self.intra(r) {
-                    improved = true;
+                if self.dirty[r] {
+                    while self.intra(r) {
+                        improved = true;
+                    }
+                    self.dirty[r] = false;
                 }
             }
             for u in 0..self.neighbours.len() {
-                if self.route_of[u] != NOT_INTERIOR && self.inter(u) {
+                if self.route_of[u] == NOT_INTERIOR || !self.active[u] {
+                    continue;
+                }
+                if self.inter(u) {
                     improved = true;
+                } else {
+                    self.active[u] = false;
                 }
             }
             if !improved {
-                return;
+                return any;
             }
+            any = true;
         }
     }
 
