@@ -112,8 +112,10 @@ impl SafetyHull {
     /// outer tangent of consecutive equal corner circles, and consecutive pieces join with zero
     /// position and heading gaps. Empty arcs are left out. When `from_corner == to_corner` and
     /// `to_angle` comes before the corner's exit, the path is one arc; otherwise it goes once
-    /// round the hull. Angles a hair past their arc's end (within
-    /// [`WRAP_ANGLE_TOLERANCE`]) count as on it.
+    /// round the hull. The angles should lie on their corner's boundary arc (tangent points do);
+    /// one rounded a hair past its arc's end counts as on it (a corner arc spans at most a half
+    /// turn, so no such angle yields a loop round the corner circle; on a one-corner hull the
+    /// margin is [`WRAP_ANGLE_TOLERANCE`]).
     ///
     /// # Errors
     /// [`GeometryError::CornerOutOfRange`] for a corner index past the corners.
