@@ -329,8 +329,9 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
     let mut y = frame.margin + 12.0;
     let _ = writeln!(
         svg,
-        r#"<text x="{x:.1}" y="{y:.1}" font-size="14" font-weight="bold">k = {} agents</text>"#,
-        plan.k
+        r#"<text x="{x:.1}" y="{y:.1}" font-size="14" font-weight="bold">k = {} {}</text>"#,
+        plan.k,
+        if plan.k == 1 { "agent" } else { "agents" }
     );
     y += 20.0;
     let lines = [
@@ -350,7 +351,7 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
         let colour = agent_colour(agent.agent);
         let _ = writeln!(
             svg,
-            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}">agent {} ({} → {}): {} nodes, {:.1} s</text>"#,
+            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}">agent {} ({} → {}): {} node{}, {:.1} s</text>"#,
             y - 4.0,
             x + 22.0,
             y - 4.0,
@@ -359,6 +360,7 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
             xml_escape(&agent.start),
             xml_escape(&agent.end),
             agent.sequence.len(),
+            if agent.sequence.len() == 1 { "" } else { "s" },
             agent.t_full
         );
         y += 16.0;

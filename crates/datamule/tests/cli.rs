@@ -1,0 +1,352 @@
+//! The command line through `datamule::cli::run` with real argument vectors, and one end-to-end
+//! run of the built binary on `scenarios/fig1.ron`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use datamule::cli::{CliError, run};
+use datamule::{PlanError, PlanFile, Scenario, ScenarioError, ScenarioProblem};
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+        .display()
+        .to_string()
+}
+
+/// A fresh directory under the system temp dir.
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("datamule-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write test file");
+    path.display().to_string()
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let mut out = Vec::new();
+    if let Err(error) = run(args.iter().copied(), &mut out) {
+        panic!("{args:?} failed: {error}");
+    }
+    String::from_utf8(out).expect("utf-8 output")
+}
+
+fn run_err(args: &[&str]) -> CliError {
+    let mut out = Vec::new();
+    match run(args.iter().copied(), &mut out) {
+        Ok(()) => panic!("{args:?} succeeded"),
+        Err(error) => error,
+    }
+}
+
+const SMALL: &str = r#"(
+    field: (width: 100.0, height: 100.0),
+    agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+    end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+    sensors: [
+        (id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1),
+        (id: "N2", center: (70.0, 60.0), radius: 8.0, rotation: cw, priority: 2),
+    ],
+)"#;
+
+#[test]
+fn validate_accepts_every_committed_scenario() {
+    for name in [
+        "paper.ron",
+        "fig1.ron",
+        "corridor.ron",
+        "two-ends.ron",
+        "open-field.json",
+    ] {
+        let out = run_ok(&["validate", &repo(&format!("scenarios/{name}"))]);
+        assert!(out.contains(": ok ("), "{name}: {out}");
+    }
+}
+
+#[test]
+fn paper_scenario_has_the_papers_setup() {
+    let scenario = Scenario::from_path(Path::new(&repo("scenarios/paper.ron"))).expect("valid");
+    assert_eq!((scenario.field().width, scenario.field().height), (200.0, 200.0));
+    assert_eq!(scenario.sensors().len(), 40);
+    assert_eq!(scenario.obstacles().len(), 15);
+    assert_eq!(scenario.starts().len(), 5);
+    assert_eq!(scenario.end_nodes().len(), 1);
+    assert_eq!((scenario.robot().speed, scenario.robot().max_turn_rate), (4.0, 1.0));
+    for radius in [4.0, 5.0, 6.0, 7.0, 8.0] {
+        let count = scenario
+            .sensors()
+            .iter()
+            .filter(|s| s.motion.circle().radius == radius)
+            .count();
+        assert_eq!(count, 8, "radius {radius}");
+    }
+    let priorities: Vec<u32> = scenario.sensors().iter().map(|s| s.priority).collect();
+    assert!(priorities[..10].iter().all(|&p| p == 1));
+    assert!(priorities[10..].iter().all(|&p| p == 2));
+    assert!(scenario.sensors().iter().all(|s| s.data == 500_000.0));
+    // The end node is in the lower-left corner.
+    let end = scenario.end_nodes()[0].motion.circle().center;
+    assert!(end.x < 20.0 && end.y < 20.0);
+    // The embedded default is the same file.
+    assert_eq!(
+        datamule::cli::PAPER_SCENARIO,
+        std::fs::read_to_string(repo("scenarios/paper.ron")).expect("read")
+    );
+}
+
+#[test]
+fn syntax_error_gives_file_line_and_column() {
+    let dir = temp_dir("syntax");
+    let path = write(&dir, "bad.ron", &SMALL.replace("radius: 5.0,", "radius: 5.0 priority: 1,"));
+    let error = run_err(&["validate", &path]);
+    let CliError::Scenario(ScenarioError::Parse { line, column, .. }) = &error else {
+        panic!("expected a parse error, got {error:?}");
+    };
+    assert_eq!(*line, 6);
+    assert!(*column > 1);
+    assert!(error.to_string().starts_with(&format!("{path}:6:")), "{error}");
+}
+
+#[test]
+fn unknown_field_is_rejected_with_its_name() {
+    let dir = temp_dir("unknown");
+    let path = write(&dir, "bad.ron", &SMALL.replace("rotation: cw, priority: 1", "rotation: cw, colour: 3"));
+    let message = run_err(&["validate", &path]).to_string();
+    assert!(message.contains("colour"), "{message}");
+    assert!(message.contains(":6:"), "{message}");
+}
+
+#[test]
+fn json_unknown_field_is_rejected_too() {
+    let dir = temp_dir("json");
+    let scenario = Scenario::from_ron_str(SMALL).expect("valid");
+    let json = scenario
+        .model()
+        .to_json_string()
+        .replacen("\"seed\"", "\"sead\": 1,\n  \"seed\"", 1);
+    let path = write(&dir, "bad.json", &json);
+    let message = run_err(&["validate", &path]).to_string();
+    assert!(message.contains("sead"), "{message}");
+}
+
+#[test]
+fn nan_is_rejected_naming_the_node() {
+    let dir = temp_dir("nan");
+    let path = write(&dir, "nan.ron", &SMALL.replace("radius: 8.0", "radius: NaN"));
+    let error = run_err(&["validate", &path]);
+    let CliError::InvalidScenario { problems, .. } = &error else {
+        panic!("expected problems, got {error:?}");
+    };
+    assert_eq!(problems.len(), 1);
+    let message = error.to_string();
+    assert!(message.contains("`N2`") && message.contains("radius is not finite"), "{message}");
+}
+
+#[test]
+fn validate_reports_several_problems_at_once() {
+    let dir = temp_dir("several");
+    let text = SMALL
+        .replace("radius: 8.0", "radius: 12.0")
+        .replace("\"N1\"", "\"E1\"")
+        .replace("priority: 2", "priority: 0")
+        .replace("center: (10.0, 10.0)", "center: (-10.0, 10.0)");
+    let path = write(&dir, "several.ron", &text);
+    let error = run_err(&["validate", &path]);
+    let CliError::InvalidScenario { problems, .. } = &error else {
+        panic!("expected problems, got {error:?}");
+    };
+    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::RadiusOutOfRange { radius, .. } if *radius == 12.0)));
+    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::DuplicateId { id, .. } if id == "E1")));
+    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::ZeroPriority { .. })));
+    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::OutsideField { .. })));
+    // One line per problem after the heading, and the file is named.
+    let message = error.to_string();
+    assert!(message.starts_with(&path), "{message}");
+    assert_eq!(message.lines().count(), 1 + problems.len(), "{message}");
+}
+
+#[test]
+fn generate_is_valid_and_deterministic_for_a_seed() {
+    let args = ["generate", "--nodes", "12", "--obstacles", "4", "--agents", "3", "--seed", "8"];
+    let first = run_ok(&args);
+    let second = run_ok(&args);
+    assert_eq!(first, second);
+    let scenario = Scenario::from_ron_str(&first).expect("generated scenarios validate");
+    assert_eq!(scenario.sensors().len(), 12);
+    assert_eq!(scenario.obstacles().len(), 4);
+    assert_eq!(scenario.starts().len(), 3);
+    assert_eq!(scenario.seed(), 8);
+    let other = run_ok(&["generate", "--nodes", "12", "--obstacles", "4", "--agents", "3", "--seed", "9"]);
+    assert_ne!(first, other);
+}
+
+#[test]
+fn generate_writes_json_for_a_json_file() {
+    let dir = temp_dir("generate-json");
+    let path = dir.join("g.json").display().to_string();
+    run_ok(&["generate", "--nodes", "6", "--obstacles", "1", "--agents", "2", "--out", &path]);
+    let text = std::fs::read_to_string(&path).expect("written");
+    assert!(text.starts_with('{'));
+    Scenario::from_json_str(&text).expect("valid JSON scenario");
+}
+
+#[test]
+fn plan_writes_consistent_deterministic_files() {
+    let dir = temp_dir("plan");
+    let out_a = dir.join("a").display().to_string();
+    let out_b = dir.join("b").display().to_string();
+    let scenario_path = repo("scenarios/two-ends.ron");
+    let printed = run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_a, "--trajectory", "--dt", "0.5"]);
+    run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_b]);
+    assert!(printed.contains("Alg. 2 estimate") && printed.contains("zone"), "{printed}");
+    let scenario = Scenario::from_path(Path::new(&scenario_path)).expect("valid");
+    for k in [2usize, 3] {
+        let name = format!("plan-k{k}.json");
+        let text = std::fs::read_to_string(Path::new(&out_a).join(&name)).expect("plan written");
+        let again = std::fs::read_to_string(Path::new(&out_b).join(&name)).expect("plan written");
+        assert_eq!(text, again, "same scenario and seed give the same bytes");
+        let plan = PlanFile::from_json_str(&text, &name).expect("plan parses");
+        assert_eq!(plan.to_json_string(), text, "round trip is byte-identical");
+        assert_eq!(plan.k, k);
+        assert_eq!(plan.agents.len(), k);
+        assert_eq!(plan.scenario, *scenario.model());
+        // Every sensor node is in exactly one sequence, and visited in that order.
+        let mut visited: Vec<&str> = plan.agents.iter().flat_map(|a| a.sequence.iter().map(String::as_str)).collect();
+        visited.sort_unstable();
+        let mut ids: Vec<&str> = scenario.sensors().iter().map(|s| s.id.as_str()).collect();
+        ids.sort_unstable();
+        assert_eq!(visited, ids);
+        for agent in &plan.agents {
+            let visit_ids: Vec<&str> = agent.visits.iter().map(|v| v.node.as_str()).collect();
+            let sequence: Vec<&str> = agent.sequence.iter().map(String::as_str).collect();
+            assert_eq!(visit_ids, sequence);
+            assert_eq!(agent.start, scenario.starts()[agent.agent].id);
+        }
+        // The metrics are what the agents say.
+        let full = plan.agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+        assert_eq!(plan.metrics.full_time, full);
+        let priority = plan
+            .agents
+            .iter()
+            .flat_map(|a| &a.visits)
+            .filter(|v| scenario.sensor_by_id(&v.node).is_some_and(|(_, s)| s.priority == 1))
+            .map(|v| v.arrival + v.download_time)
+            .fold(0.0, f64::max);
+        assert_eq!(plan.metrics.priority_time, priority);
+        assert!(plan.metrics.priority_time <= plan.metrics.full_time);
+        assert_eq!(plan.metrics.zone_counts.len(), 7);
+        assert_eq!(plan.metrics.zone_counts.iter().sum::<u32>() as usize, scenario.sensors().len());
+        // The independent verifier accepts it.
+        let report = datamule::verify::verify_plan(&scenario, &plan);
+        assert!(report.is_viable(), "{report}");
+        // Figures, animation and trajectories.
+        let svg = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.svg"))).expect("svg");
+        assert_eq!(svg.matches("class=\"agent-path\"").count(), k);
+        let html = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.html"))).expect("html");
+        assert!(html.contains("plan-data"));
+        for agent in &plan.agents {
+            let csv = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}-agent{}.csv", agent.agent + 1)))
+                .expect("trajectory");
+            let mut lines = csv.lines();
+            assert_eq!(lines.next(), Some("t,x,y,heading,turn_rate"));
+            let last = lines.last().expect("samples");
+            let t: f64 = last.split(',').next().and_then(|t| t.parse().ok()).expect("time");
+            assert_eq!(t, agent.t_full);
+        }
+    }
+    assert!(!Path::new(&out_b).join("plan-k2-agent1.csv").exists());
+}
+
+#[test]
+fn plan_rejects_bad_agent_counts() {
+    let dir = temp_dir("counts");
+    let out = dir.display().to_string();
+    let fig1 = repo("scenarios/fig1.ron");
+    let error = run_err(&["plan", &fig1, "--agents", "0", "--out", &out]);
+    assert!(matches!(error, CliError::Plan { source: PlanError::NoAgents, .. }), "{error:?}");
+    let error = run_err(&["plan", &fig1, "--agents", "3", "--out", &out]);
+    assert!(matches!(error, CliError::Plan { source: PlanError::NotEnoughStarts { k: 3, starts: 1 }, .. }), "{error:?}");
+    let error = run_err(&["plan", &fig1, "--agents", "two", "--out", &out]);
+    assert!(matches!(error, CliError::Usage(_)), "{error:?}");
+}
+
+#[test]
+fn help_documents_every_flag() {
+    let help = run_ok(&["plan", "--help"]);
+    for flag in ["--agents", "--seed", "--out", "--preset", "--trajectory", "--dt", "--no-svg", "--no-animation"] {
+        assert!(help.contains(flag), "{flag} missing from:\n{help}");
+    }
+    let top = run_ok(&["--help"]);
+    for command in ["plan", "validate", "generate", "mtsp", "verify"] {
+        assert!(top.contains(command), "{command} missing from:\n{top}");
+    }
+    let generate = run_ok(&["generate", "--help"]);
+    for flag in ["--nodes", "--obstacles", "--agents", "--seed", "--field", "--out"] {
+        assert!(generate.contains(flag), "{flag} missing");
+    }
+}
+
+#[test]
+fn mtsp_prints_the_longest_tour_last() {
+    let out = run_ok(&[
+        "mtsp",
+        &repo("crates/aco-cluster/data/eil51.tsp"),
+        "--salesmen",
+        "2",
+        "--cycles",
+        "3",
+    ]);
+    let last = out.lines().last().expect("output");
+    assert!(last.starts_with("longest tour length"), "{out}");
+}
+
+#[test]
+fn binary_plans_fig1_end_to_end() {
+    let dir = temp_dir("binary");
+    let output = Command::new(env!("CARGO_BIN_EXE_datamule"))
+        .args(["plan", &repo("scenarios/fig1.ron"), "--out"])
+        .arg(&dir)
+        .output()
+        .expect("binary runs");
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    // No progress bar when stderr is not a terminal.
+    assert!(output.stderr.is_empty());
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("planned t_full"), "{stdout}");
+
+    let text = std::fs::read_to_string(dir.join("plan-k1.json")).expect("plan written");
+    let plan = PlanFile::from_json_str(&text, "plan-k1.json").expect("plan parses");
+    assert_eq!(plan.agents[0].sequence, vec!["N1".to_string()]);
+    // The obstacle blocks the direct tangent: the path wraps its hull.
+    assert!(plan.agents[0]
+        .segments
+        .iter()
+        .any(|s| s.role() == datamule::SegmentRole::Obstacle));
+    let svg = std::fs::read_to_string(dir.join("plan-k1.svg")).expect("svg written");
+    assert!(svg.contains("class=\"agent-path\""));
+    assert!(svg.contains("class=\"hull\""));
+    assert!(svg.contains(" A "), "arcs are SVG arcs");
+    assert!(dir.join("plan-k1.html").exists());
+
+    let verify = Command::new(env!("CARGO_BIN_EXE_datamule"))
+        .arg("verify")
+        .arg(repo("scenarios/fig1.ron"))
+        .arg(dir.join("plan-k1.json"))
+        .output()
+        .expect("binary runs");
+    assert!(verify.status.success(), "{}", String::from_utf8_lossy(&verify.stdout));
+
+    let missing = Command::new(env!("CARGO_BIN_EXE_datamule"))
+        .args(["validate", "no/such/file.ron"])
+        .output()
+        .expect("binary runs");
+    assert_eq!(missing.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert!(stderr.starts_with("error: cannot read no/such/file.ron"), "{stderr}");
+}
