@@ -2,6 +2,7 @@
 //! (random scenarios → plan → verifier) and determinism.
 
 mod suite {
+    pub mod command;
     pub mod corpus;
     pub mod determinism;
     pub mod fixtures;

@@ -341,3 +341,71 @@ fn report_lists_every_violation_once_per_line() {
     assert_eq!(text.lines().count(), report.violations.len());
     assert!(text.contains("node N1: not visited by any agent"), "{text}");
 }
+
+/// The planner's plans of the paper scenario (40 nodes, 15 obstacles) for k = 2..5.
+#[test]
+fn planner_plans_of_the_paper_scenario_are_viable() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper.ron");
+    let scenario = Scenario::from_path(&path).expect("the paper scenario is valid");
+    for k in 2..=5 {
+        let plan_file = datamule::plan(&scenario, &datamule::PlanOptions::new(k)).expect("plans");
+        check(&scenario, &plan_file, None);
+    }
+}
+
+/// Mutations of a planner-made plan (not only of hand-built ones) are caught too.
+#[test]
+fn mutated_planner_plans_are_rejected() {
+    let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("valid");
+    let original = datamule::plan(&scenario, &datamule::PlanOptions::new(2)).expect("plans");
+    check(&scenario, &original, None);
+
+    // Drop the first visit of the agent with the most visits.
+    let busiest = (0..2)
+        .max_by_key(|&a| original.agents[a].visits.len())
+        .expect("two agents");
+    let mut dropped = original.clone();
+    let node = dropped.agents[busiest].visits.remove(0).node;
+    dropped.agents[busiest].sequence.retain(|id| *id != node);
+    let report = verify_plan(&scenario, &dropped);
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::NodeMissing { node: n } if *n == node)),
+        "{report}"
+    );
+
+    // Claim that node for the other agent too.
+    let other = 1 - busiest;
+    let mut twice = original.clone();
+    let visit = twice.agents[busiest].visits[0].clone();
+    twice.agents[other].visits.push(visit.clone());
+    twice.agents[other].sequence.push(visit.node.clone());
+    let report = verify_plan(&scenario, &twice);
+    assert!(
+        report.violations.iter().any(
+            |v| matches!(v, Violation::NodeVisitedTwice { node, agents } if *node == visit.node && agents.len() == 2)
+        ),
+        "{report}"
+    );
+
+    // Move every joint of one segment sideways.
+    let mut moved = original.clone();
+    let middle = moved.agents[0].segments.len() / 2;
+    match &mut moved.agents[0].segments[middle] {
+        SegmentRecord::Line { from, to, .. } => {
+            from[1] += 0.3;
+            to[1] += 0.3;
+        }
+        SegmentRecord::Arc { center, .. } => center[1] += 0.3,
+    }
+    let report = verify_plan(&scenario, &moved);
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::PositionGap { agent: 0, segment, .. } if *segment == middle || *segment == middle + 1
+        )),
+        "{report}"
+    );
+}
