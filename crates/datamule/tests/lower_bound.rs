@@ -1,0 +1,98 @@
+//! The lower bound against real plans: for generated scenarios, every plan the verifier accepts
+//! takes at least the bound (full collection time and top-priority time), and the bound is not
+//! vacuous.
+
+use datamule::generate::{GenerateParams, generate};
+use datamule::lower_bound::{LowerBoundError, lower_bound};
+use datamule::verify::verify_plan;
+use datamule::{PlanOptions, Preset, Scenario};
+use proptest::prelude::*;
+
+/// Slack for comparing the bound with a plan's times (the verifier accepts transfers that fall
+/// short by a relative 1e-4 of the data; the planner's own times are exact up to rounding).
+const SLACK: f64 = 1e-6;
+
+/// A small generated scenario with light solver settings so each case plans quickly.
+fn small_scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> Scenario {
+    let mut model = generate(
+        &GenerateParams::new(nodes, obstacles, agents)
+            .seed(seed)
+            .field_size(120.0),
+    )
+    .expect("the generator places a handful of nodes in a 120 m field");
+    model.solver.cluster.cycles = Some(40);
+    model.solver.dynamic.cycles = Some(8);
+    Scenario::from_file_model(model).expect("generated scenarios are valid")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Never above a verified plan, for both presets and every k the scenario allows.
+    #[test]
+    fn bound_never_exceeds_a_verified_plan(
+        nodes in 2usize..9,
+        obstacles in 0usize..4,
+        agents in 1usize..4,
+        seed in 0u64..1_000,
+        improved in any::<bool>(),
+    ) {
+        let agents = agents.min(nodes);
+        let scenario = small_scenario(nodes, obstacles, agents, seed);
+        let preset = if improved { Preset::Improved } else { Preset::Paper };
+        for k in 1..=agents {
+            let bound = lower_bound(&scenario, k).expect("k is within the start nodes");
+            let Ok(plan) = datamule::plan(&scenario, &PlanOptions::new(k).seed(seed).preset(preset))
+            else {
+                continue; // an unplannable case says nothing about the bound
+            };
+            let report = verify_plan(&scenario, &plan);
+            prop_assert!(report.is_viable(), "planner output rejected: {report}");
+            let full = plan.metrics.full_time;
+            prop_assert!(bound.value <= full + SLACK, "bound {} > full time {full}", bound.value);
+            prop_assert!(bound.ratio(full) >= 1.0 - SLACK);
+            prop_assert!(
+                bound.parts.priority <= plan.metrics.priority_time + SLACK,
+                "priority bound {} > priority time {}",
+                bound.parts.priority,
+                plan.metrics.priority_time
+            );
+            // The proof's premise: no transfer is faster than the best rate.
+            for agent in &plan.agents {
+                for visit in &agent.visits {
+                    prop_assert!(visit.download_time + SLACK >= visit.data / scenario.rate().base_rate());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn bound_is_not_vacuous_on_the_paper_scenario() {
+    let scenario = Scenario::from_path(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/paper.ron"
+    )))
+    .expect("the paper scenario parses");
+    let mut previous = f64::INFINITY;
+    for k in 1..=5 {
+        let bound = lower_bound(&scenario, k).expect("five start nodes");
+        // 40 nodes of 0.5 MB at 250 kB/s: 2 s to read and 2 s to upload each, shared by k.
+        assert!(bound.parts.transfer >= 159.9 && bound.parts.transfer <= 160.1);
+        assert!(bound.parts.shared_work >= bound.parts.transfer / k as f64);
+        assert!(bound.value >= bound.parts.single_node);
+        // More agents never raise the shared work (more starts can only shorten the travel).
+        assert!(bound.parts.shared_work <= previous + 1e-9);
+        previous = bound.parts.shared_work;
+    }
+}
+
+#[test]
+fn bad_agent_counts_are_typed_errors() {
+    let scenario = small_scenario(3, 0, 2, 1);
+    assert_eq!(lower_bound(&scenario, 0), Err(LowerBoundError::NoAgents));
+    assert_eq!(
+        lower_bound(&scenario, 3),
+        Err(LowerBoundError::NotEnoughStarts { k: 3, starts: 2 })
+    );
+}
