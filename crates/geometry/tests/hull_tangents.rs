@@ -78,6 +78,48 @@ proptest! {
     }
 
     #[test]
+    fn path_round_two_hulls_is_smooth_and_stays_outside_both(
+        from in directed_circle(FIELD, 1.0..10.0),
+        to in directed_circle(FIELD, 1.0..10.0),
+        points_a in obstacle(FIELD, 10.0, 5),
+        points_b in obstacle(FIELD, 10.0, 5),
+        (d_safe, r_min) in hull_margins(),
+        rotation_a in rotation(),
+        rotation_b in rotation(),
+    ) {
+        let a = safety_hull(&points_a, d_safe, r_min).unwrap();
+        let b = safety_hull(&points_b, d_safe, r_min).unwrap();
+        prop_assume!(gap(&from, &a) > 1e-3 && gap(&to, &b) > 1e-3);
+        let (Ok(arrival), Ok(between), Ok(departure)) = (
+            tangent_circle_hull(&from, &a, rotation_a),
+            tangent_hull_hull(&a, rotation_a, &b, rotation_b),
+            tangent_hull_circle(&b, rotation_b, &to),
+        ) else {
+            // Overlapping or nested hulls: covered by the hull–hull property.
+            return Ok(());
+        };
+        let wrap_a = a
+            .wrap(rotation_a, arrival.corner, arrival.tangent.arrive_angle, between.from_corner, between.tangent.depart_angle)
+            .unwrap();
+        let wrap_b = b
+            .wrap(rotation_b, between.to_corner, between.tangent.arrive_angle, departure.corner, departure.tangent.depart_angle)
+            .unwrap();
+        let mut segments = vec![Segment::Line(arrival.tangent.line)];
+        segments.extend(wrap_a.iter().copied());
+        segments.push(Segment::Line(between.tangent.line));
+        segments.extend(wrap_b.iter().copied());
+        segments.push(Segment::Line(departure.tangent.line));
+        let path = Path::new(segments);
+        prop_assert!(path.max_position_gap() < EPS, "position gap {}", path.max_position_gap());
+        prop_assert!(path.max_heading_gap() < 1e-9, "heading gap {}", path.max_heading_gap());
+        prop_assert!(path.max_curvature() <= 1.0 / r_min);
+        assert_outside(&a, &wrap_a);
+        assert_outside(&b, &wrap_b);
+        assert_outside(&a, &[Segment::Line(between.tangent.line)]);
+        assert_outside(&b, &[Segment::Line(between.tangent.line)]);
+    }
+
+    #[test]
     fn crossing_tangent_onto_an_overlapping_circle_is_refused(
         points in obstacle(30.0, 15.0, 6),
         (d_safe, r_min) in hull_margins(),
