@@ -150,7 +150,9 @@ fn segment_data(record: &SegmentRecord) -> SegmentData {
             start_time,
             end_time,
             ..
-        } => [0.0, start_time, end_time, from[0], from[1], to[0], to[1], 0.0],
+        } => [
+            0.0, start_time, end_time, from[0], from[1], to[0], to[1], 0.0,
+        ],
         SegmentRecord::Arc {
             center,
             radius,

@@ -49,9 +49,9 @@ pub enum CliError {
         origin: String,
         /// The number of agents.
         k: usize,
-        /// Why.
+        /// Why (boxed: the planner's errors are large).
         #[source]
-        source: PlanError,
+        source: Box<PlanError>,
     },
     /// A file could not be written: check the output directory.
     #[error("cannot write {path}")]
@@ -280,7 +280,9 @@ pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError
     };
     match result {
         Ok(scenario) => Ok((origin, scenario)),
-        Err(ScenarioError::Invalid(problems)) => Err(CliError::InvalidScenario { origin, problems }),
+        Err(ScenarioError::Invalid(problems)) => {
+            Err(CliError::InvalidScenario { origin, problems })
+        }
         Err(error) => Err(CliError::Scenario(error)),
     }
 }
@@ -326,7 +328,7 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         .map_err(|source| CliError::Plan {
             origin: origin.clone(),
             k,
-            source,
+            source: Box::new(source),
         })?;
         write_outputs(&scenario, &plan, args)?;
         plans.push(plan);
@@ -342,15 +344,29 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
 /// the sensor nodes), or the largest possible count if that leaves none.
 pub fn default_agent_counts(scenario: &Scenario) -> Vec<usize> {
     let max = scenario.starts().len().min(scenario.sensors().len());
-    let counts: Vec<usize> = DEFAULT_AGENTS.iter().copied().filter(|&k| k <= max).collect();
-    if counts.is_empty() { vec![max.max(1)] } else { counts }
+    let counts: Vec<usize> = DEFAULT_AGENTS
+        .iter()
+        .copied()
+        .filter(|&k| k <= max)
+        .collect();
+    if counts.is_empty() {
+        vec![max.max(1)]
+    } else {
+        counts
+    }
 }
 
 fn write_outputs(scenario: &Scenario, plan: &PlanFile, args: &PlanArgs) -> Result<(), CliError> {
     let stem = format!("plan-k{}", plan.k);
-    write_file(&args.out.join(format!("{stem}.json")), &plan.to_json_string())?;
+    write_file(
+        &args.out.join(format!("{stem}.json")),
+        &plan.to_json_string(),
+    )?;
     if !args.no_svg {
-        write_file(&args.out.join(format!("{stem}.svg")), &crate::svg::plan_svg(scenario, plan))?;
+        write_file(
+            &args.out.join(format!("{stem}.svg")),
+            &crate::svg::plan_svg(scenario, plan),
+        )?;
     }
     if !args.no_animation {
         write_file(
@@ -363,7 +379,10 @@ fn write_outputs(scenario: &Scenario, plan: &PlanFile, args: &PlanArgs) -> Resul
             let path = args
                 .out
                 .join(format!("{stem}-agent{}.csv", agent.agent + 1));
-            write_file(&path, &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, args.dt))?;
+            write_file(
+                &path,
+                &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, args.dt),
+            )?;
         }
     }
     Ok(())
@@ -381,8 +400,10 @@ fn progress_bar(steps: usize) -> Option<indicatif::ProgressBar> {
         return None;
     }
     let bar = indicatif::ProgressBar::new(steps as u64);
-    let style = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     Some(bar)

@@ -144,7 +144,10 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
     let mut obstacles: Vec<Vec<DVec2>> = Vec::new();
     for index in 0..params.obstacles {
         let polygon = place(&format!("obstacle {index}"), || {
-            let center = DVec2::new(rng.random_range(10.0..size - 10.0), rng.random_range(10.0..size - 10.0));
+            let center = DVec2::new(
+                rng.random_range(10.0..size - 10.0),
+                rng.random_range(10.0..size - 10.0),
+            );
             let polygon = random_polygon(&mut rng, center);
             let clear_of_end = polygon
                 .iter()
@@ -153,10 +156,11 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
         })?;
         obstacles.push(polygon);
     }
-    let hulls = safety_hulls(&obstacles, DEFAULT_D_SAFE, r_min).map_err(|_| GenerateError::Crowded {
-        what: "obstacle hulls".into(),
-        attempts: 1,
-    })?;
+    let hulls =
+        safety_hulls(&obstacles, DEFAULT_D_SAFE, r_min).map_err(|_| GenerateError::Crowded {
+            what: "obstacle hulls".into(),
+            attempts: 1,
+        })?;
 
     let mut circles: Vec<(DVec2, f64)> = Vec::new();
     // End node in the lower-left corner.
@@ -277,7 +281,9 @@ fn free_spot(
 /// from the centre.
 fn random_polygon(rng: &mut impl RngCore, center: DVec2) -> Vec<DVec2> {
     let n_vertices = rng.random_range(3..=6);
-    let mut angles: Vec<f64> = (0..n_vertices).map(|_| rng.random_range(0.0..TAU)).collect();
+    let mut angles: Vec<f64> = (0..n_vertices)
+        .map(|_| rng.random_range(0.0..TAU))
+        .collect();
     angles.sort_by(f64::total_cmp);
     let radius = rng.random_range(3.0..9.0);
     angles
@@ -336,8 +342,14 @@ mod tests {
 
     #[test]
     fn impossible_requests_are_errors() {
-        assert!(matches!(generate(&GenerateParams::new(0, 0, 1)), Err(GenerateError::BadCounts { .. })));
-        assert!(matches!(generate(&GenerateParams::new(2, 0, 3)), Err(GenerateError::BadCounts { .. })));
+        assert!(matches!(
+            generate(&GenerateParams::new(0, 0, 1)),
+            Err(GenerateError::BadCounts { .. })
+        ));
+        assert!(matches!(
+            generate(&GenerateParams::new(2, 0, 3)),
+            Err(GenerateError::BadCounts { .. })
+        ));
         assert!(matches!(
             generate(&GenerateParams::new(50, 0, 1).field_size(40.0)),
             Err(GenerateError::Crowded { .. })

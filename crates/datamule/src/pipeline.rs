@@ -441,10 +441,10 @@ fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -
         .fold(0.0, f64::max);
     let mut zone_counts = vec![0u32; usize::from(scenario.rate().zones())];
     for visit in agents.iter().flat_map(|a| &a.visits) {
-        if visit.zone >= 1 {
-            if let Some(count) = zone_counts.get_mut(usize::from(visit.zone) - 1) {
-                *count += 1;
-            }
+        if visit.zone >= 1
+            && let Some(count) = zone_counts.get_mut(usize::from(visit.zone) - 1)
+        {
+            *count += 1;
         }
     }
     let estimated_time = clustering

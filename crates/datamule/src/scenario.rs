@@ -1162,13 +1162,13 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
         if let Some(circle) = circle {
             end_circles.push((subject.clone(), circle));
         }
-        if let (Some(circle), true, true) = (circle, angle_ok, speed_ok) {
-            if let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed) {
-                end_nodes.push(EndNode {
-                    id: spec.id.clone(),
-                    motion,
-                });
-            }
+        if let (Some(circle), true, true) = (circle, angle_ok, speed_ok)
+            && let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed)
+        {
+            end_nodes.push(EndNode {
+                id: spec.id.clone(),
+                motion,
+            });
         }
     }
 
@@ -1198,15 +1198,15 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
         if let Some(circle) = circle {
             sensor_circles.push((subject.clone(), circle));
         }
-        if let (Some(circle), true, true, true) = (circle, angle_ok, data_ok, speed_ok) {
-            if let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed) {
-                sensors.push(SensorNode {
-                    id: spec.id.clone(),
-                    motion,
-                    data: spec.data,
-                    priority: spec.priority,
-                });
-            }
+        if let (Some(circle), true, true, true) = (circle, angle_ok, data_ok, speed_ok)
+            && let Ok(motion) = NodeMotion::new(circle, spec.initial_angle, speed)
+        {
+            sensors.push(SensorNode {
+                id: spec.id.clone(),
+                motion,
+                data: spec.data,
+                priority: spec.priority,
+            });
         }
     }
 
@@ -1299,15 +1299,15 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
 
 fn check_solver(problems: &mut Vec<ScenarioProblem>, solver: &SolverSpec) {
     let mut check = |field: &'static str, value: Option<f64>, ok: fn(f64) -> bool, expected| {
-        if let Some(value) = value {
-            if !ok(value) {
-                problems.push(ScenarioProblem::SolverOutOfRange {
-                    subject: Subject::Solver,
-                    field,
-                    value,
-                    expected,
-                });
-            }
+        if let Some(value) = value
+            && !ok(value)
+        {
+            problems.push(ScenarioProblem::SolverOutOfRange {
+                subject: Subject::Solver,
+                field,
+                value,
+                expected,
+            });
         }
     };
     let count = |value: Option<usize>| value.map(|v| v as f64);

@@ -131,7 +131,13 @@ pub fn field_layer(scenario: &Scenario, frame: &Frame) -> String {
         let mut d = String::new();
         for (i, p) in points.iter().enumerate() {
             let q = frame.point(*p);
-            let _ = write!(d, "{}{:.2} {:.2} ", if i == 0 { "M " } else { "L " }, q.x, q.y);
+            let _ = write!(
+                d,
+                "{}{:.2} {:.2} ",
+                if i == 0 { "M " } else { "L " },
+                q.x,
+                q.y
+            );
         }
         d.push('Z');
         let centroid = points.iter().copied().sum::<DVec2>() / points.len().max(1) as f64;
@@ -394,7 +400,11 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
             .replace("{cy}", &format!("{:.1}", y - 4.0))
             .replace("{x0}", &format!("{:.1}", x + 5.0))
             .replace("{y0}", &format!("{:.1}", y - 9.0));
-        let _ = writeln!(svg, r#"{shape}<text x="{:.1}" y="{y:.1}">{label}</text>"#, x + 28.0);
+        let _ = writeln!(
+            svg,
+            r#"{shape}<text x="{:.1}" y="{y:.1}">{label}</text>"#,
+            x + 28.0
+        );
         y += 18.0;
     }
     // Scale bar: a round length near a fifth of the field.
@@ -516,7 +526,9 @@ fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
             Box::new(sorted.iter().rev())
         };
         for &p in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
                 hull.pop();
             }
             hull.push(p);
@@ -554,7 +566,10 @@ mod tests {
             sweep: FRAC_PI_2,
         };
         // From (60, 50) to (50, 60) in the world: screen (130, 110) to (110, 90).
-        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 0 0 110.00 90.00 ");
+        assert_eq!(
+            arc_commands(&arc, &frame()),
+            "A 20.00 20.00 0 0 0 110.00 90.00 "
+        );
     }
 
     #[test]
@@ -566,7 +581,10 @@ mod tests {
             sweep: -1.5 * PI,
         };
         // Clockwise by 270° from (60, 50) ends at (50, 60).
-        assert_eq!(arc_commands(&arc, &frame()), "A 20.00 20.00 0 1 1 110.00 90.00 ");
+        assert_eq!(
+            arc_commands(&arc, &frame()),
+            "A 20.00 20.00 0 1 1 110.00 90.00 "
+        );
     }
 
     #[test]

@@ -72,12 +72,18 @@ fn validate_accepts_every_committed_scenario() {
 #[test]
 fn paper_scenario_has_the_papers_setup() {
     let scenario = Scenario::from_path(Path::new(&repo("scenarios/paper.ron"))).expect("valid");
-    assert_eq!((scenario.field().width, scenario.field().height), (200.0, 200.0));
+    assert_eq!(
+        (scenario.field().width, scenario.field().height),
+        (200.0, 200.0)
+    );
     assert_eq!(scenario.sensors().len(), 40);
     assert_eq!(scenario.obstacles().len(), 15);
     assert_eq!(scenario.starts().len(), 5);
     assert_eq!(scenario.end_nodes().len(), 1);
-    assert_eq!((scenario.robot().speed, scenario.robot().max_turn_rate), (4.0, 1.0));
+    assert_eq!(
+        (scenario.robot().speed, scenario.robot().max_turn_rate),
+        (4.0, 1.0)
+    );
     for radius in [4.0, 5.0, 6.0, 7.0, 8.0] {
         let count = scenario
             .sensors()
@@ -103,20 +109,31 @@ fn paper_scenario_has_the_papers_setup() {
 #[test]
 fn syntax_error_gives_file_line_and_column() {
     let dir = temp_dir("syntax");
-    let path = write(&dir, "bad.ron", &SMALL.replace("radius: 5.0,", "radius: 5.0 priority: 1,"));
+    let path = write(
+        &dir,
+        "bad.ron",
+        &SMALL.replace("radius: 5.0,", "radius: 5.0 priority: 1,"),
+    );
     let error = run_err(&["validate", &path]);
     let CliError::Scenario(ScenarioError::Parse { line, column, .. }) = &error else {
         panic!("expected a parse error, got {error:?}");
     };
     assert_eq!(*line, 6);
     assert!(*column > 1);
-    assert!(error.to_string().starts_with(&format!("{path}:6:")), "{error}");
+    assert!(
+        error.to_string().starts_with(&format!("{path}:6:")),
+        "{error}"
+    );
 }
 
 #[test]
 fn unknown_field_is_rejected_with_its_name() {
     let dir = temp_dir("unknown");
-    let path = write(&dir, "bad.ron", &SMALL.replace("rotation: cw, priority: 1", "rotation: cw, colour: 3"));
+    let path = write(
+        &dir,
+        "bad.ron",
+        &SMALL.replace("rotation: cw, priority: 1", "rotation: cw, colour: 3"),
+    );
     let message = run_err(&["validate", &path]).to_string();
     assert!(message.contains("colour"), "{message}");
     assert!(message.contains(":6:"), "{message}");
@@ -126,10 +143,11 @@ fn unknown_field_is_rejected_with_its_name() {
 fn json_unknown_field_is_rejected_too() {
     let dir = temp_dir("json");
     let scenario = Scenario::from_ron_str(SMALL).expect("valid");
-    let json = scenario
-        .model()
-        .to_json_string()
-        .replacen("\"seed\"", "\"sead\": 1,\n  \"seed\"", 1);
+    let json =
+        scenario
+            .model()
+            .to_json_string()
+            .replacen("\"seed\"", "\"sead\": 1,\n  \"seed\"", 1);
     let path = write(&dir, "bad.json", &json);
     let message = run_err(&["validate", &path]).to_string();
     assert!(message.contains("sead"), "{message}");
@@ -138,14 +156,21 @@ fn json_unknown_field_is_rejected_too() {
 #[test]
 fn nan_is_rejected_naming_the_node() {
     let dir = temp_dir("nan");
-    let path = write(&dir, "nan.ron", &SMALL.replace("radius: 8.0", "radius: NaN"));
+    let path = write(
+        &dir,
+        "nan.ron",
+        &SMALL.replace("radius: 8.0", "radius: NaN"),
+    );
     let error = run_err(&["validate", &path]);
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
     assert_eq!(problems.len(), 1);
     let message = error.to_string();
-    assert!(message.contains("`N2`") && message.contains("radius is not finite"), "{message}");
+    assert!(
+        message.contains("`N2`") && message.contains("radius is not finite"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -161,10 +186,26 @@ fn validate_reports_several_problems_at_once() {
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
-    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::RadiusOutOfRange { radius, .. } if *radius == 12.0)));
-    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::DuplicateId { id, .. } if id == "E1")));
-    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::ZeroPriority { .. })));
-    assert!(problems.iter().any(|p| matches!(p, ScenarioProblem::OutsideField { .. })));
+    assert!(
+        problems.iter().any(
+            |p| matches!(p, ScenarioProblem::RadiusOutOfRange { radius, .. } if *radius == 12.0)
+        )
+    );
+    assert!(
+        problems
+            .iter()
+            .any(|p| matches!(p, ScenarioProblem::DuplicateId { id, .. } if id == "E1"))
+    );
+    assert!(
+        problems
+            .iter()
+            .any(|p| matches!(p, ScenarioProblem::ZeroPriority { .. }))
+    );
+    assert!(
+        problems
+            .iter()
+            .any(|p| matches!(p, ScenarioProblem::OutsideField { .. }))
+    );
     // One line per problem after the heading, and the file is named.
     let message = error.to_string();
     assert!(message.starts_with(&path), "{message}");
@@ -173,7 +214,17 @@ fn validate_reports_several_problems_at_once() {
 
 #[test]
 fn generate_is_valid_and_deterministic_for_a_seed() {
-    let args = ["generate", "--nodes", "12", "--obstacles", "4", "--agents", "3", "--seed", "8"];
+    let args = [
+        "generate",
+        "--nodes",
+        "12",
+        "--obstacles",
+        "4",
+        "--agents",
+        "3",
+        "--seed",
+        "8",
+    ];
     let first = run_ok(&args);
     let second = run_ok(&args);
     assert_eq!(first, second);
@@ -182,7 +233,17 @@ fn generate_is_valid_and_deterministic_for_a_seed() {
     assert_eq!(scenario.obstacles().len(), 4);
     assert_eq!(scenario.starts().len(), 3);
     assert_eq!(scenario.seed(), 8);
-    let other = run_ok(&["generate", "--nodes", "12", "--obstacles", "4", "--agents", "3", "--seed", "9"]);
+    let other = run_ok(&[
+        "generate",
+        "--nodes",
+        "12",
+        "--obstacles",
+        "4",
+        "--agents",
+        "3",
+        "--seed",
+        "9",
+    ]);
     assert_ne!(first, other);
 }
 
@@ -190,7 +251,17 @@ fn generate_is_valid_and_deterministic_for_a_seed() {
 fn generate_writes_json_for_a_json_file() {
     let dir = temp_dir("generate-json");
     let path = dir.join("g.json").display().to_string();
-    run_ok(&["generate", "--nodes", "6", "--obstacles", "1", "--agents", "2", "--out", &path]);
+    run_ok(&[
+        "generate",
+        "--nodes",
+        "6",
+        "--obstacles",
+        "1",
+        "--agents",
+        "2",
+        "--out",
+        &path,
+    ]);
     let text = std::fs::read_to_string(&path).expect("written");
     assert!(text.starts_with('{'));
     Scenario::from_json_str(&text).expect("valid JSON scenario");
@@ -202,9 +273,22 @@ fn plan_writes_consistent_deterministic_files() {
     let out_a = dir.join("a").display().to_string();
     let out_b = dir.join("b").display().to_string();
     let scenario_path = repo("scenarios/two-ends.ron");
-    let printed = run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_a, "--trajectory", "--dt", "0.5"]);
+    let printed = run_ok(&[
+        "plan",
+        &scenario_path,
+        "--agents",
+        "2,3",
+        "--out",
+        &out_a,
+        "--trajectory",
+        "--dt",
+        "0.5",
+    ]);
     run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_b]);
-    assert!(printed.contains("Alg. 2 estimate") && printed.contains("zone"), "{printed}");
+    assert!(
+        printed.contains("Alg. 2 estimate") && printed.contains("zone"),
+        "{printed}"
+    );
     let scenario = Scenario::from_path(Path::new(&scenario_path)).expect("valid");
     for k in [2usize, 3] {
         let name = format!("plan-k{k}.json");
@@ -217,7 +301,11 @@ fn plan_writes_consistent_deterministic_files() {
         assert_eq!(plan.agents.len(), k);
         assert_eq!(plan.scenario, *scenario.model());
         // Every sensor node is in exactly one sequence, and visited in that order.
-        let mut visited: Vec<&str> = plan.agents.iter().flat_map(|a| a.sequence.iter().map(String::as_str)).collect();
+        let mut visited: Vec<&str> = plan
+            .agents
+            .iter()
+            .flat_map(|a| a.sequence.iter().map(String::as_str))
+            .collect();
         visited.sort_unstable();
         let mut ids: Vec<&str> = scenario.sensors().iter().map(|s| s.id.as_str()).collect();
         ids.sort_unstable();
@@ -235,28 +323,43 @@ fn plan_writes_consistent_deterministic_files() {
             .agents
             .iter()
             .flat_map(|a| &a.visits)
-            .filter(|v| scenario.sensor_by_id(&v.node).is_some_and(|(_, s)| s.priority == 1))
+            .filter(|v| {
+                scenario
+                    .sensor_by_id(&v.node)
+                    .is_some_and(|(_, s)| s.priority == 1)
+            })
             .map(|v| v.arrival + v.download_time)
             .fold(0.0, f64::max);
         assert_eq!(plan.metrics.priority_time, priority);
         assert!(plan.metrics.priority_time <= plan.metrics.full_time);
         assert_eq!(plan.metrics.zone_counts.len(), 7);
-        assert_eq!(plan.metrics.zone_counts.iter().sum::<u32>() as usize, scenario.sensors().len());
+        assert_eq!(
+            plan.metrics.zone_counts.iter().sum::<u32>() as usize,
+            scenario.sensors().len()
+        );
         // The independent verifier accepts it.
         let report = datamule::verify::verify_plan(&scenario, &plan);
         assert!(report.is_viable(), "{report}");
         // Figures, animation and trajectories.
-        let svg = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.svg"))).expect("svg");
+        let svg =
+            std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.svg"))).expect("svg");
         assert_eq!(svg.matches("class=\"agent-path\"").count(), k);
-        let html = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.html"))).expect("html");
+        let html = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.html")))
+            .expect("html");
         assert!(html.contains("plan-data"));
         for agent in &plan.agents {
-            let csv = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}-agent{}.csv", agent.agent + 1)))
-                .expect("trajectory");
+            let csv = std::fs::read_to_string(
+                Path::new(&out_a).join(format!("plan-k{k}-agent{}.csv", agent.agent + 1)),
+            )
+            .expect("trajectory");
             let mut lines = csv.lines();
             assert_eq!(lines.next(), Some("t,x,y,heading,turn_rate"));
             let last = lines.last().expect("samples");
-            let t: f64 = last.split(',').next().and_then(|t| t.parse().ok()).expect("time");
+            let t: f64 = last
+                .split(',')
+                .next()
+                .and_then(|t| t.parse().ok())
+                .expect("time");
             assert_eq!(t, agent.t_full);
         }
     }
@@ -269,9 +372,15 @@ fn plan_rejects_bad_agent_counts() {
     let out = dir.display().to_string();
     let fig1 = repo("scenarios/fig1.ron");
     let error = run_err(&["plan", &fig1, "--agents", "0", "--out", &out]);
-    assert!(matches!(error, CliError::Plan { source: PlanError::NoAgents, .. }), "{error:?}");
+    assert!(
+        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NoAgents),
+        "{error:?}"
+    );
     let error = run_err(&["plan", &fig1, "--agents", "3", "--out", &out]);
-    assert!(matches!(error, CliError::Plan { source: PlanError::NotEnoughStarts { k: 3, starts: 1 }, .. }), "{error:?}");
+    assert!(
+        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NotEnoughStarts { k: 3, starts: 1 }),
+        "{error:?}"
+    );
     let error = run_err(&["plan", &fig1, "--agents", "two", "--out", &out]);
     assert!(matches!(error, CliError::Usage(_)), "{error:?}");
 }
@@ -279,7 +388,16 @@ fn plan_rejects_bad_agent_counts() {
 #[test]
 fn help_documents_every_flag() {
     let help = run_ok(&["plan", "--help"]);
-    for flag in ["--agents", "--seed", "--out", "--preset", "--trajectory", "--dt", "--no-svg", "--no-animation"] {
+    for flag in [
+        "--agents",
+        "--seed",
+        "--out",
+        "--preset",
+        "--trajectory",
+        "--dt",
+        "--no-svg",
+        "--no-animation",
+    ] {
         assert!(help.contains(flag), "{flag} missing from:\n{help}");
     }
     let top = run_ok(&["--help"]);
@@ -287,7 +405,14 @@ fn help_documents_every_flag() {
         assert!(top.contains(command), "{command} missing from:\n{top}");
     }
     let generate = run_ok(&["generate", "--help"]);
-    for flag in ["--nodes", "--obstacles", "--agents", "--seed", "--field", "--out"] {
+    for flag in [
+        "--nodes",
+        "--obstacles",
+        "--agents",
+        "--seed",
+        "--field",
+        "--out",
+    ] {
         assert!(generate.contains(flag), "{flag} missing");
     }
 }
@@ -314,7 +439,11 @@ fn binary_plans_fig1_end_to_end() {
         .arg(&dir)
         .output()
         .expect("binary runs");
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     // No progress bar when stderr is not a terminal.
     assert!(output.stderr.is_empty());
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -324,10 +453,12 @@ fn binary_plans_fig1_end_to_end() {
     let plan = PlanFile::from_json_str(&text, "plan-k1.json").expect("plan parses");
     assert_eq!(plan.agents[0].sequence, vec!["N1".to_string()]);
     // The obstacle blocks the direct tangent: the path wraps its hull.
-    assert!(plan.agents[0]
-        .segments
-        .iter()
-        .any(|s| s.role() == datamule::SegmentRole::Obstacle));
+    assert!(
+        plan.agents[0]
+            .segments
+            .iter()
+            .any(|s| s.role() == datamule::SegmentRole::Obstacle)
+    );
     let svg = std::fs::read_to_string(dir.join("plan-k1.svg")).expect("svg written");
     assert!(svg.contains("class=\"agent-path\""));
     assert!(svg.contains("class=\"hull\""));
@@ -340,7 +471,11 @@ fn binary_plans_fig1_end_to_end() {
         .arg(dir.join("plan-k1.json"))
         .output()
         .expect("binary runs");
-    assert!(verify.status.success(), "{}", String::from_utf8_lossy(&verify.stdout));
+    assert!(
+        verify.status.success(),
+        "{}",
+        String::from_utf8_lossy(&verify.stdout)
+    );
 
     let missing = Command::new(env!("CARGO_BIN_EXE_datamule"))
         .args(["validate", "no/such/file.ron"])
@@ -348,5 +483,8 @@ fn binary_plans_fig1_end_to_end() {
         .expect("binary runs");
     assert_eq!(missing.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&missing.stderr);
-    assert!(stderr.starts_with("error: cannot read no/such/file.ron"), "{stderr}");
+    assert!(
+        stderr.starts_with("error: cannot read no/such/file.ron"),
+        "{stderr}"
+    );
 }
