@@ -168,3 +168,14 @@ fn hand_written_plan_json_is_read_and_checked() {
         "{report}"
     );
 }
+
+#[test]
+fn plan_verifies_against_its_own_scenario_copy() {
+    let (_, plan) = one_sensor_plan();
+    let report = datamule::verify::verify_plan_self(&plan).expect("embedded copy is valid");
+    assert!(report.is_viable(), "{report}");
+    let mut broken = plan.clone();
+    broken.scenario.sensors[0].data *= 100.0;
+    let report = datamule::verify::verify_plan_self(&broken).expect("still valid");
+    assert!(!report.is_viable());
+}

@@ -13,6 +13,7 @@
 //! - [`verify_plan`] / [`verify_plan_with`]: a [`Scenario`] and a [`PlanFile`] in, a
 //!   [`VerifyReport`] of typed [`Violation`]s out.
 //! - [`verify_plan_json`]: the same from scenario text (RON or JSON) and plan JSON.
+//! - [`verify_plan_self`]: a plan against the scenario copy it carries.
 //! - [`verify_command`]: what `datamule verify SCENARIO PLAN.json` runs.
 //! - [`checks::verify_model`]: the checks over the plain [`model`] (usable without files).
 //!
@@ -49,7 +50,9 @@ pub mod violation;
 use std::io::Write;
 use std::path::Path;
 
-pub use plan_checks::{scenario_model, verify_plan, verify_plan_json, verify_plan_with};
+pub use plan_checks::{
+    scenario_model, verify_plan, verify_plan_json, verify_plan_self, verify_plan_with,
+};
 pub use violation::{VerifyReport, Violation};
 
 use crate::{PlanFile, PlanFileError, Scenario, ScenarioError};

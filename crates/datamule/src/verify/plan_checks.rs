@@ -60,6 +60,16 @@ pub fn verify_plan_with(
     VerifyReport { violations }
 }
 
+/// Verifies `plan` against the copy of the scenario it carries (`plan.scenario`), for plan
+/// files that travel without their scenario.
+///
+/// # Errors
+/// [`crate::ScenarioError::Invalid`] when the embedded scenario does not validate.
+pub fn verify_plan_self(plan: &PlanFile) -> Result<VerifyReport, crate::ScenarioError> {
+    let scenario = Scenario::from_file_model(plan.scenario.clone())?;
+    Ok(verify_plan(&scenario, plan))
+}
+
 /// Verifies plan JSON against scenario text (RON or JSON, detected from the content).
 ///
 /// # Errors
