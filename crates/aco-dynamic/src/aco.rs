@@ -118,7 +118,8 @@ pub(crate) fn solve_aco(
     }
 }
 
-/// The largest number of improvement passes of [`improve_locally`].
+/// The largest number of improvement passes of the local search
+/// ([`crate::DynamicParams::local_search`]).
 pub const MAX_LOCAL_SEARCH_PASSES: usize = 100;
 
 /// Beyond the paper: coordinate descent on a solution. Each pass tries every other alternative

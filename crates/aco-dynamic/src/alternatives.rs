@@ -53,7 +53,9 @@ pub struct Alternative {
 /// # Errors
 /// [`DynamicError::NoAlternative`] when no collision-free alternative exists within the
 /// bounds (the circles are named by their centres), [`DynamicError::EmptyHull`] for a hull
-/// without corners, [`DynamicError::InvalidParameter`] for a zero cap.
+/// without corners, [`DynamicError::InvalidInput`] for a circle that is not finite with a
+/// positive radius, a non-finite corner or a corner radius
+/// that is not finite and positive, [`DynamicError::InvalidParameter`] for a zero cap.
 ///
 /// # Algorithm
 /// Tree (the paper, Algorithm 4):
@@ -94,6 +96,14 @@ pub fn leg_alternatives(
 ) -> Result<Vec<Alternative>, DynamicError> {
     params.validate()?;
     check_hulls(hulls)?;
+    for circle in [from, to] {
+        DirectedCircle::new(circle.center, circle.radius, circle.rotation).map_err(|_| {
+            DynamicError::InvalidInput {
+                what: "leg circle",
+                value: circle.radius,
+            }
+        })?;
+    }
     let name =
         |circle: &DirectedCircle| format!("circle at ({}, {})", circle.center.x, circle.center.y);
     alternatives_between(from, to, hulls, params).map_err(|reason| DynamicError::NoAlternative {
@@ -103,12 +113,31 @@ pub fn leg_alternatives(
     })
 }
 
-/// Rejects hulls without corners.
+/// Rejects hulls without corners, with non-finite corners or a bad corner radius.
 pub(crate) fn check_hulls(hulls: &[SafetyHull]) -> Result<(), DynamicError> {
-    match hulls.iter().position(|hull| hull.corners.is_empty()) {
-        Some(hull) => Err(DynamicError::EmptyHull { hull }),
-        None => Ok(()),
+    for (index, hull) in hulls.iter().enumerate() {
+        if hull.corners.is_empty() {
+            return Err(DynamicError::EmptyHull { hull: index });
+        }
+        if let Some(corner) = hull.corners.iter().find(|corner| !corner.is_finite()) {
+            let value = if corner.x.is_finite() {
+                corner.y
+            } else {
+                corner.x
+            };
+            return Err(DynamicError::InvalidInput {
+                what: "hull corner",
+                value,
+            });
+        }
+        if !(hull.corner_radius.is_finite() && hull.corner_radius > 0.0) {
+            return Err(DynamicError::InvalidInput {
+                what: "hull corner radius",
+                value: hull.corner_radius,
+            });
+        }
     }
+    Ok(())
 }
 
 /// The alternatives of one leg, or why there are none.

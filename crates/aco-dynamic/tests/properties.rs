@@ -6,11 +6,61 @@ use datamule_aco_dynamic::{
 };
 use proptest::prelude::*;
 
+use datamule_aco_dynamic::leg_alternatives;
+use datamule_geometry::{Path, Segment, angle_difference};
+
 use crate::checker::check_sub_path;
-use crate::generators::arb_field;
+use crate::generators::{arb_field, arb_leg, config};
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(config(48))]
+
+    #[test]
+    fn every_alternative_joins_the_circles_smoothly_outside_every_hull(
+        (from, to, hulls) in arb_leg(),
+        source in prop_oneof![
+            Just(AlternativeSource::Tree),
+            Just(AlternativeSource::Visibility),
+            Just(AlternativeSource::Both),
+        ],
+    ) {
+        let params = AlternativeParams::paper().source(source);
+        let alternatives = match leg_alternatives(&from, &to, &hulls, &params) {
+            Ok(alternatives) => alternatives,
+            Err(DynamicError::NoAlternative { .. }) => return Ok(()),
+            Err(other) => return Err(TestCaseError::fail(format!("unexpected error {other}"))),
+        };
+        prop_assert!(!alternatives.is_empty() && alternatives.len() <= params.max_alternatives);
+        prop_assert!(alternatives.windows(2).all(|pair| pair[0].length <= pair[1].length));
+        for alternative in &alternatives {
+            let path = Path::new(alternative.segments.clone());
+            prop_assert!(path.max_position_gap() < 1e-6);
+            prop_assert!(path.max_heading_gap() < 1e-6);
+            prop_assert!(path.max_curvature() <= 1.0 / 4.0 + 1e-12);
+            prop_assert!((path.length() - alternative.length).abs() < 1e-9 * (1.0 + alternative.length));
+            for piece in &alternative.segments {
+                prop_assert!(hulls.iter().all(|hull| !hull.enters(piece)));
+            }
+            // Leaves C_i and joins C_j at the reported angles, with their headings.
+            let (Some(first), Some(last)) = (alternative.segments.first(), alternative.segments.last()) else {
+                // Touching circles: a zero-length tangent.
+                prop_assert!(alternative.length < 1e-9);
+                continue;
+            };
+            let leave = first.start_pose();
+            let join = last.end_pose();
+            prop_assert!((leave.position - from.point_at(alternative.depart_angle)).length() < 1e-6);
+            prop_assert!((join.position - to.point_at(alternative.arrive_angle)).length() < 1e-6);
+            prop_assert!(angle_difference(leave.heading, from.heading_at(alternative.depart_angle)).abs() < 1e-6);
+            prop_assert!(angle_difference(join.heading, to.heading_at(alternative.arrive_angle)).abs() < 1e-6);
+            prop_assert!(matches!(first, Segment::Line(_)) && matches!(last, Segment::Line(_)));
+            // No hull twice.
+            let mut hull_ids: Vec<usize> = alternative.passes.iter().map(|pass| pass.hull).collect();
+            hull_ids.sort_unstable();
+            hull_ids.dedup();
+            prop_assert_eq!(hull_ids.len(), alternative.passes.len());
+        }
+    }
 
     #[test]
     fn every_sub_path_is_viable(

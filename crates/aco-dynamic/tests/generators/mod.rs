@@ -8,6 +8,16 @@ use glam::DVec2;
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 
+/// A proptest configuration with `default_cases` cases, or `PROPTEST_CASES` when it is set
+/// (deep sweeps).
+pub fn config(default_cases: u32) -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|text| text.parse().ok())
+        .unwrap_or(default_cases);
+    ProptestConfig::with_cases(cases)
+}
+
 /// The paper's robot: v = 4 m/s, u_M = 1 rad/s, so Rmin = 4 m.
 pub const SPEED: f64 = 4.0;
 /// The paper's minimum turning radius.
@@ -108,5 +118,42 @@ prop_compose! {
             })
             .collect();
         (problem, hulls)
+    }
+}
+
+prop_compose! {
+    /// One leg: two disjoint circles 30-120 m apart with random rotations and radii, and 1-6
+    /// obstacles scattered around the segment between them (hulls that would enter a circle
+    /// removed).
+    pub fn arb_leg()(
+        distance in 30.0..120.0f64,
+        heading in 0.0..TAU,
+        radii in (4u8..=8, 4u8..=8),
+        rotations in (any::<bool>(), any::<bool>()),
+        obstacles in prop::collection::vec(
+            (0.1..0.9f64, -15.0..15.0f64, prop::collection::vec((-5.0..5.0f64, -5.0..5.0f64), 1..4)),
+            1..6,
+        ),
+        d_safe in 1.0..6.0f64,
+    ) -> (DirectedCircle, DirectedCircle, Vec<SafetyHull>) {
+        let from = circle(0.0, 0.0, f64::from(radii.0), rotation_of(rotations.0));
+        let axis = DVec2::from_angle(heading);
+        let far = distance * axis;
+        let to = circle(far.x, far.y, f64::from(radii.1), rotation_of(rotations.1));
+        let points: Vec<Vec<DVec2>> = obstacles
+            .iter()
+            .map(|(along, across, offsets)| {
+                let base = along * far + across * axis.perp();
+                offsets.iter().map(|(dx, dy)| base + DVec2::new(*dx, *dy)).collect()
+            })
+            .collect();
+        let hulls = safety_hulls(&points, d_safe, R_MIN)
+            .expect("valid obstacles")
+            .into_iter()
+            .filter(|hull| {
+                [from, to].iter().all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
+            })
+            .collect();
+        (from, to, hulls)
     }
 }
