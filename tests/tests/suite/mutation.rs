@@ -7,9 +7,12 @@ use super::fixtures::{
     BuildOptions, ONE_SENSOR, TWO_AGENTS, build_plan, one_sensor_plan, two_agent_plan,
 };
 
+/// A description of the expected violation and a predicate that recognises it.
+type Expected<'a> = Option<(&'a str, fn(&Violation) -> bool)>;
+
 /// Verifies `plan` and checks that some violation matches `expected` (or, with `None`, that
 /// the plan is viable).
-fn check(scenario: &Scenario, plan: &PlanFile, expected: Option<(&str, fn(&Violation) -> bool)>) {
+fn check(scenario: &Scenario, plan: &PlanFile, expected: Expected<'_>) {
     let report = verify_plan(scenario, plan);
     match expected {
         None => assert!(report.is_viable(), "expected viable, got:\n{report}"),
