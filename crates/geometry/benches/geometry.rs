@@ -70,10 +70,23 @@ fn bench_enters(c: &mut Criterion) {
         start_angle: -2.5,
         sweep: 2.0,
     });
+    // Inside the bounding disc but outside the hull: the exact test runs.
+    let near_line = Segment::Line(Line {
+        from: DVec2::new(-50.0, 15.5),
+        to: DVec2::new(50.0, 15.5),
+    });
+    let near_arc = Segment::Arc(Arc {
+        center: DVec2::new(0.0, 35.5),
+        radius: 20.0,
+        start_angle: -2.5,
+        sweep: 2.0,
+    });
     for (name, piece) in [
-        ("enters line (miss)", missing_line),
+        ("enters line (far miss)", missing_line),
+        ("enters line (near miss)", near_line),
         ("enters line (cut)", cutting_line),
-        ("enters arc (miss)", missing_arc),
+        ("enters arc (far miss)", missing_arc),
+        ("enters arc (near miss)", near_arc),
         ("enters arc (cut)", cutting_arc),
     ] {
         c.bench_function(name, |bench| bench.iter(|| hull.enters(black_box(&piece))));

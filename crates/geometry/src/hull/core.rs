@@ -13,44 +13,39 @@ use parry2d_f64::shape::{Ball, ConvexPolygon, Segment as ParrySegment, Shape};
 
 use crate::Arc;
 
-/// A convex set given by its counter-clockwise vertices.
+/// A convex set given by its counter-clockwise vertices (borrowed: building one allocates only
+/// the polygon's edge normals).
 #[derive(Debug, Clone)]
-pub(crate) enum Core {
+pub(crate) enum Core<'a> {
     /// No vertices (only reachable through hand-edited fields): infinitely far from everything.
     Empty,
     /// One vertex.
     Point(DVec2),
     /// Two vertices.
     Segment(DVec2, DVec2),
-    /// Three or more vertices, with the outward edge normals and edge offsets.
+    /// Three or more vertices, with the outward unit normal of each edge `v_i → v_{i+1}`.
     Polygon {
-        shape: ConvexPolygon,
-        vertices: Vec<DVec2>,
+        vertices: &'a [DVec2],
         normals: Vec<DVec2>,
     },
 }
 
-impl Core {
+impl<'a> Core<'a> {
     /// The convex set of clean counter-clockwise vertices.
-    pub(crate) fn new(vertices: &[DVec2]) -> Core {
+    pub(crate) fn new(vertices: &'a [DVec2]) -> Core<'a> {
         match vertices {
             [] => Core::Empty,
             [point] => Core::Point(*point),
             [a, b] => Core::Segment(*a, *b),
-            _ => match ConvexPolygon::from_convex_polyline_unmodified(vertices.to_vec()) {
-                Some(shape) => {
-                    let n = vertices.len();
-                    let normals = (0..n)
-                        .map(|i| super::build::outward_normal(vertices[i], vertices[(i + 1) % n]))
-                        .collect();
-                    Core::Polygon {
-                        shape,
-                        vertices: vertices.to_vec(),
-                        normals,
-                    }
-                }
-                // Repeated vertices: fall back to the widest segment, never panic.
-                None => Core::Segment(vertices[0], vertices[vertices.len() / 2]),
+            _ if edges(vertices).any(|(a, b)| a == b) => {
+                // Repeated vertices (hand-edited fields): fall back to a segment, never panic.
+                Core::Segment(vertices[0], vertices[vertices.len() / 2])
+            }
+            _ => Core::Polygon {
+                vertices,
+                normals: edges(vertices)
+                    .map(|(a, b)| super::build::outward_normal(a, b))
+                    .collect(),
             },
         }
     }
@@ -131,15 +126,18 @@ impl Core {
 
     fn with_shape<T>(&self, f: impl FnOnce(&Pose, &dyn Shape) -> T) -> T {
         match self {
-            Core::Empty | Core::Point(_) => {
-                let centre = match self {
-                    Core::Point(q) => *q,
-                    _ => DVec2::ZERO,
-                };
-                f(&Pose::from_translation(centre), &Ball::new(0.0))
-            }
+            Core::Empty => f(&Pose::IDENTITY, &Ball::new(0.0)),
+            Core::Point(q) => f(&Pose::from_translation(*q), &Ball::new(0.0)),
             Core::Segment(a, b) => f(&Pose::IDENTITY, &ParrySegment::new(*a, *b)),
-            Core::Polygon { shape, .. } => f(&Pose::IDENTITY, shape),
+            Core::Polygon { vertices, .. } => {
+                match ConvexPolygon::from_convex_polyline_unmodified(vertices.to_vec()) {
+                    Some(shape) => f(&Pose::IDENTITY, &shape),
+                    None => f(
+                        &Pose::IDENTITY,
+                        &ParrySegment::new(vertices[0], vertices[vertices.len() / 2]),
+                    ),
+                }
+            }
         }
     }
 }

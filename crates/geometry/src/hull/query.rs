@@ -81,7 +81,7 @@ impl SafetyHull {
         )
     }
 
-    pub(crate) fn core(&self) -> Core {
+    pub(crate) fn core(&self) -> Core<'_> {
         Core::new(&self.corners)
     }
 
