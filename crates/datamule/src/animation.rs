@@ -188,6 +188,7 @@ const SCRIPT: &str = r#"(function () {
     layer.appendChild(el);
     return el;
   };
+  const sensors = data.nodes.filter(n => !n.end).length;
   const nodeIndex = {};
   const nodes = data.nodes.map((n, i) => {
     nodeIndex[n.id] = i;
@@ -236,7 +237,7 @@ const SCRIPT: &str = r#"(function () {
       for (const v of agent.visits) {
         const i = nodeIndex[v.node];
         if (i === undefined) continue;
-        if (t >= v.to) { nodes[i].setAttribute('fill-opacity', 1); read.add(v.node); }
+        if (t >= v.to) { nodes[i].setAttribute('fill-opacity', 1); if (!data.nodes[i].end) read.add(v.node); }
         else if (t >= v.from) {
           const [nx, ny] = px(...nodeAt(data.nodes[i], t));
           links[k].setAttribute('x1', x); links[k].setAttribute('y1', y);
@@ -247,7 +248,7 @@ const SCRIPT: &str = r#"(function () {
       }
     });
     clock.textContent = 't = ' + t.toFixed(1) + ' s';
-    done.textContent = read.size + ' of ' + data.nodes.length + ' nodes done';
+    done.textContent = read.size + ' of ' + sensors + ' sensor nodes read';
     slider.value = data.t_end > 0 ? Math.round(1000 * t / data.t_end) : 0;
   };
   const frame = now => {

@@ -337,6 +337,8 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         bar.finish_and_clear();
     }
     let summary = report::summary_tables(&origin, &plans, &args.out);
+    write_file(&args.out.join("summary.txt"), &summary)?;
+    write_file(&args.out.join("metrics.csv"), &report::metrics_csv(&plans))?;
     out.write_all(summary.as_bytes()).map_err(CliError::Stdout)
 }
 

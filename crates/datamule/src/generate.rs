@@ -340,6 +340,27 @@ mod tests {
         assert_ne!(a.sensors, c.sensors);
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(16))]
+
+        /// Every generated scenario validates, and survives RON and JSON round trips unchanged.
+        #[test]
+        fn generated_scenarios_validate_and_round_trip(
+            seed in 0..10_000u64,
+            nodes in 1..12usize,
+            obstacles in 0..6usize,
+        ) {
+            let agents = 1 + (seed as usize) % nodes.min(3);
+            let model = generate(&GenerateParams::new(nodes, obstacles, agents).seed(seed).field_size(120.0))
+                .expect("a handful of nodes fits a 120 m field");
+            proptest::prop_assert!(Scenario::from_file_model(model.clone()).is_ok());
+            let ron = ScenarioFile::from_ron_str(&model.to_ron_string(), "ron").expect("ron parses");
+            proptest::prop_assert_eq!(&ron, &model);
+            let json = ScenarioFile::from_json_str(&model.to_json_string(), "json").expect("json parses");
+            proptest::prop_assert_eq!(&json, &model);
+        }
+    }
+
     #[test]
     fn impossible_requests_are_errors() {
         assert!(matches!(

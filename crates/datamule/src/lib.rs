@@ -1,12 +1,21 @@
 //! datamule: path planning for data-collecting Dubins-car teams that read priority, moving
-//! sensor nodes in a field with obstacles (the facade over the algorithm crates).
+//! sensor nodes in a field with obstacles (the facade over the algorithm crates; the only crate
+//! that does IO and owns file formats).
 //!
 //! Entry points:
 //! - [`Scenario`]: a validated scenario, read from RON or JSON ([`Scenario::from_ron_str`],
 //!   [`Scenario::from_path`]); [`ScenarioFile`] is the serde input model, and validation
 //!   reports every [`ScenarioProblem`] at once (paper §2, Assumption 1, Definition 2).
-//! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1), with the paper's
-//!   measurements in [`Metrics`] (§4).
+//! - [`plan`] / [`plan_with_progress`]: Algorithm 1 (§3): Algorithm 2 clusters and orders the
+//!   nodes, Algorithms 3-5 plan every sub-path; [`PlanOptions`] picks `k`, seed and [`Preset`].
+//! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1), with the paper's three
+//!   measurements (§4) and Algorithm 2's estimate (Fig. 2) in [`Metrics`].
+//! - [`verify`]: the independent plan checker (Definition 1); [`lower_bound`]: a bound on the
+//!   collection time.
+//! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
+//!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
+//! - [`generate::generate`]: random valid scenarios in the paper's style (§5).
+//! - [`cli::run`]: the `datamule` command line with an injected writer.
 //!
 //! ```
 //! let text = r#"(
@@ -24,6 +33,17 @@
 //! let Err(datamule::ScenarioError::Invalid(problems)) = datamule::Scenario::from_ron_str(text)
 //! else { panic!("expected problems") };
 //! assert_eq!(problems.len(), 4);
+//!
+//! // Fixed, the scenario plans, and the plan passes the independent verifier.
+//! let text = text.replace("(id: \"N1\", center: (50.0, 50.0), radius: 6.0", "(id: \"N2\", center: (75.0, 60.0), radius: 6.0")
+//!     .replace("radius: 20.0, rotation: cw, data: -1.0", "radius: 8.0, rotation: cw");
+//! let scenario = datamule::Scenario::from_ron_str(&text)?;
+//! let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(1).seed(3))?;
+//! assert_eq!(plan.agents[0].sequence.len(), 3);
+//! assert_eq!(plan.metrics.full_time, plan.agents[0].t_full);
+//! assert!(plan.metrics.priority_time <= plan.metrics.full_time);
+//! assert!(datamule::verify::verify_plan(&scenario, &plan).is_viable());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]

@@ -45,6 +45,34 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
     text
 }
 
+/// The metrics as CSV, one row per plan: `k,estimated_time,full_time,priority_time,zone_1,...`
+/// (seconds; zone counts), for plotting the paper's Fig. 2, Fig. 3 and Table 2.
+pub fn metrics_csv(plans: &[PlanFile]) -> String {
+    let zones = plans
+        .iter()
+        .map(|plan| plan.metrics.zone_counts.len())
+        .max()
+        .unwrap_or(0);
+    let mut text = String::from("k,estimated_time,full_time,priority_time");
+    for zone in 1..=zones {
+        let _ = write!(text, ",zone_{zone}");
+    }
+    text.push('\n');
+    for plan in plans {
+        let m = &plan.metrics;
+        let _ = write!(
+            text,
+            "{},{},{},{}",
+            plan.k, m.estimated_time, m.full_time, m.priority_time
+        );
+        for zone in 0..zones {
+            let _ = write!(text, ",{}", m.zone_counts.get(zone).copied().unwrap_or(0));
+        }
+        text.push('\n');
+    }
+    text
+}
+
 /// The times table: one row per plan.
 pub fn times_table(plans: &[PlanFile]) -> String {
     let headers = [

@@ -614,6 +614,46 @@ mod tests {
         assert!(d.contains(" 0 0 1 "));
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Whatever the sweep, the commands end at the arc's end point, with one `A` per half
+        /// loop plus one for the remainder, the flags of the remainder matching its size and
+        /// direction.
+        #[test]
+        fn arc_commands_end_at_the_arc_end(
+            cx in -50.0..250.0f64,
+            cy in -50.0..250.0f64,
+            radius in 1.0..20.0f64,
+            start_angle in -7.0..7.0f64,
+            sweep in -20.0..20.0f64,
+        ) {
+            proptest::prop_assume!(sweep.abs() > 1e-3);
+            let arc = Arc { center: DVec2::new(cx, cy), radius, start_angle, sweep };
+            let f = frame();
+            let d = arc_commands(&arc, &f);
+            let commands: Vec<Vec<f64>> = d
+                .split('A')
+                .filter(|c| !c.trim().is_empty())
+                .map(|c| c.split_whitespace().map(|v| v.parse().expect("number")).collect())
+                .collect();
+            let loops = (sweep.abs() / TAU).floor();
+            let remainder = sweep.abs() - loops * TAU;
+            let expected = 2 * loops as usize + usize::from(remainder > FULL_TURN_TOLERANCE);
+            // A remainder within the tolerance of a full turn counts as a loop.
+            proptest::prop_assume!((TAU - remainder).abs() > 1e-6 && remainder > 1e-6);
+            proptest::prop_assert_eq!(commands.len(), expected);
+            let last = commands.last().expect("at least one command");
+            let end = f.point(arc.center + radius * DVec2::from_angle(start_angle + sweep));
+            proptest::prop_assert!((last[5] - end.x).abs() < 0.006 && (last[6] - end.y).abs() < 0.006);
+            proptest::prop_assert_eq!(last[3] == 1.0, remainder > PI);
+            for command in &commands {
+                proptest::prop_assert_eq!(command[4] == 1.0, sweep < 0.0);
+                proptest::prop_assert!((command[0] - f.length(radius)).abs() < 0.006);
+            }
+        }
+    }
+
     #[test]
     fn nice_lengths() {
         assert_eq!(nice_length(40.0), 20.0);
