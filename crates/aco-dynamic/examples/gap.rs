@@ -14,7 +14,7 @@
 mod field;
 
 use datamule_aco_dynamic::{
-    AlternativeParams, AlternativeSource, DynamicParams, Solver, plan_sub_path,
+    AlternativeParams, AlternativeSource, Decision, DynamicParams, Solver, plan_sub_path,
 };
 use field::random_case;
 use rand::{Rng, SeedableRng};
@@ -30,9 +30,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // m: ants per cycle; default `None` = max(1, n'/4) with n' the circles of the sub-path.
     let ants: Option<usize> = args.get(3).map(|text| text.parse()).transpose()?;
     println!(
-        "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | cases where Both beats Tree (exact t_full) |"
+        "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | Auto mean gap | Auto worst gap | Auto exact/incumbent/colony | cases where Both beats Tree (exact t_full) |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (field, stops, obstacles) in [("sparse", 3..=7, 6..=14), ("dense", 5..=8, 20..=30)] {
         for source in [AlternativeSource::Tree, AlternativeSource::Both] {
             // The same cases for both sources.
@@ -43,6 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut combinations = Vec::new();
             let mut gaps = Vec::new();
             let mut searched_gaps = Vec::new();
+            let mut auto_gaps = Vec::new();
+            let mut decisions = [0usize; 3];
             let mut improved = 0;
             let mut gains = Vec::new();
             let mut solved = 0;
@@ -77,6 +79,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     gaps.push(gap);
                     let searched = plan_sub_path(&problem, &hulls, &params.local_search(true))?;
                     searched_gaps.push((searched.t_full - exact.t_full) / exact.t_full);
+                    let mut auto_params = DynamicParams::new()
+                        .alternatives(alternatives)
+                        .seed(colony_seed);
+                    auto_params.n_ants = ants;
+                    let auto = plan_sub_path(&problem, &hulls, &auto_params)?;
+                    auto_gaps.push((auto.t_full - exact.t_full) / exact.t_full);
+                    match auto.decided_by {
+                        Decision::Exact => decisions[0] += 1,
+                        Decision::ExactIncumbent => decisions[1] += 1,
+                        Decision::Colony | Decision::Given => decisions[2] += 1,
+                    }
                 }
                 if source == AlternativeSource::Both {
                     let tree =
@@ -97,6 +110,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let max = combinations.last().copied().unwrap_or(0.0);
             let (mean, worst, optimal) = summary(&gaps);
             let (searched_mean, searched_worst, searched_optimal) = summary(&searched_gaps);
+            let (auto_mean, auto_worst, _) = summary(&auto_gaps);
             let improved = if source == AlternativeSource::Both {
                 let mean_gain = gains.iter().sum::<f64>() / gains.len().max(1) as f64;
                 let best_gain = gains.iter().copied().fold(0.0, f64::max);
@@ -109,13 +123,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "-".to_owned()
             };
             println!(
-                "| {field} | {source:?} | {solved}/{cases} | {median:.0} | {max:.0} | {:.3} % | {:.3} % | {optimal}/{} | {:.3} % | {:.3} % | {searched_optimal}/{} | {improved} |",
+                "| {field} | {source:?} | {solved}/{cases} | {median:.0} | {max:.0} | {:.3} % | {:.3} % | {optimal}/{} | {:.3} % | {:.3} % | {searched_optimal}/{} | {:.3} % | {:.3} % | {}/{}/{} | {improved} |",
                 100.0 * mean,
                 100.0 * worst,
                 gaps.len(),
                 100.0 * searched_mean,
                 100.0 * searched_worst,
                 searched_gaps.len(),
+                100.0 * auto_mean,
+                100.0 * auto_worst,
+                decisions[0],
+                decisions[1],
+                decisions[2],
             );
         }
     }

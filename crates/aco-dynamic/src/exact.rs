@@ -4,7 +4,16 @@ use crate::DynamicError;
 use crate::aco::Solution;
 use crate::walk::{WalkError, Walker};
 
-/// Finds the choice of alternatives with the smallest `t_full`.
+/// The result of the branch and bound.
+pub(crate) enum ExactOutcome {
+    /// The search completed: this choice is optimal.
+    Optimal(Solution),
+    /// The budget ran out; the best choice found so far, if any.
+    Exhausted(Option<Solution>),
+}
+
+/// Finds the choice of alternatives with the smallest `t_full`, evaluating at most `budget`
+/// stays on circles (`None`: no limit).
 ///
 /// # Algorithm
 /// Depth-first over the legs, alternatives in increasing length. On reaching circle `j` at
@@ -13,7 +22,10 @@ use crate::walk::{WalkError, Walker};
 /// is not below the best `t_full` found so far. The bound is valid because on-circle travel,
 /// loops and transfers take non-negative time, no alternative of a leg is shorter than its
 /// shortest one, and no rate exceeds the base rate `r1`. Ties keep the first choice found.
-pub(crate) fn solve_exact(walker: &Walker<'_>) -> Result<Solution, DynamicError> {
+pub(crate) fn solve_exact(
+    walker: &Walker<'_>,
+    budget: Option<u64>,
+) -> Result<ExactOutcome, DynamicError> {
     let legs = walker.legs();
     let problem = walker.problem();
     let orders: Vec<Vec<usize>> = legs
@@ -43,16 +55,24 @@ pub(crate) fn solve_exact(walker: &Walker<'_>) -> Result<Solution, DynamicError>
         best_time: f64::INFINITY,
         best_choice: None,
         first_infeasible: None,
+        budget,
+        stays: 0,
+        exhausted: false,
     };
     search.descend(0, problem.start.start_angle, 0.0)?;
-    match search.best_choice {
+    let best = match search.best_choice {
         Some(choice) => {
             let walk = walker.walk(&choice).map_err(|error| match error {
                 WalkError::Infeasible(error) | WalkError::Fatal(error) => error,
             })?;
-            Ok(Solution { choice, walk })
+            Some(Solution { choice, walk })
         }
-        None => Err(search
+        None => None,
+    };
+    match (best, search.exhausted) {
+        (best, true) => Ok(ExactOutcome::Exhausted(best)),
+        (Some(best), false) => Ok(ExactOutcome::Optimal(best)),
+        (None, false) => Err(search
             .first_infeasible
             .unwrap_or(DynamicError::InvalidParameter {
                 what: "legs",
@@ -69,6 +89,9 @@ struct Search<'a, 'w> {
     best_time: f64,
     best_choice: Option<Vec<usize>>,
     first_infeasible: Option<DynamicError>,
+    budget: Option<u64>,
+    stays: u64,
+    exhausted: bool,
 }
 
 impl Search<'_, '_> {
@@ -78,6 +101,11 @@ impl Search<'_, '_> {
         let legs = self.walker.legs();
         let speed = self.walker.problem().speed;
         for &index in &self.orders[leg] {
+            if self.budget.is_some_and(|budget| self.stays >= budget) {
+                self.exhausted = true;
+                return Ok(());
+            }
+            self.stays += 1;
             let alternative = &legs[leg][index];
             let stay = if leg == 0 {
                 self.walker.start_stay(alternative.depart_angle)

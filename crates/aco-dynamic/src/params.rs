@@ -110,7 +110,8 @@ impl Default for AlternativeParams {
 #[serde(rename_all = "snake_case")]
 pub enum Solver {
     /// Exact when the product of the alternative counts is at most
-    /// [`DynamicParams::exact_limit`], the colony otherwise.
+    /// [`DynamicParams::exact_limit`]; otherwise the branch and bound within
+    /// [`DynamicParams::exact_budget`], and the colony if that does not complete.
     Auto,
     /// Always the colony of Algorithm 5.
     Aco,
@@ -138,6 +139,11 @@ pub struct DynamicParams {
     /// With [`Solver::Auto`], use the exact solver when the product of the alternative counts
     /// is at most this (default 4096; 0 = never).
     pub exact_limit: u64,
+    /// With [`Solver::Auto`] and more combinations than `exact_limit`: first run the branch and
+    /// bound for at most this many evaluated stays (default 200 000; 0 = skip). If it completes,
+    /// its choice is optimal and is used; otherwise the colony runs and the better of the two
+    /// is used. Counting stays, not seconds, keeps the result deterministic.
+    pub exact_budget: u64,
     /// N_c, the number of colony cycles (paper: 50), at least 1.
     pub n_cycles: usize,
     /// m, ants per cycle; `None` = `max(1, n'/4)` with n' the number of circles of the
@@ -172,6 +178,7 @@ impl DynamicParams {
             alternatives: AlternativeParams::paper(),
             solver: Solver::Aco,
             exact_limit: 4096,
+            exact_budget: 200_000,
             n_cycles: 50,
             n_ants: None,
             q0: 0.9,
@@ -206,6 +213,12 @@ impl DynamicParams {
     /// Sets [`Self::exact_limit`].
     pub fn exact_limit(mut self, limit: u64) -> Self {
         self.exact_limit = limit;
+        self
+    }
+
+    /// Sets [`Self::exact_budget`].
+    pub fn exact_budget(mut self, stays: u64) -> Self {
+        self.exact_budget = stays;
         self
     }
 

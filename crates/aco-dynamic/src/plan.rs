@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::aco::{Solution, solve_aco};
 use crate::alternatives::{alternatives_between, check_hulls};
-use crate::exact::solve_exact;
+use crate::exact::{ExactOutcome, solve_exact};
 use crate::route::MIN_SEGMENT_LENGTH;
 use crate::walk::{Stay, WalkError, Walker};
 use crate::{Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem};
@@ -106,8 +106,11 @@ pub struct SubPath {
 pub enum Decision {
     /// The colony of Algorithm 5.
     Colony,
-    /// The exact branch and bound.
+    /// The exact branch and bound (the choice is optimal).
     Exact,
+    /// The best choice the branch and bound found before its budget ran out, better than the
+    /// colony's (not proven optimal).
+    ExactIncumbent,
     /// The caller, through [`time_sub_path`].
     Given,
 }
@@ -144,7 +147,9 @@ impl SubPath {
 /// 1. Validate; reject circles that enter a hull (the robot drives whole loops on them).
 /// 2. For each leg, [`crate::leg_alternatives`].
 /// 3. Choose: exact branch and bound if `solver` is [`Solver::Exact`], or [`Solver::Auto`] with
-///    the product of the alternative counts at most `exact_limit`; the colony otherwise.
+///    the product of the alternative counts at most `exact_limit`; with [`Solver::Auto`] and
+///    more combinations, the branch and bound within `exact_budget` stays, then (if it did not
+///    complete) the colony, keeping the better; the colony alone with [`Solver::Aco`].
 /// 4. Walk the choice from `t = 0` and emit the timed segments and visit reports.
 ///
 /// # Examples
@@ -199,22 +204,41 @@ pub fn plan_sub_path_with_rng(
     let combinations = legs
         .iter()
         .try_fold(1u64, |product, leg| product.checked_mul(leg.len() as u64));
-    let use_exact = match params.solver {
+    let exact_without_limit = match params.solver {
         Solver::Exact => true,
         Solver::Aco => false,
         Solver::Auto => {
             params.exact_limit > 0 && combinations.is_some_and(|count| count <= params.exact_limit)
         }
     };
-    let solution = if use_exact {
-        solve_exact(&walker)?
+    let (solution, decision) = if exact_without_limit {
+        // Without a budget the search always completes, so `Exhausted` does not occur.
+        match solve_exact(&walker, None)? {
+            ExactOutcome::Optimal(solution) | ExactOutcome::Exhausted(Some(solution)) => {
+                (solution, Decision::Exact)
+            }
+            ExactOutcome::Exhausted(None) => {
+                return Err(DynamicError::InvalidParameter {
+                    what: "exact_budget",
+                    value: 0.0,
+                });
+            }
+        }
+    } else if params.solver == Solver::Auto && params.exact_budget > 0 {
+        match solve_exact(&walker, Some(params.exact_budget))? {
+            ExactOutcome::Optimal(solution) => (solution, Decision::Exact),
+            ExactOutcome::Exhausted(incumbent) => {
+                let colony = solve_aco(rng, &walker, params)?;
+                match incumbent {
+                    Some(incumbent) if incumbent.walk.t_full < colony.walk.t_full => {
+                        (incumbent, Decision::ExactIncumbent)
+                    }
+                    _ => (colony, Decision::Colony),
+                }
+            }
+        }
     } else {
-        solve_aco(rng, &walker, params)?
-    };
-    let decision = if use_exact {
-        Decision::Exact
-    } else {
-        Decision::Colony
+        (solve_aco(rng, &walker, params)?, Decision::Colony)
     };
     Ok(assemble(problem, &legs, solution, decision))
 }

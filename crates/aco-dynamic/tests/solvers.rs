@@ -127,45 +127,74 @@ fn colony_never_beats_exact_and_agrees_on_small_cases() {
 fn auto_switches_on_the_product_of_alternative_counts() {
     let (problem, hulls) = crowded(0.7);
     let alternatives = AlternativeParams::paper().max_alternatives(3);
-    let exact = plan_sub_path(
-        &problem,
-        &hulls,
-        &DynamicParams::new().alternatives(alternatives),
-    )
-    .expect("viable");
+    let base = DynamicParams::new().alternatives(alternatives);
+    let exact = plan_sub_path(&problem, &hulls, &base).expect("viable");
     assert_eq!(exact.decided_by, Decision::Exact);
     let product: u64 = exact
         .alternatives_per_leg
         .iter()
         .map(|&n| n as u64)
         .product();
-    let below = DynamicParams::new()
-        .alternatives(alternatives)
-        .exact_limit(product - 1);
-    assert_eq!(
-        plan_sub_path(&problem, &hulls, &below)
+    assert!(product > 1);
+    let decided = |params: DynamicParams| {
+        plan_sub_path(&problem, &hulls, &params)
             .expect("viable")
-            .decided_by,
+            .decided_by
+    };
+    // Above the limit without a budget: the colony.
+    assert_eq!(
+        decided(base.exact_limit(product - 1).exact_budget(0)),
         Decision::Colony
     );
-    let never = DynamicParams::new()
-        .alternatives(alternatives)
-        .exact_limit(0);
     assert_eq!(
-        plan_sub_path(&problem, &hulls, &never)
-            .expect("viable")
-            .decided_by,
+        decided(base.exact_limit(0).exact_budget(0)),
         Decision::Colony
     );
-    let at = DynamicParams::new()
-        .alternatives(alternatives)
-        .exact_limit(product);
+    // At the limit: exact.
+    assert_eq!(decided(base.exact_limit(product)), Decision::Exact);
+    // Above the limit with a budget that suffices: the branch and bound completes.
+    assert_eq!(decided(base.exact_limit(0)), Decision::Exact);
+    // The paper's preset never searches exactly.
     assert_eq!(
-        plan_sub_path(&problem, &hulls, &at)
-            .expect("viable")
-            .decided_by,
-        Decision::Exact
+        decided(DynamicParams::paper().alternatives(alternatives)),
+        Decision::Colony
     );
+}
+
+#[test]
+fn exhausted_budget_falls_back_to_the_colony_and_keeps_the_better() {
+    for seed_angle in [0.0, 0.7, 1.9, 3.1, 4.4] {
+        let (problem, hulls) = crowded(seed_angle);
+        let alternatives = AlternativeParams::paper()
+            .max_alternatives(6)
+            .source(AlternativeSource::Both);
+        let exact = plan_sub_path(
+            &problem,
+            &hulls,
+            &DynamicParams::new()
+                .alternatives(alternatives)
+                .solver(Solver::Exact),
+        )
+        .expect("viable");
+        let base = DynamicParams::new()
+            .alternatives(alternatives)
+            .exact_limit(0)
+            .exact_budget(20)
+            .n_cycles(2);
+        let hurried = plan_sub_path(&problem, &hulls, &base).expect("viable");
+        check_sub_path(&problem, &hulls, &hurried);
+        assert!(matches!(
+            hurried.decided_by,
+            Decision::Colony | Decision::ExactIncumbent
+        ));
+        assert!(hurried.t_full >= exact.t_full);
+        // Never worse than the colony alone with the same seed.
+        let colony = plan_sub_path(&problem, &hulls, &base.exact_budget(0)).expect("viable");
+        assert!(hurried.t_full <= colony.t_full);
+        if hurried.decided_by == Decision::ExactIncumbent {
+            assert!(hurried.t_full < colony.t_full);
+        }
+    }
 }
 
 #[test]
