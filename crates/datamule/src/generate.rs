@@ -141,12 +141,20 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
 
     // Obstacles, away from the lower-left corner where the end node goes.
     let end_center = DVec2::splat(2.0 * r_min + CIRCLE_GAP);
+    if end_center.x + r_min > size {
+        return Err(GenerateError::Crowded {
+            what: "end node E1".into(),
+            attempts: 0,
+        });
+    }
     let mut obstacles: Vec<Vec<DVec2>> = Vec::new();
     for index in 0..params.obstacles {
         let polygon = place(&format!("obstacle {index}"), || {
+            // Obstacles keep 10 m from the border (less in tiny fields).
+            let border = (size / 4.0).min(10.0);
             let center = DVec2::new(
-                rng.random_range(10.0..size - 10.0),
-                rng.random_range(10.0..size - 10.0),
+                rng.random_range(border..size - border),
+                rng.random_range(border..size - border),
             );
             let polygon = random_polygon(&mut rng, center);
             let clear_of_end = polygon
@@ -341,7 +349,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(16))]
+        #![proptest_config(crate::generators::config(16))]
 
         /// Every generated scenario validates, and survives RON and JSON round trips unchanged.
         #[test]
@@ -373,6 +381,11 @@ mod tests {
         ));
         assert!(matches!(
             generate(&GenerateParams::new(50, 0, 1).field_size(40.0)),
+            Err(GenerateError::Crowded { .. })
+        ));
+        // A field too small for anything is an error, not a panic.
+        assert!(matches!(
+            generate(&GenerateParams::new(1, 2, 1).field_size(5.0)),
             Err(GenerateError::Crowded { .. })
         ));
     }

@@ -615,7 +615,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+        #![proptest_config(crate::generators::config(256))]
 
         /// Whatever the sweep, the commands end at the arc's end point, with one `A` per half
         /// loop plus one for the remainder, the flags of the remainder matching its size and
