@@ -179,3 +179,101 @@ fn plan_verifies_against_its_own_scenario_copy() {
     let report = datamule::verify::verify_plan_self(&broken).expect("still valid");
     assert!(!report.is_viable());
 }
+
+/// Hostile plan files: the verifier answers with a parse error or a report, never a panic or a
+/// hang, and never calls a broken plan viable.
+#[test]
+fn hostile_plans_give_reports_not_panics() {
+    let (_, plan) = one_sensor_plan();
+    let good = plan.to_json_string();
+    let first_sweep = match plan.agents[0].segments[0] {
+        SegmentRecord::Arc { sweep, .. } => sweep,
+        SegmentRecord::Line { .. } => unreachable!("the fixture starts with an arc"),
+    };
+    // Replace only inside the agents' part (the file also carries the scenario copy).
+    let in_agents = |from: &str, to: &str| {
+        let split = good
+            .find("\"agents\": [\n    {\n      \"agent\"")
+            .expect("agents list");
+        let (head, tail) = good.split_at(split);
+        assert!(tail.contains(from), "{from} not in the plan's agents");
+        format!("{head}{}", tail.replacen(from, to, 1))
+    };
+    let replace_sweep = |with: &str| {
+        good.replacen(
+            &format!("\"sweep\": {first_sweep}"),
+            &format!("\"sweep\": {with}"),
+            1,
+        )
+    };
+    let cases: Vec<(&str, String)> = vec![
+        ("huge sweep", replace_sweep("1e300")),
+        ("negative huge sweep", replace_sweep("-1e300")),
+        (
+            "huge radius",
+            in_agents("\"radius\": 4.0", "\"radius\": 1e300"),
+        ),
+        (
+            "zero radius",
+            in_agents("\"radius\": 4.0", "\"radius\": 0.0"),
+        ),
+        (
+            "negative radius",
+            in_agents("\"radius\": 4.0", "\"radius\": -4.0"),
+        ),
+        (
+            "huge end time",
+            good.replacen("\"end_time\": ", "\"end_time\": 1e308, \"x\": ", 1),
+        ),
+        (
+            "infinite times",
+            good.replacen("\"start_time\": 0.0", "\"start_time\": -1.7e308", 1),
+        ),
+        ("no agents", {
+            let mut p = plan.clone();
+            p.agents.clear();
+            p.to_json_string()
+        }),
+        ("no segments", {
+            let mut p = plan.clone();
+            p.agents[0].segments.clear();
+            p.to_json_string()
+        }),
+        ("unknown node", good.replace("\"N1\"", "\"N404\"")),
+        ("unknown end", good.replace("\"E1\"", "\"E404\"")),
+        ("too many agents", {
+            let mut p = plan.clone();
+            p.agents.push(p.agents[0].clone());
+            p.k = 2;
+            p.to_json_string()
+        }),
+        ("k disagrees", {
+            let mut p = plan.clone();
+            p.k = 7;
+            p.to_json_string()
+        }),
+        ("huge coordinates", {
+            let mut p = plan.clone();
+            if let SegmentRecord::Line { to, .. } = &mut p.agents[0].segments[1] {
+                *to = [1e308, -1e308];
+            }
+            p.to_json_string()
+        }),
+        ("not json", "}{".to_string()),
+        ("wrong format", good.replace("datamule-plan", "other-plan")),
+        (
+            "wrong version",
+            good.replacen("\"version\": 1", "\"version\": 99", 1),
+        ),
+    ];
+    for (name, json) in cases {
+        let outcome = super::corpus::bounded(name, move || {
+            verify_plan_json(ONE_SENSOR, &json)
+                .map(|report| (report.is_viable(), report.to_string()))
+        });
+        if let Ok((viable, text)) = outcome {
+            assert!(!viable, "{name}: a broken plan passed");
+            assert!(!text.is_empty());
+        }
+    }
+}

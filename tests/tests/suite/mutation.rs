@@ -255,6 +255,22 @@ fn node_visited_by_two_agents_is_reported_with_both() {
 }
 
 #[test]
+fn node_listed_twice_by_one_agent_is_visited_twice() {
+    let (scenario, mut plan) = two_agent_plan();
+    let again = plan.agents[1].visits[0].clone();
+    plan.agents[1].visits.push(again);
+    plan.agents[1].sequence.push("N3".to_string());
+    check(
+        &scenario,
+        &plan,
+        Some((
+            "N3 twice by agent 1",
+            |v| matches!(v, Violation::NodeVisitedTwice { node, agents } if node == "N3" && agents == &vec![1, 1]),
+        )),
+    );
+}
+
+#[test]
 fn shifted_start_is_a_wrong_start() {
     let (_, plan) = one_sensor_plan();
     let moved = ONE_SENSOR.replace("start_angle: 1.0", "start_angle: 1.5");

@@ -4,7 +4,7 @@
 //! Case count: 16 by default (so `cargo test` stays fast); set `PROPTEST_CASES` for deep runs,
 //! e.g. `PROPTEST_CASES=2000 cargo test -p datamule-tests --release`.
 
-use datamule::verify::{Violation, verify_plan};
+use datamule::verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
 use datamule::{PlanOptions, Scenario, SegmentRecord, plan};
 use proptest::prelude::*;
 
@@ -43,6 +43,9 @@ proptest! {
             .expect("generated scenarios can be planned");
         let report = verify_plan(&scenario, &plan_file);
         prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
+        // A ten times finer integration step agrees.
+        let fine = verify_plan_with(&scenario, &plan_file, &VerifyOptions::new().time_step(0.001));
+        prop_assert!(fine.is_viable(), "k = {} with 1 ms steps:\n{}", k, fine);
     }
 
     #[test]

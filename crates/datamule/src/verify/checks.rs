@@ -8,9 +8,9 @@ use super::model::{
     AgentPlanModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase, TimedSegment,
 };
 use super::{
-    CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, DISTANCE_TOLERANCE, HEADING_TOLERANCE,
-    HULL_TOLERANCE, MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions,
-    Violation, time_tolerance,
+    CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, HEADING_TOLERANCE, HULL_TOLERANCE,
+    MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions, Violation,
+    time_tolerance,
 };
 use datamule_geometry::{Segment, angle_difference};
 
@@ -88,6 +88,10 @@ pub fn check_well_formed(
             Some("non-finite coordinate".to_string())
         } else if !(timed.start_time.is_finite() && timed.end_time.is_finite()) {
             Some("non-finite time".to_string())
+        } else if !(timed.end_time - timed.start_time).is_finite()
+            || !timed.segment.length().is_finite()
+        {
+            Some("infinite length or duration".to_string())
         } else if timed.end_time < timed.start_time {
             Some(format!(
                 "ends at {} s before it starts at {} s",
@@ -587,7 +591,7 @@ fn runs_near(
 
 /// Integrates `rate(distance(robot, node))` over the segments' reported times with midpoint
 /// steps of at most `time_step` (exactly splitting each segment's interval), using the node's
-/// re-simulated position at each step. Distances get [`DISTANCE_TOLERANCE`] of slack at zone
+/// re-simulated position at each step. Distances get [`super::DISTANCE_TOLERANCE`] of slack at zone
 /// bounds.
 ///
 /// # Returns
@@ -620,7 +624,7 @@ pub fn integrate_transfer(
             let t0 = timed.start_time + k as f64 * h;
             let t = t0 + 0.5 * h;
             let distance: f64 = (timed.position_at(t) - orbit.position_at(t)).length();
-            let rate = rates.rate((distance - DISTANCE_TOLERANCE).max(0.0));
+            let rate = rates.rate_with_slack(distance);
             if completion.is_none() && rate > 0.0 && transferred + rate * h >= required {
                 completion = Some(t0 + (required - transferred) / rate);
             }

@@ -65,6 +65,17 @@ impl Staircase {
         0.0
     }
 
+    /// The rate at distance `d` read with [`crate::verify::DISTANCE_TOLERANCE`] of slack
+    /// towards the closer zone (a NaN distance still gives zero).
+    pub fn rate_with_slack(&self, d: f64) -> f64 {
+        self.rate(with_slack(d))
+    }
+
+    /// The zone of distance `d` read with the same slack as [`Staircase::rate_with_slack`].
+    pub fn zone_with_slack(&self, d: f64) -> Option<u8> {
+        self.zone(with_slack(d))
+    }
+
     /// The rate of zone `zone` (1 the closest), bytes per second; zero for zone 0.
     pub fn zone_rate(&self, zone: u8) -> f64 {
         match zone {
@@ -84,6 +95,12 @@ impl Staircase {
         }
         (2..=self.zones).find(|&zone| d <= (f64::from(zone) + 1.0) / 2.0 * self.r_min)
     }
+}
+
+/// `d − DISTANCE_TOLERANCE`, clamped at zero; NaN stays NaN (so it reads as out of range).
+fn with_slack(d: f64) -> f64 {
+    let slack = d - crate::verify::DISTANCE_TOLERANCE;
+    if slack < 0.0 { 0.0 } else { slack }
 }
 
 /// What a node is for.
@@ -235,6 +252,11 @@ mod tests {
         assert_eq!(rates.rate(16.0 + 1e-9), 0.0);
         assert_eq!(rates.zone(16.0 + 1e-9), None);
         assert_eq!(rates.rate(f64::NAN), 0.0);
+        assert_eq!(rates.rate_with_slack(f64::NAN), 0.0);
+        // A distance a hair beyond a bound keeps the closer zone's rate.
+        assert_eq!(rates.rate_with_slack(4.0 + 1e-9), 25.0);
+        assert_eq!(rates.zone_with_slack(16.0 + 1e-9), Some(7));
+        assert_eq!(rates.zone_with_slack(-1.0), Some(1));
     }
 
     #[test]

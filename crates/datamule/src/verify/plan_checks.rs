@@ -455,9 +455,7 @@ fn check_visit_record(
     compare("data", record.data, data, relative(data));
     // At a zone bound (up to DISTANCE_TOLERANCE) either neighbouring zone is accepted; the
     // rate and transfer time must then be those of the reported zone.
-    let below = model
-        .rates
-        .zone((record.distance - DISTANCE_TOLERANCE).max(0.0));
+    let below = model.rates.zone_with_slack(record.distance);
     let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
     let zone = if Some(record.zone) == above {
         above
