@@ -1,6 +1,6 @@
 //! The `datamule` command line: `plan`, `validate`, `generate`, `mtsp` and `verify`.
 //!
-//! [`run`] takes the arguments (without the program name) and a writer for standard output, so
+//! [`run`](crate::cli::run) takes the arguments (without the program name) and a writer for standard output, so
 //! tests call it with real argument vectors. With no subcommand it runs `plan` with its
 //! defaults: the embedded paper scenario for k = 2, 3, 4, 5.
 

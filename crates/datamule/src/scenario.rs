@@ -2,8 +2,10 @@
 //!
 //! A scenario is read from RON (the default) or JSON into [`ScenarioFile`], a plain serde model
 //! that rejects unknown fields. [`Scenario::from_file_model`] then checks every value at once and
-//! converts the model into validated domain types (geometry [`DirectedCircle`], transmission
-//! [`RateModel`], timing [`NodeMotion`]). Every problem found is reported, each naming where it
+//! converts the model into validated domain types (geometry
+//! [`DirectedCircle`](datamule_geometry::DirectedCircle), transmission
+//! [`RateModel`](datamule_transmission::RateModel), timing
+//! [`NodeMotion`](datamule_timing::NodeMotion)). Every problem found is reported, each naming where it
 //! is (see [`ScenarioProblem`] and [`Subject`]).
 //!
 //! Units: metres, seconds, radians, bytes. The field spans `[0, width] × [0, height]` with `x`

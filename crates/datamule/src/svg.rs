@@ -3,7 +3,7 @@
 //! its own colour (lines and true SVG arcs), start and end markers, a legend and a scale bar.
 //!
 //! World coordinates are metres with `y` up; the SVG's `y` points down, so `y` is flipped
-//! ([`Frame`]). The flip keeps what is seen: a counter-clockwise arc in the world is
+//! ([`Frame`](crate::svg::Frame)). The flip keeps what is seen: a counter-clockwise arc in the world is
 //! counter-clockwise on screen, which is SVG sweep flag 0 (SVG's flag 1 is clockwise on screen).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
