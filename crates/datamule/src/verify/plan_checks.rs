@@ -36,12 +36,14 @@ pub fn verify_plan_with(
 ) -> VerifyReport {
     let mut violations = Vec::new();
     let k = plan.agents.len();
-    if plan.k != k || k > scenario.starts().len() {
-        violations.push(Violation::AgentCount {
-            reported: plan.k.max(k),
-            expected: k.min(scenario.starts().len()),
+    if plan.k != k {
+        violations.push(Violation::PlanMismatch {
+            field: "k",
+            reported: plan.k.to_string(),
+            expected: format!("{k} (the number of agent plans)"),
         });
     }
+    // More agent plans than start nodes is reported by the model check (`AgentCount`).
     let (model, hull_problem) = scenario_model(scenario, k.min(scenario.starts().len()));
     violations.extend(hull_problem);
     let ids = node_ids(&model);
@@ -402,8 +404,7 @@ fn check_records(
     if metrics.zone_counts != zone_counts {
         let reported: u32 = metrics.zone_counts.iter().sum();
         let expected: u32 = zone_counts.iter().sum();
-        violations.push(Violation::RecordMismatch {
-            agent: 0,
+        violations.push(Violation::PlanMismatch {
             field: "metrics.zone_counts",
             reported: format!("{:?} ({reported} visits)", metrics.zone_counts),
             expected: format!("{zone_counts:?} ({expected} visits)"),

@@ -145,6 +145,16 @@ pub enum Violation {
         /// The value expected from the scenario or the rest of the plan.
         expected: String,
     },
+    /// A plan-level record disagrees with the rest of the plan (`k`, `metrics.zone_counts`).
+    #[error("plan: {field} is `{reported}`, expected `{expected}`")]
+    PlanMismatch {
+        /// Which field.
+        field: &'static str,
+        /// The reported value.
+        reported: String,
+        /// The value re-derived from the plan.
+        expected: String,
+    },
     /// The scenario's safety hulls could not be built, so hull penetration was not checked.
     #[error("safety hulls could not be built: {reason}")]
     HullsUnavailable {
@@ -264,5 +274,186 @@ impl fmt::Display for VerifyReport {
             write!(f, "{violation}")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node() -> String {
+        "N9".to_string()
+    }
+
+    /// Every located violation names its agent, segment and node in the message.
+    #[test]
+    fn messages_name_where_the_violation_is() {
+        let located: Vec<(Violation, &[&str])> = vec![
+            (
+                Violation::PositionGap {
+                    agent: 3,
+                    segment: 7,
+                    gap: 0.5,
+                },
+                &["agent 3", "segment 7"],
+            ),
+            (
+                Violation::HeadingGap {
+                    agent: 3,
+                    segment: 7,
+                    gap: 0.5,
+                },
+                &["agent 3", "segment 7"],
+            ),
+            (
+                Violation::Curvature {
+                    agent: 3,
+                    segment: 7,
+                    curvature: 0.5,
+                    max: 0.25,
+                },
+                &["agent 3", "segment 7"],
+            ),
+            (
+                Violation::MalformedSegment {
+                    agent: 3,
+                    segment: 7,
+                    reason: "x".into(),
+                },
+                &["agent 3", "segment 7"],
+            ),
+            (
+                Violation::HullPenetration {
+                    agent: 3,
+                    segment: 7,
+                    hull: 2,
+                    depth: 1.0,
+                },
+                &["agent 3", "segment 7", "obstacle 2"],
+            ),
+            (
+                Violation::Clearance {
+                    agent: 3,
+                    segment: 7,
+                    obstacle: 2,
+                    clearance: 0.1,
+                    d_safe: 1.0,
+                },
+                &["agent 3", "segment 7", "obstacle 2"],
+            ),
+            (
+                Violation::DownloadIncomplete {
+                    agent: 3,
+                    node: node(),
+                    downloaded: 1.0,
+                    required: 2.0,
+                },
+                &["agent 3", "node N9"],
+            ),
+            (
+                Violation::UploadIncomplete {
+                    agent: 3,
+                    node: node(),
+                    uploaded: 1.0,
+                    required: 2.0,
+                },
+                &["agent 3", "node N9"],
+            ),
+            (
+                Violation::VisitNotDriven {
+                    agent: 3,
+                    node: node(),
+                    arrival: 1.0,
+                },
+                &["agent 3", "node N9"],
+            ),
+            (
+                Violation::VisitMismatch {
+                    agent: 3,
+                    node: node(),
+                    field: "zone",
+                    reported: 1.0,
+                    expected: 2.0,
+                },
+                &["agent 3", "node N9", "zone"],
+            ),
+            (
+                Violation::WrongStart {
+                    agent: 3,
+                    node: node(),
+                    distance: 1.0,
+                    heading_gap: 0.0,
+                },
+                &["agent 3", "node N9"],
+            ),
+            (
+                Violation::WrongEnd {
+                    agent: 3,
+                    reason: "r".into(),
+                },
+                &["agent 3"],
+            ),
+            (Violation::EmptyPath { agent: 3 }, &["agent 3"]),
+            (Violation::NodeMissing { node: node() }, &["node N9"]),
+            (
+                Violation::NodeVisitedTwice {
+                    node: node(),
+                    agents: vec![0, 3],
+                },
+                &["node N9", "[0, 3]"],
+            ),
+            (
+                Violation::UnknownNode {
+                    agent: 3,
+                    node: node(),
+                },
+                &["agent 3", "N9"],
+            ),
+            (
+                Violation::TimeMismatch {
+                    agent: 3,
+                    segment: 7,
+                    what: "duration",
+                    reported: 1.0,
+                    expected: 2.0,
+                },
+                &["agent 3", "segment 7", "duration"],
+            ),
+            (
+                Violation::MetricMismatch {
+                    metric: "full_time".into(),
+                    reported: 1.0,
+                    expected: 2.0,
+                },
+                &["full_time"],
+            ),
+        ];
+        for (violation, parts) in located {
+            let message = violation.to_string();
+            for part in parts {
+                assert!(message.contains(part), "`{part}` not in `{message}`");
+            }
+            // Lowercase, no trailing period (STYLE §10).
+            assert!(!message.ends_with('.'), "{message}");
+            assert!(
+                message.chars().next().is_some_and(|c| !c.is_uppercase()),
+                "{message}"
+            );
+        }
+    }
+
+    #[test]
+    fn report_is_viable_only_when_empty() {
+        let report = VerifyReport {
+            violations: vec![
+                Violation::EmptyPath { agent: 0 },
+                Violation::NodeMissing { node: node() },
+            ],
+        };
+        assert!(!report.is_viable());
+        assert_eq!(
+            report.to_string(),
+            "agent 0: empty sub-path\nnode N9: not visited by any agent"
+        );
     }
 }
