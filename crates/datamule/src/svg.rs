@@ -655,6 +655,48 @@ mod tests {
     }
 
     #[test]
+    fn hull_outline_points_lie_on_the_hull_boundary() {
+        let f = frame();
+        let obstacles = [
+            vec![
+                DVec2::new(40.0, 40.0),
+                DVec2::new(55.0, 42.0),
+                DVec2::new(47.0, 58.0),
+            ],
+            vec![DVec2::new(20.0, 20.0), DVec2::new(30.0, 25.0)],
+            vec![DVec2::new(70.0, 70.0)],
+        ];
+        for (obstacle, d_safe) in obstacles.iter().zip([1.0, 6.0, 2.0]) {
+            let hull = datamule_geometry::safety_hull(obstacle, d_safe, 4.0).expect("hull");
+            let d = hull_path(&hull, &f);
+            // Every end point of an L or A command, mapped back to the world.
+            let mut numbers = Vec::new();
+            for command in d
+                .split(['M', 'L', 'A', 'Z'])
+                .filter(|c| !c.trim().is_empty())
+            {
+                let values: Vec<f64> = command
+                    .split_whitespace()
+                    .map(|v| v.parse().expect("number"))
+                    .collect();
+                numbers.push((values[values.len() - 2], values[values.len() - 1]));
+            }
+            assert!(numbers.len() >= 2);
+            for (x, y) in numbers {
+                let world = DVec2::new(
+                    (x - f.margin) / f.scale,
+                    f.height - (y - f.margin) / f.scale,
+                );
+                // Coordinates are written with 2 decimals in pixels (0.005 px = 0.0025 m here).
+                assert!(
+                    hull.signed_distance(world).abs() < 0.01,
+                    "{world} off the boundary"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn nice_lengths() {
         assert_eq!(nice_length(40.0), 20.0);
         assert_eq!(nice_length(12.0), 10.0);

@@ -97,3 +97,70 @@ fn sample_segment(record: &SegmentRecord, speed: f64, t: f64) -> Sample {
     };
     Sample { t, pose, turn_rate }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PlanOptions, Scenario, plan};
+
+    const SCENARIO: &str = r#"(
+        field: (width: 100.0, height: 80.0),
+        agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw, start_angle: 1.0)],
+        end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: cw)],
+        sensors: [
+            (id: "N1", center: (30.0, 60.0), radius: 5.0, rotation: cw),
+            (id: "N2", center: (70.0, 50.0), radius: 8.0, rotation: ccw, initial_angle: 2.0),
+        ],
+        obstacles: [(vertices: [(45.0, 20.0), (55.0, 22.0), (50.0, 35.0)])],
+    )"#;
+
+    #[test]
+    fn samples_move_at_the_robot_speed_and_turn_as_reported() {
+        let scenario = Scenario::from_ron_str(SCENARIO).expect("valid");
+        let plan = plan(&scenario, &PlanOptions::new(1)).expect("plans");
+        let agent = &plan.agents[0];
+        let (speed, dt) = (scenario.robot().speed, 0.05);
+        let samples = sample(agent, speed, dt);
+        assert_eq!(samples.first().map(|s| s.t), Some(0.0));
+        assert_eq!(samples.last().map(|s| s.t), Some(agent.t_full));
+        for pair in samples.windows(2) {
+            let step = pair[1].t - pair[0].t;
+            let moved = pair[0].pose.position.distance(pair[1].pose.position);
+            // A chord is never longer than the arc driven at speed v.
+            assert!(moved <= speed * step + 1e-9, "moved {moved} in {step} s");
+            // Within one segment the heading changes by turn_rate · dt.
+            if pair[0].turn_rate == pair[1].turn_rate {
+                let turned = angle_difference(pair[1].pose.heading, pair[0].pose.heading);
+                let expected = angle_difference(pair[0].turn_rate * step, 0.0);
+                assert!((turned - expected).abs() < 1e-6 || moved < speed * step - 1e-6);
+            }
+            assert!(pair[0].pose.heading > -std::f64::consts::PI - 1e-12);
+            assert!(pair[0].pose.heading <= std::f64::consts::PI + 1e-12);
+        }
+        // The start is the start pose on the start circle.
+        let start = scenario.starts()[0]
+            .circle
+            .pose_at(scenario.starts()[0].start_angle);
+        assert!(samples[0].pose.position.distance(start.position) < 1e-9);
+        // Turn rates are 0 or ±v/R for the radii in the plan.
+        assert!(samples.iter().all(|s| s.turn_rate == 0.0
+            || (s.turn_rate.abs() * 8.0 - speed).abs() < 1e-9
+            || (s.turn_rate.abs() * 5.0 - speed).abs() < 1e-9
+            || (s.turn_rate.abs() * 4.0 - speed).abs() < 1e-9));
+    }
+
+    #[test]
+    fn no_segments_no_samples() {
+        let scenario = Scenario::from_ron_str(SCENARIO).expect("valid");
+        let mut agent = plan(&scenario, &PlanOptions::new(1))
+            .expect("plans")
+            .agents
+            .remove(0);
+        agent.segments.clear();
+        assert!(sample(&agent, 4.0, 0.1).is_empty());
+        assert_eq!(
+            trajectory_csv(&agent, 4.0, 0.1),
+            "t,x,y,heading,turn_rate\n"
+        );
+    }
+}
