@@ -79,7 +79,13 @@ fn plan_files_round_trip_byte_for_byte() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(8))]
+    #![proptest_config(ProptestConfig {
+        cases: 8,
+        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(
+            "proptest-regressions/determinism.txt",
+        ))),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn different_seeds_still_verify(file in scenario_file(), seed in any::<u64>()) {

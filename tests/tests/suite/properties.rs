@@ -7,6 +7,7 @@
 use datamule::verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
 use datamule::{PlanOptions, Scenario, SegmentRecord, plan};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 use super::fixtures::{BuildOptions, build_plan};
 use super::generators::{cluttered_scenario_file, scenario_file};
@@ -19,7 +20,15 @@ fn config() -> ProptestConfig {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(DEFAULT_CASES);
-    ProptestConfig::with_cases(cases)
+    ProptestConfig {
+        cases,
+        // Shrunk failures go to `tests/proptest-regressions/` (cargo runs tests from the
+        // package root); commit the file so they are replayed first from then on.
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "proptest-regressions/properties.txt",
+        ))),
+        ..ProptestConfig::default()
+    }
 }
 
 /// Splits the sensors round-robin over the agents (every agent gets at least one).
