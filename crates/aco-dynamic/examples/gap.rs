@@ -1,7 +1,7 @@
 //! ACO vs exact gap on random sub-paths, and what the visibility graph adds over the tree.
 //!
 //! ```text
-//! cargo run --release -p datamule-aco-dynamic --example gap -- [cases] [seed] [ants]
+//! cargo run --release -p datamule-aco-dynamic --example gap -- [cases] [seed] [ants] [budget]
 //! ```
 //!
 //! Each case is a 200 m x 200 m field with obstacles and one visiting sequence (start, q
@@ -29,6 +29,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seed: u64 = args.get(2).map_or(Ok(1), |text| text.parse())?;
     // m: ants per cycle; default `None` = max(1, n'/4) with n' the circles of the sub-path.
     let ants: Option<usize> = args.get(3).map(|text| text.parse()).transpose()?;
+    // The branch and bound budget of the Auto runs (default that of `DynamicParams::new()`).
+    let budget: Option<u64> = args.get(4).map(|text| text.parse()).transpose()?;
     println!(
         "| field | source | cases | median combinations | max combinations | ACO mean gap | ACO worst gap | ACO optimal runs | ACO + local search mean gap | worst | optimal runs | Auto mean gap | Auto worst gap | Auto exact/incumbent/colony | cases where Both beats Tree (exact t_full) |"
     );
@@ -83,6 +85,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .alternatives(alternatives)
                         .seed(colony_seed);
                     auto_params.n_ants = ants;
+                    if let Some(budget) = budget {
+                        auto_params.exact_budget = budget;
+                    }
                     let auto = plan_sub_path(&problem, &hulls, &auto_params)?;
                     auto_gaps.push((auto.t_full - exact.t_full) / exact.t_full);
                     match auto.decided_by {
