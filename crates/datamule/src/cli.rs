@@ -1,4 +1,4 @@
-//! The `datamule` command line: `plan`, `validate`, `generate`, `mtsp` and `verify`.
+//! The `datamule` command line: `plan`, `validate`, `generate`, `mtsp`, `verify` and `draw`.
 //!
 //! [`run`](crate::cli::run) takes the arguments (without the program name) and a writer for standard output, so
 //! tests call it with real argument vectors. With no subcommand it runs `plan` with its
@@ -62,6 +62,18 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// A file could not be read: check the path.
+    #[error("cannot read {path}")]
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A plan file is not valid plan JSON.
+    #[error(transparent)]
+    PlanFile(crate::plan_file::PlanFileError),
     /// Standard output could not be written.
     #[error("cannot write to standard output")]
     Stdout(#[source] std::io::Error),
@@ -113,11 +125,22 @@ enum Command {
     /// line printed is the longest tour length.
     Mtsp(MtspArgs),
     /// Check a plan file against its scenario (Definition 1); exits non-zero on a violation.
+    ///
+    /// `datamule verify SCENARIO PLAN.json` checks the plan against the scenario file;
+    /// `datamule verify PLAN.json` against the copy of the scenario inside the plan.
     Verify {
-        /// The scenario file.
-        scenario: PathBuf,
+        /// `SCENARIO PLAN.json`, or just `PLAN.json`.
+        #[arg(value_name = "[SCENARIO] PLAN", num_args = 1..=2, required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Draw a plan file on its own: write its SVG figure and HTML animation (from the scenario
+    /// copy inside the plan).
+    Draw {
         /// The plan JSON written by `datamule plan`.
         plan: PathBuf,
+        /// Output directory [default: the plan's directory]; files are named after the plan.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
 }
 
@@ -250,7 +273,12 @@ where
         Some(Command::Validate { scenario }) => run_validate(&scenario, out),
         Some(Command::Generate(args)) => run_generate(&args, out),
         Some(Command::Mtsp(args)) => run_mtsp(&args, out),
-        Some(Command::Verify { scenario, plan }) => run_verify(&scenario, &plan, out),
+        Some(Command::Verify { files }) => match files.as_slice() {
+            [scenario, plan] => run_verify(scenario, plan, out),
+            [plan] => run_verify_embedded(plan, out),
+            _ => unreachable!("clap takes one or two files"),
+        },
+        Some(Command::Draw { plan, out: dir }) => run_draw(&plan, dir.as_deref(), out),
     }
 }
 
@@ -486,6 +514,63 @@ fn run_verify(scenario: &Path, plan: &Path, out: &mut impl Write) -> Result<(), 
             plan: plan.display().to_string(),
         })
     }
+}
+
+fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: origin.clone(),
+        source,
+    })?;
+    PlanFile::from_json_str(&text, &origin).map_err(CliError::PlanFile)
+}
+
+fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {
+    Scenario::from_file_model(plan.scenario.clone()).map_err(|error| match error {
+        ScenarioError::Invalid(problems) => CliError::InvalidScenario {
+            origin: format!("scenario copy in {}", path.display()),
+            problems,
+        },
+        other => CliError::Scenario(other),
+    })
+}
+
+fn run_verify_embedded(path: &Path, out: &mut impl Write) -> Result<(), CliError> {
+    let plan = read_plan(path)?;
+    let scenario = embedded_scenario(&plan, path)?;
+    let report = crate::verify::verify_plan(&scenario, &plan);
+    writeln!(out, "{report}").map_err(CliError::Stdout)?;
+    if report.is_viable() {
+        Ok(())
+    } else {
+        writeln!(out, "{} violation(s)", report.violations.len()).map_err(CliError::Stdout)?;
+        Err(CliError::PlanRejected {
+            plan: path.display().to_string(),
+        })
+    }
+}
+
+fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(), CliError> {
+    let plan = read_plan(path)?;
+    let scenario = embedded_scenario(&plan, path)?;
+    let dir = dir
+        .map(Path::to_path_buf)
+        .or_else(|| path.parent().map(Path::to_path_buf))
+        .unwrap_or_default();
+    if !dir.as_os_str().is_empty() {
+        std::fs::create_dir_all(&dir).map_err(|source| CliError::Write {
+            path: dir.display().to_string(),
+            source,
+        })?;
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "plan".to_string(), |s| s.to_string_lossy().into_owned());
+    let svg = dir.join(format!("{stem}.svg"));
+    let html = dir.join(format!("{stem}.html"));
+    write_file(&svg, &crate::svg::plan_svg(&scenario, &plan))?;
+    write_file(&html, &crate::animation::plan_html(&scenario, &plan))?;
+    writeln!(out, "wrote {} and {}", svg.display(), html.display()).map_err(CliError::Stdout)
 }
 
 /// clap renders its errors with a leading `error: `, which `main` adds itself.

@@ -477,6 +477,36 @@ fn binary_plans_fig1_end_to_end() {
         String::from_utf8_lossy(&verify.stdout)
     );
 
+    // A plan verifies and draws on its own, from the scenario copy it carries.
+    let alone = Command::new(env!("CARGO_BIN_EXE_datamule"))
+        .arg("verify")
+        .arg(dir.join("plan-k1.json"))
+        .output()
+        .expect("binary runs");
+    assert!(
+        alone.status.success(),
+        "{}",
+        String::from_utf8_lossy(&alone.stdout)
+    );
+    let drawn = dir.join("drawn");
+    let draw = Command::new(env!("CARGO_BIN_EXE_datamule"))
+        .arg("draw")
+        .arg(dir.join("plan-k1.json"))
+        .arg("--out")
+        .arg(&drawn)
+        .output()
+        .expect("binary runs");
+    assert!(
+        draw.status.success(),
+        "{}",
+        String::from_utf8_lossy(&draw.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(drawn.join("plan-k1.svg")).expect("drawn svg"),
+        svg,
+        "drawing a plan file alone gives the same figure"
+    );
+
     let missing = Command::new(env!("CARGO_BIN_EXE_datamule"))
         .args(["validate", "no/such/file.ron"])
         .output()
@@ -487,4 +517,33 @@ fn binary_plans_fig1_end_to_end() {
         stderr.starts_with("error: cannot read no/such/file.ron"),
         "{stderr}"
     );
+}
+
+#[test]
+fn verify_rejects_a_tampered_plan() {
+    let dir = temp_dir("tampered");
+    let out = dir.display().to_string();
+    let fig1 = repo("scenarios/fig1.ron");
+    run_ok(&["plan", &fig1, "--out", &out, "--no-svg", "--no-animation"]);
+    let path = dir.join("plan-k1.json");
+    let mut plan = PlanFile::from_json_str(&std::fs::read_to_string(&path).expect("plan"), "plan")
+        .expect("parses");
+    // Leaving N1 before its download can complete breaks the contact-time condition.
+    let visit = &mut plan.agents[0].visits[0];
+    visit.download_time /= 4.0;
+    plan.agents[0]
+        .segments
+        .retain(|s| s.role() != datamule::SegmentRole::Visit);
+    let tampered = write(&dir, "tampered.json", &plan.to_json_string());
+    let error = run_err(&["verify", &fig1, &tampered]);
+    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
+    let error = run_err(&["verify", &tampered]);
+    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
+    // The untouched plan passes both ways.
+    let path = path.display().to_string();
+    run_ok(&["verify", &fig1, &path]);
+    run_ok(&["verify", &path]);
+    // Not a plan at all.
+    let error = run_err(&["verify", &fig1]);
+    assert!(matches!(error, CliError::PlanFile(_)), "{error:?}");
 }
