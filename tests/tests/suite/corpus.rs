@@ -101,10 +101,7 @@ pub const CASES: &[(&str, Expect)] = &[
     ("point_obstacle.ron", Plan),
     ("collinear_obstacle.ron", Plan),
     ("repeated_point_obstacle.ron", Plan),
-    (
-        "circle_tangent_to_hull.ron",
-        PlanOrError(&["`N1`", "obstacle 0"]),
-    ),
+    ("circle_tangent_to_hull.ron", Plan),
     ("valid.json", Plan),
 ];
 
