@@ -73,6 +73,12 @@ pub mod trajectory;
 pub mod verify;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
+// The algorithm crates, re-exported so users of the facade need only one dependency.
+pub use datamule_aco_cluster as aco_cluster;
+pub use datamule_aco_dynamic as aco_dynamic;
+pub use datamule_geometry as geometry;
+pub use datamule_timing as timing;
+pub use datamule_transmission as transmission;
 pub use plan_file::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
     SegmentRole, VisitRecord,

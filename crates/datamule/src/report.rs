@@ -18,6 +18,9 @@ use crate::plan_file::PlanFile;
 pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> String {
     let mut text = String::new();
     if let Some(first) = plans.first() {
+        if let Some(name) = &first.scenario.name {
+            let _ = writeln!(text, "{name}");
+        }
         let _ = writeln!(
             text,
             "{origin}: {} sensor nodes, {} obstacles; preset {}, seed {}",

@@ -89,6 +89,11 @@ pub fn plan_svg(scenario: &Scenario, plan: &PlanFile) -> String {
         svg,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif">"#
     );
+    let title = match &plan.scenario.name {
+        Some(name) => format!("{name}: k = {}", plan.k),
+        None => format!("k = {}", plan.k),
+    };
+    let _ = writeln!(svg, "<title>{}</title>", xml_escape(&title));
     svg.push_str(&field_layer(scenario, &frame));
     svg.push_str(&paths_layer(plan, &frame));
     svg.push_str(&legend(scenario, plan, &frame, field.width));
@@ -340,6 +345,14 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
         if plan.k == 1 { "agent" } else { "agents" }
     );
     y += 20.0;
+    if let Some(name) = &plan.scenario.name {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{x:.1}" y="{y:.1}" font-style="italic">{}</text>"#,
+            xml_escape(name)
+        );
+        y += 18.0;
+    }
     let lines = [
         format!("full collection time: {:.1} s", plan.metrics.full_time),
         format!(
