@@ -5,7 +5,7 @@
 //! e.g. `PROPTEST_CASES=2000 cargo test -p datamule-tests --release`.
 
 use datamule::verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
-use datamule::{PlanOptions, Scenario, SegmentRecord, plan};
+use datamule::{PlanOptions, Preset, Scenario, SegmentRecord, plan};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -63,6 +63,16 @@ proptest! {
         let k = scenario.starts().len();
         let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
             .expect("generated scenarios can be planned");
+        let report = verify_plan(&scenario, &plan_file);
+        prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
+    }
+
+    #[test]
+    fn improved_preset_plans_pass_the_verifier(file in cluttered_scenario_file()) {
+        let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
+        let k = scenario.starts().len();
+        let options = PlanOptions::new(k).seed(scenario.seed()).preset(Preset::Improved);
+        let plan_file = plan(&scenario, &options).expect("generated scenarios can be planned");
         let report = verify_plan(&scenario, &plan_file);
         prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
     }
