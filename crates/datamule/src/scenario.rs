@@ -518,6 +518,13 @@ pub enum ScenarioProblem {
         /// The allowed range.
         expected: &'static str,
     },
+    /// The safety hulls could not be built from the obstacles (Definition 2).
+    #[error("the safety hulls cannot be built: {reason}")]
+    HullConstruction {
+        /// The geometry crate's reason.
+        #[source]
+        reason: datamule_geometry::GeometryError,
+    },
     /// Two circles are placed so that the direction-correct tangent from one to the other does
     /// not exist, so a robot could never drive that leg: move them apart.
     #[error("no direction-correct tangent from {from} to {to}: {reason}")]
@@ -1244,7 +1251,13 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
     let hulls = match (r_min, d_safe_ok) {
         (Some(r_min), true) => {
             let polygons: Vec<Vec<DVec2>> = obstacles.iter().map(|o| o.vertices.clone()).collect();
-            safety_hulls(&polygons, model.robot.d_safe, r_min).ok()
+            match safety_hulls(&polygons, model.robot.d_safe, r_min) {
+                Ok(hulls) => Some(hulls),
+                Err(reason) => {
+                    problems.push(ScenarioProblem::HullConstruction { reason });
+                    None
+                }
+            }
         }
         _ => None,
     };
