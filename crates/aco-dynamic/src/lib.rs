@@ -62,6 +62,8 @@ mod params;
 mod plan;
 mod problem;
 mod route;
+mod tree;
+mod visibility;
 mod walk;
 
 pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};

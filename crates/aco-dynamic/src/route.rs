@@ -41,18 +41,31 @@ pub(crate) struct Field<'a> {
     pub from: DirectedCircle,
     pub to: DirectedCircle,
     boxes: Vec<(DVec2, DVec2)>,
-    links: RefCell<BTreeMap<(usize, usize), Option<Link>>>,
+    /// For each hull, the other hulls whose bounding boxes meet its own: the only ones a wrap
+    /// around it can enter.
+    neighbours: Vec<Vec<usize>>,
+    /// Tangents computed so far, indexed by `key(x) * n_waypoints + key(y)`.
+    links: RefCell<Vec<Option<Option<Link>>>>,
     wraps: RefCell<BTreeMap<(usize, usize, usize), Option<f64>>>,
 }
 
 impl<'a> Field<'a> {
     pub fn new(from: DirectedCircle, to: DirectedCircle, hulls: &'a [SafetyHull]) -> Self {
+        let boxes: Vec<(DVec2, DVec2)> = hulls.iter().map(SafetyHull::aabb).collect();
+        let neighbours = (0..hulls.len())
+            .map(|hull| {
+                (0..hulls.len())
+                    .filter(|&other| other != hull && boxes_meet(boxes[hull], boxes[other]))
+                    .collect()
+            })
+            .collect();
         Self {
             hulls,
             from,
             to,
-            boxes: hulls.iter().map(SafetyHull::aabb).collect(),
-            links: RefCell::new(BTreeMap::new()),
+            boxes,
+            neighbours,
+            links: RefCell::new(vec![None; (2 * hulls.len() + 2).pow(2)]),
             wraps: RefCell::new(BTreeMap::new()),
         }
     }
@@ -68,16 +81,11 @@ impl<'a> Field<'a> {
 
     /// The hulls (other than `skip`) that `segment` enters, ascending.
     pub fn blockers(&self, segment: &Segment, skip: [Option<usize>; 2]) -> Vec<usize> {
-        let (low, high) = segment_box(segment);
+        let piece_box = segment_box(segment);
         (0..self.hulls.len())
             .filter(|&hull| !skip.contains(&Some(hull)))
             .filter(|&hull| {
-                let (box_low, box_high) = self.boxes[hull];
-                low.x <= box_high.x + TOUCH_TOLERANCE
-                    && low.y <= box_high.y + TOUCH_TOLERANCE
-                    && high.x >= box_low.x - TOUCH_TOLERANCE
-                    && high.y >= box_low.y - TOUCH_TOLERANCE
-                    && self.hulls[hull].enters(segment)
+                boxes_meet(piece_box, self.boxes[hull]) && self.hulls[hull].enters(segment)
             })
             .collect()
     }
@@ -90,12 +98,12 @@ impl<'a> Field<'a> {
     /// The direction-correct tangent from `x` to `y` that touches each hull end on its
     /// boundary (a supporting line), the shortest if several do; `None` if there is none.
     pub fn connect(&self, x: Waypoint, y: Waypoint) -> Option<Link> {
-        let key = (self.key(x), self.key(y));
-        if let Some(link) = self.links.borrow().get(&key) {
-            return *link;
+        let key = self.key(x) * (2 * self.hulls.len() + 2) + self.key(y);
+        if let Some(link) = self.links.borrow()[key] {
+            return link;
         }
         let link = self.compute_link(x, y);
-        self.links.borrow_mut().insert(key, link);
+        self.links.borrow_mut()[key] = Some(link);
         link
     }
 
@@ -142,9 +150,15 @@ impl<'a> Field<'a> {
             (arrive.to_corner, arrive.to_angle),
             (leave.from_corner, leave.from_angle),
         )?;
-        wrap.iter()
-            .all(|piece| self.is_free(piece))
-            .then(|| wrap.iter().map(Segment::length).sum())
+        // The wrap runs on the hull's own boundary, so only the neighbours can be entered
+        // (`build` checks the finished alternative against every hull again).
+        let free = wrap.iter().all(|piece| {
+            let piece_box = segment_box(piece);
+            self.neighbours[hull].iter().all(|&other| {
+                !boxes_meet(piece_box, self.boxes[other]) || !self.hulls[other].enters(piece)
+            })
+        });
+        free.then(|| wrap.iter().map(Segment::length).sum())
     }
 
     /// The alternative through `passes`, or `None` if a tangent is missing or a piece enters a
@@ -255,12 +269,34 @@ fn link_of(tangent: Tangent, from_corner: usize, to_corner: usize) -> Link {
     }
 }
 
+/// A total order key for a route.
+pub(crate) fn route_key(passes: &[Pass]) -> Vec<(usize, u8)> {
+    passes
+        .iter()
+        .map(|pass| {
+            let side = match pass.rotation {
+                Rotation::CounterClockwise => 0,
+                Rotation::Clockwise => 1,
+            };
+            (pass.hull, side)
+        })
+        .collect()
+}
+
 /// The hull waypoint of a route, if it is one.
 pub(crate) fn hull_of(waypoint: Waypoint) -> Option<usize> {
     match waypoint {
         Waypoint::Hull(hull, _) => Some(hull),
         _ => None,
     }
+}
+
+/// Whether two boxes meet (within [`TOUCH_TOLERANCE`]).
+fn boxes_meet((low_a, high_a): (DVec2, DVec2), (low_b, high_b): (DVec2, DVec2)) -> bool {
+    low_a.x <= high_b.x + TOUCH_TOLERANCE
+        && low_a.y <= high_b.y + TOUCH_TOLERANCE
+        && high_a.x >= low_b.x - TOUCH_TOLERANCE
+        && high_a.y >= low_b.y - TOUCH_TOLERANCE
 }
 
 /// A bounding box of a path piece (the whole circle for arcs).
