@@ -11,9 +11,11 @@
 //!   tangent visibility graph ([`AlternativeSource`], beyond the paper).
 //! - [`plan_sub_path`] / [`plan_sub_path_with_rng`]: the time-dependent choice of one
 //!   alternative per leg minimising `t_full` (Algorithm 5: q0 rule, Eqs. 15-17), or an exact
-//!   branch and bound when the instance is small ([`Solver`]), and the timed [`SubPath`].
+//!   branch and bound when the instance is small or the search completes within its budget
+//!   ([`Solver`], [`Decision`]), and the timed [`SubPath`].
 //! - [`time_sub_path`]: the timed sub-path of a given choice (one ant's walk of Algorithm 5).
-//! - [`DynamicParams`] (preset [`DynamicParams::paper`]), [`AlternativeParams`]: parameters.
+//! - [`DynamicParams`] (presets [`DynamicParams::paper`] and [`DynamicParams::new`]),
+//!   [`AlternativeParams`]: parameters, serde-derivable, with chained setters.
 //! - [`SubPathProblem`], [`StartStop`], [`SensorStop`], [`EndStop`]: the input.
 //! - [`SubPath`], [`TimedSegment`], [`VisitReport`], [`Alternative`], [`Pass`]: the output.
 //! - [`DynamicError`]: typed errors, naming the nodes of a leg that cannot be driven.
