@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use datamule_geometry::{Arc, DirectedCircle, Path, SafetyHull, Segment};
+use datamule_geometry::{Arc, Path, SafetyHull, Segment};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -327,12 +327,21 @@ fn validate(problem: &SubPathProblem, hulls: &[SafetyHull]) -> Result<(), Dynami
     let circles = problem.circles();
     for (id, circle) in ids.iter().zip(&circles) {
         // The fields are public, so re-validate.
-        DirectedCircle::new(circle.center, circle.radius, circle.rotation).map_err(|_| {
-            DynamicError::InvalidInput {
-                what: "circle",
+        if let Some(value) = [circle.center.x, circle.center.y]
+            .into_iter()
+            .find(|value| !value.is_finite())
+        {
+            return Err(DynamicError::InvalidInput {
+                what: "circle centre",
+                value,
+            });
+        }
+        if !(circle.radius.is_finite() && circle.radius > 0.0) {
+            return Err(DynamicError::InvalidInput {
+                what: "circle radius",
                 value: circle.radius,
-            }
-        })?;
+            });
+        }
         if circle.radius < r_min * (1.0 - RELATIVE_TOLERANCE) {
             return Err(DynamicError::CircleTooTight {
                 node: (*id).to_owned(),

@@ -168,3 +168,46 @@ fn messages_are_lowercase_without_trailing_period() {
         assert!(!message.ends_with('.'));
     }
 }
+
+#[test]
+fn non_finite_circles_and_hulls_are_rejected() {
+    let mut problem = simple();
+    problem.start.circle.center.x = f64::INFINITY;
+    assert!(matches!(
+        plan_sub_path(&problem, &[], &DynamicParams::new()),
+        Err(DynamicError::InvalidInput {
+            what: "circle centre",
+            ..
+        })
+    ));
+    let problem = simple();
+    let mut hull = safety_hull(&[DVec2::new(20.0, 30.0)], 1.0, R_MIN).expect("valid");
+    hull.corners[0].y = f64::NAN;
+    assert!(matches!(
+        plan_sub_path(&problem, std::slice::from_ref(&hull), &DynamicParams::new()),
+        Err(DynamicError::InvalidInput {
+            what: "hull corner",
+            ..
+        })
+    ));
+    hull.corners.clear();
+    assert_eq!(
+        plan_sub_path(&problem, &[hull], &DynamicParams::new()),
+        Err(DynamicError::EmptyHull { hull: 0 })
+    );
+}
+
+#[test]
+fn nothing_to_download_takes_no_time_even_out_of_range() {
+    let mut problem = simple();
+    problem.rates = RateModel::paper(R_MIN)
+        .expect("valid")
+        .with_zones(1)
+        .expect("valid");
+    problem.stops[0].data_bytes = 0.0;
+    let sub_path = plan_sub_path(&problem, &[], &DynamicParams::new()).expect("viable");
+    assert_eq!(sub_path.visits[0].download_time, 0.0);
+    assert_eq!(sub_path.visits[0].loops, 0);
+    assert_eq!(sub_path.end_visit.download_time, 0.0);
+    assert_eq!(sub_path.t_full, sub_path.end_visit.arrival_time);
+}
