@@ -102,6 +102,7 @@ pub const CASES: &[(&str, Expect)] = &[
     ("collinear_obstacle.ron", Plan),
     ("repeated_point_obstacle.ron", Plan),
     ("circle_tangent_to_hull.ron", Plan),
+    ("zero_data.ron", Plan),
     ("valid.json", Plan),
 ];
 

@@ -1,6 +1,7 @@
 //! proptest generators of small valid scenarios (STYLE §13): 2-6 sensor nodes, 1-3 agents,
 //! 1-2 end nodes, 0-3 small obstacles kept clear of every circle, random radii in
-//! `[Rmin, 2 Rmin]`, rotations, initial phases, data and priorities, and small solver
+//! `[Rmin, 2 Rmin]`, rotations, initial phases, data (zero for about one node in eight) and
+//! priorities, and small solver
 //! parameters so each case plans fast.
 //!
 //! Layout: the 200 m × 200 m field is a 5 × 5 grid of 40 m cells; every circle and obstacle
@@ -68,7 +69,7 @@ prop_compose! {
         n_ends in 1..=2_usize,
         circles in prop::collection::vec(circle_draw(), n_sensors + 5),
         obstacles in prop::collection::vec(obstacle_draw(), n_obstacles),
-        data in prop::collection::vec(50_000.0..2_000_000.0_f64, n_sensors),
+        data in prop::collection::vec(prop_oneof![1 => Just(0.0), 7 => 50_000.0..2_000_000.0_f64], n_sensors),
         priorities in prop::collection::vec(1..=3_u32, n_sensors),
         cells in Just((0..CELLS * CELLS).collect::<Vec<usize>>()).prop_shuffle(),
         d_safe in 0.5..3.0_f64,

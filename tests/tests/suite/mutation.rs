@@ -288,6 +288,8 @@ fn shifted_start_is_a_wrong_start() {
 #[test]
 fn path_cut_before_the_end_circle_is_a_wrong_end() {
     let (scenario, mut plan) = one_sensor_plan();
+    // Without the upload arc and the last tangent the path ends on the sensor's circle.
+    plan.agents[0].segments.pop();
     plan.agents[0].segments.pop();
     check(
         &scenario,
@@ -295,6 +297,27 @@ fn path_cut_before_the_end_circle_is_a_wrong_end() {
         Some(("agent 0 does not end on E1", |v| {
             matches!(v, Violation::WrongEnd { agent: 0, .. })
         })),
+    );
+}
+
+#[test]
+fn path_that_stops_on_reaching_the_end_circle_has_not_uploaded() {
+    let (scenario, mut plan) = one_sensor_plan();
+    plan.agents[0].segments.pop();
+    let report = verify_plan(&scenario, &plan);
+    assert!(
+        report.violations.iter().any(|v| matches!(
+            v,
+            Violation::UploadIncomplete { agent: 0, node, uploaded, .. } if node == "E1" && *uploaded == 0.0
+        )),
+        "{report}"
+    );
+    assert!(
+        !report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::WrongEnd { .. })),
+        "{report}"
     );
 }
 

@@ -256,6 +256,19 @@ pub fn check_contact(
             runs = runs_on_orbit(segments, &node.orbit);
         }
         let Some(&(first, last)) = best_run(segments, &runs, claim.arrival, claim.leave) else {
+            // A node with no data may be touched without driving on its circle.
+            let touched = position_at_time(segments, claim.arrival)
+                .is_some_and(|p| on_circle(p, &node.orbit));
+            if node.data <= 0.0 && touched {
+                outcomes.push(touch_outcome(
+                    segments,
+                    claim.node,
+                    claim_index,
+                    claim.arrival,
+                    scenario,
+                ));
+                continue;
+            }
             violations.push(Violation::VisitNotDriven {
                 agent,
                 node: node.id.clone(),
@@ -346,23 +359,45 @@ fn check_end(
 ) -> Option<VisitOutcome> {
     let segments = &agent_plan.segments;
     let last_index = segments.len() - 1;
-    let on_end = scenario
-        .nodes
-        .iter()
-        .enumerate()
-        .filter(|(_, node)| node.role == NodeRole::End)
-        .find(|(_, node)| on_orbit(&segments[last_index].segment, &node.orbit));
-    let Some((end_index, end_node)) = on_end else {
-        let end = segments[last_index].segment.end_pose().position;
+    let final_point = segments[last_index].segment.end_pose().position;
+    // The end node: the one whose circle the last segment is driven on, else (a path that
+    // ends as it reaches the circle, when there is nothing to upload) the one whose circle the
+    // final point lies on. The claimed end node is preferred when several qualify.
+    let ends: Vec<usize> = (0..scenario.nodes.len())
+        .filter(|&i| scenario.nodes[i].role == NodeRole::End)
+        .collect();
+    let prefer_claimed = |candidates: Vec<usize>| {
+        candidates
+            .iter()
+            .copied()
+            .find(|&i| Some(i) == agent_plan.end_node)
+            .or_else(|| candidates.first().copied())
+    };
+    let driven = prefer_claimed(
+        ends.iter()
+            .copied()
+            .filter(|&i| on_orbit(&segments[last_index].segment, &scenario.nodes[i].orbit))
+            .collect(),
+    );
+    let reached = || {
+        prefer_claimed(
+            ends.iter()
+                .copied()
+                .filter(|&i| on_circle(final_point, &scenario.nodes[i].orbit))
+                .collect(),
+        )
+    };
+    let Some(end_index) = driven.or_else(reached) else {
         violations.push(Violation::WrongEnd {
             agent,
             reason: format!(
-                "the last segment ends at ({:.3}, {:.3}) and is not driven on an end circle",
-                end.x, end.y
+                "the last segment ends at ({:.3}, {:.3}), not on an end node's circle",
+                final_point.x, final_point.y
             ),
         });
         return None;
     };
+    let end_node = &scenario.nodes[end_index];
     if let Some(claimed) = agent_plan.end_node
         && claimed != end_index
     {
@@ -378,14 +413,24 @@ fn check_end(
             ),
         });
     }
-    let first = (0..=last_index)
-        .rev()
-        .take_while(|&i| on_orbit(&segments[i].segment, &end_node.orbit))
-        .last()
-        .unwrap_or(last_index);
-    let outcome = simulate_stay(
-        segments, first, last_index, end_index, 0, scenario, collected, options,
-    );
+    let outcome = if driven.is_some() {
+        let first = (0..=last_index)
+            .rev()
+            .take_while(|&i| on_orbit(&segments[i].segment, &end_node.orbit))
+            .last()
+            .unwrap_or(last_index);
+        simulate_stay(
+            segments, first, last_index, end_index, 0, scenario, collected, options,
+        )
+    } else {
+        touch_outcome(
+            segments,
+            end_index,
+            0,
+            segments[last_index].end_time,
+            scenario,
+        )
+    };
     if outcome.downloaded < collected * (1.0 - options.data_tolerance) {
         violations.push(Violation::UploadIncomplete {
             agent,
@@ -395,6 +440,44 @@ fn check_end(
         });
     }
     Some(outcome)
+}
+
+/// Whether `p` lies on the orbit's circle (within [`ON_CIRCLE_TOLERANCE`]).
+fn on_circle(p: glam::DVec2, orbit: &Orbit) -> bool {
+    ((p - orbit.center).length() - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+}
+
+/// The robot's position at time `t`: on the segment whose interval contains `t` (the last one
+/// after the end), `None` before the first one starts.
+fn position_at_time(segments: &[TimedSegment], t: f64) -> Option<glam::DVec2> {
+    let index = segments.partition_point(|s| s.end_time < t);
+    segments
+        .get(index)
+        .or_else(|| segments.last())
+        .filter(|s| s.start_time <= t + time_tolerance(t) || index > 0)
+        .map(|s| s.position_at(t))
+}
+
+/// A zero-length stay: the robot touches the circle at time `t` and transfers nothing.
+fn touch_outcome(
+    segments: &[TimedSegment],
+    node: usize,
+    claim: usize,
+    t: f64,
+    scenario: &ScenarioModel,
+) -> VisitOutcome {
+    let orbit = &scenario.nodes[node].orbit;
+    let distance = position_at_time(segments, t)
+        .map_or(f64::INFINITY, |p| (p - orbit.position_at(t)).length());
+    VisitOutcome {
+        claim,
+        node,
+        arrival: t,
+        leave: t,
+        distance,
+        downloaded: 0.0,
+        completion: Some(t),
+    }
 }
 
 /// Condition 4 (start): the first segment starts where the start node is at time 0, heading
