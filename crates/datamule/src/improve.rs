@@ -1,0 +1,858 @@
+//! The `improved` preset (beyond the paper): obstacle-aware clustering, then local search under
+//! the true time-dependent cost.
+//!
+//! The paper's Algorithm 2 clusters on distances between circle centres and ignores obstacles,
+//! the circles' rotations and the nodes' phases, so its estimate is far below the planned time
+//! (Fig. 2) and its sequences are not the best ones for the real cost. This module closes the
+//! gap in three steps:
+//!
+//! 1. [`cost_matrix`]: Algorithm 2's matrix from the real leg machinery: the shortest
+//!    collision-free, direction-correct alternative between the two circles
+//!    ([`datamule_aco_dynamic::leg_alternatives`]), plus, for a sensor node, the expected stay on
+//!    its circle (the download at the rate of a uniformly random phase, [`expected_download`],
+//!    plus half a loop to reach the departure tangent) and its share of the expected upload.
+//! 2. Algorithm 2 (the improved colony, [`crate::pipeline::cluster_params`]) on that matrix.
+//! 3. [`RouteTimer`]: every candidate sequence timed as Algorithms 3-5 time it (start pose, leg
+//!    alternatives, the phase at each arrival, the zone's rate, loops, the upload), choosing one
+//!    alternative per leg by a Viterbi pass over the earliest arrival per alternative; the
+//!    routes are improved by `datamule_aco_cluster::improve_routes` (2-opt, or-opt, relocate,
+//!    swap, cross-exchange, 2-opt*) for the min-max of `t_full + D/v`, the paper's priority
+//!    term `D = Σ t_i P^F_i / t_full` kept, and every end node is tried per route.
+//!
+//! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
+//! colony's choice and the timer's choice, so the planned time never exceeds the estimate.
+//! Everything is deterministic: seeded colonies, ordered maps, evaluation budgets counted in
+//! evaluations, never in seconds.
+
+use std::collections::BTreeMap;
+use std::f64::consts::{PI, TAU};
+
+use datamule_aco_cluster::{
+    ClusterProblem, Clustering, DistanceMatrix, Route, SensorNode as ClusterSensor, cluster_nodes,
+    improve_routes, priority_filter,
+};
+use datamule_aco_dynamic::{
+    AlternativeParams, DynamicError, DynamicParams, EndStop, SensorStop, StartStop, SubPath,
+    SubPathProblem, leg_alternatives, plan_sub_path, time_sub_path,
+};
+use datamule_geometry::DirectedCircle;
+use datamule_timing::NodeMotion;
+use datamule_transmission::RateModel;
+
+use crate::pipeline::{PlanError, cluster_params, dynamic_params};
+use crate::scenario::{Preset, Scenario};
+
+/// Samples of the phase used by [`expected_download`].
+pub const PHASE_SAMPLES: usize = 720;
+
+/// Parameters of the improvement.
+///
+/// # Examples
+/// ```
+/// use datamule::improve::ImproveParams;
+/// let params = ImproveParams::new().neighbours(8).max_evaluations(10_000);
+/// assert_eq!((params.neighbours, params.max_evaluations), (8, 10_000));
+/// assert_eq!(ImproveParams::new().timer_alternatives, 2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ImproveParams {
+    /// Neighbour list length of the local search (default 12).
+    pub neighbours: usize,
+    /// How many of each leg's shortest alternatives the timer considers (default 2).
+    pub timer_alternatives: usize,
+    /// Obstacle-aware matrix entries per node: the `matrix_neighbours` nearest nodes by centre
+    /// distance get the real leg length, the rest a centre distance scaled by the mean ratio
+    /// (default 30; `usize::MAX` for every pair).
+    pub matrix_neighbours: usize,
+    /// Route evaluations the local search may spend (default 200 000); afterwards every new
+    /// candidate is rejected, so the search stops deterministically.
+    pub max_evaluations: usize,
+}
+
+impl ImproveParams {
+    /// The defaults.
+    pub fn new() -> Self {
+        ImproveParams {
+            neighbours: 12,
+            timer_alternatives: 2,
+            matrix_neighbours: 30,
+            max_evaluations: 200_000,
+        }
+    }
+
+    /// Sets the neighbour list length (at least 1).
+    pub fn neighbours(mut self, neighbours: usize) -> Self {
+        self.neighbours = neighbours.max(1);
+        self
+    }
+
+    /// Sets how many alternatives per leg the timer considers (at least 1).
+    pub fn timer_alternatives(mut self, count: usize) -> Self {
+        self.timer_alternatives = count.max(1);
+        self
+    }
+
+    /// Sets how many nearest nodes get obstacle-aware matrix entries (at least 1).
+    pub fn matrix_neighbours(mut self, count: usize) -> Self {
+        self.matrix_neighbours = count.max(1);
+        self
+    }
+
+    /// Sets the evaluation budget of the local search.
+    pub fn max_evaluations(mut self, evaluations: usize) -> Self {
+        self.max_evaluations = evaluations;
+        self
+    }
+}
+
+impl Default for ImproveParams {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The expected time to transfer `bytes` on a circle of `radius` when the robot joins at a
+/// uniformly random phase: the mean over [`PHASE_SAMPLES`] phases of `bytes / r(chord)`;
+/// phases out of radio range count at the slowest zone's rate.
+///
+/// # Examples
+/// ```
+/// use datamule::improve::expected_download;
+/// use datamule_transmission::RateModel;
+/// let rates = RateModel::paper(4.0)?;
+/// let best = 500_000.0 / rates.base_rate();
+/// let expected = expected_download(&rates, 6.0, 500_000.0);
+/// assert!(expected > best && expected < 4.0 * best);
+/// # Ok::<(), datamule_transmission::TransmissionError>(())
+/// ```
+pub fn expected_download(rates: &RateModel, radius: f64, bytes: f64) -> f64 {
+    if !(bytes.is_finite() && bytes > 0.0) {
+        return 0.0;
+    }
+    let slowest = rates
+        .table()
+        .last()
+        .map_or(rates.base_rate(), |zone| zone.rate);
+    let mut total = 0.0;
+    for sample in 0..PHASE_SAMPLES {
+        let phase = (sample as f64 + 0.5) / PHASE_SAMPLES as f64 * TAU;
+        let chord = 2.0 * radius * (phase / 2.0).sin().abs();
+        let rate = match rates.rate(chord) {
+            Ok(rate) if rate > 0.0 => rate,
+            _ => slowest,
+        };
+        total += bytes / rate;
+    }
+    total / PHASE_SAMPLES as f64
+}
+
+/// The obstacle-aware matrix of Algorithm 2 for the first `k` start nodes (node indexing as
+/// [`crate::pipeline::cluster_problem`]: starts `0..k`, sensors `k..k+n`, ends after), in
+/// metres (time × `v`).
+///
+/// Entry `(i, j)`: the shortest alternative from circle `i` to circle `j` (start circles leave
+/// from their start pose's circle), or the centre distance scaled by the mean leg/centre ratio
+/// for pairs beyond `params.matrix_neighbours`; for a sensor `j`, plus
+/// `v (E[δ_j] + P_j / 2 − g_j / r1) + v g_j E_end[1/r]`: the expected stay beyond what
+/// Algorithm 2 already counts (`v g_j / r1`), half a loop of period `P_j` to reach the
+/// departure tangent, and the expected upload of `g_j` at the best end node's circle. Pairs with
+/// no alternative (a leg that cannot be driven) get a large finite penalty.
+///
+/// # Errors
+/// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`].
+pub fn cost_matrix(
+    scenario: &Scenario,
+    k: usize,
+    alternatives: &AlternativeParams,
+    params: &ImproveParams,
+) -> Result<DistanceMatrix, PlanError> {
+    check_counts(scenario, k)?;
+    let nodes = Nodes::new(scenario, k);
+    let size = nodes.len();
+    let speed = scenario.robot().speed;
+    let rates = scenario.rate();
+    let best = rates.base_rate();
+    let upload_factor = scenario
+        .end_nodes()
+        .iter()
+        .map(|end| expected_download(rates, end.motion.circle().radius, 1.0))
+        .fold(f64::INFINITY, f64::min);
+    let upload_factor = if upload_factor.is_finite() {
+        upload_factor
+    } else {
+        1.0 / best
+    };
+    let stay_extra: Vec<f64> = (0..size)
+        .map(|node| match nodes.sensor(node) {
+            Some(index) => {
+                let sensor = &scenario.sensors()[index];
+                let radius = sensor.motion.circle().radius;
+                let expected = expected_download(rates, radius, sensor.data);
+                speed * (expected - sensor.data / best).max(0.0)
+                    + PI * radius
+                    + speed * sensor.data * upload_factor
+            }
+            None => 0.0,
+        })
+        .collect();
+    // Leg lengths for the nearest pairs, the ratio for the rest.
+    let centre = |i: usize, j: usize| (nodes.circle(i).center - nodes.circle(j).center).length();
+    let mut legs: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    let penalty = 10.0 * (scenario.field().width + scenario.field().height);
+    let single = alternatives.max_alternatives(1);
+    for i in 0..size {
+        if nodes.is_end(i) {
+            continue;
+        }
+        let mut targets: Vec<usize> = (0..size)
+            .filter(|&j| j != i && !nodes.is_start(j))
+            .collect();
+        targets.sort_by(|&a, &b| centre(i, a).total_cmp(&centre(i, b)).then(a.cmp(&b)));
+        if params.matrix_neighbours < targets.len() {
+            // Keep the nearest, but every end node too (every route ends at one).
+            let (near, far) = targets.split_at(params.matrix_neighbours);
+            let mut kept = near.to_vec();
+            kept.extend(far.iter().copied().filter(|&j| nodes.is_end(j)));
+            targets = kept;
+        }
+        for j in targets {
+            let length = leg_alternatives(
+                nodes.circle_ref(i),
+                nodes.circle_ref(j),
+                scenario.hulls(),
+                &single,
+            )
+            .ok()
+            .and_then(|alts| alts.first().map(|alt| alt.length))
+            .unwrap_or(penalty);
+            legs.insert((i, j), length);
+        }
+    }
+    let (mut sum_leg, mut sum_centre) = (0.0, 0.0);
+    for (&(i, j), &length) in &legs {
+        if length < penalty {
+            sum_leg += length;
+            sum_centre += centre(i, j);
+        }
+    }
+    let ratio = if sum_centre > 0.0 {
+        (sum_leg / sum_centre).max(1.0)
+    } else {
+        1.0
+    };
+    let mut data = Vec::with_capacity(size * size);
+    for i in 0..size {
+        for (j, extra) in stay_extra.iter().enumerate() {
+            let entry = if i == j {
+                0.0
+            } else {
+                legs.get(&(i, j)).copied().unwrap_or(ratio * centre(i, j)) + extra
+            };
+            data.push(entry);
+        }
+    }
+    DistanceMatrix::new(size, data).map_err(PlanError::Cluster)
+}
+
+/// The improved preset's clustering: Algorithm 2 on [`cost_matrix`], then local search under
+/// [`RouteTimer`]'s time-dependent cost.
+///
+/// The returned routes use the clustering's node indexing; each route's `length` is the timed
+/// estimate `t_full · v` (so `length / v` is an estimate of the planned time that includes
+/// obstacles, rotations and phases), `priority_cost` the priority term `D` and `cost` the
+/// route's `J = t_full + D / v` in seconds.
+///
+/// # Errors
+/// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
+/// [`PlanError::Cluster`].
+pub fn improved_clustering(
+    scenario: &Scenario,
+    k: usize,
+    seed: u64,
+    params: &ImproveParams,
+) -> Result<Clustering, PlanError> {
+    check_counts(scenario, k)?;
+    let alternatives = improved_alternatives(scenario, seed, k);
+    let matrix = cost_matrix(scenario, k, &alternatives, params)?;
+    let sensors = scenario
+        .sensors()
+        .iter()
+        .map(|s| ClusterSensor {
+            data: s.data,
+            priority: s.priority,
+        })
+        .collect();
+    let problem = ClusterProblem::new(
+        k,
+        sensors,
+        scenario.end_nodes().len(),
+        matrix,
+        scenario.robot().speed,
+        scenario.rate().base_rate(),
+    )
+    .map_err(PlanError::Cluster)?;
+    let colony = cluster_params(scenario.solver(), Preset::Improved, seed);
+    let clustering = cluster_nodes(&problem, &colony).map_err(PlanError::Cluster)?;
+    let mut routes: Vec<Vec<usize>> = clustering.routes.into_iter().map(|r| r.nodes).collect();
+    let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives);
+    let neighbours = neighbour_lists(problem.distances(), k, scenario, params.neighbours);
+    let mut budget = params.max_evaluations;
+    improve_routes(&mut routes, &neighbours, |route| {
+        if budget == 0 {
+            return f64::INFINITY;
+        }
+        budget -= 1;
+        timer.cost(route)
+    });
+    // Try every end node for each route.
+    let ends = Nodes::new(scenario, k).ends();
+    if ends.len() > 1 {
+        for route in &mut routes {
+            let last = route.len() - 1;
+            let mut best = (timer.cost(route), route[last]);
+            for end in ends.clone() {
+                route[last] = end;
+                let cost = timer.cost(route);
+                if cost < best.0 {
+                    best = (cost, end);
+                }
+            }
+            route[last] = best.1;
+        }
+    }
+    let speed = scenario.robot().speed;
+    let routes: Vec<Route> = routes
+        .into_iter()
+        .enumerate()
+        .map(|(agent, nodes)| {
+            let timed = timer.time(&nodes);
+            let (t_full, priority) = timed.map_or((f64::INFINITY, 0.0), |t| (t.t_full, t.priority));
+            Route {
+                agent,
+                nodes,
+                length: t_full * speed,
+                priority_cost: priority,
+                cost: t_full + priority / speed,
+            }
+        })
+        .collect();
+    let cost = routes.iter().map(|r| r.cost).fold(0.0, f64::max);
+    Ok(Clustering { routes, cost })
+}
+
+/// Plans one route (`[start, sensors..., end]` in the clustering's node indexing) with
+/// Algorithms 3-5 under `params`, and also times the [`RouteTimer`]'s choice of alternatives;
+/// returns the sub-path with the smaller `t_full` (the colony's on ties).
+///
+/// # Errors
+/// As [`datamule_aco_dynamic::plan_sub_path`]; [`DynamicError::InvalidChoice`] never arises
+/// from the timer's own choice.
+pub fn plan_route(
+    scenario: &Scenario,
+    k: usize,
+    route: &[usize],
+    params: &DynamicParams,
+    timer_alternatives: usize,
+) -> Result<SubPath, DynamicError> {
+    let problem = route_problem(scenario, k, route);
+    let planned = plan_sub_path(&problem, scenario.hulls(), params);
+    let mut timer = RouteTimer::new(scenario, k, params.alternatives, timer_alternatives);
+    let timed = timer.time(route).and_then(|t| {
+        time_sub_path(&problem, scenario.hulls(), &timer.alternatives(), &t.choice).ok()
+    });
+    match (planned, timed) {
+        (Ok(planned), Some(timed)) if timed.t_full < planned.t_full => Ok(timed),
+        (Ok(planned), _) => Ok(planned),
+        (Err(_), Some(timed)) => Ok(timed),
+        (Err(error), None) => Err(error),
+    }
+}
+
+/// The sub-path problem of a route in the clustering's node indexing (as the pipeline builds
+/// it): the start node's circle and pose, the sensors with their motion and data, the end node.
+pub fn route_problem(scenario: &Scenario, k: usize, route: &[usize]) -> SubPathProblem {
+    let nodes = Nodes::new(scenario, k);
+    let start = &scenario.starts()[route[0].min(k - 1)];
+    let stops = route[1..route.len() - 1]
+        .iter()
+        .filter_map(|&node| nodes.sensor(node))
+        .map(|index| {
+            let sensor = &scenario.sensors()[index];
+            SensorStop {
+                id: sensor.id.clone(),
+                motion: sensor.motion,
+                data_bytes: sensor.data,
+            }
+        })
+        .collect();
+    let end = &scenario.end_nodes()[nodes.end(route[route.len() - 1]).unwrap_or(0)];
+    SubPathProblem::new(
+        scenario.robot().speed,
+        *scenario.rate(),
+        StartStop {
+            id: start.id.clone(),
+            circle: start.circle,
+            start_angle: start.start_angle,
+        },
+        stops,
+        EndStop {
+            id: end.id.clone(),
+            motion: end.motion,
+        },
+    )
+}
+
+/// The improved preset's alternatives for Algorithms 3-5 (the same parameters
+/// [`crate::pipeline::dynamic_params`] gives the pipeline, so the timer's choice indexes the
+/// same alternatives).
+pub fn improved_alternatives(scenario: &Scenario, seed: u64, k: usize) -> AlternativeParams {
+    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
+    dynamic_params(scenario.solver(), Preset::Improved, seed, n_prime).alternatives
+}
+
+/// The timed cost of one route, as [`RouteTimer::time`] computes it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RouteTime {
+    /// When the upload completes, seconds.
+    pub t_full: f64,
+    /// The paper's priority term `D = Σ_i t_i P^F_i / t_full`, `t_i` the arrival at sensor `i`.
+    pub priority: f64,
+    /// The alternative chosen per leg (index into the leg's alternatives, shortest first).
+    pub choice: Vec<usize>,
+    /// When each sensor's download completes, in route order, seconds.
+    pub completions: Vec<f64>,
+}
+
+/// Times visiting sequences the way Algorithms 3-5 do, with a cache of leg alternatives.
+///
+/// # Algorithm
+/// Each leg keeps its `timer_alternatives` shortest alternatives. A Viterbi pass walks the
+/// route: for each alternative of the next leg, the earliest departure over the alternatives of
+/// the previous leg (the stay on the circle in between depends on the arrival angle and time,
+/// which fix the phase, hence the distance, rate, download and loops); the end stay uploads
+/// everything at the rate of its arrival phase. The best final state is traced back.
+/// Choices that reach a node out of radio range are dropped.
+pub struct RouteTimer<'a> {
+    scenario: &'a Scenario,
+    nodes: Nodes<'a>,
+    alternatives: AlternativeParams,
+    keep: usize,
+    legs: BTreeMap<(usize, usize), Vec<LegOption>>,
+    start_motions: Vec<Option<NodeMotion>>,
+    filter: Vec<f64>,
+}
+
+/// One alternative of a leg, as the timer needs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LegOption {
+    length: f64,
+    depart_angle: f64,
+    arrive_angle: f64,
+}
+
+impl<'a> RouteTimer<'a> {
+    /// A timer for `scenario` with its first `k` start nodes, enumerating alternatives with
+    /// `alternatives` and keeping the `keep` shortest per leg.
+    pub fn new(
+        scenario: &'a Scenario,
+        k: usize,
+        alternatives: AlternativeParams,
+        keep: usize,
+    ) -> Self {
+        let speed = scenario.robot().speed;
+        let start_motions = scenario.starts()[..k.min(scenario.starts().len())]
+            .iter()
+            .map(|start| NodeMotion::new(start.circle, 0.0, speed).ok())
+            .collect();
+        let priorities: Vec<u32> = scenario.sensors().iter().map(|s| s.priority).collect();
+        let keep = keep.max(1);
+        RouteTimer {
+            scenario,
+            nodes: Nodes::new(scenario, k),
+            // The shortest `keep` of a leg are the same whether the search stops after `keep`
+            // or after more, so enumerate only those.
+            alternatives: alternatives.max_alternatives(keep.min(alternatives.max_alternatives)),
+            keep,
+            legs: BTreeMap::new(),
+            start_motions,
+            filter: priority_filter(&priorities),
+        }
+    }
+
+    /// The alternative parameters the timer enumerates legs with (its `choice` indexes the
+    /// alternatives these give).
+    pub fn alternatives(&self) -> AlternativeParams {
+        self.alternatives
+    }
+
+    /// The route's cost `t_full + D / v`, seconds (`f64::INFINITY` if it cannot be driven).
+    pub fn cost(&mut self, route: &[usize]) -> f64 {
+        let speed = self.scenario.robot().speed;
+        self.time(route)
+            .map_or(f64::INFINITY, |t| t.t_full + t.priority / speed)
+    }
+
+    /// Times `route` (`[start, sensors..., end]` in the clustering's node indexing); `None`
+    /// when a leg cannot be driven or every choice reaches a node out of range.
+    pub fn time(&mut self, route: &[usize]) -> Option<RouteTime> {
+        if route.len() < 2 {
+            return None;
+        }
+        let speed = self.scenario.robot().speed;
+        let legs = route.len() - 1;
+        for pair in route.windows(2) {
+            self.ensure_leg(pair[0], pair[1]);
+        }
+        let leg = |index: usize| -> &[LegOption] {
+            self.legs
+                .get(&(route[index], route[index + 1]))
+                .map_or(&[], Vec::as_slice)
+        };
+        let start = self.start_motions.get(route[0]).copied().flatten()?;
+        let start_angle = self.scenario.starts()[route[0]].start_angle;
+        // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
+        let mut arrival: Vec<Vec<f64>> = Vec::with_capacity(legs);
+        let mut back: Vec<Vec<usize>> = Vec::with_capacity(legs);
+        let first: Vec<f64> = leg(0)
+            .iter()
+            .map(|option| {
+                start
+                    .start(start_angle, option.depart_angle)
+                    .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
+            })
+            .collect();
+        back.push(vec![0; first.len()]);
+        arrival.push(first);
+        for m in 1..legs {
+            let sensor = &self.scenario.sensors()[self.nodes.sensor(route[m])?];
+            let previous = leg(m - 1);
+            let mut times = Vec::with_capacity(leg(m).len());
+            let mut from = Vec::with_capacity(leg(m).len());
+            for option in leg(m) {
+                let mut best = (f64::INFINITY, 0);
+                for (a, incoming) in previous.iter().enumerate() {
+                    let time = arrival[m - 1][a];
+                    if !time.is_finite() {
+                        continue;
+                    }
+                    let Some(download) =
+                        self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
+                    else {
+                        continue;
+                    };
+                    let Ok(visit) = sensor.motion.visit(
+                        incoming.arrive_angle,
+                        time,
+                        download,
+                        option.depart_angle,
+                    ) else {
+                        continue;
+                    };
+                    let next = visit.departure_time + option.length / speed;
+                    if next < best.0 {
+                        best = (next, a);
+                    }
+                }
+                times.push(best.0);
+                from.push(best.1);
+            }
+            arrival.push(times);
+            back.push(from);
+        }
+        let end = &self.scenario.end_nodes()[self.nodes.end(route[legs])?];
+        let total: f64 = route[1..legs]
+            .iter()
+            .filter_map(|&node| self.nodes.sensor(node))
+            .map(|index| self.scenario.sensors()[index].data)
+            .sum();
+        let mut best = (f64::INFINITY, 0);
+        for (a, incoming) in leg(legs - 1).iter().enumerate() {
+            let time = arrival[legs - 1][a];
+            if !time.is_finite() {
+                continue;
+            }
+            let Some(upload) = self.transfer(&end.motion, incoming.arrive_angle, time, total)
+            else {
+                continue;
+            };
+            if time + upload < best.0 {
+                best = (time + upload, a);
+            }
+        }
+        if !best.0.is_finite() {
+            return None;
+        }
+        let mut choice = vec![0; legs];
+        choice[legs - 1] = best.1;
+        for m in (1..legs).rev() {
+            choice[m - 1] = back[m][choice[m]];
+        }
+        // Arrivals and completions along the chosen chain.
+        let mut weighted = 0.0;
+        let mut completions = Vec::with_capacity(legs - 1);
+        for m in 1..legs {
+            let index = self.nodes.sensor(route[m])?;
+            let sensor = &self.scenario.sensors()[index];
+            let time = arrival[m - 1][choice[m - 1]];
+            let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
+            weighted += time * self.filter[index];
+            completions.push(time + self.transfer(&sensor.motion, angle, time, sensor.data)?);
+        }
+        let t_full = best.0;
+        Some(RouteTime {
+            t_full,
+            priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
+            choice,
+            completions,
+        })
+    }
+
+    /// The transfer time of `bytes` for a robot joining `motion`'s circle at `angle` at `time`;
+    /// `None` out of range.
+    fn transfer(&self, motion: &NodeMotion, angle: f64, time: f64, bytes: f64) -> Option<f64> {
+        if bytes == 0.0 {
+            return Some(0.0);
+        }
+        let distance = motion.phase_distance(angle, time).ok()?;
+        self.scenario.rate().contact_time(bytes, distance).ok()
+    }
+
+    fn ensure_leg(&mut self, from: usize, to: usize) {
+        if self.legs.contains_key(&(from, to)) {
+            return;
+        }
+        let options = leg_alternatives(
+            self.nodes.circle_ref(from),
+            self.nodes.circle_ref(to),
+            self.scenario.hulls(),
+            &self.alternatives,
+        )
+        .map(|alternatives| {
+            // An alternative more than one loop of the target circle longer than the shortest
+            // only shifts the phase by more than a period: never worth it.
+            let limit = alternatives.first().map_or(0.0, |alt| alt.length)
+                + self.nodes.circle_ref(to).circumference();
+            alternatives
+                .iter()
+                .take(self.keep)
+                .filter(|alt| alt.length <= limit)
+                .map(|alt| LegOption {
+                    length: alt.length,
+                    depart_angle: alt.depart_angle,
+                    arrive_angle: alt.arrive_angle,
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+        self.legs.insert((from, to), options);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// The clustering's node indexing over a scenario: starts `0..k`, sensors `k..k+n`, ends after.
+#[derive(Clone, Copy)]
+struct Nodes<'a> {
+    scenario: &'a Scenario,
+    k: usize,
+}
+
+impl<'a> Nodes<'a> {
+    fn new(scenario: &'a Scenario, k: usize) -> Self {
+        Nodes { scenario, k }
+    }
+
+    fn len(&self) -> usize {
+        self.k + self.scenario.sensors().len() + self.scenario.end_nodes().len()
+    }
+
+    fn is_start(&self, node: usize) -> bool {
+        node < self.k
+    }
+
+    fn is_end(&self, node: usize) -> bool {
+        node >= self.k + self.scenario.sensors().len()
+    }
+
+    fn sensor(&self, node: usize) -> Option<usize> {
+        (node >= self.k && node < self.k + self.scenario.sensors().len()).then(|| node - self.k)
+    }
+
+    fn end(&self, node: usize) -> Option<usize> {
+        let first = self.k + self.scenario.sensors().len();
+        (node >= first && node < self.len()).then(|| node - first)
+    }
+
+    fn ends(&self) -> std::ops::Range<usize> {
+        self.k + self.scenario.sensors().len()..self.len()
+    }
+
+    fn circle_ref(&self, node: usize) -> &'a DirectedCircle {
+        if node < self.k {
+            &self.scenario.starts()[node].circle
+        } else if let Some(index) = self.sensor(node) {
+            self.scenario.sensors()[index].motion.circle()
+        } else {
+            self.scenario.end_nodes()[node - self.k - self.scenario.sensors().len()]
+                .motion
+                .circle()
+        }
+    }
+
+    fn circle(&self, node: usize) -> DirectedCircle {
+        *self.circle_ref(node)
+    }
+}
+
+/// For every node, its `count` nearest sensor nodes by the matrix row (nearest first).
+fn neighbour_lists(
+    distances: &DistanceMatrix,
+    k: usize,
+    scenario: &Scenario,
+    count: usize,
+) -> Vec<Vec<usize>> {
+    let sensors = k..k + scenario.sensors().len();
+    (0..distances.size())
+        .map(|node| {
+            let mut others: Vec<usize> = sensors.clone().filter(|&s| s != node).collect();
+            others.sort_by(|&a, &b| {
+                distances
+                    .get(node, a)
+                    .total_cmp(&distances.get(node, b))
+                    .then(a.cmp(&b))
+            });
+            others.truncate(count);
+            others
+        })
+        .collect()
+}
+
+fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanError> {
+    if k == 0 {
+        return Err(PlanError::NoAgents);
+    }
+    if k > scenario.starts().len() {
+        return Err(PlanError::NotEnoughStarts {
+            k,
+            starts: scenario.starts().len(),
+        });
+    }
+    if k > scenario.sensors().len() {
+        return Err(PlanError::TooManyAgents {
+            k,
+            sensors: scenario.sensors().len(),
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{GenerateParams, generate};
+
+    fn scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> Scenario {
+        let mut model = generate(
+            &GenerateParams::new(nodes, obstacles, agents)
+                .seed(seed)
+                .field_size(150.0),
+        )
+        .expect("generated");
+        model.solver.cluster.cycles = Some(30);
+        model.solver.dynamic.cycles = Some(5);
+        Scenario::from_file_model(model).expect("valid")
+    }
+
+    #[test]
+    fn expected_download_is_the_best_rate_inside_zone_one() {
+        let rates = RateModel::paper(4.0).expect("rates");
+        // A circle of radius 2: every chord is at most 4 = Rmin, zone 1.
+        let best = 500_000.0 / rates.base_rate();
+        assert!((expected_download(&rates, 2.0, 500_000.0) - best).abs() < 1e-9);
+        // Radius 8: chords up to 16 m, so slower zones are met on average.
+        assert!(expected_download(&rates, 8.0, 500_000.0) > 1.5 * best);
+        assert_eq!(expected_download(&rates, 8.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn timer_agrees_with_the_algorithm_3_5_walk() {
+        // The timer's own time of its choice is the time aco-dynamic's walk gives that choice.
+        let mut checked = 0;
+        for seed in 0..6 {
+            let scenario = scenario(6, 3, 2, seed);
+            let k = 2;
+            let alternatives = improved_alternatives(&scenario, seed, k);
+            let mut timer = RouteTimer::new(&scenario, k, alternatives, 3);
+            let n = scenario.sensors().len();
+            let route: Vec<usize> = std::iter::once(0)
+                .chain(k..k + n)
+                .chain(std::iter::once(k + n))
+                .collect();
+            let Some(timed) = timer.time(&route) else {
+                continue;
+            };
+            let problem = route_problem(&scenario, k, &route);
+            let walked = time_sub_path(
+                &problem,
+                scenario.hulls(),
+                &timer.alternatives(),
+                &timed.choice,
+            )
+            .expect("the timer's choice is drivable");
+            assert!(
+                (walked.t_full - timed.t_full).abs() < 1e-6 * walked.t_full.max(1.0),
+                "timer {} vs walk {}",
+                timed.t_full,
+                walked.t_full
+            );
+            for (visit, completion) in walked.visits.iter().zip(&timed.completions) {
+                assert!((visit.arrival_time + visit.download_time - completion).abs() < 1e-6);
+            }
+            checked += 1;
+        }
+        assert!(checked >= 3, "only {checked} routes could be timed");
+    }
+
+    #[test]
+    fn improved_clustering_covers_every_sensor_once() {
+        for seed in 0..4 {
+            let scenario = scenario(9, 2, 3, seed);
+            let clustering =
+                improved_clustering(&scenario, 3, seed, &ImproveParams::new()).expect("plans");
+            let mut seen: Vec<usize> = clustering
+                .routes
+                .iter()
+                .flat_map(|r| r.nodes[1..r.nodes.len() - 1].iter().copied())
+                .collect();
+            seen.sort_unstable();
+            assert_eq!(seen, (3..12).collect::<Vec<_>>());
+            for (agent, route) in clustering.routes.iter().enumerate() {
+                assert_eq!(route.nodes[0], agent);
+                assert_eq!(*route.nodes.last().expect("non-empty"), 12);
+                // The estimate is the timer's time of the route: the planned route is no slower.
+                let params = dynamic_params(scenario.solver(), Preset::Improved, seed, 13);
+                let planned = plan_route(&scenario, 3, &route.nodes, &params, 2).expect("plans");
+                let estimate = route.length / scenario.robot().speed;
+                assert!(
+                    planned.t_full <= estimate + 1e-6,
+                    "{} > {estimate}",
+                    planned.t_full
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bad_agent_counts_are_errors() {
+        let scenario = scenario(3, 0, 2, 1);
+        let params = ImproveParams::new();
+        assert!(matches!(
+            improved_clustering(&scenario, 0, 0, &params),
+            Err(PlanError::NoAgents)
+        ));
+        assert!(matches!(
+            improved_clustering(&scenario, 3, 0, &params),
+            Err(PlanError::NotEnoughStarts { .. })
+        ));
+    }
+}
