@@ -1,5 +1,6 @@
 //! Algorithm 1 end to end on fixed scenarios: the paper's field (k = 2 and 5, both presets) and
 //! Example 1; plus validation, the SVG figure and plan JSON of the paper's field.
+#![allow(missing_docs)] // criterion_group! generates an undocumented function.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use datamule::cli::PAPER_SCENARIO;
