@@ -79,21 +79,25 @@ fn detour_blocked_by_a_second_obstacle_is_detoured_again() {
         &hulls,
         &AlternativeParams::paper().max_detour_depth(1),
     );
-    match shallow {
+    assert_eq!(
+        shallow,
         Err(DynamicError::NoAlternative {
-            reason:
-                NoAlternativeReason::Blocked {
-                    max_detour_depth: 1,
-                },
-            ..
-        }) => {}
-        Ok(found) => assert!(
-            found
-                .iter()
-                .all(|alt| alt.passes.len() <= 1 && all_free(&hulls, &alt.segments))
-        ),
-        Err(other) => panic!("unexpected {other}"),
-    }
+            from: "circle at (0, 0)".into(),
+            to: "circle at (100, 0)".into(),
+            reason: NoAlternativeReason::Blocked {
+                max_detour_depth: 1
+            },
+        })
+    );
+    // Depth 2 is enough for a chain of two.
+    let deeper = leg_alternatives(
+        &from,
+        &to,
+        &hulls,
+        &AlternativeParams::paper().max_detour_depth(2),
+    )
+    .expect("viable at depth 2");
+    assert!(deeper.iter().all(|alt| alt.passes.len() >= 2));
 }
 
 #[test]
@@ -105,6 +109,20 @@ fn tangent_touching_a_hull_is_not_blocked() {
     let alternatives =
         leg_alternatives(&from, &to, &hulls, &AlternativeParams::paper()).expect("viable");
     assert_eq!(alternatives.len(), 1);
+    assert!(alternatives[0].passes.is_empty());
+    assert!((alternatives[0].length - 100.0).abs() < 1e-9);
+    // A hull whose top edge lies along the tangent (d_safe = 6, Rmin = 4: corners 2 m out
+    // from the rectangle, boundary 6 m out, at y = -4).
+    let rectangle = [
+        DVec2::new(40.0, -20.0),
+        DVec2::new(60.0, -20.0),
+        DVec2::new(60.0, -10.0),
+        DVec2::new(40.0, -10.0),
+    ];
+    let flat = vec![safety_hull(&rectangle, 6.0, R_MIN).expect("valid obstacle")];
+    assert!(flat[0].signed_distance(DVec2::new(50.0, -4.0)).abs() < 1e-9);
+    let alternatives =
+        leg_alternatives(&from, &to, &flat, &AlternativeParams::paper()).expect("viable");
     assert!(alternatives[0].passes.is_empty());
     assert!((alternatives[0].length - 100.0).abs() < 1e-9);
 }
