@@ -367,6 +367,12 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let summary = report::summary_tables(&origin, &plans, &args.out);
     write_file(&args.out.join("summary.txt"), &summary)?;
     write_file(&args.out.join("metrics.csv"), &report::metrics_csv(&plans))?;
+    if !args.no_svg {
+        write_file(
+            &args.out.join("times.svg"),
+            &crate::svg::times_chart(&plans),
+        )?;
+    }
     out.write_all(summary.as_bytes()).map_err(CliError::Stdout)
 }
 

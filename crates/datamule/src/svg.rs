@@ -497,6 +497,117 @@ fn node_circle(
     svg
 }
 
+/// A bar chart of the collection times per number of agents: the paper's Fig. 2 (Algorithm 2's
+/// estimate against the planned full time) and Fig. 3 (full against top-priority time), as
+/// grouped bars `estimate`, `full`, `top priority` for each `k`.
+///
+/// # Examples
+/// ```
+/// let svg = datamule::svg::times_chart(&[]);
+/// assert!(svg.starts_with("<svg") && svg.contains("no plans"));
+/// ```
+pub fn times_chart(plans: &[crate::PlanFile]) -> String {
+    const WIDTH: f64 = 640.0;
+    const HEIGHT: f64 = 360.0;
+    const LEFT: f64 = 60.0;
+    const BOTTOM: f64 = 40.0;
+    const TOP: f64 = 40.0;
+    const RIGHT: f64 = 150.0;
+    let series: [(&str, &str, fn(&crate::PlanFile) -> f64); 3] = [
+        ("Alg. 2 estimate", "#9e9e9e", |p| p.metrics.estimated_time),
+        ("planned t_full", "#1f77b4", |p| p.metrics.full_time),
+        ("top-priority time", "#c2185b", |p| p.metrics.priority_time),
+    ];
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="{LEFT}" y="22" font-size="14" font-weight="bold">Collection time per number of agents (Fig. 2, Fig. 3)</text>"#
+    );
+    if plans.is_empty() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{LEFT}" y="{}">no plans</text>"#,
+            HEIGHT / 2.0
+        );
+        svg.push_str("</svg>\n");
+        return svg;
+    }
+    let max = plans
+        .iter()
+        .flat_map(|p| series.iter().map(move |(_, _, value)| value(p)))
+        .fold(0.0, f64::max);
+    let top_value = nice_length(max) * (max / nice_length(max)).ceil().max(1.0);
+    let plot_width = WIDTH - LEFT - RIGHT;
+    let plot_height = HEIGHT - TOP - BOTTOM;
+    let y_of = |value: f64| TOP + plot_height * (1.0 - value / top_value);
+    // Axes and grid.
+    let ticks = 5;
+    for tick in 0..=ticks {
+        let value = top_value * f64::from(tick) / f64::from(ticks);
+        let y = y_of(value);
+        let _ = writeln!(
+            svg,
+            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{value:.0}</text>"##,
+            LEFT + plot_width,
+            LEFT - 6.0,
+            y + 4.0
+        );
+    }
+    let _ = writeln!(
+        svg,
+        r##"<text x="16" y="{:.1}" transform="rotate(-90 16 {:.1})" text-anchor="middle">seconds</text>"##,
+        TOP + plot_height / 2.0,
+        TOP + plot_height / 2.0
+    );
+    let group = plot_width / plans.len() as f64;
+    let bar = group * 0.8 / series.len() as f64;
+    for (index, plan) in plans.iter().enumerate() {
+        let x0 = LEFT + group * index as f64 + group * 0.1;
+        for (s, (label, colour, value)) in series.iter().enumerate() {
+            let v = value(plan);
+            let y = y_of(v);
+            let _ = writeln!(
+                svg,
+                r#"<rect class="bar" x="{:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="{colour}"><title>k = {}: {label} {v:.1} s</title></rect>"#,
+                x0 + bar * s as f64,
+                bar * 0.95,
+                TOP + plot_height - y,
+                plan.k
+            );
+        }
+        let _ = writeln!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">k = {}</text>"#,
+            x0 + group * 0.4,
+            TOP + plot_height + 18.0,
+            plan.k
+        );
+    }
+    let _ = writeln!(
+        svg,
+        r##"<line x1="{LEFT}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#000"/>"##,
+        TOP + plot_height,
+        LEFT + plot_width,
+        TOP + plot_height
+    );
+    for (s, (label, colour, _)) in series.iter().enumerate() {
+        let y = TOP + 10.0 + 20.0 * s as f64;
+        let x = LEFT + plot_width + 15.0;
+        let _ = writeln!(
+            svg,
+            r#"<rect x="{x:.1}" y="{:.1}" width="12" height="12" fill="{colour}"/><text x="{:.1}" y="{y:.1}">{label}</text>"#,
+            y - 10.0,
+            x + 18.0
+        );
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
 /// The colour of agent `index` (0-based).
 pub fn agent_colour(index: usize) -> &'static str {
     AGENT_COLOURS[index % AGENT_COLOURS.len()]

@@ -364,6 +364,14 @@ fn plan_writes_consistent_deterministic_files() {
         }
     }
     assert!(!Path::new(&out_b).join("plan-k2-agent1.csv").exists());
+    // The times chart has one bar per series and k, and the summary files are written.
+    let chart = std::fs::read_to_string(Path::new(&out_a).join("times.svg")).expect("chart");
+    assert_eq!(chart.matches("class=\"bar\"").count(), 3 * 2);
+    let csv = std::fs::read_to_string(Path::new(&out_a).join("metrics.csv")).expect("metrics");
+    assert_eq!(csv.lines().count(), 1 + 2);
+    assert!(csv.starts_with("k,estimated_time,full_time,priority_time,zone_1,"));
+    let summary = std::fs::read_to_string(Path::new(&out_a).join("summary.txt")).expect("summary");
+    assert_eq!(summary, printed);
 }
 
 #[test]
