@@ -12,8 +12,8 @@ use datamule_aco_cluster::{
     SensorNode as ClusterSensor, cluster_nodes,
 };
 use datamule_aco_dynamic::{
-    AlternativeSource, DynamicError, DynamicParams, EndStop, PathPart, SensorStop, Solver,
-    StartStop, SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
+    AlternativeSource, DynamicError, DynamicParams, EndStop, PathPart, SensorStop, StartStop,
+    SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
 };
 
 use crate::plan_file::{
@@ -321,14 +321,6 @@ pub fn dynamic_params(
         params = params.alternatives(params.alternatives.max_alternatives(v));
     }
     params.seed(seed)
-}
-
-/// The paper's solver for Algorithm 5 under `preset` (for reports).
-pub fn dynamic_solver(preset: Preset) -> Solver {
-    match preset {
-        Preset::Paper => Solver::Aco,
-        Preset::Improved => Solver::Auto,
-    }
 }
 
 // ---------------------------------------------------------------------------------------------
