@@ -497,6 +497,9 @@ fn node_circle(
     svg
 }
 
+/// One series of [`times_chart`]: label, colour and the value it takes from a plan.
+type Series = (&'static str, &'static str, fn(&crate::PlanFile) -> f64);
+
 /// A bar chart of the collection times per number of agents: the paper's Fig. 2 (Algorithm 2's
 /// estimate against the planned full time) and Fig. 3 (full against top-priority time), as
 /// grouped bars `estimate`, `full`, `top priority` for each `k`.
@@ -513,7 +516,7 @@ pub fn times_chart(plans: &[crate::PlanFile]) -> String {
     const BOTTOM: f64 = 40.0;
     const TOP: f64 = 40.0;
     const RIGHT: f64 = 150.0;
-    let series: [(&str, &str, fn(&crate::PlanFile) -> f64); 3] = [
+    let series: [Series; 3] = [
         ("Alg. 2 estimate", "#9e9e9e", |p| p.metrics.estimated_time),
         ("planned t_full", "#1f77b4", |p| p.metrics.full_time),
         ("top-priority time", "#c2185b", |p| p.metrics.priority_time),
