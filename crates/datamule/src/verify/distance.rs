@@ -162,13 +162,20 @@ pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
 }
 
 fn closest_point_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
-    let ab = b - a;
-    let length_squared = ab.length_squared();
-    if length_squared == 0.0 {
-        return a;
+    // Measure from the end nearer `p`, so a long segment far away loses no precision.
+    let (base, other) = if (p - a).length_squared() <= (p - b).length_squared() {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let ab = other - base;
+    let length = ab.length();
+    if length == 0.0 || !length.is_finite() {
+        return base;
     }
-    let t = ((p - a).dot(ab) / length_squared).clamp(0.0, 1.0);
-    a + t * ab
+    let direction = ab / length;
+    let t = (p - base).dot(direction).clamp(0.0, length);
+    base + t * direction
 }
 
 fn arc_start(arc: &Arc) -> DVec2 {
@@ -207,24 +214,30 @@ fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
 }
 
 fn segment_meets_arc(arc: &Arc, a: DVec2, b: DVec2) -> bool {
-    let direction = b - a;
-    let offset = a - arc.center;
-    let qa = direction.length_squared();
-    if qa == 0.0 {
-        return distance_point_arc(a, arc) == 0.0;
+    // Work from the end nearer the centre, with a unit direction: squaring coordinates (the
+    // textbook quadratic) cancels catastrophically for long segments far from the circle.
+    let (near, far) = if (a - arc.center).length() <= (b - arc.center).length() {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let length = (far - near).length();
+    if length == 0.0 {
+        return distance_point_arc(near, arc) == 0.0;
     }
-    let qb = 2.0 * offset.dot(direction);
-    let qc = offset.length_squared() - arc.radius * arc.radius;
-    let discriminant = qb * qb - 4.0 * qa * qc;
-    if discriminant < 0.0 {
+    let direction = (far - near) / length;
+    let along = (arc.center - near).dot(direction);
+    let foot = near + along * direction;
+    let height = (arc.center - foot).length();
+    if height > arc.radius {
         return false;
     }
-    let root = discriminant.sqrt();
-    [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)]
+    let half_chord = (arc.radius * arc.radius - height * height).max(0.0).sqrt();
+    [along - half_chord, along + half_chord]
         .into_iter()
-        .filter(|t| (0.0..=1.0).contains(t))
+        .filter(|t| (0.0..=length).contains(t))
         .any(|t| {
-            let hit = a + t * direction - arc.center;
+            let hit = near + t * direction - arc.center;
             arc_contains_angle(arc, hit.y.atan2(hit.x))
         })
 }
@@ -298,6 +311,31 @@ mod tests {
         // the centre, so nearest to the arc: 2 - √1.25.
         let inside = distance_arc_segment(&arc, DVec2::new(-0.5, 1.0), DVec2::new(0.5, 1.0));
         assert!((inside - (2.0 - 1.25_f64.sqrt())).abs() < EPS);
+    }
+
+    #[test]
+    fn long_far_segments_keep_their_distance() {
+        // Regression (fuzzing): a 1e9 m edge ending far from the arc was "crossing" it, because
+        // the quadratic's terms of 1e36 cancelled. Both directions must agree.
+        let arc = Arc {
+            center: DVec2::new(50.0, 50.0),
+            radius: 5.0,
+            start_angle: 2.5159724775652648,
+            sweep: -4.669216633942785,
+        };
+        let near = DVec2::new(30.0, 60.0);
+        for far in [
+            DVec2::new(1e9, 70.0),
+            DVec2::new(3.7e36, 70.0),
+            DVec2::new(-1e15, 60.0),
+        ] {
+            let forward = distance_arc_segment(&arc, near, far);
+            let backward = distance_arc_segment(&arc, far, near);
+            assert!(
+                forward > 4.0 && (forward - backward).abs() < 1e-6,
+                "{far}: {forward} vs {backward}"
+            );
+        }
     }
 
     #[test]
