@@ -38,12 +38,17 @@ use datamule_aco_dynamic::{
 use datamule_geometry::DirectedCircle;
 use datamule_timing::NodeMotion;
 use datamule_transmission::RateModel;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use crate::pipeline::{PlanError, cluster_params, dynamic_params};
 use crate::scenario::{Preset, Scenario};
 
 /// Samples of the phase used by [`expected_download`].
 pub const PHASE_SAMPLES: usize = 720;
+
+/// Mixed into the seed of the perturbations so they do not replay the colony's draws.
+const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
 /// Parameters of the improvement.
 ///
@@ -67,6 +72,9 @@ pub struct ImproveParams {
     /// Route evaluations the local search may spend (default 200 000); afterwards every new
     /// candidate is rejected, so the search stops deterministically.
     pub max_evaluations: usize,
+    /// Rounds of the iterated local search: perturb the best routes, search again, keep the
+    /// better (default 20).
+    pub perturbations: usize,
 }
 
 impl ImproveParams {
@@ -77,6 +85,7 @@ impl ImproveParams {
             timer_alternatives: 2,
             matrix_neighbours: 30,
             max_evaluations: 200_000,
+            perturbations: 20,
         }
     }
 
@@ -95,6 +104,12 @@ impl ImproveParams {
     /// Sets how many nearest nodes get obstacle-aware matrix entries (at least 1).
     pub fn matrix_neighbours(mut self, count: usize) -> Self {
         self.matrix_neighbours = count.max(1);
+        self
+    }
+
+    /// Sets the rounds of the iterated local search.
+    pub fn perturbations(mut self, rounds: usize) -> Self {
+        self.perturbations = rounds;
         self
     }
 
@@ -297,13 +312,32 @@ pub fn improved_clustering(
     let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives);
     let neighbours = neighbour_lists(problem.distances(), k, scenario, params.neighbours);
     let mut budget = params.max_evaluations;
-    improve_routes(&mut routes, &neighbours, |route| {
+    let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>, budget: &mut usize| {
+        improve_routes(routes, &neighbours, |route| {
+            if *budget == 0 {
+                return f64::INFINITY;
+            }
+            *budget -= 1;
+            timer.cost(route)
+        });
+    };
+    search(&mut routes, &mut timer, &mut budget);
+    // Iterated local search: perturb the best routes, search again, keep the better.
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
+    let mut best_key = sorted_costs(&mut timer, &routes);
+    for _ in 0..params.perturbations {
         if budget == 0 {
-            return f64::INFINITY;
+            break;
         }
-        budget -= 1;
-        timer.cost(route)
-    });
+        let mut candidate = routes.clone();
+        perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
+        search(&mut candidate, &mut timer, &mut budget);
+        let key = sorted_costs(&mut timer, &candidate);
+        if lexicographic_less(&key.0, &best_key.0) {
+            routes = candidate;
+            best_key = key;
+        }
+    }
     // Try every end node for each route.
     let ends = Nodes::new(scenario, k).ends();
     if ends.len() > 1 {
@@ -702,6 +736,86 @@ impl<'a> Nodes<'a> {
     fn circle(&self, node: usize) -> DirectedCircle {
         *self.circle_ref(node)
     }
+}
+
+/// The route costs sorted from the largest down, and the unsorted costs.
+fn sorted_costs(timer: &mut RouteTimer<'_>, routes: &[Vec<usize>]) -> (Vec<f64>, Vec<f64>) {
+    let costs: Vec<f64> = routes.iter().map(|route| timer.cost(route)).collect();
+    let mut sorted = costs.clone();
+    sorted.sort_by(|a, b| b.total_cmp(a));
+    (sorted, costs)
+}
+
+/// Whether `a` is lexicographically smaller than `b` by more than a relative `1e-9`.
+fn lexicographic_less(a: &[f64], b: &[f64]) -> bool {
+    for (x, y) in a.iter().zip(b) {
+        if *x < *y * (1.0 - 1e-9) {
+            return true;
+        }
+        if *x > *y * (1.0 + 1e-9) {
+            return false;
+        }
+    }
+    false
+}
+
+/// A random kick: a segment of one to three nodes leaves the costliest route for the route of
+/// one of its first node's neighbours (after that neighbour), and two random nodes of two other
+/// routes swap. Every route keeps at least one interior node.
+fn perturb(
+    routes: &mut [Vec<usize>],
+    costs: &[f64],
+    neighbours: &[Vec<usize>],
+    rng: &mut impl Rng,
+) {
+    let Some(worst) = (0..routes.len()).max_by(|&a, &b| costs[a].total_cmp(&costs[b])) else {
+        return;
+    };
+    let interior = routes[worst].len() - 2;
+    if routes.len() > 1 && interior >= 2 {
+        let length = rng.random_range(1..=3usize.min(interior - 1));
+        let first = rng.random_range(1..=interior + 1 - length);
+        let segment: Vec<usize> = routes[worst].drain(first..first + length).collect();
+        let targets: Vec<(usize, usize)> = neighbours[segment[0]]
+            .iter()
+            .filter_map(|&w| locate(routes, w))
+            .filter(|&(route, _)| route != worst)
+            .collect();
+        let (route, position) = if targets.is_empty() {
+            let mut other = rng.random_range(0..routes.len() - 1);
+            if other >= worst {
+                other += 1;
+            }
+            let position = rng.random_range(0..routes[other].len() - 2);
+            (other, position)
+        } else {
+            targets[rng.random_range(0..targets.len())]
+        };
+        let at = position + 1;
+        routes[route].splice(at..at, segment);
+    }
+    if routes.len() > 2 {
+        let a = rng.random_range(0..routes.len());
+        let mut b = rng.random_range(0..routes.len() - 1);
+        if b >= a {
+            b += 1;
+        }
+        let i = rng.random_range(1..routes[a].len() - 1);
+        let j = rng.random_range(1..routes[b].len() - 1);
+        let (x, y) = (routes[a][i], routes[b][j]);
+        routes[a][i] = y;
+        routes[b][j] = x;
+    }
+}
+
+/// The route and position of `node` (a sensor) among the routes' interiors.
+fn locate(routes: &[Vec<usize>], node: usize) -> Option<(usize, usize)> {
+    routes.iter().enumerate().find_map(|(r, route)| {
+        route[1..route.len() - 1]
+            .iter()
+            .position(|&n| n == node)
+            .map(|p| (r, p + 1))
+    })
 }
 
 /// For every node, its `count` nearest sensor nodes by the matrix row (nearest first).

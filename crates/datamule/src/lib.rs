@@ -68,6 +68,7 @@ pub mod report;
 pub mod scenario;
 /// SVG figures of plans (the paper's Fig. 4).
 pub mod svg;
+pub mod sweep;
 /// Sampled trajectories (CSV) for controllers and simulators.
 pub mod trajectory;
 pub mod verify;
