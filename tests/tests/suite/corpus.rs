@@ -217,3 +217,17 @@ fn corpus_gives_typed_errors_or_verified_plans() {
         failures.join("\n")
     );
 }
+
+/// Known issue, found by fuzzing: an obstacle vertex far outside the field (1.1e104 m) makes
+/// the safety hull lose most of the obstacle (the geometry crate's point-merge tolerance is
+/// relative to the largest coordinate), validation accepts the scenario, and the plan crosses
+/// the raw obstacle (the verifier's clearance check catches it). Expected once fixed: an error
+/// naming obstacle 1, or a verified plan. Run with `cargo test -p datamule-tests -- --ignored`.
+#[test]
+#[ignore = "known issue: far obstacle vertices break the safety hull (docs/verify.md)"]
+fn pending_obstacle_vertex_far_outside_the_field() {
+    check(
+        "pending/obstacle_vertex_1e104.ron",
+        PlanOrError(&["obstacle 1"]),
+    );
+}
