@@ -54,9 +54,9 @@ pub mod animation;
 pub mod cli;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
-pub mod improve;
 #[cfg(test)]
 mod generators;
+pub mod improve;
 pub mod lower_bound;
 /// Algorithm 1: scenario to plan, with the paper's measurements.
 pub mod pipeline;
