@@ -88,7 +88,10 @@ fn bench_stages(c: &mut Criterion) {
     }
     let alternatives = improved_alternatives(&scenario, seed, k);
     group.bench_function("improved: obstacle-aware matrix", |b| {
-        b.iter(|| cost_matrix(&scenario, k, &alternatives, &ImproveParams::new()).expect("matrix"))
+        b.iter(|| {
+            let mut timer = RouteTimer::new(&scenario, k, alternatives, 2);
+            cost_matrix(&scenario, k, &mut timer, &ImproveParams::new()).expect("matrix")
+        })
     });
     let mut timer = RouteTimer::new(&scenario, k, alternatives, 2);
     timer.time(&route);

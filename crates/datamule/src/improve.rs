@@ -21,19 +21,19 @@
 //!
 //! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
 //! colony's choice and the timer's choice, so the planned time never exceeds the estimate.
-//! Everything is deterministic: seeded colonies, ordered maps, evaluation budgets counted in
-//! evaluations, never in seconds.
+//! Everything is deterministic: seeded colonies, ordered maps, budgets counted in computed
+//! stays, never in seconds.
 
 use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 
 use datamule_aco_cluster::{
-    ClusterProblem, Clustering, DistanceMatrix, Route, SensorNode as ClusterSensor, cluster_nodes,
-    improve_routes, priority_filter,
+    ClusterProblem, Clustering, DistanceMatrix, LocalSearchMode, Route,
+    SensorNode as ClusterSensor, cluster_nodes, improve_routes, priority_filter,
 };
 use datamule_aco_dynamic::{
-    AlternativeParams, DynamicError, DynamicParams, EndStop, SensorStop, StartStop, SubPath,
-    SubPathProblem, leg_alternatives, plan_sub_path, time_sub_path,
+    AlternativeParams, AlternativeSource, DynamicError, DynamicParams, EndStop, SensorStop,
+    StartStop, SubPath, SubPathProblem, leg_alternatives, plan_sub_path, time_sub_path,
 };
 use datamule_geometry::DirectedCircle;
 use datamule_timing::NodeMotion;
@@ -55,8 +55,8 @@ const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 /// # Examples
 /// ```
 /// use datamule::improve::ImproveParams;
-/// let params = ImproveParams::new().neighbours(8).max_evaluations(10_000);
-/// assert_eq!((params.neighbours, params.max_evaluations), (8, 10_000));
+/// let params = ImproveParams::new().neighbours(8).max_stays(1_000_000);
+/// assert_eq!((params.neighbours, params.max_stays), (8, 1_000_000));
 /// assert_eq!(ImproveParams::new().timer_alternatives, 2);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,9 +69,17 @@ pub struct ImproveParams {
     /// distance get the real leg length, the rest a centre distance scaled by the mean ratio
     /// (default 30; `usize::MAX` for every pair).
     pub matrix_neighbours: usize,
-    /// Route evaluations the local search may spend (default 200 000); afterwards every new
-    /// candidate is rejected, so the search stops deterministically.
-    pub max_evaluations: usize,
+    /// Circle stays the timer may compute during the local search (default 20 million, about
+    /// 8 s on one core); afterwards every new candidate is rejected, so the search stops
+    /// deterministically whatever the machine.
+    pub max_stays: u64,
+    /// Above this many sensor nodes Algorithm 2 runs without its own local search (default
+    /// 250): the time-dependent search here replaces it, and it grows too fast with `n`.
+    pub colony_search_limit: usize,
+    /// Above this many sensor nodes the timer and the matrix enumerate legs with the paper's
+    /// tree of blocking obstacles only, not the visibility graph (default 100): the graph costs
+    /// `O(h²)` hull tangents per leg.
+    pub visibility_limit: usize,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
     /// better (default 20).
     pub perturbations: usize,
@@ -84,7 +92,9 @@ impl ImproveParams {
             neighbours: 12,
             timer_alternatives: 2,
             matrix_neighbours: 30,
-            max_evaluations: 200_000,
+            max_stays: 20_000_000,
+            colony_search_limit: 250,
+            visibility_limit: 100,
             perturbations: 20,
         }
     }
@@ -113,9 +123,9 @@ impl ImproveParams {
         self
     }
 
-    /// Sets the evaluation budget of the local search.
-    pub fn max_evaluations(mut self, evaluations: usize) -> Self {
-        self.max_evaluations = evaluations;
+    /// Sets the stay budget of the local search.
+    pub fn max_stays(mut self, stays: u64) -> Self {
+        self.max_stays = stays;
         self
     }
 }
@@ -178,7 +188,7 @@ pub fn expected_download(rates: &RateModel, radius: f64, bytes: f64) -> f64 {
 pub fn cost_matrix(
     scenario: &Scenario,
     k: usize,
-    alternatives: &AlternativeParams,
+    timer: &mut RouteTimer<'_>,
     params: &ImproveParams,
 ) -> Result<DistanceMatrix, PlanError> {
     check_counts(scenario, k)?;
@@ -214,7 +224,6 @@ pub fn cost_matrix(
     let centre = |i: usize, j: usize| (nodes.circle(i).center - nodes.circle(j).center).length();
     let mut legs: BTreeMap<(usize, usize), f64> = BTreeMap::new();
     let penalty = 10.0 * (scenario.field().width + scenario.field().height);
-    let single = alternatives.max_alternatives(1);
     for i in 0..size {
         if nodes.is_end(i) {
             continue;
@@ -231,15 +240,7 @@ pub fn cost_matrix(
             targets = kept;
         }
         for j in targets {
-            let length = leg_alternatives(
-                nodes.circle_ref(i),
-                nodes.circle_ref(j),
-                scenario.hulls(),
-                &single,
-            )
-            .ok()
-            .and_then(|alts| alts.first().map(|alt| alt.length))
-            .unwrap_or(penalty);
+            let length = timer.leg_length(i, j).unwrap_or(penalty);
             legs.insert((i, j), length);
         }
     }
@@ -285,10 +286,15 @@ pub fn improved_clustering(
     k: usize,
     seed: u64,
     params: &ImproveParams,
-) -> Result<Clustering, PlanError> {
+) -> Result<ImprovedClustering, PlanError> {
     check_counts(scenario, k)?;
-    let alternatives = improved_alternatives(scenario, seed, k);
-    let matrix = cost_matrix(scenario, k, &alternatives, params)?;
+    let mut alternatives = improved_alternatives(scenario, seed, k);
+    if scenario.sensors().len() > params.visibility_limit {
+        // The visibility graph costs O(h²) tangents per leg: too many legs at this size.
+        alternatives = alternatives.source(AlternativeSource::Tree);
+    }
+    let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives);
+    let matrix = cost_matrix(scenario, k, &mut timer, params)?;
     let sensors = scenario
         .sensors()
         .iter()
@@ -306,32 +312,33 @@ pub fn improved_clustering(
         scenario.rate().base_rate(),
     )
     .map_err(PlanError::Cluster)?;
-    let colony = cluster_params(scenario.solver(), Preset::Improved, seed);
+    let mut colony = cluster_params(scenario.solver(), Preset::Improved, seed);
+    if scenario.sensors().len() > params.colony_search_limit {
+        colony.local_search = LocalSearchMode::Off;
+    }
     let clustering = cluster_nodes(&problem, &colony).map_err(PlanError::Cluster)?;
     let mut routes: Vec<Vec<usize>> = clustering.routes.into_iter().map(|r| r.nodes).collect();
-    let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives);
     let neighbours = neighbour_lists(problem.distances(), k, scenario, params.neighbours);
-    let mut budget = params.max_evaluations;
-    let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>, budget: &mut usize| {
+    let budget = params.max_stays;
+    let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>| {
         improve_routes(routes, &neighbours, |route| {
-            if *budget == 0 {
+            if timer.stays() >= budget {
                 return f64::INFINITY;
             }
-            *budget -= 1;
             timer.cost(route)
         });
     };
-    search(&mut routes, &mut timer, &mut budget);
+    search(&mut routes, &mut timer);
     // Iterated local search: perturb the best routes, search again, keep the better.
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
     let mut best_key = sorted_costs(&mut timer, &routes);
     for _ in 0..params.perturbations {
-        if budget == 0 {
+        if timer.stays() >= budget {
             break;
         }
         let mut candidate = routes.clone();
         perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
-        search(&mut candidate, &mut timer, &mut budget);
+        search(&mut candidate, &mut timer);
         let key = sorted_costs(&mut timer, &candidate);
         if lexicographic_less(&key.0, &best_key.0) {
             routes = candidate;
@@ -355,12 +362,16 @@ pub fn improved_clustering(
         }
     }
     let speed = scenario.robot().speed;
+    let mut choices = Vec::with_capacity(routes.len());
     let routes: Vec<Route> = routes
         .into_iter()
         .enumerate()
         .map(|(agent, nodes)| {
             let timed = timer.time(&nodes);
-            let (t_full, priority) = timed.map_or((f64::INFINITY, 0.0), |t| (t.t_full, t.priority));
+            let (t_full, priority) = timed
+                .as_ref()
+                .map_or((f64::INFINITY, 0.0), |t| (t.t_full, t.priority));
+            choices.push(timed.map(|t| t.choice));
             Route {
                 agent,
                 nodes,
@@ -371,28 +382,50 @@ pub fn improved_clustering(
         })
         .collect();
     let cost = routes.iter().map(|r| r.cost).fold(0.0, f64::max);
-    Ok(Clustering { routes, cost })
+    Ok(ImprovedClustering {
+        clustering: Clustering { routes, cost },
+        choices,
+        alternatives: timer.alternatives(),
+    })
+}
+
+/// What [`improved_clustering`] found: the routes, and for each the timer's choice of
+/// alternatives (indices into the alternatives that `alternatives` enumerates).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImprovedClustering {
+    /// The routes in the clustering's node indexing, with timed estimates.
+    pub clustering: Clustering,
+    /// Per route, the timer's alternative per leg (`None` if the route could not be timed).
+    pub choices: Vec<Option<Vec<usize>>>,
+    /// The alternative parameters the choices index.
+    pub alternatives: AlternativeParams,
 }
 
 /// Plans one route (`[start, sensors..., end]` in the clustering's node indexing) with
-/// Algorithms 3-5 under `params`, and also times the [`RouteTimer`]'s choice of alternatives;
-/// returns the sub-path with the smaller `t_full` (the colony's on ties).
+/// Algorithms 3-5 under `params` and, if `timed` gives the timer's alternative parameters and
+/// choice for it, also walks that choice; returns the sub-path with the smaller `t_full` (the
+/// colony's on ties). Above `params_limit` sensor nodes the colony enumerates legs with the tree
+/// of blocking obstacles only (see [`ImproveParams::visibility_limit`]).
 ///
 /// # Errors
-/// As [`datamule_aco_dynamic::plan_sub_path`]; [`DynamicError::InvalidChoice`] never arises
-/// from the timer's own choice.
+/// As [`datamule_aco_dynamic::plan_sub_path`], when the colony fails and there is no timed
+/// choice to fall back on.
 pub fn plan_route(
     scenario: &Scenario,
     k: usize,
     route: &[usize],
     params: &DynamicParams,
-    timer_alternatives: usize,
+    timed: Option<(&AlternativeParams, &[usize])>,
+    params_limit: usize,
 ) -> Result<SubPath, DynamicError> {
     let problem = route_problem(scenario, k, route);
-    let planned = plan_sub_path(&problem, scenario.hulls(), params);
-    let mut timer = RouteTimer::new(scenario, k, params.alternatives, timer_alternatives);
-    let timed = timer.time(route).and_then(|t| {
-        time_sub_path(&problem, scenario.hulls(), &timer.alternatives(), &t.choice).ok()
+    let mut params = *params;
+    if scenario.sensors().len() > params_limit {
+        params = params.alternatives(params.alternatives.source(AlternativeSource::Tree));
+    }
+    let planned = plan_sub_path(&problem, scenario.hulls(), &params);
+    let timed = timed.and_then(|(alternatives, choice)| {
+        time_sub_path(&problem, scenario.hulls(), alternatives, choice).ok()
     });
     match (planned, timed) {
         (Ok(planned), Some(timed)) if timed.t_full < planned.t_full => Ok(timed),
@@ -474,6 +507,7 @@ pub struct RouteTimer<'a> {
     legs: BTreeMap<(usize, usize), Vec<LegOption>>,
     start_motions: Vec<Option<NodeMotion>>,
     filter: Vec<f64>,
+    stays: u64,
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -510,6 +544,7 @@ impl<'a> RouteTimer<'a> {
             legs: BTreeMap::new(),
             start_motions,
             filter: priority_filter(&priorities),
+            stays: 0,
         }
     }
 
@@ -517,6 +552,21 @@ impl<'a> RouteTimer<'a> {
     /// alternatives these give).
     pub fn alternatives(&self) -> AlternativeParams {
         self.alternatives
+    }
+
+    /// How many circle stays the timer has computed so far (its work counter).
+    pub fn stays(&self) -> u64 {
+        self.stays
+    }
+
+    /// The length of the shortest alternative from node `from` to node `to` (clustering
+    /// indexing), computing and caching the leg; `None` when the leg cannot be driven.
+    pub fn leg_length(&mut self, from: usize, to: usize) -> Option<f64> {
+        self.ensure_leg(from, to);
+        self.legs
+            .get(&(from, to))
+            .and_then(|options| options.first())
+            .map(|option| option.length)
     }
 
     /// The route's cost `t_full + D / v`, seconds (`f64::INFINITY` if it cannot be driven).
@@ -542,6 +592,7 @@ impl<'a> RouteTimer<'a> {
                 .get(&(route[index], route[index + 1]))
                 .map_or(&[], Vec::as_slice)
         };
+        let mut stays = 0u64;
         let start = self.start_motions.get(route[0]).copied().flatten()?;
         let start_angle = self.scenario.starts()[route[0]].start_angle;
         // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
@@ -569,6 +620,7 @@ impl<'a> RouteTimer<'a> {
                     if !time.is_finite() {
                         continue;
                     }
+                    stays += 1;
                     let Some(download) =
                         self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
                     else {
@@ -613,6 +665,7 @@ impl<'a> RouteTimer<'a> {
                 best = (time + upload, a);
             }
         }
+        self.stays += stays + legs as u64;
         if !best.0.is_finite() {
             return None;
         }
@@ -931,8 +984,9 @@ mod tests {
     fn improved_clustering_covers_every_sensor_once() {
         for seed in 0..4 {
             let scenario = scenario(9, 2, 3, seed);
-            let clustering =
+            let improved =
                 improved_clustering(&scenario, 3, seed, &ImproveParams::new()).expect("plans");
+            let clustering = &improved.clustering;
             let mut seen: Vec<usize> = clustering
                 .routes
                 .iter()
@@ -945,7 +999,10 @@ mod tests {
                 assert_eq!(*route.nodes.last().expect("non-empty"), 12);
                 // The estimate is the timer's time of the route: the planned route is no slower.
                 let params = dynamic_params(scenario.solver(), Preset::Improved, seed, 13);
-                let planned = plan_route(&scenario, 3, &route.nodes, &params, 2).expect("plans");
+                let choice = improved.choices[agent].as_deref().expect("timed");
+                let timed = Some((&improved.alternatives, choice));
+                let planned =
+                    plan_route(&scenario, 3, &route.nodes, &params, timed, 100).expect("plans");
                 let estimate = route.length / scenario.robot().speed;
                 assert!(
                     planned.t_full <= estimate + 1e-6,
