@@ -24,6 +24,7 @@ use std::str::FromStr;
 use std::time::Instant;
 
 use plotters::prelude::*;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::generate::{GenerateParams, generate};
@@ -217,8 +218,12 @@ pub fn runs(spec: &SweepSpec) -> Vec<RunSpec> {
     all
 }
 
-/// Runs this shard of the sweep, writing one JSON line per run to `out` as it goes, and returns
-/// the records. A run whose planning fails is recorded with its error (the sweep goes on).
+/// Runs this shard of the sweep and writes one JSON line per run to `out`, in sweep order,
+/// and returns the records. A run whose planning fails is recorded with its error (the sweep
+/// goes on).
+///
+/// The runs are independent and run in parallel on rayon's pool (`RAYON_NUM_THREADS` sets its
+/// size); the output does not depend on the pool size, except for the `seconds` measured.
 ///
 /// # Errors
 /// [`SweepError::Empty`], [`SweepError::Generate`], [`SweepError::Scenario`],
@@ -228,47 +233,56 @@ pub fn run_sweep(spec: &SweepSpec, out: &mut impl Write) -> Result<Vec<SweepReco
         return Err(SweepError::Empty);
     }
     let max_k = spec.agents.iter().copied().max().unwrap_or(1);
+    let mine: Vec<RunSpec> = runs(spec)
+        .into_iter()
+        .enumerate()
+        .filter(|(position, _)| spec.shard.keeps(*position))
+        .map(|(_, run)| run)
+        .collect();
+    // Generated scenarios first (one per seed this shard needs), in seed order.
     let mut generated: BTreeMap<u64, (String, Scenario)> = BTreeMap::new();
-    let mut records = Vec::new();
-    for (position, run) in runs(spec).into_iter().enumerate() {
-        if !spec.shard.keeps(position) {
-            continue;
-        }
-        let (label, scenario) = match &spec.scenarios {
-            ScenarioSource::Fixed(list) => (&list[run.scenario].0, &list[run.scenario].1),
-            ScenarioSource::Generated {
-                nodes,
-                obstacles,
-                field,
-            } => {
-                if let std::collections::btree_map::Entry::Vacant(entry) = generated.entry(run.seed)
-                {
-                    let model = generate(
-                        &GenerateParams::new(*nodes, *obstacles, max_k)
-                            .seed(run.seed)
-                            .field_size(*field),
-                    )
-                    .map_err(|source| SweepError::Generate {
+    if let ScenarioSource::Generated {
+        nodes,
+        obstacles,
+        field,
+    } = &spec.scenarios
+    {
+        for run in &mine {
+            if let std::collections::btree_map::Entry::Vacant(entry) = generated.entry(run.seed) {
+                let model = generate(
+                    &GenerateParams::new(*nodes, *obstacles, max_k)
+                        .seed(run.seed)
+                        .field_size(*field),
+                )
+                .map_err(|source| SweepError::Generate {
+                    seed: run.seed,
+                    source,
+                })?;
+                let scenario =
+                    Scenario::from_file_model(model).map_err(|source| SweepError::Scenario {
                         seed: run.seed,
                         source,
                     })?;
-                    let scenario = Scenario::from_file_model(model).map_err(|source| {
-                        SweepError::Scenario {
-                            seed: run.seed,
-                            source,
-                        }
-                    })?;
-                    let label = format!("generated-{nodes}-{obstacles}-s{}", run.seed);
-                    entry.insert((label, scenario));
-                }
-                let (label, scenario) = &generated[&run.seed];
-                (label, scenario)
+                let label = format!("generated-{nodes}-{obstacles}-s{}", run.seed);
+                entry.insert((label, scenario));
             }
-        };
-        let record = run_one(label, scenario, run, spec.timing);
-        let line = serde_json::to_string(&record).map_err(|e| SweepError::Write(e.into()))?;
+        }
+    }
+    let scenario_of = |run: &RunSpec| -> Option<&(String, Scenario)> {
+        match &spec.scenarios {
+            ScenarioSource::Fixed(list) => list.get(run.scenario),
+            ScenarioSource::Generated { .. } => generated.get(&run.seed),
+        }
+    };
+    let records: Vec<SweepRecord> = mine
+        .par_iter()
+        .filter_map(|run| {
+            scenario_of(run).map(|(label, scenario)| run_one(label, scenario, *run, spec.timing))
+        })
+        .collect();
+    for record in &records {
+        let line = serde_json::to_string(record).map_err(|e| SweepError::Write(e.into()))?;
         writeln!(out, "{line}").map_err(SweepError::Write)?;
-        records.push(record);
     }
     Ok(records)
 }
@@ -873,6 +887,27 @@ mod tests {
         let mut reversed = read.clone();
         reversed.reverse();
         assert_eq!(fig3_svg(&reversed).expect("draws"), fig3);
+    }
+
+    #[test]
+    fn output_does_not_depend_on_the_thread_count() {
+        let spec = SweepSpec {
+            presets: vec![Preset::Paper, Preset::Improved],
+            ..small_spec(Shard::WHOLE)
+        };
+        let run_with = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool");
+            let mut bytes = Vec::new();
+            pool.install(|| run_sweep(&spec, &mut bytes))
+                .expect("sweeps");
+            bytes
+        };
+        let one = run_with(1);
+        assert!(!one.is_empty());
+        assert_eq!(one, run_with(2));
     }
 
     #[test]
