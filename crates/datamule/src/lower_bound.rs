@@ -217,6 +217,44 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
     })
 }
 
+/// The table `datamule plan` prints after the paper's tables: per plan, the full collection
+/// time, the lower bound and their ratio (and the top-priority time against its bound).
+///
+/// # Examples
+/// ```
+/// let text = datamule::lower_bound::bound_table(
+///     &datamule::Scenario::from_ron_str(datamule::cli::PAPER_SCENARIO)?,
+///     &[],
+/// );
+/// assert!(text.starts_with("Lower bound"));
+/// # Ok::<(), datamule::ScenarioError>(())
+/// ```
+pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::from(
+        "Lower bound on the full collection time (docs/lower-bound.md)\n\
+         k  planned t_full  lower bound  ratio  top-priority  its bound\n\
+         -------------------------------------------------------------\n",
+    );
+    for plan in plans {
+        let Ok(bound) = lower_bound(scenario, plan.k) else {
+            continue;
+        };
+        let m = &plan.metrics;
+        let _ = writeln!(
+            text,
+            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1}",
+            plan.k,
+            m.full_time,
+            bound.value,
+            bound.ratio(m.full_time),
+            m.priority_time,
+            bound.parts.priority
+        );
+    }
+    text
+}
+
 /// The smallest distance from point `p` to a point of `circle`: `| |p - c| - R |`.
 ///
 /// # Examples
