@@ -103,6 +103,8 @@ pub const CASES: &[(&str, Expect)] = &[
     ("repeated_point_obstacle.ron", Plan),
     ("circle_tangent_to_hull.ron", Plan),
     ("zero_data.ron", Plan),
+    // Found by fuzzing: transfers at 5e73 bytes/s take less than the times' resolution.
+    ("huge_base_rate.ron", Plan),
     // Found by fuzzing: a vertex 3.7e36 m away made the verifier's arc-segment distance
     // cancel to zero (a false "clearance 0"); the plan is viable.
     ("far_obstacle_vertex.json", Plan),

@@ -300,7 +300,7 @@ pub fn check_contact(
                 });
             }
         }
-        if outcome.downloaded < node.data * (1.0 - options.data_tolerance) {
+        if !transfer_complete(&outcome, node.data, scenario, options) {
             violations.push(Violation::DownloadIncomplete {
                 agent,
                 node: node.id.clone(),
@@ -431,7 +431,7 @@ fn check_end(
             scenario,
         )
     };
-    if outcome.downloaded < collected * (1.0 - options.data_tolerance) {
+    if !transfer_complete(&outcome, collected, scenario, options) {
         violations.push(Violation::UploadIncomplete {
             agent,
             node: end_node.id.clone(),
@@ -440,6 +440,20 @@ fn check_end(
         });
     }
     Some(outcome)
+}
+
+/// Whether the stay moved `required` bytes: up to the relative data tolerance, and up to what
+/// the rate at arrival moves in one time tolerance (so an instant transfer at a huge rate,
+/// shorter than the times' resolution, counts).
+fn transfer_complete(
+    outcome: &VisitOutcome,
+    required: f64,
+    scenario: &ScenarioModel,
+    options: &VerifyOptions,
+) -> bool {
+    let instant =
+        scenario.rates.rate_with_slack(outcome.distance) * time_tolerance(outcome.arrival);
+    outcome.downloaded + instant >= required * (1.0 - options.data_tolerance)
 }
 
 /// Whether `p` lies on the orbit's circle (within [`ON_CIRCLE_TOLERANCE`]).
