@@ -498,6 +498,19 @@ pub enum ScenarioProblem {
         /// Where.
         subject: Subject,
     },
+    /// An obstacle vertex lies more than one field size outside the field (a typo, or a number
+    /// so large that the hull geometry loses precision): move it into or near the field.
+    #[error(
+        "{subject}: vertex ({x}, {y}) lies more than one field size outside the field",
+        x = vertex[0],
+        y = vertex[1]
+    )]
+    VertexFarOutside {
+        /// The obstacle (always [`Subject::Obstacle`]).
+        subject: Subject,
+        /// The vertex read.
+        vertex: [f64; 2],
+    },
     /// A node's circle enters an obstacle's safety hull: move the node or the obstacle.
     #[error("{subject}: circle enters the safety hull of {obstacle}")]
     CircleEntersHull {
@@ -1229,8 +1242,23 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
         }
         let mut ok = true;
         for vertex in &spec.vertices {
-            ok &= finite(problems, &subject, "vertex x", vertex[0]);
-            ok &= finite(problems, &subject, "vertex y", vertex[1]);
+            let finite_x = finite(problems, &subject, "vertex x", vertex[0]);
+            let finite_y = finite(problems, &subject, "vertex y", vertex[1]);
+            ok &= finite_x && finite_y;
+            if let (Some(field), true) = (field.as_ref(), finite_x && finite_y) {
+                // Obstacles may reach past the border, but not by more than the field's size.
+                let far = vertex[0] < -field.width
+                    || vertex[0] > 2.0 * field.width
+                    || vertex[1] < -field.height
+                    || vertex[1] > 2.0 * field.height;
+                if far {
+                    problems.push(ScenarioProblem::VertexFarOutside {
+                        subject: subject.clone(),
+                        vertex: *vertex,
+                    });
+                    ok = false;
+                }
+            }
         }
         if ok {
             obstacles.push(Obstacle {
@@ -1441,6 +1469,18 @@ mod tests {
             Err(ScenarioError::Invalid(problems)) => problems,
             other => panic!("expected problems, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn rejects_obstacle_vertex_far_outside_the_field() {
+        let text = SMALL.replace("(25.0, 80.0)", "(25.0, 3.0e36)");
+        let problems = invalid(&text);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        let message = problems[0].to_string();
+        assert!(message.contains("obstacle 0"), "{message}");
+        assert!(message.contains("outside the field"), "{message}");
+        // A vertex just past the border is allowed (walls may reach beyond the field).
+        assert!(Scenario::from_ron_str(&SMALL.replace("(25.0, 80.0)", "(25.0, 120.0)")).is_ok());
     }
 
     #[test]
