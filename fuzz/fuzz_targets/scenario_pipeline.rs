@@ -17,10 +17,6 @@ const MAX_SENSORS: usize = 8;
 const MAX_OBSTACLES: usize = 4;
 const MAX_AGENTS: usize = 3;
 const MAX_VERTICES: usize = 32;
-/// Obstacle vertices farther than this (metres) from the origin are the known issue of
-/// `tests/corpus/pending/` (the safety hull loses the obstacle); set to `f64::INFINITY` to
-/// fuzz for them again once it is fixed.
-const KNOWN_ISSUE_FAR_VERTEX: f64 = 1e6;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -31,17 +27,13 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     // Keep the planning part small and fast.
-    let small =
-        file.sensors.len() <= MAX_SENSORS
-            && file.obstacles.len() <= MAX_OBSTACLES
-            && file.agents.len() <= MAX_AGENTS
-            && file
-                .obstacles
-                .iter()
-                .all(|o| o.vertices.len() <= MAX_VERTICES)
-            && file.obstacles.iter().flat_map(|o| &o.vertices).all(|v| {
-                v[0].abs() <= KNOWN_ISSUE_FAR_VERTEX && v[1].abs() <= KNOWN_ISSUE_FAR_VERTEX
-            });
+    let small = file.sensors.len() <= MAX_SENSORS
+        && file.obstacles.len() <= MAX_OBSTACLES
+        && file.agents.len() <= MAX_AGENTS
+        && file
+            .obstacles
+            .iter()
+            .all(|o| o.vertices.len() <= MAX_VERTICES);
     file.solver.cluster.cycles = Some(file.solver.cluster.cycles.unwrap_or(5).min(5));
     file.solver.cluster.teams = Some(file.solver.cluster.teams.unwrap_or(2).clamp(1, 2));
     file.solver.dynamic.cycles = Some(file.solver.dynamic.cycles.unwrap_or(3).min(3));

@@ -106,8 +106,16 @@ pub const CASES: &[(&str, Expect)] = &[
     // Found by fuzzing: transfers at 5e73 bytes/s take less than the times' resolution.
     ("huge_base_rate.ron", Plan),
     // Found by fuzzing: a vertex 3.7e36 m away made the verifier's arc-segment distance
-    // cancel to zero (a false "clearance 0"); the plan is viable.
-    ("far_obstacle_vertex.json", Plan),
+    // cancel to zero (a false "clearance 0"), and a vertex 1e104 m away made the safety hull
+    // lose the obstacle; validation now rejects vertices far outside the field.
+    (
+        "far_obstacle_vertex.json",
+        Error(&["obstacle 0 (obstacles[0])", "outside the field"]),
+    ),
+    (
+        "obstacle_vertex_1e104.ron",
+        Error(&["obstacle 1 (obstacles[1])", "outside the field"]),
+    ),
     ("valid.json", Plan),
 ];
 
@@ -217,19 +225,5 @@ fn corpus_gives_typed_errors_or_verified_plans() {
         "{} corpus failures:\n{}",
         failures.len(),
         failures.join("\n")
-    );
-}
-
-/// Known issue, found by fuzzing: an obstacle vertex far outside the field (1.1e104 m) makes
-/// the safety hull lose most of the obstacle (the geometry crate's point-merge tolerance is
-/// relative to the largest coordinate), validation accepts the scenario, and the plan crosses
-/// the raw obstacle (the verifier's clearance check catches it). Expected once fixed: an error
-/// naming obstacle 1, or a verified plan. Run with `cargo test -p datamule-tests -- --ignored`.
-#[test]
-#[ignore = "known issue: far obstacle vertices break the safety hull (docs/verify.md)"]
-fn pending_obstacle_vertex_far_outside_the_field() {
-    check(
-        "pending/obstacle_vertex_1e104.ron",
-        PlanOrError(&["obstacle 1"]),
     );
 }
