@@ -59,7 +59,7 @@ const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 /// assert_eq!((params.neighbours, params.max_stays), (8, 1_000_000));
 /// assert_eq!(ImproveParams::new().timer_alternatives, 2);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImproveParams {
     /// Neighbour list length of the local search (default 12).
     pub neighbours: usize,
@@ -80,6 +80,10 @@ pub struct ImproveParams {
     /// tree of blocking obstacles only, not the visibility graph (default 100): the graph costs
     /// `O(h²)` hull tangents per leg.
     pub visibility_limit: usize,
+    /// Weight `w` of the route's top-priority completion time in the local search's route cost
+    /// `t_full + D/v + w · t_top` (default 0.05): the paper's `D` alone barely moves the
+    /// top-priority nodes forward.
+    pub priority_weight: f64,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
     /// better (default 20).
     pub perturbations: usize,
@@ -95,6 +99,7 @@ impl ImproveParams {
             max_stays: 20_000_000,
             colony_search_limit: 250,
             visibility_limit: 100,
+            priority_weight: 0.05,
             perturbations: 20,
         }
     }
@@ -120,6 +125,16 @@ impl ImproveParams {
     /// Sets the rounds of the iterated local search.
     pub fn perturbations(mut self, rounds: usize) -> Self {
         self.perturbations = rounds;
+        self
+    }
+
+    /// Sets the weight of the top-priority completion in the route cost (non-negative).
+    pub fn priority_weight(mut self, weight: f64) -> Self {
+        self.priority_weight = if weight.is_finite() {
+            weight.max(0.0)
+        } else {
+            0.0
+        };
         self
     }
 
@@ -293,7 +308,8 @@ pub fn improved_clustering(
         // The visibility graph costs O(h²) tangents per leg: too many legs at this size.
         alternatives = alternatives.source(AlternativeSource::Tree);
     }
-    let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives);
+    let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives)
+        .with_priority_weight(params.priority_weight);
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
     let sensors = scenario
         .sensors()
@@ -488,6 +504,8 @@ pub struct RouteTime {
     pub choice: Vec<usize>,
     /// When each sensor's download completes, in route order, seconds.
     pub completions: Vec<f64>,
+    /// When the last top-priority node of the route has been read (0 if it has none), seconds.
+    pub top_completion: f64,
 }
 
 /// Times visiting sequences the way Algorithms 3-5 do, with a cache of leg alternatives.
@@ -508,6 +526,8 @@ pub struct RouteTimer<'a> {
     start_motions: Vec<Option<NodeMotion>>,
     filter: Vec<f64>,
     stays: u64,
+    top_priority: Option<u32>,
+    priority_weight: f64,
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -545,6 +565,8 @@ impl<'a> RouteTimer<'a> {
             start_motions,
             filter: priority_filter(&priorities),
             stays: 0,
+            top_priority: scenario.top_priority(),
+            priority_weight: 0.0,
         }
     }
 
@@ -572,8 +594,20 @@ impl<'a> RouteTimer<'a> {
     /// The route's cost `t_full + D / v`, seconds (`f64::INFINITY` if it cannot be driven).
     pub fn cost(&mut self, route: &[usize]) -> f64 {
         let speed = self.scenario.robot().speed;
-        self.time(route)
-            .map_or(f64::INFINITY, |t| t.t_full + t.priority / speed)
+        let weight = self.priority_weight;
+        self.time(route).map_or(f64::INFINITY, |t| {
+            t.t_full + t.priority / speed + weight * t.top_completion
+        })
+    }
+
+    /// Sets the weight `w` of the top-priority completion in [`RouteTimer::cost`] (default 0).
+    pub fn with_priority_weight(mut self, weight: f64) -> Self {
+        self.priority_weight = if weight.is_finite() {
+            weight.max(0.0)
+        } else {
+            0.0
+        };
+        self
     }
 
     /// Times `route` (`[start, sensors..., end]` in the clustering's node indexing); `None`
@@ -676,6 +710,7 @@ impl<'a> RouteTimer<'a> {
         }
         // Arrivals and completions along the chosen chain.
         let mut weighted = 0.0;
+        let mut top_completion: f64 = 0.0;
         let mut completions = Vec::with_capacity(legs - 1);
         for m in 1..legs {
             let index = self.nodes.sensor(route[m])?;
@@ -683,12 +718,17 @@ impl<'a> RouteTimer<'a> {
             let time = arrival[m - 1][choice[m - 1]];
             let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             weighted += time * self.filter[index];
-            completions.push(time + self.transfer(&sensor.motion, angle, time, sensor.data)?);
+            let completion = time + self.transfer(&sensor.motion, angle, time, sensor.data)?;
+            if Some(sensor.priority) == self.top_priority {
+                top_completion = top_completion.max(completion);
+            }
+            completions.push(completion);
         }
         let t_full = best.0;
         Some(RouteTime {
             t_full,
             priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
+            top_completion,
             choice,
             completions,
         })
