@@ -75,9 +75,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if quick && nodes > 100 {
                 continue;
             }
-            if timed_out_at.is_some_and(|limit| nodes > limit) {
+            if timed_out_at.is_some_and(|limit| nodes >= limit) {
                 println!(
-                    "| {nodes} | {obstacles} | {k} | {} | | skipped (smaller size timed out) | | | | | | |",
+                    "| {nodes} | {obstacles} | {k} | {} | | skipped (a run this size timed out) | | | | | | |",
                     preset_name(preset)
                 );
                 continue;
