@@ -533,8 +533,17 @@ fn chart(title: &str, series: &[Series]) -> Result<String, SweepError> {
                 chart.draw_series(LineSeries::new(points.clone(), style))
             }
             .map_err(|e| err(&e))?;
+            let dashed = s.dashed;
             drawn.label(s.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                let pen = color.stroke_width(2);
+                let piece = |from: i32, to: i32| PathElement::new(vec![(from, 0), (to, 0)], pen);
+                // Three pieces: with gaps for a dashed series, touching for a solid one.
+                let [a, b, c] = if dashed {
+                    [(0, 6), (10, 16), (20, 24)]
+                } else {
+                    [(0, 8), (8, 16), (16, 24)]
+                };
+                EmptyElement::at((x, y)) + piece(a.0, a.1) + piece(b.0, b.1) + piece(c.0, c.1)
             });
             chart
                 .draw_series(
