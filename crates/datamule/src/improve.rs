@@ -76,10 +76,11 @@ pub struct ImproveParams {
     /// Above this many sensor nodes Algorithm 2 runs without its own local search (default
     /// 250): the time-dependent search here replaces it, and it grows too fast with `n`.
     pub colony_search_limit: usize,
-    /// Above this many sensor nodes the timer and the matrix enumerate legs with the paper's
-    /// tree of blocking obstacles only, not the visibility graph (default 100): the graph costs
-    /// `O(h²)` hull tangents per leg.
-    pub visibility_limit: usize,
+    /// The visibility graph's alternatives are used only while `n · h²` (sensor nodes times
+    /// the square of the number of safety hulls) is at most this (default 20 000, the paper's
+    /// field is 40 · 15² = 9 000): the graph costs `O(h²)` hull tangents per leg, so larger
+    /// fields enumerate legs with the paper's tree of blocking obstacles only.
+    pub visibility_budget: usize,
     /// Weight `w` of the route's top-priority completion time in the local search's route cost
     /// `t_full + D/v + w · t_top` (default 0.05): the paper's `D` alone barely moves the
     /// top-priority nodes forward.
@@ -98,7 +99,7 @@ impl ImproveParams {
             matrix_neighbours: 30,
             max_stays: 20_000_000,
             colony_search_limit: 250,
-            visibility_limit: 100,
+            visibility_budget: 20_000,
             priority_weight: 0.05,
             perturbations: 20,
         }
@@ -304,8 +305,7 @@ pub fn improved_clustering(
 ) -> Result<ImprovedClustering, PlanError> {
     check_counts(scenario, k)?;
     let mut alternatives = improved_alternatives(scenario, seed, k);
-    if scenario.sensors().len() > params.visibility_limit {
-        // The visibility graph costs O(h²) tangents per leg: too many legs at this size.
+    if !uses_visibility(scenario, params) {
         alternatives = alternatives.source(AlternativeSource::Tree);
     }
     let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives)
@@ -421,7 +421,7 @@ pub struct ImprovedClustering {
 /// Algorithms 3-5 under `params` and, if `timed` gives the timer's alternative parameters and
 /// choice for it, also walks that choice; returns the sub-path with the smaller `t_full` (the
 /// colony's on ties). Above `params_limit` sensor nodes the colony enumerates legs with the tree
-/// of blocking obstacles only (see [`ImproveParams::visibility_limit`]).
+/// of blocking obstacles only unless `use_visibility` (see [`uses_visibility`]).
 ///
 /// # Errors
 /// As [`datamule_aco_dynamic::plan_sub_path`], when the colony fails and there is no timed
@@ -432,11 +432,11 @@ pub fn plan_route(
     route: &[usize],
     params: &DynamicParams,
     timed: Option<(&AlternativeParams, &[usize])>,
-    params_limit: usize,
+    use_visibility: bool,
 ) -> Result<SubPath, DynamicError> {
     let problem = route_problem(scenario, k, route);
     let mut params = *params;
-    if scenario.sensors().len() > params_limit {
+    if !use_visibility {
         params = params.alternatives(params.alternatives.source(AlternativeSource::Tree));
     }
     let planned = plan_sub_path(&problem, scenario.hulls(), &params);
@@ -449,6 +449,17 @@ pub fn plan_route(
         (Err(_), Some(timed)) => Ok(timed),
         (Err(error), None) => Err(error),
     }
+}
+
+/// Whether the improved preset enumerates legs with the visibility graph on `scenario`: while
+/// `n · h²` is at most [`ImproveParams::visibility_budget`].
+pub fn uses_visibility(scenario: &Scenario, params: &ImproveParams) -> bool {
+    let hulls = scenario.hulls().len();
+    scenario
+        .sensors()
+        .len()
+        .saturating_mul(hulls.saturating_mul(hulls))
+        <= params.visibility_budget
 }
 
 /// The sub-path problem of a route in the clustering's node indexing (as the pipeline builds
@@ -1042,7 +1053,7 @@ mod tests {
                 let choice = improved.choices[agent].as_deref().expect("timed");
                 let timed = Some((&improved.alternatives, choice));
                 let planned =
-                    plan_route(&scenario, 3, &route.nodes, &params, timed, 100).expect("plans");
+                    plan_route(&scenario, 3, &route.nodes, &params, timed, true).expect("plans");
                 let estimate = route.length / scenario.robot().speed;
                 assert!(
                     planned.t_full <= estimate + 1e-6,
