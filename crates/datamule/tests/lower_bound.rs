@@ -96,3 +96,26 @@ fn bad_agent_counts_are_typed_errors() {
         Err(LowerBoundError::NotEnoughStarts { k: 3, starts: 2 })
     );
 }
+
+#[test]
+fn bound_table_prints_each_plan_against_its_bound() {
+    let scenario = small_scenario(5, 1, 2, 7);
+    let plans: Vec<_> = (1..=2)
+        .map(|k| datamule::plan(&scenario, &PlanOptions::new(k).seed(7)).expect("plans"))
+        .collect();
+    let table = datamule::lower_bound::bound_table(&scenario, &plans);
+    let rows: Vec<&str> = table.lines().skip(3).collect();
+    assert_eq!(rows.len(), 2);
+    for (row, plan) in rows.iter().zip(&plans) {
+        let fields: Vec<f64> = row
+            .split_whitespace()
+            .map(|f| f.parse().expect("numbers"))
+            .collect();
+        let bound = lower_bound(&scenario, plan.k).expect("bound");
+        assert_eq!(fields[0], plan.k as f64);
+        assert!((fields[1] - plan.metrics.full_time).abs() < 0.051);
+        assert!((fields[2] - bound.value).abs() < 0.051);
+        assert!((fields[3] - plan.metrics.full_time / bound.value).abs() < 0.0051);
+        assert!(fields[3] >= 1.0);
+    }
+}
