@@ -85,6 +85,11 @@ pub struct ImproveParams {
     /// `t_full + D/v + w · t_top` (default 0.05): the paper's `D` alone barely moves the
     /// top-priority nodes forward.
     pub priority_weight: f64,
+    /// Also start the local search from Algorithm 2 on the Euclidean matrix (the paper's) and
+    /// keep the better start (default `false`: on the paper field it changes the mean gain by
+    /// 0.1 % for 50 % more time; only up to [`ImproveParams::colony_search_limit`]
+    /// nodes).
+    pub euclidean_start: bool,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
     /// better (default 20).
     pub perturbations: usize,
@@ -101,6 +106,7 @@ impl ImproveParams {
             colony_search_limit: 250,
             visibility_budget: 20_000,
             priority_weight: 0.05,
+            euclidean_start: false,
             perturbations: 20,
         }
     }
@@ -345,9 +351,21 @@ pub fn improved_clustering(
         });
     };
     search(&mut routes, &mut timer);
+    let mut best_key = sorted_costs(&mut timer, &routes);
+    if params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit {
+        // A second start: the paper's Euclidean clustering with the improved colony.
+        let euclidean = crate::pipeline::cluster_problem(scenario, k)?;
+        let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
+        let mut candidate: Vec<Vec<usize>> = other.routes.into_iter().map(|r| r.nodes).collect();
+        search(&mut candidate, &mut timer);
+        let key = sorted_costs(&mut timer, &candidate);
+        if lexicographic_less(&key.0, &best_key.0) {
+            routes = candidate;
+            best_key = key;
+        }
+    }
     // Iterated local search: perturb the best routes, search again, keep the better.
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
-    let mut best_key = sorted_costs(&mut timer, &routes);
     for _ in 0..params.perturbations {
         if timer.stays() >= budget {
             break;
