@@ -105,6 +105,8 @@ pub const CASES: &[(&str, Expect)] = &[
     ("zero_data.ron", Plan),
     // Found by fuzzing: transfers at 5e73 bytes/s take less than the times' resolution.
     ("huge_base_rate.ron", Plan),
+    // Found by fuzzing: a download of about 2e10 s; joints are only known to rounding.
+    ("huge_data_loops.ron", Plan),
     // Found by fuzzing: a vertex 3.7e36 m away made the verifier's arc-segment distance
     // cancel to zero (a false "clearance 0"), and a vertex 1e104 m away made the safety hull
     // lose the obstacle; validation now rejects vertices far outside the field.

@@ -10,7 +10,7 @@ use super::model::{
 use super::{
     CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, HEADING_TOLERANCE, HULL_TOLERANCE,
     MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions, Violation,
-    time_tolerance,
+    heading_slack, rounding_slack, time_tolerance,
 };
 use datamule_geometry::{Segment, angle_difference};
 
@@ -144,7 +144,8 @@ pub fn check_smooth(
             let end = before.segment.end_pose();
             let start = timed.segment.start_pose();
             let gap = (end.position - start.position).length();
-            if gap > POSITION_TOLERANCE {
+            let slack = rounding_slack(&before.segment) + rounding_slack(&timed.segment);
+            if gap > POSITION_TOLERANCE + slack {
                 violations.push(Violation::PositionGap {
                     agent,
                     segment: index,
@@ -160,7 +161,8 @@ pub fn check_smooth(
                     before.segment.end_pose().heading,
                 )
                 .abs();
-                if gap > HEADING_TOLERANCE {
+                let slack = heading_slack(&before.segment) + heading_slack(&timed.segment);
+                if gap > HEADING_TOLERANCE + slack {
                     violations.push(Violation::HeadingGap {
                         agent,
                         segment: index,

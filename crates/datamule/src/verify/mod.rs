@@ -85,6 +85,34 @@ pub const DEFAULT_TIME_STEP: f64 = 0.01;
 /// Default relative shortfall of a transfer that still counts as complete.
 pub const DEFAULT_DATA_TOLERANCE: f64 = 1e-4;
 
+/// Rounding slack per unit of magnitude: a quantity computed from numbers of size `m` is only
+/// known to about `m · ROUNDING_RELATIVE_TOLERANCE` (a few ulps). Positions on an arc of a huge
+/// sweep (a very long download) or of a node after a very long time get this much extra slack.
+pub const ROUNDING_RELATIVE_TOLERANCE: f64 = 8.0 * f64::EPSILON;
+
+/// The rounding slack (metres) of a segment's end points: its coordinates' size, and for an arc
+/// its radius times the size of its angles, times [`ROUNDING_RELATIVE_TOLERANCE`].
+pub fn rounding_slack(segment: &datamule_geometry::Segment) -> f64 {
+    let size = match segment {
+        datamule_geometry::Segment::Line(line) => line.from.length() + line.to.length(),
+        datamule_geometry::Segment::Arc(arc) => {
+            arc.center.length() + arc.radius * (1.0 + arc.start_angle.abs() + arc.sweep.abs())
+        }
+    };
+    ROUNDING_RELATIVE_TOLERANCE * size
+}
+
+/// The rounding slack (radians) of a segment's headings: the size of an arc's angles times
+/// [`ROUNDING_RELATIVE_TOLERANCE`] (zero for lines).
+pub fn heading_slack(segment: &datamule_geometry::Segment) -> f64 {
+    match segment {
+        datamule_geometry::Segment::Line(_) => 0.0,
+        datamule_geometry::Segment::Arc(arc) => {
+            ROUNDING_RELATIVE_TOLERANCE * (1.0 + arc.start_angle.abs() + arc.sweep.abs())
+        }
+    }
+}
+
 /// The tolerance for comparing two times near `t`: [`TIME_ABSOLUTE_TOLERANCE`] plus
 /// [`TIME_RELATIVE_TOLERANCE`] of `|t|`.
 pub fn time_tolerance(t: f64) -> f64 {

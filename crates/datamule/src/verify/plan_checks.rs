@@ -12,7 +12,8 @@ use super::model::{
     TimedSegment, VisitClaim,
 };
 use super::{
-    DISTANCE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions, VerifyReport, Violation, time_tolerance,
+    DISTANCE_TOLERANCE, POSITION_TOLERANCE, ROUNDING_RELATIVE_TOLERANCE, VerifyOptions,
+    VerifyReport, Violation, time_tolerance,
 };
 use crate::{PlanFile, Scenario, VisitRecord};
 
@@ -447,11 +448,18 @@ fn check_visit_record(
         outcome.leave,
         time_tolerance(outcome.leave),
     );
+    // The node's position after a very long time is only known to its angle's rounding.
+    let orbit = &model.nodes[outcome.node].orbit;
+    let angle_size = orbit.angle_at(outcome.arrival).abs() + orbit.initial_angle.abs();
+    let rounding = ROUNDING_RELATIVE_TOLERANCE
+        * (orbit.center.length()
+            + orbit.radius * (1.0 + angle_size)
+            + record.arrival_angle.abs() * orbit.radius);
     compare(
         "distance",
         record.distance,
         outcome.distance,
-        POSITION_TOLERANCE,
+        POSITION_TOLERANCE + rounding,
     );
     compare("data", record.data, data, relative(data));
     // At a zone bound (up to DISTANCE_TOLERANCE) either neighbouring zone is accepted; the
