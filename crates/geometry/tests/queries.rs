@@ -174,3 +174,31 @@ fn line_through_a_polygon_hull_reports_its_deepest_point() {
     });
     assert!((hull.penetration(&dot) - 6.0).abs() < 1e-12);
 }
+
+/// Regression (found by fuzzing the verifier): an obstacle edge with one end far away used to
+/// cancel the arc–segment distance to zero (the quadratic's terms of 1e36 cancelled).
+#[test]
+fn clearance_to_far_reaching_obstacle_edge_is_exact() {
+    let arc = Segment::Arc(Arc {
+        center: DVec2::new(50.0, 50.0),
+        radius: 5.0,
+        start_angle: 2.5159724775652648,
+        sweep: -4.669216633942785,
+    });
+    let near = DVec2::new(30.0, 60.0);
+    // Towards +x the edge passes about 10 m above the centre (5 m from the circle); towards −x
+    // its nearest point is its end (30, 60), more than 17 m from the arc.
+    for (far, low, high) in [
+        (DVec2::new(1e9, 70.0), 4.9, 5.1),
+        (DVec2::new(-1e15, 60.0), 17.3, 17.5),
+    ] {
+        for sliver in [[near, far], [far, near]] {
+            let hull = safety_hull(&sliver, 1.0, 4.0).unwrap();
+            let clearance = hull.clearance_to_obstacle(&arc);
+            assert!(
+                clearance > low && clearance < high,
+                "{far}: clearance {clearance}"
+            );
+        }
+    }
+}

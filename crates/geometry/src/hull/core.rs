@@ -164,14 +164,25 @@ pub(crate) fn distance_segment_segment(a: DVec2, b: DVec2, p: DVec2, q: DVec2) -
 }
 
 /// Distance from `p` to the segment `a → b`.
+///
+/// Measured along and across the unit direction from `a`, so a far end point does not cancel the
+/// precision of a nearby `p`.
 pub(crate) fn distance_point_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
-    let length_squared = d.length_squared();
-    if length_squared == 0.0 {
+    let length = d.length();
+    if length == 0.0 {
         return p.distance(a);
     }
-    let t = ((p - a).dot(d) / length_squared).clamp(0.0, 1.0);
-    p.distance(a + t * d)
+    let unit = d / length;
+    let offset = p - a;
+    let along = offset.dot(unit);
+    if along <= 0.0 {
+        p.distance(a)
+    } else if along >= length {
+        p.distance(b)
+    } else {
+        offset.perp_dot(unit).abs()
+    }
 }
 
 /// Distance from `p` to the arc.
@@ -190,25 +201,29 @@ pub(crate) fn distance_point_arc(p: DVec2, arc: &Arc) -> f64 {
 }
 
 /// Exact distance between an arc and the segment `a → b` (0 when they cross).
+///
+/// Works in the frame of the segment's unit direction `u` and normal `w`, with the circle's centre
+/// at `along · u + across · w` from `a`, so a segment end far from the arc does not cancel the
+/// precision of the parts near it.
 pub(crate) fn distance_arc_segment(arc: &Arc, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
-    let length_squared = d.length_squared();
-    if length_squared == 0.0 {
+    let length = d.length();
+    if length == 0.0 {
         return distance_point_arc(a, arc);
     }
+    let unit = d / length;
+    let normal = unit.perp();
+    let to_centre = arc.center - a;
+    let along = to_centre.dot(unit);
+    let across = to_centre.dot(normal);
     // Crossing points of the segment and the circle, if on the arc.
-    let f = a - arc.center;
-    let half_b = f.dot(d);
-    let c = f.length_squared() - arc.radius * arc.radius;
-    let discriminant = half_b * half_b - length_squared * c;
-    if discriminant >= 0.0 {
-        let root = discriminant.sqrt();
-        for t in [
-            (-half_b - root) / length_squared,
-            (-half_b + root) / length_squared,
-        ] {
-            if (0.0..=1.0).contains(&t) {
-                let q = a + t * d - arc.center;
+    if across.abs() <= arc.radius {
+        let half_chord = ((arc.radius - across.abs()) * (arc.radius + across.abs())).sqrt();
+        for offset in [-half_chord, half_chord] {
+            let s = along + offset;
+            if (0.0..=length).contains(&s) {
+                // The crossing point relative to the centre.
+                let q = offset * unit - across * normal;
                 if arc.contains_angle(q.y.atan2(q.x)) {
                     return 0.0;
                 }
@@ -222,14 +237,12 @@ pub(crate) fn distance_arc_segment(arc: &Arc, a: DVec2, b: DVec2) -> f64 {
         .min(distance_point_arc(a, arc))
         .min(distance_point_arc(b, arc));
     // Interior–interior critical pairs: the circle points whose radius is normal to the segment.
-    let normal = d.perp() / length_squared.sqrt();
-    for side in [1.0, -1.0] {
-        let direction = side * normal;
-        if arc.contains_angle(direction.y.atan2(direction.x)) {
-            let q = arc.center + arc.radius * direction;
-            let t = (q - a).dot(d) / length_squared;
-            if (0.0..=1.0).contains(&t) {
-                best = best.min(q.distance(a + t * d));
+    // Both project onto the segment at `along`; their distance to the line is `|across ± r|`.
+    if (0.0..=length).contains(&along) {
+        for side in [1.0, -1.0] {
+            let direction = side * normal;
+            if arc.contains_angle(direction.y.atan2(direction.x)) {
+                best = best.min((across + side * arc.radius).abs());
             }
         }
     }
