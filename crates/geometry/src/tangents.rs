@@ -111,19 +111,13 @@ pub fn outer_tangents_circle_circle(
     a: (DVec2, f64),
     b: (DVec2, f64),
 ) -> Result<[Tangent; 2], TangentError> {
-    let ccw = |(center, radius)| DirectedCircle {
-        center,
-        radius,
-        rotation: Rotation::CounterClockwise,
-    };
-    let cw = |(center, radius)| DirectedCircle {
-        center,
-        radius,
-        rotation: Rotation::Clockwise,
-    };
+    use Rotation::{Clockwise, CounterClockwise};
     Ok([
-        tangent_directed(&ccw(a), &ccw(b))?,
-        tangent_directed(&cw(a), &cw(b))?,
+        tangent_directed(
+            &directed(a, CounterClockwise),
+            &directed(b, CounterClockwise),
+        )?,
+        tangent_directed(&directed(a, Clockwise), &directed(b, Clockwise))?,
     ])
 }
 
@@ -137,19 +131,10 @@ pub fn inner_tangents_circle_circle(
     a: (DVec2, f64),
     b: (DVec2, f64),
 ) -> Result<[Tangent; 2], TangentError> {
-    let ccw = |(center, radius)| DirectedCircle {
-        center,
-        radius,
-        rotation: Rotation::CounterClockwise,
-    };
-    let cw = |(center, radius)| DirectedCircle {
-        center,
-        radius,
-        rotation: Rotation::Clockwise,
-    };
+    use Rotation::{Clockwise, CounterClockwise};
     Ok([
-        tangent_directed(&ccw(a), &cw(b))?,
-        tangent_directed(&cw(a), &ccw(b))?,
+        tangent_directed(&directed(a, CounterClockwise), &directed(b, Clockwise))?,
+        tangent_directed(&directed(a, Clockwise), &directed(b, CounterClockwise))?,
     ])
 }
 
@@ -163,4 +148,13 @@ pub fn common_tangents(a: (DVec2, f64), b: (DVec2, f64)) -> Vec<Tangent> {
         tangents.extend(inner);
     }
     tangents
+}
+
+/// A circle given as (centre, radius) travelled in `rotation`.
+fn directed((center, radius): (DVec2, f64), rotation: Rotation) -> DirectedCircle {
+    DirectedCircle {
+        center,
+        radius,
+        rotation,
+    }
 }
