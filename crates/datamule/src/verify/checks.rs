@@ -1,5 +1,6 @@
-//! The checks of Definition 1 over the verifier's plain model ([`ScenarioModel`],
-//! [`PlanModel`]); each appends the violations it finds.
+//! The checks of Definition 1 over the verifier's plain model
+//! ([`ScenarioModel`](crate::verify::model::ScenarioModel),
+//! [`PlanModel`](crate::verify::model::PlanModel)); each appends the violations it finds.
 
 use std::f64::consts::FRAC_PI_2;
 
