@@ -584,12 +584,7 @@ pub struct SweepArgs {
     pub scenarios: Vec<std::path::PathBuf>,
     /// Instead of files, generate a scenario per seed with NODES sensor nodes and OBSTACLES
     /// obstacles (as many start nodes as the largest k), e.g. `--generate 40,15`.
-    #[arg(
-        long,
-        value_name = "NODES,OBSTACLES",
-        value_delimiter = ',',
-        num_args = 2
-    )]
+    #[arg(long, value_name = "NODES,OBSTACLES", value_delimiter = ',')]
     pub generate: Option<Vec<usize>>,
     /// Field side of generated scenarios, metres.
     #[arg(long, value_name = "METRES", default_value_t = 200.0)]
@@ -714,6 +709,12 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         }
         records
     };
+    let comparison = comparison_table(&records);
+    if !comparison.is_empty() {
+        let path = args.out.join("comparison.md");
+        std::fs::write(&path, comparison).map_err(io(&path))?;
+        writeln!(out, "{}", path.display()).map_err(io(&path))?;
+    }
     for (name, svg) in [
         ("fig2.svg", fig2_svg(&records)?),
         ("fig3.svg", fig3_svg(&records)?),
@@ -724,6 +725,78 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     }
     write_summary(&records, out).map_err(io(&args.out))?;
     Ok(())
+}
+
+/// The paired comparison of the two presets in Markdown: one row per (scenario, seed, k) run by
+/// both, with the gain `1 - improved / paper` of the full time, both top-priority times, the
+/// lower bound and both ratios; then the mean, smallest and largest gain per `k`, and how many
+/// runs have a worse top-priority time. Empty when no run pairs up.
+pub fn comparison_table(records: &[SweepRecord]) -> String {
+    let mut pairs: BTreeMap<(String, u64, usize), [Option<&SweepRecord>; 2]> = BTreeMap::new();
+    for record in records {
+        let slot = match record.preset {
+            Preset::Paper => 0,
+            Preset::Improved => 1,
+        };
+        pairs
+            .entry((record.scenario.clone(), record.seed, record.k))
+            .or_default()[slot] = Some(record);
+    }
+    let mut text = String::from(
+        "| scenario | seed | k | paper full s | improved full s | gain | paper top-priority s \
+         | improved top-priority s | LB s | paper ratio | improved ratio |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    let mut gains: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+    let (mut runs, mut worse) = (0, 0);
+    let number =
+        |v: Option<f64>, digits: usize| v.map_or("-".to_owned(), |v| format!("{v:.digits$}"));
+    for ((scenario, seed, k), [paper, improved]) in &pairs {
+        let (Some(paper), Some(improved)) = (paper, improved) else {
+            continue;
+        };
+        let (Some(p), Some(i)) = (paper.full_time, improved.full_time) else {
+            continue;
+        };
+        let gain = 100.0 * (1.0 - i / p);
+        gains.entry(*k).or_default().push(gain);
+        runs += 1;
+        if let (Some(a), Some(b)) = (paper.priority_time, improved.priority_time)
+            && b > a
+        {
+            worse += 1;
+        }
+        let _ = writeln!(
+            text,
+            "| {scenario} | {seed} | {k} | {p:.1} | {i:.1} | {gain:.1} % | {} | {} | {} | {} | {} |",
+            number(paper.priority_time, 1),
+            number(improved.priority_time, 1),
+            number(paper.lower_bound, 1),
+            number(paper.ratio, 2),
+            number(improved.ratio, 2),
+        );
+    }
+    if runs == 0 {
+        return String::new();
+    }
+    text.push_str("\n| k | mean gain | min | max |\n|---:|---:|---:|---:|\n");
+    let row = |label: String, values: &[f64], text: &mut String| {
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let _ = writeln!(text, "| {label} | {mean:.1} % | {min:.1} % | {max:.1} % |");
+    };
+    let mut all = Vec::new();
+    for (k, values) in &gains {
+        row(k.to_string(), values, &mut text);
+        all.extend_from_slice(values);
+    }
+    row("all".to_owned(), &all, &mut text);
+    let _ = writeln!(
+        text,
+        "\nTop-priority time worse than the paper preset's in {worse} of {runs} runs."
+    );
+    text
 }
 
 /// The mean full time, top-priority time and bound ratio per preset and k.
@@ -892,6 +965,8 @@ mod tests {
         let fig3 = fig3_svg(&read).expect("draws");
         assert!(fig2.starts_with("<svg") && fig2.contains("lower bound"));
         assert!(fig3.contains("top priority (paper)"));
+        // One preset only: nothing to pair.
+        assert_eq!(comparison_table(&read), "");
         // Same records in another order: the same chart.
         let mut reversed = read.clone();
         reversed.reverse();
@@ -942,6 +1017,40 @@ mod tests {
             assert!(text.parse::<Shard>().is_err(), "{text}");
         }
         assert_eq!("0/1".parse::<Shard>().ok(), Some(Shard::WHOLE));
+    }
+
+    #[test]
+    fn comparison_pairs_runs_and_computes_gains() {
+        let record = |preset, seed, full, priority| SweepRecord {
+            scenario: "s".into(),
+            seed,
+            k: 2,
+            preset,
+            full_time: Some(full),
+            priority_time: Some(priority),
+            estimated_time: None,
+            zone_counts: vec![],
+            lower_bound: Some(50.0),
+            ratio: Some(full / 50.0),
+            seconds: 0.0,
+            error: None,
+        };
+        let records = vec![
+            record(Preset::Improved, 1, 80.0, 40.0),
+            record(Preset::Paper, 1, 100.0, 50.0),
+            record(Preset::Paper, 2, 100.0, 50.0),
+            record(Preset::Improved, 2, 90.0, 60.0),
+            record(Preset::Paper, 3, 100.0, 50.0), // unpaired
+        ];
+        let table = comparison_table(&records);
+        assert!(
+            table.contains("| s | 1 | 2 | 100.0 | 80.0 | 20.0 % |"),
+            "{table}"
+        );
+        assert!(table.contains("| s | 2 | 2 | 100.0 | 90.0 | 10.0 % |"));
+        assert!(!table.contains("| s | 3 |"));
+        assert!(table.contains("| 2 | 15.0 % | 10.0 % | 20.0 % |"));
+        assert!(table.contains("worse than the paper preset's in 1 of 2 runs"));
     }
 
     #[test]
