@@ -22,6 +22,11 @@ use crate::plan_file::{
 };
 use crate::scenario::{Preset, Scenario, SolverSpec};
 
+/// The most candidate evaluations (cycles × teams × sensor nodes × candidate-list size) that
+/// `plan` lets Algorithm 2 attempt without a time limit: about a few minutes on one core. The
+/// paper scenario needs about 2·10^7; 1000 nodes with the paper's parameters would need 2·10^14.
+pub const CLUSTER_WORK_LIMIT: f64 = 2e10;
+
 /// What to plan: the number of agents, the seed and the preset.
 ///
 /// # Examples
@@ -78,6 +83,22 @@ pub enum PlanError {
         k: usize,
         /// Sensor nodes listed.
         sensors: usize,
+    },
+    /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
+    /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
+    /// `solver.cluster.max_teams` / `max_candidates`, or a `time_limit`.
+    #[error(
+        "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
+         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams, \
+         max_candidates or time_limit"
+    )]
+    TooLarge {
+        /// Sensor nodes in the scenario.
+        sensors: usize,
+        /// Estimated candidate evaluations: cycles × teams × n × candidate-list size.
+        work: f64,
+        /// [`CLUSTER_WORK_LIMIT`].
+        limit: f64,
     },
     /// Algorithm 2 failed (bad parameters).
     #[error("clustering (algorithm 2) failed")]
@@ -150,6 +171,7 @@ pub fn plan_with_progress(
     let problem = cluster_problem(scenario, k)?;
     progress(Progress::Clustering);
     let params = cluster_params(scenario.solver(), options.preset, options.seed);
+    check_cluster_work(&params, problem.n_nodes(), scenario.sensors().len())?;
     let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
     let n_prime = problem.n_nodes();
     let mut agents = Vec::with_capacity(k);
@@ -185,6 +207,35 @@ pub fn plan_with_progress(
         agents,
         metrics,
     })
+}
+
+/// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`] (unless a time
+/// limit bounds them), so that `plan` never hangs on a huge scenario.
+fn check_cluster_work(
+    params: &ClusterParams,
+    n_prime: usize,
+    sensors: usize,
+) -> Result<(), PlanError> {
+    if params.time_limit.is_some() {
+        return Ok(());
+    }
+    let teams = params.teams.unwrap_or(n_prime / 2).max(1);
+    let teams = params.max_teams.map_or(teams, |cap| teams.min(cap.max(1)));
+    let candidates = (params.candidate_fraction * sensors as f64).round() as usize;
+    let candidates = params
+        .max_candidates
+        .map_or(candidates, |cap| candidates.min(cap))
+        .max(params.min_candidates)
+        .clamp(1, sensors.max(1));
+    let work = params.cycles as f64 * teams as f64 * sensors as f64 * candidates as f64;
+    if work > CLUSTER_WORK_LIMIT {
+        return Err(PlanError::TooLarge {
+            sensors,
+            work,
+            limit: CLUSTER_WORK_LIMIT,
+        });
+    }
+    Ok(())
 }
 
 /// The clustering problem of Algorithm 2 for the first `k` start nodes.
@@ -451,5 +502,41 @@ fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -
         zone_counts,
         estimated_time,
         cluster_cost: clustering.cost,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{GenerateParams, generate};
+
+    fn scenario_with(nodes: usize) -> Scenario {
+        let file = generate(&GenerateParams::new(nodes, 0, 2).seed(1).field_size(2000.0))
+            .expect("generated");
+        Scenario::from_file_model(file).expect("valid")
+    }
+
+    #[test]
+    fn refuses_a_paper_preset_run_that_would_not_finish() {
+        let scenario = scenario_with(1000);
+        let params = cluster_params(scenario.solver(), Preset::Paper, 0);
+        let n_prime = 2 + 1000 + scenario.end_nodes().len();
+        let error = check_cluster_work(&params, n_prime, 1000).unwrap_err();
+        assert!(matches!(error, PlanError::TooLarge { sensors: 1000, .. }));
+        let message = error.to_string();
+        assert!(message.contains("1000 sensor nodes"), "{message}");
+        assert!(message.contains("solver.cluster.cycles"), "{message}");
+        // Capping the teams and the candidate lists, or a time limit, brings it back in.
+        let capped = params.clone().max_teams(Some(20)).max_candidates(Some(20));
+        assert!(check_cluster_work(&capped, n_prime, 1000).is_ok());
+        assert!(check_cluster_work(&params.time_limit(Some(30.0)), n_prime, 1000).is_ok());
+    }
+
+    #[test]
+    fn lets_the_paper_scenario_run() {
+        let scenario =
+            Scenario::from_ron_str(include_str!("../../../scenarios/paper.ron")).expect("valid");
+        let params = cluster_params(scenario.solver(), Preset::Paper, 0);
+        assert!(check_cluster_work(&params, 46, scenario.sensors().len()).is_ok());
     }
 }
