@@ -73,8 +73,12 @@ pub struct ImproveParams {
     /// 8 s on one core); afterwards every new candidate is rejected, so the search stops
     /// deterministically whatever the machine.
     pub max_stays: u64,
+    /// The budget grows to `stays_per_node · n` stays on large fields (default 60 000: 60
+    /// million on 1000 nodes, where one route evaluation covers a hundred circles).
+    pub stays_per_node: u64,
     /// Above this many sensor nodes Algorithm 2 runs without its own local search (default
-    /// 250): the time-dependent search here replaces it, and it grows too fast with `n`.
+    /// 250): beyond, it grows too fast with `n` (on 200 nodes with k = 2 it already takes a
+    /// minute, but it is what makes the plans good there: 1741 s instead of 2087 s).
     pub colony_search_limit: usize,
     /// The visibility graph's alternatives are used only while `n · h²` (sensor nodes times
     /// the square of the number of safety hulls) is at most this (default 20 000, the paper's
@@ -103,6 +107,7 @@ impl ImproveParams {
             timer_alternatives: 2,
             matrix_neighbours: 30,
             max_stays: 20_000_000,
+            stays_per_node: 60_000,
             colony_search_limit: 250,
             visibility_budget: 20_000,
             priority_weight: 0.05,
@@ -341,7 +346,11 @@ pub fn improved_clustering(
     let clustering = cluster_nodes(&problem, &colony).map_err(PlanError::Cluster)?;
     let mut routes: Vec<Vec<usize>> = clustering.routes.into_iter().map(|r| r.nodes).collect();
     let neighbours = neighbour_lists(problem.distances(), k, scenario, params.neighbours);
-    let budget = params.max_stays;
+    let budget = params.max_stays.max(
+        params
+            .stays_per_node
+            .saturating_mul(scenario.sensors().len() as u64),
+    );
     let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>| {
         improve_routes(routes, &neighbours, |route| {
             if timer.stays() >= budget {
