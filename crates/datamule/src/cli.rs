@@ -86,6 +86,9 @@ pub enum CliError {
     /// `verify` could not run.
     #[error("verify failed to run")]
     Verify(#[source] crate::verify::VerifyError),
+    /// `sweep` failed.
+    #[error("sweep failed")]
+    Sweep(#[source] crate::sweep::SweepCommandError),
     /// `verify` ran and found violations (listed on standard output).
     #[error("{plan} violates the plan conditions (see the report above)")]
     PlanRejected {
@@ -124,6 +127,10 @@ enum Command {
     /// Solve a TSPLIB instance as a min-max mTSP with Algorithm 2 (benchmark mode); the last
     /// line printed is the longest tour length.
     Mtsp(MtspArgs),
+    /// Run many plans over seeds, agent counts and presets: one JSON line per run, the
+    /// paper's Fig. 2 and Fig. 3 as SVG with the spread over seeds; `--shard I/N` for job
+    /// arrays.
+    Sweep(crate::sweep::SweepArgs),
     /// Check a plan file against its scenario (Definition 1); exits non-zero on a violation.
     ///
     /// `datamule verify SCENARIO PLAN.json` checks the plan against the scenario file;
@@ -273,6 +280,9 @@ where
         Some(Command::Validate { scenario }) => run_validate(&scenario, out),
         Some(Command::Generate(args)) => run_generate(&args, out),
         Some(Command::Mtsp(args)) => run_mtsp(&args, out),
+        Some(Command::Sweep(args)) => {
+            crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
+        }
         Some(Command::Verify { files }) => match files.as_slice() {
             [scenario, plan] => run_verify(scenario, plan, out),
             [plan] => run_verify_embedded(plan, out),
@@ -365,6 +375,10 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         bar.finish_and_clear();
     }
     let summary = report::summary_tables(&origin, &plans, &args.out);
+    let summary = format!(
+        "{summary}\n{}",
+        crate::lower_bound::bound_table(&scenario, &plans)
+    );
     write_file(&args.out.join("summary.txt"), &summary)?;
     write_file(&args.out.join("metrics.csv"), &report::metrics_csv(&plans))?;
     if !args.no_svg {

@@ -162,6 +162,10 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, Plan
 ///    their motion and data, the chosen end node) and run Algorithms 3-5 with
 ///    [`dynamic_params`] (agent `l` seeded with `seed + 1 + l`).
 /// 4. Record segments, visits and `t_full`; take the metrics.
+///
+/// With [`Preset::Improved`], steps 1-3 are [`crate::improve::improved_clustering`]
+/// (obstacle-aware matrix, time-dependent local search) and [`crate::improve::plan_route`]
+/// (per agent, the better of the colony's and the local search's choice of alternatives).
 pub fn plan_with_progress(
     scenario: &Scenario,
     options: &PlanOptions,
@@ -172,7 +176,20 @@ pub fn plan_with_progress(
     progress(Progress::Clustering);
     let params = cluster_params(scenario.solver(), options.preset, options.seed);
     check_cluster_work(&params, problem.n_nodes(), scenario.sensors().len())?;
-    let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
+    // The improved preset: obstacle-aware clustering and time-dependent local search.
+    let improved = match options.preset {
+        Preset::Improved => Some(crate::improve::improved_clustering(
+            scenario,
+            k,
+            options.seed,
+            &crate::improve::ImproveParams::new(),
+        )?),
+        Preset::Paper => None,
+    };
+    let clustering = match &improved {
+        Some(found) => found.clustering.clone(),
+        None => cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?,
+    };
     let n_prime = problem.n_nodes();
     let mut agents = Vec::with_capacity(k);
     for (agent, route) in clustering.routes.iter().enumerate() {
@@ -184,14 +201,24 @@ pub fn plan_with_progress(
             options.seed.wrapping_add(1 + agent as u64),
             n_prime,
         );
-        let sub_path =
-            plan_sub_path(&sub_problem, scenario.hulls(), &params).map_err(|source| {
-                PlanError::SubPath {
-                    agent,
-                    start: scenario.starts()[agent].id.clone(),
-                    source,
-                }
-            })?;
+        let planned = match &improved {
+            Some(found) => crate::improve::plan_route(
+                scenario,
+                k,
+                &route.nodes,
+                &params,
+                found.choices[agent]
+                    .as_deref()
+                    .map(|choice| (&found.alternatives, choice)),
+                crate::improve::uses_visibility(scenario, &crate::improve::ImproveParams::new()),
+            ),
+            None => plan_sub_path(&sub_problem, scenario.hulls(), &params),
+        };
+        let sub_path = planned.map_err(|source| PlanError::SubPath {
+            agent,
+            start: scenario.starts()[agent].id.clone(),
+            source,
+        })?;
         let estimated_time = route.length / scenario.robot().speed;
         agents.push(agent_plan(agent, &sub_problem, &sub_path, estimated_time));
     }

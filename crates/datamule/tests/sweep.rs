@@ -1,0 +1,146 @@
+//! `datamule sweep` end to end: files written, shards that concatenate to the whole sweep,
+//! charts redrawn from the pieces, and the plan summary's lower-bound table.
+
+use std::path::{Path, PathBuf};
+
+use datamule::sweep::read_records;
+
+/// A fresh directory under the system's temporary directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("datamule-sweep-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    dir
+}
+
+fn run(args: &[&str]) -> String {
+    let mut out = Vec::new();
+    datamule::cli::run(args.iter().copied(), &mut out).expect("the command succeeds");
+    String::from_utf8(out).expect("utf-8 output")
+}
+
+fn sorted_lines(path: &Path) -> Vec<String> {
+    let mut lines: Vec<String> = std::fs::read_to_string(path)
+        .expect("readable")
+        .lines()
+        .map(str::to_owned)
+        .collect();
+    lines.sort();
+    lines
+}
+
+#[test]
+fn shards_concatenate_to_the_whole_sweep_and_chart_alike() {
+    let dir = scratch("shards");
+    let common = [
+        "sweep",
+        "--generate",
+        "6,1",
+        "--field",
+        "120",
+        "--seeds",
+        "1..2",
+        "--agents",
+        "1,2",
+        "--presets",
+        "paper,improved",
+        "--no-timing",
+    ];
+    let whole = dir.join("whole");
+    let mut args: Vec<&str> = common.to_vec();
+    let whole_str = whole.display().to_string();
+    args.extend(["--out", &whole_str]);
+    let printed = run(&args);
+    assert!(printed.contains("8 runs"), "{printed}");
+    for file in ["sweep.jsonl", "fig2.svg", "fig3.svg", "comparison.md"] {
+        assert!(whole.join(file).is_file(), "{file} missing");
+    }
+    let records = read_records(&std::fs::read_to_string(whole.join("sweep.jsonl")).expect("read"))
+        .expect("records");
+    assert_eq!(records.len(), 8);
+    for record in &records {
+        assert!(record.error.is_none(), "{:?}", record.error);
+        assert_eq!(record.seconds, 0.0);
+        let (full, bound) = (
+            record.full_time.expect("planned"),
+            record.lower_bound.expect("bound"),
+        );
+        assert!(bound <= full + 1e-6, "bound {bound} > full {full}");
+    }
+
+    let pieces = dir.join("pieces");
+    let pieces_str = pieces.display().to_string();
+    let mut concatenated = String::new();
+    for shard in ["0/3", "1/3", "2/3"] {
+        let mut args: Vec<&str> = common.to_vec();
+        args.extend(["--shard", shard, "--out", &pieces_str]);
+        run(&args);
+        let name = format!("sweep-{}-of-3.jsonl", &shard[..1]);
+        concatenated.push_str(&std::fs::read_to_string(pieces.join(name)).expect("a piece"));
+    }
+    std::fs::write(pieces.join("all.jsonl"), &concatenated).expect("write");
+    assert_eq!(
+        sorted_lines(&pieces.join("all.jsonl")),
+        sorted_lines(&whole.join("sweep.jsonl"))
+    );
+
+    let redrawn = dir.join("redrawn");
+    let redrawn_str = redrawn.display().to_string();
+    let all = pieces.join("all.jsonl").display().to_string();
+    run(&["sweep", "--charts", &all, "--out", &redrawn_str]);
+    for file in ["fig2.svg", "fig3.svg", "comparison.md"] {
+        assert_eq!(
+            std::fs::read_to_string(redrawn.join(file)).expect("redrawn"),
+            std::fs::read_to_string(whole.join(file)).expect("whole"),
+            "{file} differs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_sweep_arguments_are_errors() {
+    let dir = scratch("bad");
+    let out = dir.display().to_string();
+    for args in [
+        vec!["sweep", "--shard", "3/3", "--out", &out],
+        vec!["sweep", "--seeds", "5..1", "--out", &out],
+        vec!["sweep", "--presets", "fast", "--out", &out],
+        vec!["sweep", "--generate", "40", "--out", &out],
+    ] {
+        let mut sink = Vec::new();
+        assert!(
+            datamule::cli::run(args.iter().copied(), &mut sink).is_err(),
+            "{args:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_prints_the_lower_bound_ratio() {
+    let dir = scratch("plan");
+    let out = dir.display().to_string();
+    let printed = run(&[
+        "plan",
+        "--agents",
+        "2",
+        "--out",
+        &out,
+        "--no-svg",
+        "--no-animation",
+    ]);
+    let table = printed
+        .split("Lower bound on the full collection time")
+        .nth(1)
+        .expect("the lower-bound table is printed");
+    let row = table.lines().nth(3).expect("one row");
+    let ratio: f64 = row
+        .split_whitespace()
+        .nth(3)
+        .and_then(|f| f.parse().ok())
+        .expect("a ratio");
+    assert!(ratio >= 1.0, "{row}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
