@@ -218,7 +218,7 @@ pub fn cost_matrix(
     timer: &mut RouteTimer<'_>,
     params: &ImproveParams,
 ) -> Result<DistanceMatrix, PlanError> {
-    check_counts(scenario, k)?;
+    crate::pipeline::check_counts(scenario, k)?;
     let nodes = Nodes::new(scenario, k);
     let size = nodes.len();
     let speed = scenario.robot().speed;
@@ -314,7 +314,7 @@ pub fn improved_clustering(
     seed: u64,
     params: &ImproveParams,
 ) -> Result<ImprovedClustering, PlanError> {
-    check_counts(scenario, k)?;
+    crate::pipeline::check_counts(scenario, k)?;
     let mut alternatives = improved_alternatives(scenario, seed, k);
     if !uses_visibility(scenario, params) {
         alternatives = alternatives.source(AlternativeSource::Tree);
@@ -970,25 +970,6 @@ fn neighbour_lists(
             others
         })
         .collect()
-}
-
-fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanError> {
-    if k == 0 {
-        return Err(PlanError::NoAgents);
-    }
-    if k > scenario.starts().len() {
-        return Err(PlanError::NotEnoughStarts {
-            k,
-            starts: scenario.starts().len(),
-        });
-    }
-    if k > scenario.sensors().len() {
-        return Err(PlanError::TooManyAgents {
-            k,
-            sensors: scenario.sensors().len(),
-        });
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -236,6 +236,27 @@ pub fn plan_with_progress(
     })
 }
 
+/// Checks that `k` agents can be planned: at least one, no more than the start nodes listed and
+/// no more than the sensor nodes.
+pub(crate) fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanError> {
+    if k == 0 {
+        return Err(PlanError::NoAgents);
+    }
+    if k > scenario.starts().len() {
+        return Err(PlanError::NotEnoughStarts {
+            k,
+            starts: scenario.starts().len(),
+        });
+    }
+    if k > scenario.sensors().len() {
+        return Err(PlanError::TooManyAgents {
+            k,
+            sensors: scenario.sensors().len(),
+        });
+    }
+    Ok(())
+}
+
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`] (unless a time
 /// limit bounds them), so that `plan` never hangs on a huge scenario.
 fn check_cluster_work(
@@ -274,21 +295,7 @@ fn check_cluster_work(
 /// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
 /// [`PlanError::Cluster`].
 pub fn cluster_problem(scenario: &Scenario, k: usize) -> Result<ClusterProblem, PlanError> {
-    if k == 0 {
-        return Err(PlanError::NoAgents);
-    }
-    if k > scenario.starts().len() {
-        return Err(PlanError::NotEnoughStarts {
-            k,
-            starts: scenario.starts().len(),
-        });
-    }
-    if k > scenario.sensors().len() {
-        return Err(PlanError::TooManyAgents {
-            k,
-            sensors: scenario.sensors().len(),
-        });
-    }
+    check_counts(scenario, k)?;
     let centres = scenario.starts()[..k]
         .iter()
         .map(|s| s.circle.center)
