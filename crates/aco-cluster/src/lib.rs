@@ -51,6 +51,6 @@ pub mod problem;
 pub use colony::{candidate_count, cluster_nodes, cluster_nodes_with_rng, team_count};
 pub use cost::{Clustering, Route, evaluate_routes, priority_filter};
 pub use error::{ClusterError, MtspError};
-pub use local_search::{improve, improve_routes};
+pub use local_search::{improve, improve_routes, neighbour_lists};
 pub use params::{BestDeposit, ChoiceRule, ClusterParams, LocalSearchMode};
 pub use problem::{ClusterProblem, DistanceMatrix, SensorNode};

@@ -81,7 +81,7 @@ pub fn improve(problem: &ClusterProblem, routes: &mut [Vec<usize>]) -> f64 {
 }
 
 /// For every node, its `count` nearest sensor nodes (by the matrix row), nearest first.
-pub(crate) fn neighbour_lists(problem: &ClusterProblem, count: usize) -> Vec<Vec<usize>> {
+pub fn neighbour_lists(problem: &ClusterProblem, count: usize) -> Vec<Vec<usize>> {
     let distances = problem.distances();
     (0..problem.n_nodes())
         .map(|node| {

@@ -29,7 +29,7 @@ use std::f64::consts::{PI, TAU};
 
 use datamule_aco_cluster::{
     ClusterProblem, Clustering, DistanceMatrix, LocalSearchMode, Route,
-    SensorNode as ClusterSensor, cluster_nodes, improve_routes, priority_filter,
+    SensorNode as ClusterSensor, cluster_nodes, improve_routes, neighbour_lists, priority_filter,
 };
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicError, DynamicParams, EndStop, SensorStop,
@@ -345,7 +345,7 @@ pub fn improved_clustering(
     }
     let clustering = cluster_nodes(&problem, &colony).map_err(PlanError::Cluster)?;
     let mut routes: Vec<Vec<usize>> = clustering.routes.into_iter().map(|r| r.nodes).collect();
-    let neighbours = neighbour_lists(problem.distances(), k, scenario, params.neighbours);
+    let neighbours = neighbour_lists(&problem, params.neighbours);
     let budget = params.max_stays.max(
         params
             .stays_per_node
@@ -489,8 +489,8 @@ pub fn uses_visibility(scenario: &Scenario, params: &ImproveParams) -> bool {
         <= params.visibility_budget
 }
 
-/// The sub-path problem of a route in the clustering's node indexing (as the pipeline builds
-/// it): the start node's circle and pose, the sensors with their motion and data, the end node.
+/// The sub-path problem of a route in the clustering's node indexing (the pipeline plans every
+/// route through it): the start node's circle and pose, the sensors with their motion and data, the end node.
 pub fn route_problem(scenario: &Scenario, k: usize, route: &[usize]) -> SubPathProblem {
     let nodes = Nodes::new(scenario, k);
     let start = &scenario.starts()[route[0].min(k - 1)];
@@ -947,29 +947,6 @@ fn locate(routes: &[Vec<usize>], node: usize) -> Option<(usize, usize)> {
             .position(|&n| n == node)
             .map(|p| (r, p + 1))
     })
-}
-
-/// For every node, its `count` nearest sensor nodes by the matrix row (nearest first).
-fn neighbour_lists(
-    distances: &DistanceMatrix,
-    k: usize,
-    scenario: &Scenario,
-    count: usize,
-) -> Vec<Vec<usize>> {
-    let sensors = k..k + scenario.sensors().len();
-    (0..distances.size())
-        .map(|node| {
-            let mut others: Vec<usize> = sensors.clone().filter(|&s| s != node).collect();
-            others.sort_by(|&a, &b| {
-                distances
-                    .get(node, a)
-                    .total_cmp(&distances.get(node, b))
-                    .then(a.cmp(&b))
-            });
-            others.truncate(count);
-            others
-        })
-        .collect()
 }
 
 #[cfg(test)]

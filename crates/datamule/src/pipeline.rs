@@ -12,8 +12,8 @@ use datamule_aco_cluster::{
     SensorNode as ClusterSensor, cluster_nodes,
 };
 use datamule_aco_dynamic::{
-    AlternativeSource, DynamicError, DynamicParams, EndStop, PathPart, SensorStop, StartStop,
-    SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
+    AlternativeSource, DynamicError, DynamicParams, PathPart, SubPath, SubPathProblem,
+    TimedSegment, VisitReport, plan_sub_path,
 };
 
 use crate::plan_file::{
@@ -194,7 +194,7 @@ pub fn plan_with_progress(
     let mut agents = Vec::with_capacity(k);
     for (agent, route) in clustering.routes.iter().enumerate() {
         progress(Progress::SubPath { agent, agents: k });
-        let sub_problem = sub_path_problem(scenario, k, &route.nodes);
+        let sub_problem = crate::improve::route_problem(scenario, k, &route.nodes);
         let params = dynamic_params(
             scenario.solver(),
             options.preset,
@@ -267,14 +267,8 @@ fn check_cluster_work(
     if params.time_limit.is_some() {
         return Ok(());
     }
-    let teams = params.teams.unwrap_or(n_prime / 2).max(1);
-    let teams = params.max_teams.map_or(teams, |cap| teams.min(cap.max(1)));
-    let candidates = (params.candidate_fraction * sensors as f64).round() as usize;
-    let candidates = params
-        .max_candidates
-        .map_or(candidates, |cap| candidates.min(cap))
-        .max(params.min_candidates)
-        .clamp(1, sensors.max(1));
+    let teams = datamule_aco_cluster::team_count(params, n_prime);
+    let candidates = datamule_aco_cluster::candidate_count(params, sensors);
     let work = params.cycles as f64 * teams as f64 * sensors as f64 * candidates as f64;
     if work > CLUSTER_WORK_LIMIT {
         return Err(PlanError::TooLarge {
@@ -409,39 +403,6 @@ pub fn dynamic_params(
 }
 
 // ---------------------------------------------------------------------------------------------
-
-fn sub_path_problem(scenario: &Scenario, k: usize, route: &[usize]) -> SubPathProblem {
-    let n = scenario.sensors().len();
-    // A route is [Start_l, sensors..., End] in the clustering's node indexing.
-    let start = &scenario.starts()[route[0]];
-    let stops = route[1..route.len() - 1]
-        .iter()
-        .map(|&node| {
-            let sensor = &scenario.sensors()[node - k];
-            SensorStop {
-                id: sensor.id.clone(),
-                motion: sensor.motion,
-                data_bytes: sensor.data,
-            }
-        })
-        .collect();
-    let end_node = route[route.len() - 1] - k - n;
-    let end = &scenario.end_nodes()[end_node];
-    SubPathProblem::new(
-        scenario.robot().speed,
-        *scenario.rate(),
-        StartStop {
-            id: start.id.clone(),
-            circle: start.circle,
-            start_angle: start.start_angle,
-        },
-        stops,
-        EndStop {
-            id: end.id.clone(),
-            motion: end.motion,
-        },
-    )
-}
 
 fn agent_plan(
     agent: usize,
