@@ -11,7 +11,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicParams, Solver, leg_alternatives, plan_sub_path,
 };
-use field::seeded_case;
+use field::{seeded_case, seeded_case_in};
 
 fn alternatives(c: &mut Criterion) {
     let mut group = c.benchmark_group("leg_alternatives_dense_field");
@@ -68,5 +68,31 @@ fn sub_paths(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, alternatives, sub_paths);
+/// All legs of one 6-stop route (7 legs), tree and visibility graph, on a 25-obstacle field
+/// (200 m) and a 100-obstacle field (500 m): divide by 7 for the per-leg time.
+fn route_legs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("route_legs");
+    group.sample_size(10);
+    for (name, obstacles, field) in [("25_obstacles", 25, 200.0), ("100_obstacles", 100, 500.0)] {
+        let (problem, hulls) = seeded_case_in(3, 6, obstacles, field);
+        let circles = problem.circles();
+        for source in [AlternativeSource::Tree, AlternativeSource::Visibility] {
+            let params = AlternativeParams::paper().source(source);
+            group.bench_function(BenchmarkId::new(name, format!("{source:?}")), |b| {
+                b.iter(|| {
+                    circles
+                        .windows(2)
+                        .map(|pair| {
+                            leg_alternatives(&pair[0], &pair[1], &hulls, &params)
+                                .map_or(0, |alts| alts.len())
+                        })
+                        .sum::<usize>()
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, alternatives, sub_paths, route_legs);
 criterion_main!(benches);

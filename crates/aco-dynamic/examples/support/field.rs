@@ -21,9 +21,20 @@ pub const FIELD: f64 = 200.0;
 /// fit).
 #[allow(dead_code)] // Not every user needs it.
 pub fn seeded_case(seed: u64, stops: usize, obstacles: usize) -> (SubPathProblem, Vec<SafetyHull>) {
+    seeded_case_in(seed, stops, obstacles, FIELD)
+}
+
+/// As [`seeded_case`] in a square field of side `field` metres.
+#[allow(dead_code)] // Not every user needs it.
+pub fn seeded_case_in(
+    seed: u64,
+    stops: usize,
+    obstacles: usize,
+    field: f64,
+) -> (SubPathProblem, Vec<SafetyHull>) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     loop {
-        if let Some(case) = random_case(&mut rng, stops, obstacles) {
+        if let Some(case) = random_case_in(&mut rng, stops, obstacles, field) {
             return case;
         }
     }
@@ -35,11 +46,21 @@ pub fn random_case(
     stops: usize,
     obstacles: usize,
 ) -> Option<(SubPathProblem, Vec<SafetyHull>)> {
+    random_case_in(rng, stops, obstacles, FIELD)
+}
+
+/// As [`random_case`] in a square field of side `field` metres.
+pub fn random_case_in(
+    rng: &mut ChaCha8Rng,
+    stops: usize,
+    obstacles: usize,
+    field: f64,
+) -> Option<(SubPathProblem, Vec<SafetyHull>)> {
     let polygons: Vec<Vec<DVec2>> = (0..obstacles)
         .map(|_| {
             let center = DVec2::new(
-                rng.random_range(10.0..FIELD - 10.0),
-                rng.random_range(10.0..FIELD - 10.0),
+                rng.random_range(10.0..field - 10.0),
+                rng.random_range(10.0..field - 10.0),
             );
             let size = rng.random_range(2.0..9.0);
             (0..rng.random_range(1..=5))
@@ -57,8 +78,8 @@ pub fn random_case(
         }
         let radius = f64::from(rng.random_range(4u8..=8));
         let center = DVec2::new(
-            rng.random_range(radius..FIELD - radius),
-            rng.random_range(radius..FIELD - radius),
+            rng.random_range(radius..field - radius),
+            rng.random_range(radius..field - radius),
         );
         let rotation = if rng.random::<bool>() {
             Rotation::CounterClockwise
