@@ -250,10 +250,11 @@ mod tests {
     fn deposit_is_equation_17_with_the_time_floor() {
         let problem = line_problem();
         let circles = problem.circles();
+        let no_hulls = crate::SharedHulls::new(Vec::new());
         let legs: Vec<Vec<_>> = circles
             .windows(2)
             .map(|pair| {
-                alternatives_between(&pair[0], &pair[1], &[], &AlternativeParams::paper())
+                alternatives_between(&pair[0], &pair[1], &no_hulls, &AlternativeParams::paper())
                     .expect("free leg")
             })
             .collect();

@@ -7,6 +7,7 @@ use datamule_geometry::{DirectedCircle, Rotation, SafetyHull, Segment, tangent_d
 use serde::{Deserialize, Serialize};
 
 use crate::route::{Field, route_key};
+use crate::shared::{HullSet, SharedHulls};
 use crate::tree::tree_routes;
 use crate::visibility::visibility_routes;
 use crate::{AlternativeParams, AlternativeSource, DynamicError, NoAlternativeReason};
@@ -44,7 +45,8 @@ pub struct Alternative {
 ///
 /// # Parameters
 /// - `from`, `to`: the leg's data collection circles with their rotations.
-/// - `hulls`: the safety hulls (merged, as `datamule_geometry::safety_hulls` makes them).
+/// - `hulls`: the safety hulls (merged, as `datamule_geometry::safety_hulls` makes them): a
+///   slice or `Vec`, or a [`SharedHulls`] built once for many legs (same result, faster).
 /// - `params`: the depth bound, the cap on alternatives and the source graph.
 ///
 /// # Returns
@@ -89,14 +91,15 @@ pub struct Alternative {
 /// assert!(alternatives.iter().all(|alt| alt.segments.iter().all(|s| !hulls[0].enters(s))));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn leg_alternatives(
+pub fn leg_alternatives<H: HullSet + ?Sized>(
     from: &DirectedCircle,
     to: &DirectedCircle,
-    hulls: &[SafetyHull],
+    hulls: &H,
     params: &AlternativeParams,
 ) -> Result<Vec<Alternative>, DynamicError> {
     params.validate()?;
-    check_hulls(hulls)?;
+    let hulls = hulls.shared_hulls();
+    check_hulls(&hulls)?;
     for circle in [from, to] {
         DirectedCircle::new(circle.center, circle.radius, circle.rotation).map_err(|_| {
             DynamicError::InvalidInput {
@@ -107,7 +110,7 @@ pub fn leg_alternatives(
     }
     let name =
         |circle: &DirectedCircle| format!("circle at ({}, {})", circle.center.x, circle.center.y);
-    alternatives_between(from, to, hulls, params).map_err(|reason| DynamicError::NoAlternative {
+    alternatives_between(from, to, &hulls, params).map_err(|reason| DynamicError::NoAlternative {
         from: name(from),
         to: name(to),
         reason,
@@ -145,7 +148,7 @@ pub(crate) fn check_hulls(hulls: &[SafetyHull]) -> Result<(), DynamicError> {
 pub(crate) fn alternatives_between(
     from: &DirectedCircle,
     to: &DirectedCircle,
-    hulls: &[SafetyHull],
+    hulls: &SharedHulls,
     params: &AlternativeParams,
 ) -> Result<Vec<Alternative>, NoAlternativeReason> {
     let field = Field::new(*from, *to, hulls);

@@ -18,6 +18,9 @@
 //!   [`AlternativeParams`]: parameters, serde-derivable, with chained setters.
 //! - [`SubPathProblem`], [`StartStop`], [`SensorStop`], [`EndStop`]: the input.
 //! - [`SubPath`], [`TimedSegment`], [`VisitReport`], [`Alternative`], [`Pass`]: the output.
+//! - [`SharedHulls`]: the hulls indexed once for many legs (a bounding-volume hierarchy, and
+//!   the hull–hull tangents and wraps cached and shared by every leg and thread); every
+//!   function above takes it or a plain slice ([`HullSet`]), with bit-identical results.
 //! - [`DynamicError`]: typed errors, naming the nodes of a leg that cannot be driven.
 //!
 //! # Examples
@@ -64,6 +67,7 @@ mod params;
 mod plan;
 mod problem;
 mod route;
+mod shared;
 mod tree;
 mod visibility;
 mod walk;
@@ -78,3 +82,4 @@ pub use plan::{
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;
+pub use shared::{HullSet, SharedHulls};

@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use datamule_geometry::{Arc, Path, SafetyHull, Segment};
+use datamule_geometry::{Arc, Path, Segment};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -12,6 +12,7 @@ use crate::aco::{Solution, solve_aco};
 use crate::alternatives::{alternatives_between, check_hulls};
 use crate::exact::{ExactOutcome, solve_exact};
 use crate::route::MIN_SEGMENT_LENGTH;
+use crate::shared::{HullSet, SharedHulls};
 use crate::walk::{Stay, WalkError, Walker};
 use crate::{Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem};
 
@@ -127,7 +128,8 @@ impl SubPath {
 ///
 /// # Parameters
 /// - `problem`: the visiting sequence with its timing and radio model.
-/// - `hulls`: the safety hulls (merged) the path must stay out of.
+/// - `hulls`: the safety hulls (merged) the path must stay out of: a slice or `Vec`, or a
+///   [`SharedHulls`] built once for many calls (same result, faster).
 /// - `params`: alternatives, solver and colony parameters.
 ///
 /// # Returns
@@ -179,9 +181,9 @@ impl SubPath {
 /// assert!(visit.leave_time - visit.arrival_time >= visit.download_time - 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn plan_sub_path(
+pub fn plan_sub_path<H: HullSet + ?Sized>(
     problem: &SubPathProblem,
-    hulls: &[SafetyHull],
+    hulls: &H,
     params: &DynamicParams,
 ) -> Result<SubPath, DynamicError> {
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
@@ -192,14 +194,14 @@ pub fn plan_sub_path(
 ///
 /// # Errors
 /// As [`plan_sub_path`].
-pub fn plan_sub_path_with_rng(
+pub fn plan_sub_path_with_rng<H: HullSet + ?Sized>(
     rng: &mut impl RngCore,
     problem: &SubPathProblem,
-    hulls: &[SafetyHull],
+    hulls: &H,
     params: &DynamicParams,
 ) -> Result<SubPath, DynamicError> {
     params.validate()?;
-    let legs = prepare(problem, hulls, &params.alternatives)?;
+    let legs = prepare(problem, &hulls.shared_hulls(), &params.alternatives)?;
     let walker = Walker::new(problem, &legs)?;
     let combinations = legs
         .iter()
@@ -251,14 +253,14 @@ pub fn plan_sub_path_with_rng(
 /// As [`plan_sub_path`], plus [`DynamicError::InvalidChoice`] for a choice of the wrong length
 /// or with an index out of range, and [`DynamicError::OutOfRange`] when this choice reaches a
 /// node out of radio range.
-pub fn time_sub_path(
+pub fn time_sub_path<H: HullSet + ?Sized>(
     problem: &SubPathProblem,
-    hulls: &[SafetyHull],
+    hulls: &H,
     alternatives: &AlternativeParams,
     choice: &[usize],
 ) -> Result<SubPath, DynamicError> {
     alternatives.validate()?;
-    let legs = prepare(problem, hulls, alternatives)?;
+    let legs = prepare(problem, &hulls.shared_hulls(), alternatives)?;
     if choice.len() != legs.len() {
         return Err(DynamicError::InvalidChoice {
             leg: choice.len().min(legs.len()),
@@ -289,7 +291,7 @@ pub fn time_sub_path(
 /// Validates the problem and enumerates the alternatives of every leg.
 fn prepare(
     problem: &SubPathProblem,
-    hulls: &[SafetyHull],
+    hulls: &SharedHulls,
     params: &AlternativeParams,
 ) -> Result<Vec<Vec<Alternative>>, DynamicError> {
     validate(problem, hulls)?;
@@ -311,7 +313,7 @@ fn prepare(
 }
 
 /// Checks everything no choice of alternatives can fix.
-fn validate(problem: &SubPathProblem, hulls: &[SafetyHull]) -> Result<(), DynamicError> {
+fn validate(problem: &SubPathProblem, hulls: &SharedHulls) -> Result<(), DynamicError> {
     let speed = problem.speed;
     if !(speed.is_finite() && speed > 0.0) {
         return Err(DynamicError::InvalidSpeed { speed });
@@ -384,7 +386,7 @@ fn validate(problem: &SubPathProblem, hulls: &[SafetyHull]) -> Result<(), Dynami
     }
     for (id, circle) in ids.iter().zip(&circles) {
         let loop_arc = Segment::Arc(circle.arc(0.0, TAU));
-        if let Some(hull) = hulls.iter().position(|hull| hull.enters(&loop_arc)) {
+        if let Some(&hull) = hulls.index().entered_by(&loop_arc).first() {
             return Err(DynamicError::CircleBlocked {
                 node: (*id).to_owned(),
                 hull,

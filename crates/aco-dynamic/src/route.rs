@@ -5,11 +5,11 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 use datamule_geometry::{
-    DirectedCircle, Line, Rotation, SafetyHull, Segment, TOUCH_TOLERANCE, Tangent,
-    tangent_circle_hull, tangent_directed, tangent_hull_circle, tangent_hull_hull,
+    DirectedCircle, HullIndex, Line, Rotation, Segment, Tangent, tangent_circle_hull,
+    tangent_directed, tangent_hull_circle,
 };
-use glam::DVec2;
 
+use crate::shared::SharedHulls;
 use crate::{Alternative, Pass};
 
 /// Segments shorter than this (metres) are dropped from alternatives and sub-paths.
@@ -35,44 +35,36 @@ pub(crate) struct Link {
     pub free: bool,
 }
 
-/// The leg's circles and the hulls, with caches of the tangents computed so far.
+/// One leg's circles over the field's [`SharedHulls`], with caches of the circle–hull and
+/// circle–circle tangents and of the wraps next to them (the hull–hull ones are shared).
 pub(crate) struct Field<'a> {
-    pub hulls: &'a [SafetyHull],
+    pub shared: &'a SharedHulls,
     pub from: DirectedCircle,
     pub to: DirectedCircle,
-    boxes: Vec<(DVec2, DVec2)>,
-    /// For each hull, the other hulls whose bounding boxes meet its own: the only ones a wrap
-    /// around it can enter.
-    neighbours: Vec<Vec<usize>>,
-    /// Tangents computed so far, indexed by `key(x) * n_waypoints + key(y)`.
-    links: RefCell<Vec<Option<Option<Link>>>>,
+    /// Links from a circle, indexed by `2 · key(y) + circle` (circle 0 for `From`, 1 for `To`).
+    links_from_circle: RefCell<Vec<Option<Option<Link>>>>,
+    /// Links from a hull to a circle, indexed by `2 · key(x) + circle`.
+    links_to_circle: RefCell<Vec<Option<Option<Link>>>>,
+    /// Wraps next to a circle (before or after is `From` or `To`).
     wraps: RefCell<BTreeMap<(usize, usize, usize), Option<f64>>>,
 }
 
 impl<'a> Field<'a> {
-    pub fn new(from: DirectedCircle, to: DirectedCircle, hulls: &'a [SafetyHull]) -> Self {
-        let boxes: Vec<(DVec2, DVec2)> = hulls.iter().map(SafetyHull::aabb).collect();
-        let neighbours = (0..hulls.len())
-            .map(|hull| {
-                (0..hulls.len())
-                    .filter(|&other| other != hull && boxes_meet(boxes[hull], boxes[other]))
-                    .collect()
-            })
-            .collect();
+    pub fn new(from: DirectedCircle, to: DirectedCircle, shared: &'a SharedHulls) -> Self {
+        let n_waypoints = 2 * shared.len() + 2;
         Self {
-            hulls,
+            shared,
             from,
             to,
-            boxes,
-            neighbours,
-            links: RefCell::new(vec![None; (2 * hulls.len() + 2).pow(2)]),
+            links_from_circle: RefCell::new(vec![None; 2 * n_waypoints]),
+            links_to_circle: RefCell::new(vec![None; 2 * n_waypoints]),
             wraps: RefCell::new(BTreeMap::new()),
         }
     }
 
     /// Every hull waypoint, positive rotation first.
     pub fn hull_waypoints(&self) -> impl Iterator<Item = Waypoint> + '_ {
-        (0..self.hulls.len()).flat_map(|hull| {
+        (0..self.shared.len()).flat_map(|hull| {
             [Rotation::CounterClockwise, Rotation::Clockwise]
                 .into_iter()
                 .map(move |rotation| Waypoint::Hull(hull, rotation))
@@ -81,29 +73,33 @@ impl<'a> Field<'a> {
 
     /// The hulls (other than `skip`) that `segment` enters, ascending.
     pub fn blockers(&self, segment: &Segment, skip: [Option<usize>; 2]) -> Vec<usize> {
-        let piece_box = segment_box(segment);
-        (0..self.hulls.len())
-            .filter(|&hull| !skip.contains(&Some(hull)))
-            .filter(|&hull| {
-                boxes_meet(piece_box, self.boxes[hull]) && self.hulls[hull].enters(segment)
-            })
-            .collect()
+        let mut blockers = self.shared.index().entered_by(segment);
+        blockers.retain(|&hull| !skip.contains(&Some(hull)));
+        blockers
     }
 
     /// Whether `segment` stays out of every hull.
     pub fn is_free(&self, segment: &Segment) -> bool {
-        self.blockers(segment, [None, None]).is_empty()
+        self.shared.index().is_clear(segment)
     }
 
     /// The direction-correct tangent from `x` to `y` that touches each hull end on its
     /// boundary (a supporting line), the shortest if several do; `None` if there is none.
     pub fn connect(&self, x: Waypoint, y: Waypoint) -> Option<Link> {
-        let key = self.key(x) * (2 * self.hulls.len() + 2) + self.key(y);
-        if let Some(link) = self.links.borrow()[key] {
+        let (cache, key) = match (x, y) {
+            (Waypoint::Hull(a, rotation_a), Waypoint::Hull(b, rotation_b)) => {
+                return self.shared.hull_link((a, rotation_a), (b, rotation_b));
+            }
+            (Waypoint::From, _) => (&self.links_from_circle, 2 * self.key(y)),
+            (Waypoint::To, _) => (&self.links_from_circle, 2 * self.key(y) + 1),
+            (_, Waypoint::From) => (&self.links_to_circle, 2 * self.key(x)),
+            (_, Waypoint::To) => (&self.links_to_circle, 2 * self.key(x) + 1),
+        };
+        if let Some(link) = cache.borrow()[key] {
             return link;
         }
         let link = self.compute_link(x, y);
-        self.links.borrow_mut()[key] = Some(link);
+        cache.borrow_mut()[key] = Some(link);
         link
     }
 
@@ -116,7 +112,7 @@ impl<'a> Field<'a> {
         (from_corner, from_angle): (usize, f64),
         (to_corner, to_angle): (usize, f64),
     ) -> Option<Vec<Segment>> {
-        self.hulls[hull]
+        self.shared[hull]
             .wrap(rotation, from_corner, from_angle, to_corner, to_angle)
             .ok()
     }
@@ -124,41 +120,24 @@ impl<'a> Field<'a> {
     /// The length of the wrap around hull waypoint `middle` between the links `before → middle`
     /// and `middle → after`, or `None` when a link is missing or the wrap enters a hull.
     pub fn wrap_length(&self, before: Waypoint, middle: Waypoint, after: Waypoint) -> Option<f64> {
+        let hull_middle = SharedHulls::as_hull(middle)?;
+        if let (Some(hull_before), Some(hull_after)) =
+            (SharedHulls::as_hull(before), SharedHulls::as_hull(after))
+        {
+            return self
+                .shared
+                .hull_wrap_length(hull_before, hull_middle, hull_after);
+        }
         let key = (self.key(before), self.key(middle), self.key(after));
         if let Some(length) = self.wraps.borrow().get(&key) {
             return *length;
         }
-        let length = self.compute_wrap_length(before, middle, after);
+        let length = self.connect(before, middle).and_then(|arrive| {
+            let leave = self.connect(middle, after)?;
+            wrap_length_between(self.shared.index(), hull_middle, &arrive, &leave)
+        });
         self.wraps.borrow_mut().insert(key, length);
         length
-    }
-
-    fn compute_wrap_length(
-        &self,
-        before: Waypoint,
-        middle: Waypoint,
-        after: Waypoint,
-    ) -> Option<f64> {
-        let Waypoint::Hull(hull, rotation) = middle else {
-            return None;
-        };
-        let arrive = self.connect(before, middle)?;
-        let leave = self.connect(middle, after)?;
-        let wrap = self.wrap(
-            hull,
-            rotation,
-            (arrive.to_corner, arrive.to_angle),
-            (leave.from_corner, leave.from_angle),
-        )?;
-        // The wrap runs on the hull's own boundary, so only the neighbours can be entered
-        // (`build` checks the finished alternative against every hull again).
-        let free = wrap.iter().all(|piece| {
-            let piece_box = segment_box(piece);
-            self.neighbours[hull].iter().all(|&other| {
-                !boxes_meet(piece_box, self.boxes[other]) || !self.hulls[other].enters(piece)
-            })
-        });
-        free.then(|| wrap.iter().map(Segment::length).sum())
     }
 
     /// The alternative through `passes`, or `None` if a tangent is missing or a piece enters a
@@ -225,23 +204,21 @@ impl<'a> Field<'a> {
         }
     }
 
-    /// The supporting direction-correct tangent of `datamule-geometry` for the pair.
+    /// The supporting direction-correct tangent of `datamule-geometry` for a pair with at
+    /// least one circle (hull pairs come from [`SharedHulls`]).
     fn compute_link(&self, x: Waypoint, y: Waypoint) -> Option<Link> {
         let link = match (x, y) {
             (Waypoint::Hull(a, rotation_a), Waypoint::Hull(b, rotation_b)) => {
-                let tangent =
-                    tangent_hull_hull(&self.hulls[a], rotation_a, &self.hulls[b], rotation_b)
-                        .ok()?;
-                link_of(tangent.tangent, tangent.from_corner, tangent.to_corner)
+                return self.shared.hull_link((a, rotation_a), (b, rotation_b));
             }
             (Waypoint::Hull(hull, rotation), other) => {
                 let tangent =
-                    tangent_hull_circle(&self.hulls[hull], rotation, self.circle(other)?).ok()?;
+                    tangent_hull_circle(&self.shared[hull], rotation, self.circle(other)?).ok()?;
                 link_of(tangent.tangent, tangent.corner, 0)
             }
             (other, Waypoint::Hull(hull, rotation)) => {
                 let tangent =
-                    tangent_circle_hull(self.circle(other)?, &self.hulls[hull], rotation).ok()?;
+                    tangent_circle_hull(self.circle(other)?, &self.shared[hull], rotation).ok()?;
                 link_of(tangent.tangent, 0, tangent.corner)
             }
             (a, b) => link_of(
@@ -257,8 +234,36 @@ impl<'a> Field<'a> {
     }
 }
 
+/// The length of the wrap around hull waypoint `(hull, rotation)` from where `arrive` touches
+/// it to where `leave` leaves it, or `None` for a bad corner or a wrap that enters another hull.
+pub(crate) fn wrap_length_between(
+    index: &HullIndex,
+    (hull, rotation): (usize, Rotation),
+    arrive: &Link,
+    leave: &Link,
+) -> Option<f64> {
+    let wrap = index.hulls()[hull]
+        .wrap(
+            rotation,
+            arrive.to_corner,
+            arrive.to_angle,
+            leave.from_corner,
+            leave.from_angle,
+        )
+        .ok()?;
+    // The wrap runs on the hull's own boundary, so only the neighbours can be entered
+    // (`build` checks the finished alternative against every hull again).
+    let free = wrap.iter().all(|piece| {
+        index
+            .neighbours(hull)
+            .iter()
+            .all(|&other| !index.enters(other, piece))
+    });
+    free.then(|| wrap.iter().map(Segment::length).sum())
+}
+
 /// A link of a tangent and its corners, not yet checked against the hulls.
-fn link_of(tangent: Tangent, from_corner: usize, to_corner: usize) -> Link {
+pub(crate) fn link_of(tangent: Tangent, from_corner: usize, to_corner: usize) -> Link {
     Link {
         line: tangent.line,
         from_corner,
@@ -288,24 +293,5 @@ pub(crate) fn hull_of(waypoint: Waypoint) -> Option<usize> {
     match waypoint {
         Waypoint::Hull(hull, _) => Some(hull),
         _ => None,
-    }
-}
-
-/// Whether two boxes meet (within [`TOUCH_TOLERANCE`]).
-fn boxes_meet((low_a, high_a): (DVec2, DVec2), (low_b, high_b): (DVec2, DVec2)) -> bool {
-    low_a.x <= high_b.x + TOUCH_TOLERANCE
-        && low_a.y <= high_b.y + TOUCH_TOLERANCE
-        && high_a.x >= low_b.x - TOUCH_TOLERANCE
-        && high_a.y >= low_b.y - TOUCH_TOLERANCE
-}
-
-/// A bounding box of a path piece (the whole circle for arcs).
-fn segment_box(segment: &Segment) -> (DVec2, DVec2) {
-    match segment {
-        Segment::Line(line) => (line.from.min(line.to), line.from.max(line.to)),
-        Segment::Arc(arc) => (
-            arc.center - DVec2::splat(arc.radius),
-            arc.center + DVec2::splat(arc.radius),
-        ),
     }
 }

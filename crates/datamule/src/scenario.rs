@@ -15,7 +15,7 @@
 use std::fmt;
 use std::path::Path;
 
-use datamule_aco_dynamic::{AlternativeSource, Solver};
+use datamule_aco_dynamic::{AlternativeSource, SharedHulls, Solver};
 use datamule_geometry::{
     Arc, DirectedCircle, Rotation, SafetyHull, Segment, safety_hulls, tangent_directed,
 };
@@ -284,7 +284,8 @@ pub struct Scenario {
     end_nodes: Vec<EndNode>,
     sensors: Vec<SensorNode>,
     obstacles: Vec<Obstacle>,
-    hulls: Vec<SafetyHull>,
+    /// Indexed once: every leg planned on the scenario shares the index and tangent caches.
+    hulls: SharedHulls,
 }
 
 /// The validated field size, metres.
@@ -764,7 +765,7 @@ impl Scenario {
                 end_nodes: parts.end_nodes,
                 sensors: parts.sensors,
                 obstacles: parts.obstacles,
-                hulls: parts.hulls,
+                hulls: SharedHulls::new(parts.hulls),
             }),
             _ => Err(ScenarioError::Invalid(problems)),
         }
@@ -872,8 +873,9 @@ impl Scenario {
     }
 
     /// The safety hulls of the obstacles (Definition 2), overlapping ones merged; each hull's
-    /// `sources` lists the obstacle indices it covers.
-    pub fn hulls(&self) -> &[SafetyHull] {
+    /// `sources` lists the obstacle indices it covers. It dereferences to `[SafetyHull]`; the
+    /// planners take it as is and share its index and tangent caches across legs.
+    pub fn hulls(&self) -> &SharedHulls {
         &self.hulls
     }
 

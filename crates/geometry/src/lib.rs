@@ -13,6 +13,9 @@
 //!   overlapping hulls merged. Queries: [`SafetyHull::signed_distance`], [`SafetyHull::enters`]
 //!   (Definition 1 condition 2, within [`TOUCH_TOLERANCE`]), [`SafetyHull::penetration`],
 //!   [`SafetyHull::clearance_to_obstacle`], [`SafetyHull::aabb`].
+//! - [`HullIndex`]: the hulls with a bounding-volume hierarchy (parry2d's `Bvh`) over their
+//!   boxes, built once: the hulls a piece enters and each hull's neighbours, exactly as a linear
+//!   scan gives them.
 //! - [`tangent_circle_hull`], [`tangent_hull_circle`], [`tangent_hull_hull`] and
 //!   [`SafetyHull::wrap`]: arrival and departure tangents round blocking obstacles and the arcs
 //!   along them (Algorithm 4).
@@ -87,9 +90,9 @@ pub use angle::{angle_difference, heading_of, normalize_angle};
 pub use circle::{DirectedCircle, Pose, Rotation};
 pub use error::{GeometryError, HullTangentError, TangentError};
 pub use hull::{
-    HullHullTangent, HullTangent, MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, SafetyHull,
-    TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, safety_hull, safety_hulls, tangent_circle_hull,
-    tangent_hull_circle, tangent_hull_hull,
+    HullHullTangent, HullIndex, HullTangent, MAX_INDEXED_COORDINATE, MAX_MITRE_TURN,
+    POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, safety_hull,
+    safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
 pub use path::{Arc, Line, Path, Segment};
 pub use tangents::{

@@ -41,6 +41,7 @@ pub fn seeded_case_in(
 }
 
 /// A random field and one visiting sequence, or `None` when the circles do not fit.
+#[allow(dead_code)] // Not every user needs it.
 pub fn random_case(
     rng: &mut ChaCha8Rng,
     stops: usize,

@@ -7,6 +7,7 @@
 
 mod build;
 mod core;
+mod index;
 mod query;
 mod tangent;
 
@@ -14,6 +15,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 pub use build::{MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, safety_hull, safety_hulls};
+pub use index::{HullIndex, MAX_INDEXED_COORDINATE};
 pub use tangent::{
     HullHullTangent, HullTangent, WRAP_ANGLE_TOLERANCE, tangent_circle_hull, tangent_hull_circle,
     tangent_hull_hull,
