@@ -61,9 +61,15 @@ pub trait HullSet: sealed::Sealed {
 impl SharedHulls {
     /// Indexes `hulls` ([`HullIndex::new`]); the tangent caches start empty.
     pub fn new(hulls: Vec<SafetyHull>) -> Self {
-        let n_keys = 2 * hulls.len();
+        Self::with_index(HullIndex::new(hulls))
+    }
+
+    /// Uses a given hull index (for example [`HullIndex::without_tree`], the brute-force
+    /// reference); the tangent caches start empty.
+    pub fn with_index(index: HullIndex) -> Self {
+        let n_keys = 2 * index.len();
         Self {
-            index: HullIndex::new(hulls),
+            index,
             links: LazyGrid::new(n_keys, n_keys),
             wraps: (0..n_keys).map(|_| OnceLock::new()).collect(),
         }

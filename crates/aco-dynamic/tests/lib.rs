@@ -6,4 +6,5 @@ mod example1;
 mod generators;
 mod obstacles;
 mod properties;
+mod shared;
 mod solvers;

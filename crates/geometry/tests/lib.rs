@@ -6,6 +6,7 @@ mod generators;
 
 mod oracle;
 
+mod hull_index;
 mod hull_properties;
 mod hull_tangents;
 mod queries;

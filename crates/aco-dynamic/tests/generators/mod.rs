@@ -157,3 +157,39 @@ prop_compose! {
         (from, to, hulls)
     }
 }
+
+prop_compose! {
+    /// As [`arb_field`] with 4-24 obstacles, so hulls block each other's tangents and wraps.
+    pub fn arb_crowded_field()(
+        order in Just((0..9usize).collect::<Vec<_>>()).prop_shuffle(),
+        n_stops in 1usize..=3,
+    )(
+        circles in order[..n_stops + 2]
+            .iter()
+            .map(|&cell| arb_circle_in(cell % 3, cell / 3))
+            .collect::<Vec<_>>(),
+        angles in prop::collection::vec(0.0..TAU, n_stops + 2),
+        data in prop::collection::vec(0.0..2.0 * PAPER_NODE_DATA, n_stops),
+        obstacles in prop::collection::vec(
+            (0.0..120.0f64, 0.0..120.0f64, prop::collection::vec((-4.0..4.0f64, -4.0..4.0f64), 1..4)),
+            4..24,
+        ),
+        d_safe in 1.0..4.0f64,
+    ) -> (SubPathProblem, Vec<SafetyHull>) {
+        let last = circles.len() - 1;
+        let stops: Vec<_> = (1..last).map(|i| (circles[i], angles[i], data[i - 1])).collect();
+        let problem = problem((circles[0], angles[0]), &stops, (circles[last], angles[last]));
+        let points: Vec<Vec<DVec2>> = obstacles
+            .iter()
+            .map(|(x, y, offsets)| offsets.iter().map(|(dx, dy)| DVec2::new(x + dx, y + dy)).collect())
+            .collect();
+        let hulls = safety_hulls(&points, d_safe, R_MIN).expect("valid obstacles");
+        let hulls = hulls
+            .into_iter()
+            .filter(|hull| {
+                circles.iter().all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
+            })
+            .collect();
+        (problem, hulls)
+    }
+}

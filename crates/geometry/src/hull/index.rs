@@ -69,9 +69,19 @@ impl HullIndex {
     ///    each grown by [`TOUCH_TOLERANCE`].
     /// 3. For each hull, query the tree with its box: its neighbours, the hulls it may touch.
     pub fn new(hulls: Vec<SafetyHull>) -> Self {
+        Self::build(hulls, true)
+    }
+
+    /// The same queries without the tree: every query scans every hull (the brute-force
+    /// reference the index is tested against; slower from a few dozen hulls on).
+    pub fn without_tree(hulls: Vec<SafetyHull>) -> Self {
+        Self::build(hulls, false)
+    }
+
+    fn build(hulls: Vec<SafetyHull>, with_tree: bool) -> Self {
         let boxes: Vec<(DVec2, DVec2)> = hulls.iter().map(SafetyHull::aabb).collect();
         let (indexed, unindexed): (Vec<usize>, Vec<usize>) =
-            (0..hulls.len()).partition(|&hull| indexable(boxes[hull]));
+            (0..hulls.len()).partition(|&hull| with_tree && indexable(boxes[hull]));
         // Dense leaf ids: parry's `from_iter` assumes ids 0 and 1 when it has one or two leaves.
         let tree = Bvh::from_iter(
             BvhBuildStrategy::Binned,
@@ -317,6 +327,23 @@ mod tests {
         let nan = line((f64::NAN, 0.0), (1.0, 1.0));
         assert_eq!(index.entered_by(&nan), linear(&index, &nan));
         assert_eq!(index.is_clear(&nan), linear(&index, &nan).is_empty());
+    }
+
+    #[test]
+    fn without_tree_scans_every_hull_and_agrees() {
+        let hulls: Vec<SafetyHull> = (0..6).map(|i| square_at(5.0 * i as f64, 0.0)).collect();
+        let linear_index = HullIndex::without_tree(hulls.clone());
+        let tree_index = HullIndex::new(hulls);
+        assert_eq!(linear_index.unindexed, (0..6).collect::<Vec<_>>());
+        assert!(tree_index.unindexed.is_empty());
+        let across = line((-10.0, 1.0), (12.0, 1.0));
+        assert_eq!(
+            linear_index.entered_by(&across),
+            tree_index.entered_by(&across)
+        );
+        for hull in 0..6 {
+            assert_eq!(linear_index.neighbours(hull), tree_index.neighbours(hull));
+        }
     }
 
     #[test]

@@ -1,0 +1,116 @@
+//! `SharedHulls` (the hull index and the shared hull–hull caches, issue #7) changes no result:
+//! leg alternatives and sub-paths equal, bit for bit, those of a brute-force linear scan with
+//! fresh caches, whatever the order in which legs fill the shared caches, and from any thread.
+
+use datamule_aco_dynamic::{
+    AlternativeParams, AlternativeSource, DynamicParams, SharedHulls, leg_alternatives,
+    plan_sub_path, time_sub_path,
+};
+use datamule_geometry::{DirectedCircle, HullIndex, SafetyHull};
+use proptest::prelude::*;
+
+use crate::generators::{arb_crowded_field, config};
+
+/// Every leg's alternatives (or error) as exact text: JSON keeps every bit of the floats.
+fn legs_text(
+    circles: &[DirectedCircle],
+    pairs: &[(usize, usize)],
+    alternatives: impl Fn(&DirectedCircle, &DirectedCircle) -> String,
+) -> Vec<String> {
+    pairs
+        .iter()
+        .map(|&(from, to)| alternatives(&circles[from], &circles[to]))
+        .collect()
+}
+
+fn text_of<T: serde::Serialize, E: std::fmt::Display>(result: Result<T, E>) -> String {
+    match result {
+        Ok(value) => serde_json::to_string(&value).expect("serialisable"),
+        Err(error) => format!("error: {error}"),
+    }
+}
+
+/// A brute-force reference: no tree, fresh caches for each leg.
+fn linear(hulls: &[SafetyHull]) -> SharedHulls {
+    SharedHulls::with_index(HullIndex::without_tree(hulls.to_vec()))
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    #[test]
+    fn shared_index_alternatives_equal_a_linear_scan(
+        (problem, hulls) in arb_crowded_field(),
+        source in prop_oneof![
+            Just(AlternativeSource::Tree),
+            Just(AlternativeSource::Visibility),
+            Just(AlternativeSource::Both),
+        ],
+    ) {
+        let params = AlternativeParams::paper().source(source).max_alternatives(6);
+        let circles = problem.circles();
+        // Every ordered pair of circles: the shared caches see many legs.
+        let pairs: Vec<(usize, usize)> = (0..circles.len())
+            .flat_map(|from| (0..circles.len()).filter(move |&to| to != from).map(move |to| (from, to)))
+            .collect();
+        let expected = legs_text(&circles, &pairs, |from, to| {
+            text_of(leg_alternatives(from, to, &linear(&hulls), &params))
+        });
+        // One shared index, filled forwards; another filled backwards, then asked again.
+        let shared = SharedHulls::new(hulls.clone());
+        let forwards = legs_text(&circles, &pairs, |from, to| {
+            text_of(leg_alternatives(from, to, &shared, &params))
+        });
+        prop_assert_eq!(&forwards, &expected);
+        let backwards_shared = SharedHulls::new(hulls.clone());
+        let reversed: Vec<(usize, usize)> = pairs.iter().rev().copied().collect();
+        let mut backwards = legs_text(&circles, &reversed, |from, to| {
+            text_of(leg_alternatives(from, to, &backwards_shared, &params))
+        });
+        backwards.reverse();
+        prop_assert_eq!(&backwards, &expected);
+        let again = legs_text(&circles, &pairs, |from, to| {
+            text_of(leg_alternatives(from, to, &backwards_shared, &params))
+        });
+        prop_assert_eq!(&again, &expected);
+        // A plain slice indexes for the call: the same again.
+        let from_slice = legs_text(&circles, &pairs, |from, to| {
+            text_of(leg_alternatives(from, to, &hulls, &params))
+        });
+        prop_assert_eq!(&from_slice, &expected);
+        // Two threads filling one shared index at once.
+        let threaded = SharedHulls::new(hulls.clone());
+        let worker = |chunk: &[(usize, usize)]| {
+            legs_text(&circles, chunk, |from, to| {
+                text_of(leg_alternatives(from, to, &threaded, &params))
+            })
+        };
+        let (early, late) = pairs.split_at(pairs.len() / 2);
+        let (early_texts, late_texts) = std::thread::scope(|scope| {
+            let late_handle = scope.spawn(|| worker(late));
+            let early_texts = worker(early);
+            (early_texts, late_handle.join().expect("thread finished"))
+        });
+        let together: Vec<String> = early_texts.into_iter().chain(late_texts).collect();
+        prop_assert_eq!(&together, &expected);
+    }
+
+    #[test]
+    fn shared_index_sub_paths_equal_a_linear_scan(
+        (problem, hulls) in arb_crowded_field(),
+        seed in 0u64..1000,
+    ) {
+        let params = DynamicParams::new().seed(seed).alternatives(
+            AlternativeParams::paper().source(AlternativeSource::Both).max_alternatives(4),
+        );
+        let shared = SharedHulls::new(hulls.clone());
+        let expected = text_of(plan_sub_path(&problem, &linear(&hulls), &params));
+        prop_assert_eq!(text_of(plan_sub_path(&problem, &shared, &params)), expected.clone());
+        prop_assert_eq!(text_of(plan_sub_path(&problem, &shared, &params)), expected);
+        let choice = vec![0; problem.circles().len() - 1];
+        prop_assert_eq!(
+            text_of(time_sub_path(&problem, &shared, &params.alternatives, &choice)),
+            text_of(time_sub_path(&problem, &linear(&hulls), &params.alternatives, &choice)),
+        );
+    }
+}
