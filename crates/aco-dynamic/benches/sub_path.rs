@@ -9,8 +9,10 @@ mod field;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use datamule_aco_dynamic::{
-    AlternativeParams, AlternativeSource, DynamicParams, Solver, leg_alternatives, plan_sub_path,
+    AlternativeParams, AlternativeSource, DynamicParams, SharedHulls, Solver, leg_alternatives,
+    plan_sub_path,
 };
+use datamule_geometry::DirectedCircle;
 use field::{seeded_case, seeded_case_in};
 
 fn alternatives(c: &mut Criterion) {
@@ -69,24 +71,37 @@ fn sub_paths(c: &mut Criterion) {
 }
 
 /// All legs of one 6-stop route (7 legs), tree and visibility graph, on a 25-obstacle field
-/// (200 m) and a 100-obstacle field (500 m): divide by 7 for the per-leg time.
+/// (200 m) and a 100-obstacle field (500 m): divide by 7 for the per-leg time. `Tree` and
+/// `Visibility` pass the hull slice (indexed for each call, as before issue #7); the `shared`
+/// variants pass one `SharedHulls`, as the facade does (its caches warm after the first
+/// iteration).
 fn route_legs(c: &mut Criterion) {
     let mut group = c.benchmark_group("route_legs");
     group.sample_size(10);
     for (name, obstacles, field) in [("25_obstacles", 25, 200.0), ("100_obstacles", 100, 500.0)] {
         let (problem, hulls) = seeded_case_in(3, 6, obstacles, field);
+        let shared = SharedHulls::new(hulls.clone());
         let circles = problem.circles();
         for source in [AlternativeSource::Tree, AlternativeSource::Visibility] {
             let params = AlternativeParams::paper().source(source);
+            let route = |alternatives: &dyn Fn(&DirectedCircle, &DirectedCircle) -> usize| {
+                circles
+                    .windows(2)
+                    .map(|pair| alternatives(&pair[0], &pair[1]))
+                    .sum::<usize>()
+            };
             group.bench_function(BenchmarkId::new(name, format!("{source:?}")), |b| {
                 b.iter(|| {
-                    circles
-                        .windows(2)
-                        .map(|pair| {
-                            leg_alternatives(&pair[0], &pair[1], &hulls, &params)
-                                .map_or(0, |alts| alts.len())
-                        })
-                        .sum::<usize>()
+                    route(&|from, to| {
+                        leg_alternatives(from, to, &hulls, &params).map_or(0, |alts| alts.len())
+                    })
+                })
+            });
+            group.bench_function(BenchmarkId::new(name, format!("{source:?} shared")), |b| {
+                b.iter(|| {
+                    route(&|from, to| {
+                        leg_alternatives(from, to, &shared, &params).map_or(0, |alts| alts.len())
+                    })
                 })
             });
         }

@@ -57,9 +57,18 @@ pub fn tangent_directed(
     from: &DirectedCircle,
     to: &DirectedCircle,
 ) -> Result<Tangent, TangentError> {
-    let offset = to.center - from.center;
-    let distance = offset.length();
+    let (axis, distance) = axis_and_distance(from.center, to.center);
     let scale = 1.0 + from.center.length().max(to.center.length());
+    // Centres beyond about 1e154 overflow the squared length: use the largest coordinate.
+    let scale = if scale.is_finite() {
+        scale
+    } else {
+        1.0 + from
+            .center
+            .abs()
+            .max_element()
+            .max(to.center.abs().max_element())
+    };
     if distance <= CONCENTRIC_TOLERANCE * scale {
         return Err(TangentError::Concentric {
             center: from.center,
@@ -78,7 +87,6 @@ pub fn tangent_directed(
             TangentError::Overlap { distance, limit }
         });
     }
-    let axis = offset / distance;
     let cos_phi = (-offset_term / distance).clamp(-1.0, 1.0);
     let sin_phi = (1.0 - cos_phi * cos_phi).max(0.0).sqrt();
     // w = cos φ · axis + sin φ · perp(axis); u = -perp(w).
@@ -148,6 +156,27 @@ pub fn common_tangents(a: (DVec2, f64), b: (DVec2, f64)) -> Vec<Tangent> {
         tangents.extend(inner);
     }
     tangents
+}
+
+/// The unit direction from `from` to `to` and their distance, without overflow: `offset /
+/// |offset|` and `|offset|` while the squared length is finite (always on real fields), else
+/// computed from the offset (or half of it, if even that overflows) divided by its largest
+/// coordinate. The distance is infinite only when it exceeds `f64::MAX`.
+fn axis_and_distance(from: DVec2, to: DVec2) -> (DVec2, f64) {
+    let offset = to - from;
+    let distance = offset.length();
+    if distance.is_finite() {
+        return (offset / distance, distance);
+    }
+    let (offset, factor) = if offset.is_finite() {
+        (offset, 1.0)
+    } else {
+        (0.5 * to - 0.5 * from, 2.0)
+    };
+    let largest = offset.abs().max_element();
+    let unit = offset / largest;
+    let unit_length = unit.length();
+    (unit / unit_length, factor * largest * unit_length)
 }
 
 /// A circle given as (centre, radius) travelled in `rotation`.

@@ -141,3 +141,40 @@ fn contained_circle_has_no_outer_tangent_and_overlapping_no_crossing_one() {
         Err(TangentError::Overlap { .. })
     ));
 }
+
+#[test]
+fn huge_coordinates_give_the_tangent_not_concentric() {
+    // Regression (issue #7): |c|² overflows near 1e300, and the concentric test used to scale
+    // its tolerance by the infinite length. Side by side along +x, counter-clockwise: the
+    // robot leaves from the bottom (polar angle −π/2) on both circles, heading +x.
+    use std::f64::consts::FRAC_PI_2;
+    for (from_x, to_x, y) in [
+        (1e300, 1.5e300, 1e300),
+        (-1e308, 1e308, 0.0),
+        (1e200, 1e200 + 1e190, -1e200),
+    ] {
+        let a = circle(from_x, y, 4.0, Ccw);
+        let b = circle(to_x, y, 4.0, Ccw);
+        let tangent = tangent_directed(&a, &b)
+            .unwrap_or_else(|error| panic!("({from_x:e}, {y:e}) → ({to_x:e}, {y:e}): {error}"));
+        assert!(
+            (tangent.depart_angle + FRAC_PI_2).abs() < 1e-12,
+            "{tangent:?}"
+        );
+        assert!(
+            (tangent.arrive_angle + FRAC_PI_2).abs() < 1e-12,
+            "{tangent:?}"
+        );
+        let span = to_x - from_x;
+        let relative = |p: DVec2, q: DVec2| (p - q).abs().max_element() / span.abs().min(f64::MAX);
+        assert!(relative(tangent.line.from, a.center) < 1e-12, "{tangent:?}");
+        assert!(relative(tangent.line.to, b.center) < 1e-12, "{tangent:?}");
+        assert!(tangent.line.to.x > tangent.line.from.x);
+    }
+    // Coincident huge centres are still concentric.
+    let a = circle(1e300, 1e300, 4.0, Ccw);
+    assert!(matches!(
+        tangent_directed(&a, &circle(1e300, 1e300, 6.0, Ccw)),
+        Err(TangentError::Concentric { .. })
+    ));
+}
