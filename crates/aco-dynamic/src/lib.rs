@@ -82,4 +82,4 @@ pub use plan::{
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;
-pub use shared::{HullSet, SharedHulls};
+pub use shared::{HullSet, SLICE_TREE_MIN_HULLS, SharedHulls};

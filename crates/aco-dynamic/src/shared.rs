@@ -49,6 +49,10 @@ pub struct SharedHulls {
     wraps: Box<[OnceLock<LazyGrid<Option<f64>>>]>,
 }
 
+/// A hull slice given to a planner is indexed with a tree from this many hulls on (below, its
+/// queries scan the hulls; [`SharedHulls::new`] always builds the tree).
+pub const SLICE_TREE_MIN_HULLS: usize = 64;
+
 /// Safety hulls as the planners take them: a slice, a `Vec` or an array of [`SafetyHull`]s
 /// (indexed for the one call), or a [`SharedHulls`] (indexed once, borrowed).
 ///
@@ -183,8 +187,15 @@ impl HullSet for SharedHulls {
 }
 
 impl HullSet for [SafetyHull] {
+    /// Indexes a copy of the hulls for this call; below [`SLICE_TREE_MIN_HULLS`] hulls without
+    /// the tree (building it costs more than one call's queries save; the answers are the same).
     fn shared_hulls(&self) -> Cow<'_, SharedHulls> {
-        Cow::Owned(SharedHulls::new(self.to_vec()))
+        let hulls = self.to_vec();
+        Cow::Owned(if hulls.len() < SLICE_TREE_MIN_HULLS {
+            SharedHulls::with_index(HullIndex::without_tree(hulls))
+        } else {
+            SharedHulls::new(hulls)
+        })
     }
 }
 

@@ -2,6 +2,7 @@
 //! hulls can touch each other.
 
 use std::ops::Deref;
+use std::sync::OnceLock;
 
 use glam::DVec2;
 use parry2d_f64::bounding_volume::Aabb;
@@ -57,7 +58,8 @@ pub struct HullIndex {
     /// Hulls with non-finite or huge boxes, ascending: always checked.
     unindexed: Vec<usize>,
     /// For each hull, the other hulls whose boxes meet its own, ascending.
-    neighbours: Vec<Vec<usize>>,
+    /// Computed on first use (many callers never ask).
+    neighbours: Vec<OnceLock<Vec<usize>>>,
 }
 
 impl HullIndex {
@@ -67,7 +69,7 @@ impl HullIndex {
     /// 1. Compute every hull's [`SafetyHull::aabb`].
     /// 2. Build a binned-SAH [`Bvh`] over the finite boxes within [`MAX_INDEXED_COORDINATE`],
     ///    each grown by [`TOUCH_TOLERANCE`].
-    /// 3. For each hull, query the tree with its box: its neighbours, the hulls it may touch.
+    /// 3. Each hull's neighbours come from a query of the tree with its box, on first use.
     pub fn new(hulls: Vec<SafetyHull>) -> Self {
         Self::build(hulls, true)
     }
@@ -96,24 +98,15 @@ impl HullIndex {
                 )
             }),
         );
-        let mut index = Self {
+        let neighbours = (0..hulls.len()).map(|_| OnceLock::new()).collect();
+        Self {
             hulls,
             boxes,
             tree,
             indexed,
             unindexed,
-            neighbours: Vec::new(),
-        };
-        index.neighbours = (0..index.hulls.len())
-            .map(|hull| {
-                index
-                    .meeting(index.boxes[hull])
-                    .into_iter()
-                    .filter(|&other| other != hull)
-                    .collect()
-            })
-            .collect();
-        index
+            neighbours,
+        }
     }
 
     /// The hulls, in the order given to [`HullIndex::new`].
@@ -161,7 +154,13 @@ impl HullIndex {
     /// [`TOUCH_TOLERANCE`]: the only ones a path along its boundary can enter. Empty for an
     /// index out of range.
     pub fn neighbours(&self, hull: usize) -> &[usize] {
-        self.neighbours.get(hull).map_or(&[], Vec::as_slice)
+        self.neighbours.get(hull).map_or(&[], |cell| {
+            cell.get_or_init(|| {
+                let mut found = self.meeting(self.boxes[hull]);
+                found.retain(|&other| other != hull);
+                found
+            })
+        })
     }
 
     /// The hulls whose boxes meet `query`, in no particular order.
