@@ -106,4 +106,11 @@ pub enum TangentError {
         /// `r_a + r_b`.
         limit: f64,
     },
+    /// A centre, or the distance between the centres, is so large (beyond about 1e154 m) that
+    /// its square overflows `f64`: keep coordinates within a field of sensible size.
+    #[error("circle centres too far out for f64 arithmetic (largest coordinate {largest:e} m)")]
+    TooFar {
+        /// The largest absolute centre coordinate.
+        largest: f64,
+    },
 }

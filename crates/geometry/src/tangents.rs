@@ -33,7 +33,8 @@ pub struct Tangent {
 /// # Errors
 /// [`TangentError::Concentric`] when the centres coincide, [`TangentError::Containment`] when
 /// one circle lies inside the other (equal rotations), [`TangentError::Overlap`] when the circles
-/// overlap (opposite rotations).
+/// overlap (opposite rotations), [`TangentError::TooFar`] when a centre or their distance is
+/// beyond about 1e154 m (its square overflows `f64`).
 ///
 /// # Algorithm
 /// With `n_a`, `n_b` the unit radii at the tangent points and `u` the unit direction, heading
@@ -57,18 +58,20 @@ pub fn tangent_directed(
     from: &DirectedCircle,
     to: &DirectedCircle,
 ) -> Result<Tangent, TangentError> {
-    let (axis, distance) = axis_and_distance(from.center, to.center);
+    let offset = to.center - from.center;
+    let distance = offset.length();
     let scale = 1.0 + from.center.length().max(to.center.length());
-    // Centres beyond about 1e154 overflow the squared length: use the largest coordinate.
-    let scale = if scale.is_finite() {
-        scale
-    } else {
-        1.0 + from
-            .center
-            .abs()
-            .max_element()
-            .max(to.center.abs().max_element())
-    };
+    // Beyond about 1e154 m the squared lengths overflow (the tolerance below would become
+    // infinite and report every pair as concentric).
+    if distance == f64::INFINITY || scale == f64::INFINITY {
+        return Err(TangentError::TooFar {
+            largest: from
+                .center
+                .abs()
+                .max_element()
+                .max(to.center.abs().max_element()),
+        });
+    }
     if distance <= CONCENTRIC_TOLERANCE * scale {
         return Err(TangentError::Concentric {
             center: from.center,
@@ -87,6 +90,7 @@ pub fn tangent_directed(
             TangentError::Overlap { distance, limit }
         });
     }
+    let axis = offset / distance;
     let cos_phi = (-offset_term / distance).clamp(-1.0, 1.0);
     let sin_phi = (1.0 - cos_phi * cos_phi).max(0.0).sqrt();
     // w = cos φ · axis + sin φ · perp(axis); u = -perp(w).
@@ -156,27 +160,6 @@ pub fn common_tangents(a: (DVec2, f64), b: (DVec2, f64)) -> Vec<Tangent> {
         tangents.extend(inner);
     }
     tangents
-}
-
-/// The unit direction from `from` to `to` and their distance, without overflow: `offset /
-/// |offset|` and `|offset|` while the squared length is finite (always on real fields), else
-/// computed from the offset (or half of it, if even that overflows) divided by its largest
-/// coordinate. The distance is infinite only when it exceeds `f64::MAX`.
-fn axis_and_distance(from: DVec2, to: DVec2) -> (DVec2, f64) {
-    let offset = to - from;
-    let distance = offset.length();
-    if distance.is_finite() {
-        return (offset / distance, distance);
-    }
-    let (offset, factor) = if offset.is_finite() {
-        (offset, 1.0)
-    } else {
-        (0.5 * to - 0.5 * from, 2.0)
-    };
-    let largest = offset.abs().max_element();
-    let unit = offset / largest;
-    let unit_length = unit.length();
-    (unit / unit_length, factor * largest * unit_length)
 }
 
 /// A circle given as (centre, radius) travelled in `rotation`.

@@ -66,6 +66,9 @@ proptest! {
                 prop_assert!(rotation_a != rotation_b && distance < limit);
             }
             Err(TangentError::Concentric { .. }) => prop_assert!(distance < 1e-9),
+            Err(error @ TangentError::TooFar { .. }) => {
+                prop_assert!(false, "field-sized circles are never too far: {}", error);
+            }
         }
     }
 }
@@ -143,38 +146,37 @@ fn contained_circle_has_no_outer_tangent_and_overlapping_no_crossing_one() {
 }
 
 #[test]
-fn huge_coordinates_give_the_tangent_not_concentric() {
-    // Regression (issue #7): |c|² overflows near 1e300, and the concentric test used to scale
-    // its tolerance by the infinite length. Side by side along +x, counter-clockwise: the
-    // robot leaves from the bottom (polar angle −π/2) on both circles, heading +x.
-    use std::f64::consts::FRAC_PI_2;
-    for (from_x, to_x, y) in [
-        (1e300, 1.5e300, 1e300),
-        (-1e308, 1e308, 0.0),
-        (1e200, 1e200 + 1e190, -1e200),
+fn huge_coordinates_are_too_far_not_concentric() {
+    // Regression (issue #7): |c|² overflows beyond about 1e154, and the concentric test used to
+    // scale its tolerance by the infinite length, reporting distinct circles as concentric.
+    for (from, to) in [
+        ((1e300, 1e300), (1.5e300, 1e300)),
+        ((-1e308, 0.0), (1e308, 0.0)),
+        ((10.0, 10.0), (5e299, 5e299)),
+        ((1e200, -1e200), (1e200 + 1e190, -1e200)),
     ] {
-        let a = circle(from_x, y, 4.0, Ccw);
-        let b = circle(to_x, y, 4.0, Ccw);
-        let tangent = tangent_directed(&a, &b)
-            .unwrap_or_else(|error| panic!("({from_x:e}, {y:e}) → ({to_x:e}, {y:e}): {error}"));
-        assert!(
-            (tangent.depart_angle + FRAC_PI_2).abs() < 1e-12,
-            "{tangent:?}"
+        let a = circle(from.0, from.1, 4.0, Ccw);
+        let b = circle(to.0, to.1, 4.0, Ccw);
+        let largest = [from.0, from.1, to.0, to.1]
+            .iter()
+            .fold(0.0_f64, |m, c| m.max(c.abs()));
+        assert_eq!(
+            tangent_directed(&a, &b),
+            Err(TangentError::TooFar { largest }),
+            "{from:?} → {to:?}"
         );
-        assert!(
-            (tangent.arrive_angle + FRAC_PI_2).abs() < 1e-12,
-            "{tangent:?}"
-        );
-        let span = to_x - from_x;
-        let relative = |p: DVec2, q: DVec2| (p - q).abs().max_element() / span.abs().min(f64::MAX);
-        assert!(relative(tangent.line.from, a.center) < 1e-12, "{tangent:?}");
-        assert!(relative(tangent.line.to, b.center) < 1e-12, "{tangent:?}");
-        assert!(tangent.line.to.x > tangent.line.from.x);
     }
+    // Up to 1e150 the squares stay finite: the tangent is computed as usual (side by side
+    // along +x, counter-clockwise: the robot leaves from the bottom, polar angle −π/2).
+    let a = circle(1e150, 1e150, 4.0, Ccw);
+    let b = circle(2e150, 1e150, 4.0, Ccw);
+    let tangent = tangent_directed(&a, &b).expect("finite squares");
+    assert!((tangent.depart_angle + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!(tangent.line.to.x > tangent.line.from.x);
     // Coincident huge centres are still concentric.
-    let a = circle(1e300, 1e300, 4.0, Ccw);
+    let huge = circle(1e150, 1e150, 4.0, Ccw);
     assert!(matches!(
-        tangent_directed(&a, &circle(1e300, 1e300, 6.0, Ccw)),
+        tangent_directed(&huge, &circle(1e150, 1e150, 6.0, Ccw)),
         Err(TangentError::Concentric { .. })
     ));
 }
