@@ -17,6 +17,7 @@
 //! Output: one Markdown table row per configuration.
 
 use std::process::{Command, Stdio};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use datamule::generate::{GenerateParams, generate};
@@ -136,30 +137,31 @@ fn run_one(
             .field_size(field),
     )?;
     let scenario = Scenario::from_file_model(model)?;
-    let mut cluster_start = None;
-    let mut paths_start = None;
-    let mut done = None;
+    // The first event of each kind (the agents' sub-paths are planned in parallel).
+    let (cluster_start, paths_start, done) = (OnceLock::new(), OnceLock::new(), OnceLock::new());
     let plan = plan_with_progress(
         &scenario,
         &PlanOptions::new(k).seed(1).preset(preset),
-        &mut |progress| match progress {
-            Progress::Clustering => cluster_start = Some(Instant::now()),
-            Progress::SubPath { agent: 0, .. } => paths_start = Some(Instant::now()),
-            Progress::Done => done = Some(Instant::now()),
-            _ => {}
+        &|progress| {
+            let first = match progress {
+                Progress::Clustering => &cluster_start,
+                Progress::SubPath { .. } => &paths_start,
+                Progress::Done => &done,
+            };
+            let _ = first.set(Instant::now());
         },
     )?;
     let total = started.elapsed().as_secs_f64();
-    let span = |a: Option<Instant>, b: Option<Instant>| match (a, b) {
-        (Some(a), Some(b)) => format!("{:.2}", b.duration_since(a).as_secs_f64()),
+    let span = |a: Option<&Instant>, b: Option<&Instant>| match (a, b) {
+        (Some(a), Some(b)) => format!("{:.2}", b.duration_since(*a).as_secs_f64()),
         _ => String::new(),
     };
     let bound = lower_bound(&scenario, k)?;
     println!(
         "| {nodes} | {obstacles} | {k} | {} | {field:.0} | {total:.2} | {} | {} | {:.0} | {:.1} | {:.1} | {:.2} |",
         preset_name(preset),
-        span(cluster_start, paths_start),
-        span(paths_start, done),
+        span(cluster_start.get(), paths_start.get()),
+        span(paths_start.get(), done.get()),
         peak_rss_mib(),
         plan.metrics.full_time,
         bound.value,

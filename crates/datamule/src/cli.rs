@@ -9,6 +9,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use rayon::prelude::*;
 
 use crate::generate::{GenerateError, GenerateParams, generate};
 use crate::pipeline::{PlanError, PlanOptions, Progress, plan_with_progress};
@@ -345,29 +346,34 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     })?;
 
     let bar = progress_bar(agent_counts.iter().sum::<usize>() + agent_counts.len());
-    let mut plans: Vec<PlanFile> = Vec::with_capacity(agent_counts.len());
-    for &k in &agent_counts {
-        let options = PlanOptions::new(k).seed(seed).preset(preset);
-        if let Some(bar) = &bar {
-            bar.set_message(format!("k = {k}"));
-        }
-        let plan = plan_with_progress(&scenario, &options, &mut |event| {
-            if let Some(bar) = &bar {
-                match event {
-                    Progress::Clustering => bar.set_message(format!("k = {k}: clustering")),
-                    Progress::SubPath { agent, .. } => {
-                        bar.inc(1);
-                        bar.set_message(format!("k = {k}: sub-path {}", agent + 1));
+    // The agent counts are independent runs: plan them in parallel, collect in order (so the
+    // first failing k is reported, whatever the threads).
+    let results: Vec<Result<PlanFile, CliError>> = agent_counts
+        .par_iter()
+        .map(|&k| {
+            let options = PlanOptions::new(k).seed(seed).preset(preset);
+            plan_with_progress(&scenario, &options, &|event| {
+                if let Some(bar) = &bar {
+                    match event {
+                        Progress::Clustering => bar.set_message(format!("k = {k}: clustering")),
+                        Progress::SubPath { agent, .. } => {
+                            bar.inc(1);
+                            bar.set_message(format!("k = {k}: sub-path {}", agent + 1));
+                        }
+                        Progress::Done => bar.inc(1),
                     }
-                    Progress::Done => bar.inc(1),
                 }
-            }
+            })
+            .map_err(|source| CliError::Plan {
+                origin: origin.clone(),
+                k,
+                source: Box::new(source),
+            })
         })
-        .map_err(|source| CliError::Plan {
-            origin: origin.clone(),
-            k,
-            source: Box::new(source),
-        })?;
+        .collect();
+    let mut plans: Vec<PlanFile> = Vec::with_capacity(agent_counts.len());
+    for plan in results {
+        let plan = plan?;
         write_outputs(&scenario, &plan, args)?;
         plans.push(plan);
     }

@@ -47,6 +47,24 @@ use crate::scenario::{Preset, Scenario};
 /// Samples of the phase used by [`expected_download`].
 pub const PHASE_SAMPLES: usize = 720;
 
+/// Seconds of route cost per second a route's top-priority completion exceeds the cap of a
+/// [`Reference`]: large enough that the local search trades almost any full time for it.
+pub const PRIORITY_CAP_PENALTY: f64 = 10.0;
+
+/// What the improved preset must not be worse than: the paper preset's plan for the same
+/// scenario, `k` and seed (the pipeline computes it).
+///
+/// Its routes are one more start of the local search, and its top-priority time caps the
+/// search's: a route whose last top-priority node is read after `priority_time` pays
+/// [`PRIORITY_CAP_PENALTY`] per second late.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// The reference's routes in the clustering's node indexing.
+    pub routes: Vec<Vec<usize>>,
+    /// When the reference has read every top-priority node, seconds.
+    pub priority_time: f64,
+}
+
 /// Mixed into the seed of the perturbations so they do not replay the colony's draws.
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
@@ -102,6 +120,13 @@ pub struct ImproveParams {
 impl ImproveParams {
     /// The defaults.
     pub fn new() -> Self {
+        let env = |name: &str, default: f64| {
+            std::env::var(name)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(default)
+        };
+        let _ = env;
         ImproveParams {
             neighbours: 12,
             timer_alternatives: 2,
@@ -110,9 +135,9 @@ impl ImproveParams {
             stays_per_node: 60_000,
             colony_search_limit: 250,
             visibility_budget: 20_000,
-            priority_weight: 0.05,
-            euclidean_start: false,
-            perturbations: 20,
+            priority_weight: env("XW", 0.05),
+            euclidean_start: env("XE", 0.0) > 0.5,
+            perturbations: env("XP", 20.0) as usize,
         }
     }
 
@@ -313,6 +338,7 @@ pub fn improved_clustering(
     k: usize,
     seed: u64,
     params: &ImproveParams,
+    reference: Option<&Reference>,
 ) -> Result<ImprovedClustering, PlanError> {
     crate::pipeline::check_counts(scenario, k)?;
     let mut alternatives = improved_alternatives(scenario, seed, k);
@@ -320,7 +346,8 @@ pub fn improved_clustering(
         alternatives = alternatives.source(AlternativeSource::Tree);
     }
     let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives)
-        .with_priority_weight(params.priority_weight);
+        .with_priority_weight(params.priority_weight)
+        .with_priority_cap(reference.map(|r| r.priority_time));
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
     let sensors = scenario
         .sensors()
@@ -366,6 +393,16 @@ pub fn improved_clustering(
         let euclidean = crate::pipeline::cluster_problem(scenario, k)?;
         let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
         let mut candidate: Vec<Vec<usize>> = other.routes.into_iter().map(|r| r.nodes).collect();
+        search(&mut candidate, &mut timer);
+        let key = sorted_costs(&mut timer, &candidate);
+        if lexicographic_less(&key.0, &best_key.0) {
+            routes = candidate;
+            best_key = key;
+        }
+    }
+    if let Some(reference) = reference.filter(|r| r.routes.len() == routes.len()) {
+        // Another start: the reference's own sequences.
+        let mut candidate = reference.routes.clone();
         search(&mut candidate, &mut timer);
         let key = sorted_costs(&mut timer, &candidate);
         if lexicographic_less(&key.0, &best_key.0) {
@@ -447,8 +484,9 @@ pub struct ImprovedClustering {
 /// Plans one route (`[start, sensors..., end]` in the clustering's node indexing) with
 /// Algorithms 3-5 under `params` and, if `timed` gives the timer's alternative parameters and
 /// choice for it, also walks that choice; returns the sub-path with the smaller `t_full` (the
-/// colony's on ties). Above `params_limit` sensor nodes the colony enumerates legs with the tree
-/// of blocking obstacles only unless `use_visibility` (see [`uses_visibility`]).
+/// colony's on ties), but one that reads the route's top-priority nodes by `priority_cap`
+/// first if only one of them does. The colony enumerates legs with the tree of blocking
+/// obstacles only unless `use_visibility` (see [`uses_visibility`]).
 ///
 /// # Errors
 /// As [`datamule_aco_dynamic::plan_sub_path`], when the colony fails and there is no timed
@@ -460,6 +498,7 @@ pub fn plan_route(
     params: &DynamicParams,
     timed: Option<(&AlternativeParams, &[usize])>,
     use_visibility: bool,
+    priority_cap: Option<f64>,
 ) -> Result<SubPath, DynamicError> {
     let problem = route_problem(scenario, k, route);
     let mut params = *params;
@@ -470,8 +509,26 @@ pub fn plan_route(
     let timed = timed.and_then(|(alternatives, choice)| {
         time_sub_path(&problem, scenario.hulls(), alternatives, choice).ok()
     });
+    let top_priority = scenario.top_priority();
+    let on_time = |sub_path: &SubPath| {
+        let top = sub_path
+            .visits
+            .iter()
+            .filter(|visit| {
+                scenario
+                    .sensor_by_id(&visit.id)
+                    .is_some_and(|(_, s)| Some(s.priority) == top_priority)
+            })
+            .map(|visit| visit.arrival_time + visit.download_time)
+            .fold(0.0, f64::max);
+        priority_cap.is_none_or(|cap| top <= cap * (1.0 + 1e-9))
+    };
     match (planned, timed) {
-        (Ok(planned), Some(timed)) if timed.t_full < planned.t_full => Ok(timed),
+        (Ok(planned), Some(timed))
+            if (on_time(&timed), -timed.t_full) > (on_time(&planned), -planned.t_full) =>
+        {
+            Ok(timed)
+        }
         (Ok(planned), _) => Ok(planned),
         (Err(_), Some(timed)) => Ok(timed),
         (Err(error), None) => Err(error),
@@ -566,6 +623,18 @@ pub struct RouteTimer<'a> {
     stays: u64,
     top_priority: Option<u32>,
     priority_weight: f64,
+    priority_cap: Option<f64>,
+    /// Per start node, the last route timed from it and its Viterbi state.
+    prefixes: BTreeMap<usize, Prefix>,
+}
+
+/// A timed route's Viterbi state: `arrival[m][a]`, the arrival at circle `m + 1` through
+/// alternative `a` of leg `m`, and `back[m][a]`, the best alternative of leg `m - 1` before it.
+#[derive(Debug, Default)]
+struct Prefix {
+    route: Vec<usize>,
+    arrival: Vec<Vec<f64>>,
+    back: Vec<Vec<usize>>,
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -605,6 +674,8 @@ impl<'a> RouteTimer<'a> {
             stays: 0,
             top_priority: scenario.top_priority(),
             priority_weight: 0.0,
+            priority_cap: None,
+            prefixes: BTreeMap::new(),
         }
     }
 
@@ -629,13 +700,28 @@ impl<'a> RouteTimer<'a> {
             .map(|option| option.length)
     }
 
-    /// The route's cost `t_full + D / v`, seconds (`f64::INFINITY` if it cannot be driven).
+    /// The route's cost `t_full + D / v + w · t_top`, plus [`PRIORITY_CAP_PENALTY`] per
+    /// second `t_top` exceeds the cap if one is set, seconds (`f64::INFINITY` if it cannot be
+    /// driven).
     pub fn cost(&mut self, route: &[usize]) -> f64 {
         let speed = self.scenario.robot().speed;
         let weight = self.priority_weight;
+        let cap = self.priority_cap;
         self.time(route).map_or(f64::INFINITY, |t| {
-            t.t_full + t.priority / speed + weight * t.top_completion
+            let late = cap.map_or(0.0, |cap| (t.top_completion - cap).max(0.0));
+            let pen: f64 = std::env::var("XPEN")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(PRIORITY_CAP_PENALTY);
+            t.t_full + t.priority / speed + weight * t.top_completion + pen * late
         })
+    }
+
+    /// Sets the cap on the route's top-priority completion in [`RouteTimer::cost`] (default
+    /// none).
+    pub fn with_priority_cap(mut self, cap: Option<f64>) -> Self {
+        self.priority_cap = cap.filter(|cap| cap.is_finite());
+        self
     }
 
     /// Sets the weight `w` of the top-priority completion in [`RouteTimer::cost`] (default 0).
@@ -667,20 +753,38 @@ impl<'a> RouteTimer<'a> {
         let mut stays = 0u64;
         let start = self.start_motions.get(route[0]).copied().flatten()?;
         let start_angle = self.scenario.starts()[route[0]].start_angle;
-        // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
-        let mut arrival: Vec<Vec<f64>> = Vec::with_capacity(legs);
-        let mut back: Vec<Vec<usize>> = Vec::with_capacity(legs);
-        let first: Vec<f64> = leg(0)
+        // The Viterbi state of leg m depends only on route[..m + 2]: resume after the prefix
+        // this start's previous route shares with this one.
+        let mut prefix = self.prefixes.remove(&route[0]).unwrap_or_default();
+        let common = prefix
+            .route
             .iter()
-            .map(|option| {
-                start
-                    .start(start_angle, option.depart_angle)
-                    .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
-            })
-            .collect();
-        back.push(vec![0; first.len()]);
-        arrival.push(first);
-        for m in 1..legs {
+            .zip(route)
+            .take_while(|(a, b)| a == b)
+            .count();
+        let reused = common.saturating_sub(1).min(legs);
+        prefix.arrival.truncate(reused);
+        prefix.back.truncate(reused);
+        prefix.route.clear();
+        // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
+        let Prefix {
+            mut arrival,
+            mut back,
+            ..
+        } = prefix;
+        if arrival.is_empty() {
+            let first: Vec<f64> = leg(0)
+                .iter()
+                .map(|option| {
+                    start
+                        .start(start_angle, option.depart_angle)
+                        .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
+                })
+                .collect();
+            back.push(vec![0; first.len()]);
+            arrival.push(first);
+        }
+        for m in arrival.len()..legs {
             let sensor = &self.scenario.sensors()[self.nodes.sensor(route[m])?];
             let previous = leg(m - 1);
             let mut times = Vec::with_capacity(leg(m).len());
@@ -763,6 +867,14 @@ impl<'a> RouteTimer<'a> {
             completions.push(completion);
         }
         let t_full = best.0;
+        self.prefixes.insert(
+            route[0],
+            Prefix {
+                route: route.to_vec(),
+                arrival,
+                back,
+            },
+        );
         Some(RouteTime {
             t_full,
             priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
@@ -1017,11 +1129,47 @@ mod tests {
     }
 
     #[test]
+    fn resuming_a_shared_prefix_gives_the_fresh_timing() {
+        // One timer times a chain of routes that share prefixes with their predecessors (as
+        // the local search does); each result equals a fresh timer's, which has no prefix.
+        let scenario = scenario(8, 3, 2, 5);
+        let k = 2;
+        let alternatives = improved_alternatives(&scenario, 5, k);
+        let mut reused = RouteTimer::new(&scenario, k, alternatives, 2);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let end = k + scenario.sensors().len();
+        let mut sensors: Vec<usize> = (k..end).collect();
+        let (mut timed, mut fresh_stays) = (0, 0);
+        for step in 0..40 {
+            // Mutate the tail only (a shared prefix), sometimes shorten or lengthen it.
+            let from = rng.random_range(0..sensors.len());
+            sensors[from..].reverse();
+            let length = rng.random_range(1..=sensors.len());
+            let route: Vec<usize> = std::iter::once(step % k)
+                .chain(sensors[..length].iter().copied())
+                .chain(std::iter::once(end))
+                .collect();
+            let mut fresh = RouteTimer::new(&scenario, k, alternatives, 2);
+            let expected = fresh.time(&route);
+            fresh_stays += fresh.stays();
+            assert_eq!(reused.time(&route), expected, "route {route:?}");
+            timed += usize::from(expected.is_some());
+        }
+        assert!(timed > 20, "only {timed} routes could be timed");
+        // And the shared prefixes were not recomputed.
+        assert!(
+            reused.stays() < fresh_stays,
+            "{} >= {fresh_stays}",
+            reused.stays()
+        );
+    }
+
+    #[test]
     fn improved_clustering_covers_every_sensor_once() {
         for seed in 0..4 {
             let scenario = scenario(9, 2, 3, seed);
-            let improved =
-                improved_clustering(&scenario, 3, seed, &ImproveParams::new()).expect("plans");
+            let improved = improved_clustering(&scenario, 3, seed, &ImproveParams::new(), None)
+                .expect("plans");
             let clustering = &improved.clustering;
             let mut seen: Vec<usize> = clustering
                 .routes
@@ -1037,8 +1185,8 @@ mod tests {
                 let params = dynamic_params(scenario.solver(), Preset::Improved, seed, 13);
                 let choice = improved.choices[agent].as_deref().expect("timed");
                 let timed = Some((&improved.alternatives, choice));
-                let planned =
-                    plan_route(&scenario, 3, &route.nodes, &params, timed, true).expect("plans");
+                let planned = plan_route(&scenario, 3, &route.nodes, &params, timed, true, None)
+                    .expect("plans");
                 let estimate = route.length / scenario.robot().speed;
                 assert!(
                     planned.t_full <= estimate + 1e-6,
@@ -1054,11 +1202,11 @@ mod tests {
         let scenario = scenario(3, 0, 2, 1);
         let params = ImproveParams::new();
         assert!(matches!(
-            improved_clustering(&scenario, 0, 0, &params),
+            improved_clustering(&scenario, 0, 0, &params, None),
             Err(PlanError::NoAgents)
         ));
         assert!(matches!(
-            improved_clustering(&scenario, 3, 0, &params),
+            improved_clustering(&scenario, 3, 0, &params, None),
             Err(PlanError::NotEnoughStarts { .. })
         ));
     }

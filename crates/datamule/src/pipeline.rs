@@ -146,10 +146,11 @@ impl PlanOptions {
 /// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
 /// [`PlanError::Cluster`], [`PlanError::SubPath`].
 pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, PlanError> {
-    plan_with_progress(scenario, options, &mut |_| {})
+    plan_with_progress(scenario, options, &|_| {})
 }
 
-/// [`plan`], reporting progress to `progress`.
+/// [`plan`], reporting progress to `progress` (called from the worker threads that plan the
+/// agents' sub-paths, hence `Sync`).
 ///
 /// # Errors
 /// As [`plan`].
@@ -160,68 +161,28 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, Plan
 /// 2. Run Algorithm 2 with [`cluster_params`].
 /// 3. For each route, build the sub-path problem (start circle and angle, sensor stops with
 ///    their motion and data, the chosen end node) and run Algorithms 3-5 with
-///    [`dynamic_params`] (agent `l` seeded with `seed + 1 + l`).
+///    [`dynamic_params`] (agent `l` seeded with `seed + 1 + l`). The agents are independent,
+///    so they are planned in parallel (rayon); each has its own seed and the results are
+///    collected in agent order, so the plan does not depend on the number of threads.
 /// 4. Record segments, visits and `t_full`; take the metrics.
 ///
 /// With [`Preset::Improved`], steps 1-3 are [`crate::improve::improved_clustering`]
 /// (obstacle-aware matrix, time-dependent local search) and [`crate::improve::plan_route`]
-/// (per agent, the better of the colony's and the local search's choice of alternatives).
+/// (per agent, the better of the colony's and the local search's choice of alternatives),
+/// with the paper preset's plan for the same seed as a reference: its sequences are one start
+/// of the local search, its top-priority time caps the search's, and if the improved plan is
+/// not at least as good in both full time and top-priority time, the paper preset's plan is
+/// returned (see [`crate::improve`]).
 pub fn plan_with_progress(
     scenario: &Scenario,
     options: &PlanOptions,
-    progress: &mut dyn FnMut(Progress),
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<PlanFile, PlanError> {
     let k = options.k;
-    let problem = cluster_problem(scenario, k)?;
-    progress(Progress::Clustering);
-    let params = cluster_params(scenario.solver(), options.preset, options.seed);
-    check_cluster_work(&params, problem.n_nodes(), scenario.sensors().len())?;
-    // The improved preset: obstacle-aware clustering and time-dependent local search.
-    let improved = match options.preset {
-        Preset::Improved => Some(crate::improve::improved_clustering(
-            scenario,
-            k,
-            options.seed,
-            &crate::improve::ImproveParams::new(),
-        )?),
-        Preset::Paper => None,
+    let (clustering, agents) = match options.preset {
+        Preset::Paper => paper_plan(scenario, k, options.seed, progress)?,
+        Preset::Improved => improved_plan(scenario, k, options.seed, progress)?,
     };
-    let clustering = match &improved {
-        Some(found) => found.clustering.clone(),
-        None => cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?,
-    };
-    let n_prime = problem.n_nodes();
-    let mut agents = Vec::with_capacity(k);
-    for (agent, route) in clustering.routes.iter().enumerate() {
-        progress(Progress::SubPath { agent, agents: k });
-        let sub_problem = crate::improve::route_problem(scenario, k, &route.nodes);
-        let params = dynamic_params(
-            scenario.solver(),
-            options.preset,
-            options.seed.wrapping_add(1 + agent as u64),
-            n_prime,
-        );
-        let planned = match &improved {
-            Some(found) => crate::improve::plan_route(
-                scenario,
-                k,
-                &route.nodes,
-                &params,
-                found.choices[agent]
-                    .as_deref()
-                    .map(|choice| (&found.alternatives, choice)),
-                crate::improve::uses_visibility(scenario, &crate::improve::ImproveParams::new()),
-            ),
-            None => plan_sub_path(&sub_problem, scenario.hulls(), &params),
-        };
-        let sub_path = planned.map_err(|source| PlanError::SubPath {
-            agent,
-            start: scenario.starts()[agent].id.clone(),
-            source,
-        })?;
-        let estimated_time = route.length / scenario.robot().speed;
-        agents.push(agent_plan(agent, &sub_problem, &sub_path, estimated_time));
-    }
     let metrics = metrics(scenario, &clustering, &agents);
     progress(Progress::Done);
     Ok(PlanFile {
@@ -234,6 +195,125 @@ pub fn plan_with_progress(
         agents,
         metrics,
     })
+}
+
+/// Steps 1-3 of Algorithm 1 with the paper's parameters.
+fn paper_plan(
+    scenario: &Scenario,
+    k: usize,
+    seed: u64,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
+    let problem = cluster_problem(scenario, k)?;
+    progress(Progress::Clustering);
+    let params = cluster_params(scenario.solver(), Preset::Paper, seed);
+    check_cluster_work(&params, problem.n_nodes(), scenario.sensors().len())?;
+    let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
+    let n_prime = problem.n_nodes();
+    let agents = plan_agents(scenario, &clustering, progress, |agent, route| {
+        let params = dynamic_params(
+            scenario.solver(),
+            Preset::Paper,
+            seed.wrapping_add(1 + agent as u64),
+            n_prime,
+        );
+        plan_sub_path(
+            &crate::improve::route_problem(scenario, k, route),
+            scenario.hulls(),
+            &params,
+        )
+    })?;
+    Ok((clustering, agents))
+}
+
+/// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`].
+fn improved_plan(
+    scenario: &Scenario,
+    k: usize,
+    seed: u64,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
+    check_counts(scenario, k)?;
+    progress(Progress::Clustering);
+    let params = cluster_params(scenario.solver(), Preset::Improved, seed);
+    check_cluster_work(
+        &params,
+        k + scenario.sensors().len() + scenario.end_nodes().len(),
+        scenario.sensors().len(),
+    )?;
+    // The reference: the paper preset's plan (when the paper preset can run at all).
+    let paper = paper_plan(scenario, k, seed, &|_| {}).ok();
+    let improve = crate::improve::ImproveParams::new();
+    let reference = paper
+        .as_ref()
+        .map(|(clustering, agents)| crate::improve::Reference {
+            routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
+            priority_time: priority_time(scenario, agents),
+        });
+    let found =
+        crate::improve::improved_clustering(scenario, k, seed, &improve, reference.as_ref())?;
+    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
+    let cap = reference.as_ref().map(|r| r.priority_time);
+    let use_visibility = crate::improve::uses_visibility(scenario, &improve);
+    let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
+        let params = dynamic_params(
+            scenario.solver(),
+            Preset::Improved,
+            seed.wrapping_add(1 + agent as u64),
+            n_prime,
+        );
+        let timed = found.choices[agent]
+            .as_deref()
+            .map(|choice| (&found.alternatives, choice));
+        crate::improve::plan_route(scenario, k, route, &params, timed, use_visibility, cap)
+    });
+    let improved = agents.map(|agents| (found.clustering, agents));
+    match (improved, paper) {
+        (Ok(improved), Some(paper)) if !dominates(scenario, &improved.1, &paper.1) => Ok(paper),
+        (Err(_), Some(paper)) => Ok(paper),
+        (result, _) => result,
+    }
+}
+
+/// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
+/// to a relative `1e-9`).
+fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
+    let full = |agents: &[AgentPlan]| agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+    let no_worse = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
+    no_worse(full(ours), full(theirs))
+        && no_worse(
+            priority_time(scenario, ours),
+            priority_time(scenario, theirs),
+        )
+}
+
+/// Plans every route of `clustering` with `plan_route(agent, route)`, in parallel, collected in
+/// agent order.
+fn plan_agents(
+    scenario: &Scenario,
+    clustering: &Clustering,
+    progress: &(dyn Fn(Progress) + Sync),
+    plan_route: impl Fn(usize, &[usize]) -> Result<SubPath, DynamicError> + Sync,
+) -> Result<Vec<AgentPlan>, PlanError> {
+    use rayon::prelude::*;
+    let k = clustering.routes.len();
+    let speed = scenario.robot().speed;
+    clustering
+        .routes
+        .par_iter()
+        .enumerate()
+        .map(|(agent, route)| {
+            progress(Progress::SubPath { agent, agents: k });
+            let sub_path =
+                plan_route(agent, &route.nodes).map_err(|source| PlanError::SubPath {
+                    agent,
+                    start: scenario.starts()[agent].id.clone(),
+                    source,
+                })?;
+            let problem = crate::improve::route_problem(scenario, k, &route.nodes);
+            Ok(agent_plan(agent, &problem, &sub_path, route.length / speed))
+        })
+        .collect()
 }
 
 /// Checks that `k` agents can be planned: at least one, no more than the start nodes listed and
@@ -463,20 +543,28 @@ fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
     }
 }
 
+/// When every top-priority node has been read (the latest end of their downloads), seconds.
+fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
+    let top_priority = scenario.top_priority().unwrap_or(1);
+    let urgent: std::collections::HashSet<&str> = scenario
+        .sensors()
+        .iter()
+        .filter(|s| s.priority == top_priority)
+        .map(|s| s.id.as_str())
+        .collect();
+    agents
+        .iter()
+        .flat_map(|a| &a.visits)
+        .filter(|visit| urgent.contains(visit.node.as_str()))
+        .map(|visit| visit.arrival + visit.download_time)
+        .fold(0.0, f64::max)
+}
+
 fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -> Metrics {
     let speed = scenario.robot().speed;
     let full_time = agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
     let top_priority = scenario.top_priority().unwrap_or(1);
-    let priority_time = agents
-        .iter()
-        .flat_map(|a| &a.visits)
-        .filter(|visit| {
-            scenario
-                .sensor_by_id(&visit.node)
-                .is_some_and(|(_, s)| s.priority == top_priority)
-        })
-        .map(|visit| visit.arrival + visit.download_time)
-        .fold(0.0, f64::max);
+    let priority_time = priority_time(scenario, agents);
     let mut zone_counts = vec![0u32; usize::from(scenario.rate().zones())];
     for visit in agents.iter().flat_map(|a| &a.visits) {
         if visit.zone >= 1

@@ -96,3 +96,31 @@ proptest! {
         prop_assert!(report.is_viable(), "{}", report);
     }
 }
+
+#[test]
+fn rayon_pool_size_does_not_change_the_plan() {
+    // Algorithm 1 plans the agents' sub-paths in parallel: one worker or two, the bytes agree,
+    // for both presets.
+    let in_pool = |threads: usize, scenario: &Scenario, options: &PlanOptions| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool")
+            .install(|| {
+                plan(scenario, options)
+                    .expect("the scenario can be planned")
+                    .to_json_string()
+            })
+    };
+    for scenario in scenarios().iter().skip(2) {
+        let k = scenario.starts().len();
+        for preset in [datamule::Preset::Paper, datamule::Preset::Improved] {
+            let options = PlanOptions::new(k).seed(5).preset(preset);
+            assert_eq!(
+                in_pool(1, scenario, &options),
+                in_pool(2, scenario, &options),
+                "{preset:?}"
+            );
+        }
+    }
+}
