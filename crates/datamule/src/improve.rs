@@ -17,10 +17,18 @@
 //!    alternative per leg by a Viterbi pass over the earliest arrival per alternative; the
 //!    routes are improved by `datamule_aco_cluster::improve_routes` (2-opt, or-opt, relocate,
 //!    swap, cross-exchange, 2-opt*) for the min-max of `t_full + D/v`, the paper's priority
-//!    term `D = Σ t_i P^F_i / t_full` kept, and every end node is tried per route.
+//!    term `D = Σ t_i P^F_i / t_full` kept, then iterated (perturb, search again); every end
+//!    node is tried per route.
+//!
+//! The local search starts from three clusterings and keeps the best: Algorithm 2 on
+//! [`cost_matrix`], Algorithm 2 on the paper's Euclidean matrix, and the [`Reference`] (the
+//! paper preset's own sequences for the same seed, which the pipeline computes first); the
+//! reference's top-priority time caps the search's ([`PRIORITY_CAP_PENALTY`]).
 //!
 //! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
-//! colony's choice and the timer's choice, so the planned time never exceeds the estimate.
+//! colony's choice and the timer's choice, so the planned time never exceeds the estimate. The
+//! pipeline returns the paper preset's plan instead if the improved plan is not at least as
+//! good in both full time and top-priority time, so the preset never loses to the paper's.
 //! Everything is deterministic: seeded colonies, ordered maps, budgets counted in computed
 //! stays, never in seconds.
 
@@ -87,9 +95,10 @@ pub struct ImproveParams {
     /// distance get the real leg length, the rest a centre distance scaled by the mean ratio
     /// (default 30; `usize::MAX` for every pair).
     pub matrix_neighbours: usize,
-    /// Circle stays the timer may compute during the local search (default 20 million, about
-    /// 8 s on one core); afterwards every new candidate is rejected, so the search stops
-    /// deterministically whatever the machine.
+    /// Circle stays the timer may compute during the local search (default 40 million, about
+    /// 5 s on one core on the paper field); afterwards every new candidate is rejected, so the
+    /// search stops deterministically whatever the machine. A route evaluation recomputes only
+    /// the legs after the prefix it shares with the start's previous route.
     pub max_stays: u64,
     /// The budget grows to `stays_per_node · n` stays on large fields (default 60 000: 60
     /// million on 1000 nodes, where one route evaluation covers a hundred circles).
@@ -104,40 +113,33 @@ pub struct ImproveParams {
     /// fields enumerate legs with the paper's tree of blocking obstacles only.
     pub visibility_budget: usize,
     /// Weight `w` of the route's top-priority completion time in the local search's route cost
-    /// `t_full + D/v + w · t_top` (default 0.05): the paper's `D` alone barely moves the
-    /// top-priority nodes forward.
+    /// `t_full + D/v + w · t_top` (default 0: the [`Reference`]'s cap on `t_top` guards the
+    /// top-priority time; 0.05 without it moved the full-time gain from 15.1 % to 14.5 % on the
+    /// benchmark runs).
     pub priority_weight: f64,
-    /// Also start the local search from Algorithm 2 on the Euclidean matrix (the paper's) and
-    /// keep the better start (default `false`: on the paper field it changes the mean gain by
-    /// 0.1 % for 50 % more time; only up to [`ImproveParams::colony_search_limit`]
-    /// nodes).
+    /// Also start the local search from Algorithm 2 (improved colony) on the Euclidean matrix
+    /// and keep the better start (default `true`; only up to
+    /// [`ImproveParams::colony_search_limit`] nodes).
     pub euclidean_start: bool,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
-    /// better (default 20).
+    /// better (default 60; the stay budget usually ends the search first).
     pub perturbations: usize,
 }
 
 impl ImproveParams {
     /// The defaults.
     pub fn new() -> Self {
-        let env = |name: &str, default: f64| {
-            std::env::var(name)
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(default)
-        };
-        let _ = env;
         ImproveParams {
             neighbours: 12,
             timer_alternatives: 2,
             matrix_neighbours: 30,
-            max_stays: 20_000_000,
+            max_stays: 40_000_000,
             stays_per_node: 60_000,
             colony_search_limit: 250,
             visibility_budget: 20_000,
-            priority_weight: env("XW", 0.05),
-            euclidean_start: env("XE", 0.0) > 0.5,
-            perturbations: env("XP", 20.0) as usize,
+            priority_weight: 0.0,
+            euclidean_start: true,
+            perturbations: 60,
         }
     }
 
@@ -617,7 +619,8 @@ pub struct RouteTimer<'a> {
     nodes: Nodes<'a>,
     alternatives: AlternativeParams,
     keep: usize,
-    legs: BTreeMap<(usize, usize), Vec<LegOption>>,
+    /// Per `from` node, the legs computed so far: `(to, alternatives)` sorted by `to`.
+    legs: Vec<Vec<(usize, Vec<LegOption>)>>,
     start_motions: Vec<Option<NodeMotion>>,
     filter: Vec<f64>,
     stays: u64,
@@ -628,13 +631,40 @@ pub struct RouteTimer<'a> {
     prefixes: BTreeMap<usize, Prefix>,
 }
 
-/// A timed route's Viterbi state: `arrival[m][a]`, the arrival at circle `m + 1` through
-/// alternative `a` of leg `m`, and `back[m][a]`, the best alternative of leg `m - 1` before it.
+/// A timed route's Viterbi state, `keep` entries per leg: `arrival[m * keep + a]`, the arrival
+/// at circle `m + 1` through alternative `a` of leg `m`, and `back[m * keep + a]`, the best
+/// alternative of leg `m - 1` before it.
 #[derive(Debug, Default)]
 struct Prefix {
     route: Vec<usize>,
-    arrival: Vec<Vec<f64>>,
-    back: Vec<Vec<usize>>,
+    arrival: Vec<f64>,
+    back: Vec<usize>,
+}
+
+/// The cached alternatives of the leg `from → to` in a [`RouteTimer`]'s table (empty if not
+/// computed or undrivable).
+fn leg_options(table: &[Vec<(usize, Vec<LegOption>)>], from: usize, to: usize) -> &[LegOption] {
+    let targets = &table[from];
+    targets
+        .binary_search_by_key(&to, |(target, _)| *target)
+        .map_or(&[], |at| targets[at].1.as_slice())
+}
+
+/// Stores `route`'s Viterbi state as its start node's prefix.
+fn prefix_route_into(
+    prefixes: &mut BTreeMap<usize, Prefix>,
+    route: &[usize],
+    arrival: Vec<f64>,
+    back: Vec<usize>,
+) {
+    prefixes.insert(
+        route[0],
+        Prefix {
+            route: route.to_vec(),
+            arrival,
+            back,
+        },
+    );
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -668,7 +698,7 @@ impl<'a> RouteTimer<'a> {
             // or after more, so enumerate only those.
             alternatives: alternatives.max_alternatives(keep.min(alternatives.max_alternatives)),
             keep,
-            legs: BTreeMap::new(),
+            legs: vec![Vec::new(); Nodes::new(scenario, k).len()],
             start_motions,
             filter: priority_filter(&priorities),
             stays: 0,
@@ -694,9 +724,8 @@ impl<'a> RouteTimer<'a> {
     /// indexing), computing and caching the leg; `None` when the leg cannot be driven.
     pub fn leg_length(&mut self, from: usize, to: usize) -> Option<f64> {
         self.ensure_leg(from, to);
-        self.legs
-            .get(&(from, to))
-            .and_then(|options| options.first())
+        leg_options(&self.legs, from, to)
+            .first()
             .map(|option| option.length)
     }
 
@@ -709,11 +738,7 @@ impl<'a> RouteTimer<'a> {
         let cap = self.priority_cap;
         self.time(route).map_or(f64::INFINITY, |t| {
             let late = cap.map_or(0.0, |cap| (t.top_completion - cap).max(0.0));
-            let pen: f64 = std::env::var("XPEN")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(PRIORITY_CAP_PENALTY);
-            t.t_full + t.priority / speed + weight * t.top_completion + pen * late
+            t.t_full + t.priority / speed + weight * t.top_completion + PRIORITY_CAP_PENALTY * late
         })
     }
 
@@ -745,11 +770,9 @@ impl<'a> RouteTimer<'a> {
         for pair in route.windows(2) {
             self.ensure_leg(pair[0], pair[1]);
         }
-        let leg = |index: usize| -> &[LegOption] {
-            self.legs
-                .get(&(route[index], route[index + 1]))
-                .map_or(&[], Vec::as_slice)
-        };
+        let keep = self.keep;
+        let table = &self.legs;
+        let leg = |index: usize| leg_options(table, route[index], route[index + 1]);
         let mut stays = 0u64;
         let start = self.start_motions.get(route[0]).copied().flatten()?;
         let start_angle = self.scenario.starts()[route[0]].start_angle;
@@ -763,63 +786,61 @@ impl<'a> RouteTimer<'a> {
             .take_while(|(a, b)| a == b)
             .count();
         let reused = common.saturating_sub(1).min(legs);
-        prefix.arrival.truncate(reused);
-        prefix.back.truncate(reused);
+        prefix.arrival.truncate(reused * keep);
+        prefix.back.truncate(reused * keep);
         prefix.route.clear();
-        // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
+        // arrival[m * keep + a]: arrival time at circle m + 1 through alternative a of leg m
+        // (infinite for alternatives the leg lacks); back: the best alternative of leg m - 1.
         let Prefix {
             mut arrival,
             mut back,
             ..
         } = prefix;
         if arrival.is_empty() {
-            let first: Vec<f64> = leg(0)
-                .iter()
-                .map(|option| {
+            for a in 0..keep {
+                let time = leg(0).get(a).map_or(f64::INFINITY, |option| {
                     start
                         .start(start_angle, option.depart_angle)
                         .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
-                })
-                .collect();
-            back.push(vec![0; first.len()]);
-            arrival.push(first);
+                });
+                arrival.push(time);
+                back.push(0);
+            }
         }
-        for m in arrival.len()..legs {
+        for m in arrival.len() / keep..legs {
             let sensor = &self.scenario.sensors()[self.nodes.sensor(route[m])?];
-            let previous = leg(m - 1);
-            let mut times = Vec::with_capacity(leg(m).len());
-            let mut from = Vec::with_capacity(leg(m).len());
-            for option in leg(m) {
+            let (previous, current) = (leg(m - 1), leg(m));
+            for a in 0..keep {
                 let mut best = (f64::INFINITY, 0);
-                for (a, incoming) in previous.iter().enumerate() {
-                    let time = arrival[m - 1][a];
-                    if !time.is_finite() {
-                        continue;
-                    }
-                    stays += 1;
-                    let Some(download) =
-                        self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
-                    else {
-                        continue;
-                    };
-                    let Ok(visit) = sensor.motion.visit(
-                        incoming.arrive_angle,
-                        time,
-                        download,
-                        option.depart_angle,
-                    ) else {
-                        continue;
-                    };
-                    let next = visit.departure_time + option.length / speed;
-                    if next < best.0 {
-                        best = (next, a);
+                if let Some(option) = current.get(a) {
+                    for (b, incoming) in previous.iter().enumerate() {
+                        let time = arrival[(m - 1) * keep + b];
+                        if !time.is_finite() {
+                            continue;
+                        }
+                        stays += 1;
+                        let Some(download) =
+                            self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
+                        else {
+                            continue;
+                        };
+                        let Ok(visit) = sensor.motion.visit(
+                            incoming.arrive_angle,
+                            time,
+                            download,
+                            option.depart_angle,
+                        ) else {
+                            continue;
+                        };
+                        let next = visit.departure_time + option.length / speed;
+                        if next < best.0 {
+                            best = (next, b);
+                        }
                     }
                 }
-                times.push(best.0);
-                from.push(best.1);
+                arrival.push(best.0);
+                back.push(best.1);
             }
-            arrival.push(times);
-            back.push(from);
         }
         let end = &self.scenario.end_nodes()[self.nodes.end(route[legs])?];
         let total: f64 = route[1..legs]
@@ -829,7 +850,7 @@ impl<'a> RouteTimer<'a> {
             .sum();
         let mut best = (f64::INFINITY, 0);
         for (a, incoming) in leg(legs - 1).iter().enumerate() {
-            let time = arrival[legs - 1][a];
+            let time = arrival[(legs - 1) * keep + a];
             if !time.is_finite() {
                 continue;
             }
@@ -848,7 +869,7 @@ impl<'a> RouteTimer<'a> {
         let mut choice = vec![0; legs];
         choice[legs - 1] = best.1;
         for m in (1..legs).rev() {
-            choice[m - 1] = back[m][choice[m]];
+            choice[m - 1] = back[m * keep + choice[m]];
         }
         // Arrivals and completions along the chosen chain.
         let mut weighted = 0.0;
@@ -857,7 +878,7 @@ impl<'a> RouteTimer<'a> {
         for m in 1..legs {
             let index = self.nodes.sensor(route[m])?;
             let sensor = &self.scenario.sensors()[index];
-            let time = arrival[m - 1][choice[m - 1]];
+            let time = arrival[(m - 1) * keep + choice[m - 1]];
             let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             weighted += time * self.filter[index];
             let completion = time + self.transfer(&sensor.motion, angle, time, sensor.data)?;
@@ -867,14 +888,7 @@ impl<'a> RouteTimer<'a> {
             completions.push(completion);
         }
         let t_full = best.0;
-        self.prefixes.insert(
-            route[0],
-            Prefix {
-                route: route.to_vec(),
-                arrival,
-                back,
-            },
-        );
+        prefix_route_into(&mut self.prefixes, route, arrival, back);
         Some(RouteTime {
             t_full,
             priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
@@ -895,9 +909,9 @@ impl<'a> RouteTimer<'a> {
     }
 
     fn ensure_leg(&mut self, from: usize, to: usize) {
-        if self.legs.contains_key(&(from, to)) {
+        let Err(at) = self.legs[from].binary_search_by_key(&to, |(target, _)| *target) else {
             return;
-        }
+        };
         let options = leg_alternatives(
             self.nodes.circle_ref(from),
             self.nodes.circle_ref(to),
@@ -921,7 +935,7 @@ impl<'a> RouteTimer<'a> {
                 .collect()
         })
         .unwrap_or_default();
-        self.legs.insert((from, to), options);
+        self.legs[from].insert(at, (to, options));
     }
 }
 
@@ -1162,6 +1176,33 @@ mod tests {
             "{} >= {fresh_stays}",
             reused.stays()
         );
+    }
+
+    #[test]
+    fn a_priority_cap_costs_the_penalty_per_second_late() {
+        let scenario = scenario(8, 2, 2, 3);
+        let k = 2;
+        let alternatives = improved_alternatives(&scenario, 3, k);
+        let end = k + scenario.sensors().len();
+        let route: Vec<usize> = std::iter::once(0)
+            .chain(k..end)
+            .chain(std::iter::once(end))
+            .collect();
+        let mut free = RouteTimer::new(&scenario, k, alternatives, 2);
+        let timed = free.time(&route).expect("drivable");
+        assert!(
+            timed.top_completion > 2.0,
+            "the route reads a top-priority node"
+        );
+        let base = free.cost(&route);
+        let mut capped = RouteTimer::new(&scenario, k, alternatives, 2)
+            .with_priority_cap(Some(timed.top_completion - 2.0));
+        let late = capped.cost(&route) - base;
+        assert!((late - 2.0 * PRIORITY_CAP_PENALTY).abs() < 1e-9, "{late}");
+        // A cap the route meets costs nothing.
+        let mut met = RouteTimer::new(&scenario, k, alternatives, 2)
+            .with_priority_cap(Some(timed.top_completion + 1.0));
+        assert_eq!(met.cost(&route), base);
     }
 
     #[test]

@@ -181,7 +181,13 @@ pub fn plan_with_progress(
     let k = options.k;
     let (clustering, agents) = match options.preset {
         Preset::Paper => paper_plan(scenario, k, options.seed, progress)?,
-        Preset::Improved => improved_plan(scenario, k, options.seed, progress)?,
+        Preset::Improved => improved_plan(
+            scenario,
+            k,
+            options.seed,
+            &crate::improve::ImproveParams::new(),
+            progress,
+        )?,
     };
     let metrics = metrics(scenario, &clustering, &agents);
     progress(Progress::Done);
@@ -231,6 +237,7 @@ fn improved_plan(
     scenario: &Scenario,
     k: usize,
     seed: u64,
+    improve: &crate::improve::ImproveParams,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     check_counts(scenario, k)?;
@@ -243,7 +250,6 @@ fn improved_plan(
     )?;
     // The reference: the paper preset's plan (when the paper preset can run at all).
     let paper = paper_plan(scenario, k, seed, &|_| {}).ok();
-    let improve = crate::improve::ImproveParams::new();
     let reference = paper
         .as_ref()
         .map(|(clustering, agents)| crate::improve::Reference {
@@ -251,10 +257,10 @@ fn improved_plan(
             priority_time: priority_time(scenario, agents),
         });
     let found =
-        crate::improve::improved_clustering(scenario, k, seed, &improve, reference.as_ref())?;
+        crate::improve::improved_clustering(scenario, k, seed, improve, reference.as_ref())?;
     let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
     let cap = reference.as_ref().map(|r| r.priority_time);
-    let use_visibility = crate::improve::uses_visibility(scenario, &improve);
+    let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
         let params = dynamic_params(
             scenario.solver(),
@@ -267,7 +273,20 @@ fn improved_plan(
             .map(|choice| (&found.alternatives, choice));
         crate::improve::plan_route(scenario, k, route, &params, timed, use_visibility, cap)
     });
-    let improved = agents.map(|agents| (found.clustering, agents));
+    better_of(
+        scenario,
+        agents.map(|agents| (found.clustering, agents)),
+        paper,
+    )
+}
+
+/// The improved plan if it [`dominates`] the paper preset's (or there is none), else the
+/// paper preset's.
+fn better_of(
+    scenario: &Scenario,
+    improved: Result<(Clustering, Vec<AgentPlan>), PlanError>,
+    paper: Option<(Clustering, Vec<AgentPlan>)>,
+) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     match (improved, paper) {
         (Ok(improved), Some(paper)) if !dominates(scenario, &improved.1, &paper.1) => Ok(paper),
         (Err(_), Some(paper)) => Ok(paper),
@@ -621,5 +640,51 @@ mod tests {
             Scenario::from_ron_str(include_str!("../../../scenarios/paper.ron")).expect("valid");
         let params = cluster_params(scenario.solver(), Preset::Paper, 0);
         assert!(check_cluster_work(&params, 46, scenario.sensors().len()).is_ok());
+    }
+
+    #[test]
+    fn improved_is_never_worse_than_paper_in_full_or_top_priority_time() {
+        for seed in 0..6 {
+            let mut file = generate(&GenerateParams::new(10, 4, 3).seed(seed).field_size(150.0))
+                .expect("generated");
+            file.solver.cluster.cycles = Some(20);
+            file.solver.dynamic.cycles = Some(5);
+            let scenario = Scenario::from_file_model(file).expect("valid");
+            let paper = paper_plan(&scenario, 3, seed, &|_| {}).expect("paper plans");
+            let params = crate::improve::ImproveParams::new();
+            let improved =
+                improved_plan(&scenario, 3, seed, &params, &|_| {}).expect("improved plans");
+            assert!(dominates(&scenario, &improved.1, &paper.1), "seed {seed}");
+            if improved.1 == paper.1 {
+                continue;
+            }
+            // The selection: a plan that does not dominate the reference gives way to it.
+            let swapped = better_of(&scenario, Ok(paper.clone()), Some(improved.clone()));
+            assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
+            let failed = Err(PlanError::NoAgents);
+            assert_eq!(
+                better_of(&scenario, failed, Some(paper.clone()))
+                    .expect("a plan")
+                    .1,
+                paper.1
+            );
+        }
+    }
+
+    #[test]
+    fn priority_time_is_the_last_top_priority_download() {
+        let scenario =
+            Scenario::from_ron_str(include_str!("../../../scenarios/paper.ron")).expect("valid");
+        let plan = plan(&scenario, &PlanOptions::new(2)).expect("plans");
+        let top = scenario.top_priority().expect("sensors");
+        let mut latest: f64 = 0.0;
+        for visit in plan.agents.iter().flat_map(|a| &a.visits) {
+            let (_, sensor) = scenario.sensor_by_id(&visit.node).expect("known node");
+            if sensor.priority == top {
+                latest = latest.max(visit.arrival + visit.download_time);
+            }
+        }
+        assert!(latest > 0.0);
+        assert_eq!(plan.metrics.priority_time, latest);
     }
 }
