@@ -17,10 +17,18 @@
 //!    alternative per leg by a Viterbi pass over the earliest arrival per alternative; the
 //!    routes are improved by `datamule_aco_cluster::improve_routes` (2-opt, or-opt, relocate,
 //!    swap, cross-exchange, 2-opt*) for the min-max of `t_full + D/v`, the paper's priority
-//!    term `D = Σ t_i P^F_i / t_full` kept, and every end node is tried per route.
+//!    term `D = Σ t_i P^F_i / t_full` kept, then iterated (perturb, search again); every end
+//!    node is tried per route.
+//!
+//! The local search starts from three clusterings and keeps the best: Algorithm 2 on
+//! [`cost_matrix`], Algorithm 2 on the paper's Euclidean matrix, and the [`Reference`] (the
+//! paper preset's own sequences for the same seed, which the pipeline computes first); the
+//! reference's top-priority time caps the search's ([`PRIORITY_CAP_PENALTY`]).
 //!
 //! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
-//! colony's choice and the timer's choice, so the planned time never exceeds the estimate.
+//! colony's choice and the timer's choice, so the planned time never exceeds the estimate. The
+//! pipeline returns the paper preset's plan instead if the improved plan is not at least as
+//! good in both full time and top-priority time, so the preset never loses to the paper's.
 //! Everything is deterministic: seeded colonies, ordered maps, budgets counted in computed
 //! stays, never in seconds.
 
@@ -47,6 +55,24 @@ use crate::scenario::{Preset, Scenario};
 /// Samples of the phase used by [`expected_download`].
 pub const PHASE_SAMPLES: usize = 720;
 
+/// Seconds of route cost per second a route's top-priority completion exceeds the cap of a
+/// [`Reference`]: large enough that the local search trades almost any full time for it.
+pub const PRIORITY_CAP_PENALTY: f64 = 10.0;
+
+/// What the improved preset must not be worse than: the paper preset's plan for the same
+/// scenario, `k` and seed (the pipeline computes it).
+///
+/// Its routes are one more start of the local search, and its top-priority time caps the
+/// search's: a route whose last top-priority node is read after `priority_time` pays
+/// [`PRIORITY_CAP_PENALTY`] per second late.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// The reference's routes in the clustering's node indexing.
+    pub routes: Vec<Vec<usize>>,
+    /// When the reference has read every top-priority node, seconds.
+    pub priority_time: f64,
+}
+
 /// Mixed into the seed of the perturbations so they do not replay the colony's draws.
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
@@ -69,9 +95,10 @@ pub struct ImproveParams {
     /// distance get the real leg length, the rest a centre distance scaled by the mean ratio
     /// (default 30; `usize::MAX` for every pair).
     pub matrix_neighbours: usize,
-    /// Circle stays the timer may compute during the local search (default 20 million, about
-    /// 8 s on one core); afterwards every new candidate is rejected, so the search stops
-    /// deterministically whatever the machine.
+    /// Circle stays the timer may compute during the local search (default 40 million, about
+    /// 5 s on one core on the paper field); afterwards every new candidate is rejected, so the
+    /// search stops deterministically whatever the machine. A route evaluation recomputes only
+    /// the legs after the prefix it shares with the start's previous route.
     pub max_stays: u64,
     /// The budget grows to `stays_per_node · n` stays on large fields (default 60 000: 60
     /// million on 1000 nodes, where one route evaluation covers a hundred circles).
@@ -86,16 +113,16 @@ pub struct ImproveParams {
     /// fields enumerate legs with the paper's tree of blocking obstacles only.
     pub visibility_budget: usize,
     /// Weight `w` of the route's top-priority completion time in the local search's route cost
-    /// `t_full + D/v + w · t_top` (default 0.05): the paper's `D` alone barely moves the
-    /// top-priority nodes forward.
+    /// `t_full + D/v + w · t_top` (default 0: the [`Reference`]'s cap on `t_top` guards the
+    /// top-priority time; 0.05 without it moved the full-time gain from 15.1 % to 14.5 % on the
+    /// benchmark runs).
     pub priority_weight: f64,
-    /// Also start the local search from Algorithm 2 on the Euclidean matrix (the paper's) and
-    /// keep the better start (default `false`: on the paper field it changes the mean gain by
-    /// 0.1 % for 50 % more time; only up to [`ImproveParams::colony_search_limit`]
-    /// nodes).
+    /// Also start the local search from Algorithm 2 (improved colony) on the Euclidean matrix
+    /// and keep the better start (default `true`; only up to
+    /// [`ImproveParams::colony_search_limit`] nodes).
     pub euclidean_start: bool,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
-    /// better (default 20).
+    /// better (default 60; the stay budget usually ends the search first).
     pub perturbations: usize,
 }
 
@@ -106,13 +133,13 @@ impl ImproveParams {
             neighbours: 12,
             timer_alternatives: 2,
             matrix_neighbours: 30,
-            max_stays: 20_000_000,
+            max_stays: 40_000_000,
             stays_per_node: 60_000,
             colony_search_limit: 250,
             visibility_budget: 20_000,
-            priority_weight: 0.05,
-            euclidean_start: false,
-            perturbations: 20,
+            priority_weight: 0.0,
+            euclidean_start: true,
+            perturbations: 60,
         }
     }
 
@@ -313,6 +340,7 @@ pub fn improved_clustering(
     k: usize,
     seed: u64,
     params: &ImproveParams,
+    reference: Option<&Reference>,
 ) -> Result<ImprovedClustering, PlanError> {
     crate::pipeline::check_counts(scenario, k)?;
     let mut alternatives = improved_alternatives(scenario, seed, k);
@@ -320,7 +348,8 @@ pub fn improved_clustering(
         alternatives = alternatives.source(AlternativeSource::Tree);
     }
     let mut timer = RouteTimer::new(scenario, k, alternatives, params.timer_alternatives)
-        .with_priority_weight(params.priority_weight);
+        .with_priority_weight(params.priority_weight)
+        .with_priority_cap(reference.map(|r| r.priority_time));
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
     let sensors = scenario
         .sensors()
@@ -366,6 +395,16 @@ pub fn improved_clustering(
         let euclidean = crate::pipeline::cluster_problem(scenario, k)?;
         let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
         let mut candidate: Vec<Vec<usize>> = other.routes.into_iter().map(|r| r.nodes).collect();
+        search(&mut candidate, &mut timer);
+        let key = sorted_costs(&mut timer, &candidate);
+        if lexicographic_less(&key.0, &best_key.0) {
+            routes = candidate;
+            best_key = key;
+        }
+    }
+    if let Some(reference) = reference.filter(|r| r.routes.len() == routes.len()) {
+        // Another start: the reference's own sequences.
+        let mut candidate = reference.routes.clone();
         search(&mut candidate, &mut timer);
         let key = sorted_costs(&mut timer, &candidate);
         if lexicographic_less(&key.0, &best_key.0) {
@@ -447,8 +486,9 @@ pub struct ImprovedClustering {
 /// Plans one route (`[start, sensors..., end]` in the clustering's node indexing) with
 /// Algorithms 3-5 under `params` and, if `timed` gives the timer's alternative parameters and
 /// choice for it, also walks that choice; returns the sub-path with the smaller `t_full` (the
-/// colony's on ties). Above `params_limit` sensor nodes the colony enumerates legs with the tree
-/// of blocking obstacles only unless `use_visibility` (see [`uses_visibility`]).
+/// colony's on ties), but one that reads the route's top-priority nodes by `priority_cap`
+/// first if only one of them does. The colony enumerates legs with the tree of blocking
+/// obstacles only unless `use_visibility` (see [`uses_visibility`]).
 ///
 /// # Errors
 /// As [`datamule_aco_dynamic::plan_sub_path`], when the colony fails and there is no timed
@@ -460,6 +500,7 @@ pub fn plan_route(
     params: &DynamicParams,
     timed: Option<(&AlternativeParams, &[usize])>,
     use_visibility: bool,
+    priority_cap: Option<f64>,
 ) -> Result<SubPath, DynamicError> {
     let problem = route_problem(scenario, k, route);
     let mut params = *params;
@@ -470,8 +511,26 @@ pub fn plan_route(
     let timed = timed.and_then(|(alternatives, choice)| {
         time_sub_path(&problem, scenario.hulls(), alternatives, choice).ok()
     });
+    let top_priority = scenario.top_priority();
+    let on_time = |sub_path: &SubPath| {
+        let top = sub_path
+            .visits
+            .iter()
+            .filter(|visit| {
+                scenario
+                    .sensor_by_id(&visit.id)
+                    .is_some_and(|(_, s)| Some(s.priority) == top_priority)
+            })
+            .map(|visit| visit.arrival_time + visit.download_time)
+            .fold(0.0, f64::max);
+        priority_cap.is_none_or(|cap| top <= cap * (1.0 + 1e-9))
+    };
     match (planned, timed) {
-        (Ok(planned), Some(timed)) if timed.t_full < planned.t_full => Ok(timed),
+        (Ok(planned), Some(timed))
+            if (on_time(&timed), -timed.t_full) > (on_time(&planned), -planned.t_full) =>
+        {
+            Ok(timed)
+        }
         (Ok(planned), _) => Ok(planned),
         (Err(_), Some(timed)) => Ok(timed),
         (Err(error), None) => Err(error),
@@ -560,12 +619,52 @@ pub struct RouteTimer<'a> {
     nodes: Nodes<'a>,
     alternatives: AlternativeParams,
     keep: usize,
-    legs: BTreeMap<(usize, usize), Vec<LegOption>>,
+    /// Per `from` node, the legs computed so far: `(to, alternatives)` sorted by `to`.
+    legs: Vec<Vec<(usize, Vec<LegOption>)>>,
     start_motions: Vec<Option<NodeMotion>>,
     filter: Vec<f64>,
     stays: u64,
     top_priority: Option<u32>,
     priority_weight: f64,
+    priority_cap: Option<f64>,
+    /// Per start node, the last route timed from it and its Viterbi state.
+    prefixes: BTreeMap<usize, Prefix>,
+}
+
+/// A timed route's Viterbi state, `keep` entries per leg: `arrival[m * keep + a]`, the arrival
+/// at circle `m + 1` through alternative `a` of leg `m`, and `back[m * keep + a]`, the best
+/// alternative of leg `m - 1` before it.
+#[derive(Debug, Default)]
+struct Prefix {
+    route: Vec<usize>,
+    arrival: Vec<f64>,
+    back: Vec<usize>,
+}
+
+/// The cached alternatives of the leg `from → to` in a [`RouteTimer`]'s table (empty if not
+/// computed or undrivable).
+fn leg_options(table: &[Vec<(usize, Vec<LegOption>)>], from: usize, to: usize) -> &[LegOption] {
+    let targets = &table[from];
+    targets
+        .binary_search_by_key(&to, |(target, _)| *target)
+        .map_or(&[], |at| targets[at].1.as_slice())
+}
+
+/// Stores `route`'s Viterbi state as its start node's prefix.
+fn prefix_route_into(
+    prefixes: &mut BTreeMap<usize, Prefix>,
+    route: &[usize],
+    arrival: Vec<f64>,
+    back: Vec<usize>,
+) {
+    prefixes.insert(
+        route[0],
+        Prefix {
+            route: route.to_vec(),
+            arrival,
+            back,
+        },
+    );
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -599,12 +698,14 @@ impl<'a> RouteTimer<'a> {
             // or after more, so enumerate only those.
             alternatives: alternatives.max_alternatives(keep.min(alternatives.max_alternatives)),
             keep,
-            legs: BTreeMap::new(),
+            legs: vec![Vec::new(); Nodes::new(scenario, k).len()],
             start_motions,
             filter: priority_filter(&priorities),
             stays: 0,
             top_priority: scenario.top_priority(),
             priority_weight: 0.0,
+            priority_cap: None,
+            prefixes: BTreeMap::new(),
         }
     }
 
@@ -623,19 +724,29 @@ impl<'a> RouteTimer<'a> {
     /// indexing), computing and caching the leg; `None` when the leg cannot be driven.
     pub fn leg_length(&mut self, from: usize, to: usize) -> Option<f64> {
         self.ensure_leg(from, to);
-        self.legs
-            .get(&(from, to))
-            .and_then(|options| options.first())
+        leg_options(&self.legs, from, to)
+            .first()
             .map(|option| option.length)
     }
 
-    /// The route's cost `t_full + D / v`, seconds (`f64::INFINITY` if it cannot be driven).
+    /// The route's cost `t_full + D / v + w · t_top`, plus [`PRIORITY_CAP_PENALTY`] per
+    /// second `t_top` exceeds the cap if one is set, seconds (`f64::INFINITY` if it cannot be
+    /// driven).
     pub fn cost(&mut self, route: &[usize]) -> f64 {
         let speed = self.scenario.robot().speed;
         let weight = self.priority_weight;
+        let cap = self.priority_cap;
         self.time(route).map_or(f64::INFINITY, |t| {
-            t.t_full + t.priority / speed + weight * t.top_completion
+            let late = cap.map_or(0.0, |cap| (t.top_completion - cap).max(0.0));
+            t.t_full + t.priority / speed + weight * t.top_completion + PRIORITY_CAP_PENALTY * late
         })
+    }
+
+    /// Sets the cap on the route's top-priority completion in [`RouteTimer::cost`] (default
+    /// none).
+    pub fn with_priority_cap(mut self, cap: Option<f64>) -> Self {
+        self.priority_cap = cap.filter(|cap| cap.is_finite());
+        self
     }
 
     /// Sets the weight `w` of the top-priority completion in [`RouteTimer::cost`] (default 0).
@@ -659,63 +770,77 @@ impl<'a> RouteTimer<'a> {
         for pair in route.windows(2) {
             self.ensure_leg(pair[0], pair[1]);
         }
-        let leg = |index: usize| -> &[LegOption] {
-            self.legs
-                .get(&(route[index], route[index + 1]))
-                .map_or(&[], Vec::as_slice)
-        };
+        let keep = self.keep;
+        let table = &self.legs;
+        let leg = |index: usize| leg_options(table, route[index], route[index + 1]);
         let mut stays = 0u64;
         let start = self.start_motions.get(route[0]).copied().flatten()?;
         let start_angle = self.scenario.starts()[route[0]].start_angle;
-        // arrival[m][a]: arrival time at circle m + 1 through alternative a of leg m.
-        let mut arrival: Vec<Vec<f64>> = Vec::with_capacity(legs);
-        let mut back: Vec<Vec<usize>> = Vec::with_capacity(legs);
-        let first: Vec<f64> = leg(0)
+        // The Viterbi state of leg m depends only on route[..m + 2]: resume after the prefix
+        // this start's previous route shares with this one.
+        let mut prefix = self.prefixes.remove(&route[0]).unwrap_or_default();
+        let common = prefix
+            .route
             .iter()
-            .map(|option| {
-                start
-                    .start(start_angle, option.depart_angle)
-                    .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
-            })
-            .collect();
-        back.push(vec![0; first.len()]);
-        arrival.push(first);
-        for m in 1..legs {
+            .zip(route)
+            .take_while(|(a, b)| a == b)
+            .count();
+        let reused = common.saturating_sub(1).min(legs);
+        prefix.arrival.truncate(reused * keep);
+        prefix.back.truncate(reused * keep);
+        prefix.route.clear();
+        // arrival[m * keep + a]: arrival time at circle m + 1 through alternative a of leg m
+        // (infinite for alternatives the leg lacks); back: the best alternative of leg m - 1.
+        let Prefix {
+            mut arrival,
+            mut back,
+            ..
+        } = prefix;
+        if arrival.is_empty() {
+            for a in 0..keep {
+                let time = leg(0).get(a).map_or(f64::INFINITY, |option| {
+                    start
+                        .start(start_angle, option.depart_angle)
+                        .map_or(f64::INFINITY, |v| v.departure_time + option.length / speed)
+                });
+                arrival.push(time);
+                back.push(0);
+            }
+        }
+        for m in arrival.len() / keep..legs {
             let sensor = &self.scenario.sensors()[self.nodes.sensor(route[m])?];
-            let previous = leg(m - 1);
-            let mut times = Vec::with_capacity(leg(m).len());
-            let mut from = Vec::with_capacity(leg(m).len());
-            for option in leg(m) {
+            let (previous, current) = (leg(m - 1), leg(m));
+            for a in 0..keep {
                 let mut best = (f64::INFINITY, 0);
-                for (a, incoming) in previous.iter().enumerate() {
-                    let time = arrival[m - 1][a];
-                    if !time.is_finite() {
-                        continue;
-                    }
-                    stays += 1;
-                    let Some(download) =
-                        self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
-                    else {
-                        continue;
-                    };
-                    let Ok(visit) = sensor.motion.visit(
-                        incoming.arrive_angle,
-                        time,
-                        download,
-                        option.depart_angle,
-                    ) else {
-                        continue;
-                    };
-                    let next = visit.departure_time + option.length / speed;
-                    if next < best.0 {
-                        best = (next, a);
+                if let Some(option) = current.get(a) {
+                    for (b, incoming) in previous.iter().enumerate() {
+                        let time = arrival[(m - 1) * keep + b];
+                        if !time.is_finite() {
+                            continue;
+                        }
+                        stays += 1;
+                        let Some(download) =
+                            self.transfer(&sensor.motion, incoming.arrive_angle, time, sensor.data)
+                        else {
+                            continue;
+                        };
+                        let Ok(visit) = sensor.motion.visit(
+                            incoming.arrive_angle,
+                            time,
+                            download,
+                            option.depart_angle,
+                        ) else {
+                            continue;
+                        };
+                        let next = visit.departure_time + option.length / speed;
+                        if next < best.0 {
+                            best = (next, b);
+                        }
                     }
                 }
-                times.push(best.0);
-                from.push(best.1);
+                arrival.push(best.0);
+                back.push(best.1);
             }
-            arrival.push(times);
-            back.push(from);
         }
         let end = &self.scenario.end_nodes()[self.nodes.end(route[legs])?];
         let total: f64 = route[1..legs]
@@ -725,7 +850,7 @@ impl<'a> RouteTimer<'a> {
             .sum();
         let mut best = (f64::INFINITY, 0);
         for (a, incoming) in leg(legs - 1).iter().enumerate() {
-            let time = arrival[legs - 1][a];
+            let time = arrival[(legs - 1) * keep + a];
             if !time.is_finite() {
                 continue;
             }
@@ -744,7 +869,7 @@ impl<'a> RouteTimer<'a> {
         let mut choice = vec![0; legs];
         choice[legs - 1] = best.1;
         for m in (1..legs).rev() {
-            choice[m - 1] = back[m][choice[m]];
+            choice[m - 1] = back[m * keep + choice[m]];
         }
         // Arrivals and completions along the chosen chain.
         let mut weighted = 0.0;
@@ -753,7 +878,7 @@ impl<'a> RouteTimer<'a> {
         for m in 1..legs {
             let index = self.nodes.sensor(route[m])?;
             let sensor = &self.scenario.sensors()[index];
-            let time = arrival[m - 1][choice[m - 1]];
+            let time = arrival[(m - 1) * keep + choice[m - 1]];
             let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             weighted += time * self.filter[index];
             let completion = time + self.transfer(&sensor.motion, angle, time, sensor.data)?;
@@ -763,6 +888,7 @@ impl<'a> RouteTimer<'a> {
             completions.push(completion);
         }
         let t_full = best.0;
+        prefix_route_into(&mut self.prefixes, route, arrival, back);
         Some(RouteTime {
             t_full,
             priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
@@ -783,9 +909,9 @@ impl<'a> RouteTimer<'a> {
     }
 
     fn ensure_leg(&mut self, from: usize, to: usize) {
-        if self.legs.contains_key(&(from, to)) {
+        let Err(at) = self.legs[from].binary_search_by_key(&to, |(target, _)| *target) else {
             return;
-        }
+        };
         let options = leg_alternatives(
             self.nodes.circle_ref(from),
             self.nodes.circle_ref(to),
@@ -809,7 +935,7 @@ impl<'a> RouteTimer<'a> {
                 .collect()
         })
         .unwrap_or_default();
-        self.legs.insert((from, to), options);
+        self.legs[from].insert(at, (to, options));
     }
 }
 
@@ -1017,11 +1143,74 @@ mod tests {
     }
 
     #[test]
+    fn resuming_a_shared_prefix_gives_the_fresh_timing() {
+        // One timer times a chain of routes that share prefixes with their predecessors (as
+        // the local search does); each result equals a fresh timer's, which has no prefix.
+        let scenario = scenario(8, 3, 2, 5);
+        let k = 2;
+        let alternatives = improved_alternatives(&scenario, 5, k);
+        let mut reused = RouteTimer::new(&scenario, k, alternatives, 2);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let end = k + scenario.sensors().len();
+        let mut sensors: Vec<usize> = (k..end).collect();
+        let (mut timed, mut fresh_stays) = (0, 0);
+        for step in 0..40 {
+            // Mutate the tail only (a shared prefix), sometimes shorten or lengthen it.
+            let from = rng.random_range(0..sensors.len());
+            sensors[from..].reverse();
+            let length = rng.random_range(1..=sensors.len());
+            let route: Vec<usize> = std::iter::once(step % k)
+                .chain(sensors[..length].iter().copied())
+                .chain(std::iter::once(end))
+                .collect();
+            let mut fresh = RouteTimer::new(&scenario, k, alternatives, 2);
+            let expected = fresh.time(&route);
+            fresh_stays += fresh.stays();
+            assert_eq!(reused.time(&route), expected, "route {route:?}");
+            timed += usize::from(expected.is_some());
+        }
+        assert!(timed > 20, "only {timed} routes could be timed");
+        // And the shared prefixes were not recomputed.
+        assert!(
+            reused.stays() < fresh_stays,
+            "{} >= {fresh_stays}",
+            reused.stays()
+        );
+    }
+
+    #[test]
+    fn a_priority_cap_costs_the_penalty_per_second_late() {
+        let scenario = scenario(8, 2, 2, 3);
+        let k = 2;
+        let alternatives = improved_alternatives(&scenario, 3, k);
+        let end = k + scenario.sensors().len();
+        let route: Vec<usize> = std::iter::once(0)
+            .chain(k..end)
+            .chain(std::iter::once(end))
+            .collect();
+        let mut free = RouteTimer::new(&scenario, k, alternatives, 2);
+        let timed = free.time(&route).expect("drivable");
+        assert!(
+            timed.top_completion > 2.0,
+            "the route reads a top-priority node"
+        );
+        let base = free.cost(&route);
+        let mut capped = RouteTimer::new(&scenario, k, alternatives, 2)
+            .with_priority_cap(Some(timed.top_completion - 2.0));
+        let late = capped.cost(&route) - base;
+        assert!((late - 2.0 * PRIORITY_CAP_PENALTY).abs() < 1e-9, "{late}");
+        // A cap the route meets costs nothing.
+        let mut met = RouteTimer::new(&scenario, k, alternatives, 2)
+            .with_priority_cap(Some(timed.top_completion + 1.0));
+        assert_eq!(met.cost(&route), base);
+    }
+
+    #[test]
     fn improved_clustering_covers_every_sensor_once() {
         for seed in 0..4 {
             let scenario = scenario(9, 2, 3, seed);
-            let improved =
-                improved_clustering(&scenario, 3, seed, &ImproveParams::new()).expect("plans");
+            let improved = improved_clustering(&scenario, 3, seed, &ImproveParams::new(), None)
+                .expect("plans");
             let clustering = &improved.clustering;
             let mut seen: Vec<usize> = clustering
                 .routes
@@ -1037,8 +1226,8 @@ mod tests {
                 let params = dynamic_params(scenario.solver(), Preset::Improved, seed, 13);
                 let choice = improved.choices[agent].as_deref().expect("timed");
                 let timed = Some((&improved.alternatives, choice));
-                let planned =
-                    plan_route(&scenario, 3, &route.nodes, &params, timed, true).expect("plans");
+                let planned = plan_route(&scenario, 3, &route.nodes, &params, timed, true, None)
+                    .expect("plans");
                 let estimate = route.length / scenario.robot().speed;
                 assert!(
                     planned.t_full <= estimate + 1e-6,
@@ -1054,11 +1243,11 @@ mod tests {
         let scenario = scenario(3, 0, 2, 1);
         let params = ImproveParams::new();
         assert!(matches!(
-            improved_clustering(&scenario, 0, 0, &params),
+            improved_clustering(&scenario, 0, 0, &params, None),
             Err(PlanError::NoAgents)
         ));
         assert!(matches!(
-            improved_clustering(&scenario, 3, 0, &params),
+            improved_clustering(&scenario, 3, 0, &params, None),
             Err(PlanError::NotEnoughStarts { .. })
         ));
     }
