@@ -45,6 +45,16 @@ fn bench_paper_run(c: &mut Criterion) {
             })
         });
     }
+    // As `datamule plan` runs it: the four agent counts in parallel (rayon).
+    group.bench_function("k=2..5 Paper, parallel k", |b| {
+        b.iter(|| {
+            use rayon::prelude::*;
+            (2..=5usize)
+                .into_par_iter()
+                .map(|k| plan(&scenario, &PlanOptions::new(k).seed(seed)).expect("plans"))
+                .collect::<Vec<_>>()
+        })
+    });
     group.finish();
 }
 

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 
 use datamule::generate::{GenerateParams, generate};
 use datamule::lower_bound::lower_bound;
-use datamule::{PlanOptions, Preset, Progress, Scenario, plan_with_progress};
+use datamule::{PlanError, PlanOptions, Preset, Progress, Scenario, plan_with_progress};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -139,7 +139,7 @@ fn run_one(
     let scenario = Scenario::from_file_model(model)?;
     // The first event of each kind (the agents' sub-paths are planned in parallel).
     let (cluster_start, paths_start, done) = (OnceLock::new(), OnceLock::new(), OnceLock::new());
-    let plan = plan_with_progress(
+    let planned = plan_with_progress(
         &scenario,
         &PlanOptions::new(k).seed(1).preset(preset),
         &|progress| {
@@ -150,7 +150,17 @@ fn run_one(
             };
             let _ = first.set(Instant::now());
         },
-    )?;
+    );
+    let plan = match planned {
+        Err(PlanError::TooLarge { work, limit, .. }) => {
+            println!(
+                "| {nodes} | {obstacles} | {k} | {} | {field:.0} | refused up front (work {work:.1e} > {limit:.0e}) | | | | | | |",
+                preset_name(preset)
+            );
+            return Ok(());
+        }
+        planned => planned?,
+    };
     let total = started.elapsed().as_secs_f64();
     let span = |a: Option<&Instant>, b: Option<&Instant>| match (a, b) {
         (Some(a), Some(b)) => format!("{:.2}", b.duration_since(*a).as_secs_f64()),

@@ -124,6 +124,11 @@ pub struct ImproveParams {
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
     /// better (default 60; the stay budget usually ends the search first).
     pub perturbations: usize,
+    /// The paper preset's plan is computed as the [`Reference`] only while its Algorithm 2
+    /// work (cycles × teams × sensor nodes × candidates) is at most this (default 2·10^9,
+    /// about 10 s: up to about 200 sensor nodes with the paper's parameters); beyond, the
+    /// improved preset runs without the never-worse guarantee.
+    pub reference_work_limit: f64,
 }
 
 impl ImproveParams {
@@ -140,6 +145,7 @@ impl ImproveParams {
             priority_weight: 0.0,
             euclidean_start: true,
             perturbations: 60,
+            reference_work_limit: 2e9,
         }
     }
 

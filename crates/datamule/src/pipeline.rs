@@ -242,14 +242,15 @@ fn improved_plan(
 ) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     check_counts(scenario, k)?;
     progress(Progress::Clustering);
+    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
     let params = cluster_params(scenario.solver(), Preset::Improved, seed);
-    check_cluster_work(
-        &params,
-        k + scenario.sensors().len() + scenario.end_nodes().len(),
-        scenario.sensors().len(),
-    )?;
-    // The reference: the paper preset's plan (when the paper preset can run at all).
-    let paper = paper_plan(scenario, k, seed, &|_| {}).ok();
+    check_cluster_work(&params, n_prime, scenario.sensors().len())?;
+    // The reference: the paper preset's plan, when it is cheap enough.
+    let paper_params = cluster_params(scenario.solver(), Preset::Paper, seed);
+    let paper = (cluster_work(&paper_params, n_prime, scenario.sensors().len())
+        <= improve.reference_work_limit)
+        .then(|| paper_plan(scenario, k, seed, &|_| {}).ok())
+        .flatten();
     let reference = paper
         .as_ref()
         .map(|(clustering, agents)| crate::improve::Reference {
@@ -258,7 +259,6 @@ fn improved_plan(
         });
     let found =
         crate::improve::improved_clustering(scenario, k, seed, improve, reference.as_ref())?;
-    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
     let cap = reference.as_ref().map(|r| r.priority_time);
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
@@ -366,9 +366,7 @@ fn check_cluster_work(
     if params.time_limit.is_some() {
         return Ok(());
     }
-    let teams = datamule_aco_cluster::team_count(params, n_prime);
-    let candidates = datamule_aco_cluster::candidate_count(params, sensors);
-    let work = params.cycles as f64 * teams as f64 * sensors as f64 * candidates as f64;
+    let work = cluster_work(params, n_prime, sensors);
     if work > CLUSTER_WORK_LIMIT {
         return Err(PlanError::TooLarge {
             sensors,
@@ -377,6 +375,14 @@ fn check_cluster_work(
         });
     }
     Ok(())
+}
+
+/// The estimated work of an Algorithm 2 run: cycles × teams × sensor nodes × candidate-list
+/// size (candidate evaluations).
+fn cluster_work(params: &ClusterParams, n_prime: usize, sensors: usize) -> f64 {
+    let teams = datamule_aco_cluster::team_count(params, n_prime);
+    let candidates = datamule_aco_cluster::candidate_count(params, sensors);
+    params.cycles as f64 * teams as f64 * sensors as f64 * candidates as f64
 }
 
 /// The clustering problem of Algorithm 2 for the first `k` start nodes.
