@@ -2,7 +2,7 @@
 //! ([`ScenarioModel`](crate::verify::model::ScenarioModel),
 //! [`PlanModel`](crate::verify::model::PlanModel)); each appends the violations it finds.
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 use super::distance::distance_segment_polygon;
 use super::model::{
@@ -231,6 +231,52 @@ pub struct VisitOutcome {
     pub downloaded: f64,
     /// When the integrated data reaches the node's data, seconds (`None` if it never does).
     pub completion: Option<f64>,
+    /// The angle driven on the circle during the stay, radians: the sum of `|sweep|` over the
+    /// stay's arcs (zero for a touch).
+    pub swept: f64,
+    /// How far `swept` may be off by rounding, radians: [`HEADING_TOLERANCE`] plus the
+    /// [`heading_slack`] of every arc of the stay.
+    pub swept_tolerance: f64,
+}
+
+impl VisitOutcome {
+    /// The number of turns driven on the circle, `swept / 2π`.
+    pub fn turns(&self) -> f64 {
+        self.swept / TAU
+    }
+
+    /// Whether a reported loop count agrees with the stay (see [`loops_agree`]).
+    pub fn loops_agree(&self, loops: u32) -> bool {
+        loops_agree(loops, self.swept, self.swept_tolerance)
+    }
+}
+
+/// Whether `loops` full loops agree with a stay on a circle that turned `swept` radians,
+/// up to `tolerance` radians.
+///
+/// At a sensor node the stay is the partial turn from the arrival angle to the departure angle
+/// in the node's rotation, in `[0, 2π)`, plus `loops` full loops; at the end node `loops` is
+/// the number of full turns completed during the upload. Both say
+/// `swept = 2π·loops + rest` with `rest` in `[0, 2π)`, i.e. `loops = ⌊swept / 2π⌋`. A count is
+/// accepted when `rest = swept − 2π·loops` lies in `[−tolerance, 2π + tolerance]`: where the
+/// stay is a whole number of turns (up to `tolerance`) both neighbouring counts pass, since
+/// the partial turn is then either nothing or a full turn; a count off by one whole loop
+/// anywhere else fails.
+///
+/// # Examples
+/// ```
+/// use datamule::verify::checks::loops_agree;
+/// use std::f64::consts::TAU;
+/// // One loop and a quarter turn.
+/// assert!(loops_agree(1, 1.25 * TAU, 1e-6));
+/// assert!(!loops_agree(0, 1.25 * TAU, 1e-6) && !loops_agree(2, 1.25 * TAU, 1e-6));
+/// // Exactly two turns: two loops and no partial turn, or one loop and a full partial turn.
+/// assert!(loops_agree(2, 2.0 * TAU, 1e-6) && loops_agree(1, 2.0 * TAU, 1e-6));
+/// assert!(!loops_agree(3, 2.0 * TAU, 1e-6));
+/// ```
+pub fn loops_agree(loops: u32, swept: f64, tolerance: f64) -> bool {
+    let rest = swept - TAU * f64::from(loops);
+    rest >= -tolerance && rest <= TAU + tolerance
 }
 
 /// Condition 3: every claimed sensor visit is driven on the node's circle and downloads all
@@ -340,6 +386,7 @@ fn simulate_stay(
         options.time_step,
         required,
     );
+    let (swept, swept_tolerance) = swept_angle(&segments[first..=last]);
     VisitOutcome {
         claim,
         node,
@@ -348,7 +395,24 @@ fn simulate_stay(
         distance,
         downloaded,
         completion,
+        swept,
+        swept_tolerance,
     }
+}
+
+/// The angle a stay turns on its circle (the sum of its arcs' `|sweep|`) and its rounding
+/// tolerance ([`HEADING_TOLERANCE`] plus every arc's [`heading_slack`]), radians.
+pub fn swept_angle(stay: &[TimedSegment]) -> (f64, f64) {
+    stay.iter().fold(
+        (0.0, HEADING_TOLERANCE),
+        |(swept, tolerance), timed| match timed.segment {
+            Segment::Arc(arc) => (
+                swept + arc.sweep.abs(),
+                tolerance + heading_slack(&timed.segment),
+            ),
+            Segment::Line(_) => (swept, tolerance),
+        },
+    )
 }
 
 /// The upload half of condition 3 and the end half of condition 4.
@@ -494,6 +558,8 @@ fn touch_outcome(
         distance,
         downloaded: 0.0,
         completion: Some(t),
+        swept: 0.0,
+        swept_tolerance: HEADING_TOLERANCE,
     }
 }
 
@@ -755,4 +821,135 @@ fn best_run<'a>(
         }
     }
     best.map(|(run, _)| run)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use datamule_geometry::{Arc, DirectedCircle, Line, Rotation};
+    use glam::DVec2;
+
+    fn timed(segment: Segment) -> TimedSegment {
+        TimedSegment {
+            segment,
+            start_time: 0.0,
+            end_time: 0.0,
+        }
+    }
+
+    #[test]
+    fn loops_are_the_whole_turns_of_the_stay() {
+        let tolerance = 1e-6;
+        for loops in 0..5_u32 {
+            let whole = TAU * f64::from(loops);
+            for partial in [0.1, 1.0, std::f64::consts::PI, TAU - 0.1] {
+                let swept = whole + partial;
+                assert!(loops_agree(loops, swept, tolerance), "{loops} + {partial}");
+                assert!(!loops_agree(loops + 1, swept, tolerance));
+                if loops > 0 {
+                    assert!(!loops_agree(loops - 1, swept, tolerance));
+                }
+            }
+        }
+        // At a whole number of turns the partial turn is nothing or a full turn: both pass,
+        // up to the tolerance on either side, and nothing beyond it.
+        for swept in [2.0 * TAU, 2.0 * TAU + 0.5e-6, 2.0 * TAU - 0.5e-6] {
+            assert!(loops_agree(2, swept, tolerance) && loops_agree(1, swept, tolerance));
+            assert!(!loops_agree(3, swept, tolerance) && !loops_agree(0, swept, tolerance));
+        }
+        assert!(!loops_agree(2, 2.0 * TAU - 2e-6, tolerance));
+        assert!(!loops_agree(1, 2.0 * TAU + 2e-6, tolerance));
+        assert!(loops_agree(0, 0.0, tolerance) && !loops_agree(1, 0.0, tolerance));
+        // Nothing agrees with a non-finite stay.
+        assert!(!loops_agree(0, f64::NAN, tolerance));
+        assert!(!loops_agree(u32::MAX, f64::INFINITY, tolerance));
+    }
+
+    #[test]
+    fn swept_angle_sums_the_arcs_of_the_stay() {
+        let arc = |start_angle: f64, sweep: f64| {
+            timed(Segment::Arc(Arc {
+                center: DVec2::new(3.0, 4.0),
+                radius: 5.0,
+                start_angle,
+                sweep,
+            }))
+        };
+        let point = timed(Segment::Line(Line {
+            from: DVec2::new(8.0, 4.0),
+            to: DVec2::new(8.0, 4.0),
+        }));
+        let stay = [arc(0.0, -1.5), point, arc(-1.5, -TAU)];
+        let (swept, tolerance) = swept_angle(&stay);
+        assert_eq!(swept, 1.5 + TAU);
+        let slack = heading_slack(&stay[0].segment) + heading_slack(&stay[2].segment);
+        assert_eq!(tolerance, HEADING_TOLERANCE + slack);
+        assert!(tolerance < 2.0 * HEADING_TOLERANCE);
+        assert_eq!(swept_angle(&[]), (0.0, HEADING_TOLERANCE));
+    }
+
+    /// The timing crate's count passes; one more passes only when the partial turn is within
+    /// the tolerance of a full turn, one fewer only when it is within the tolerance of none.
+    fn assert_only_neighbours_at_whole_turns(visit: &datamule_timing::Visit) {
+        let (swept, tolerance) = swept_angle(&[timed(Segment::Arc(visit.arc()))]);
+        assert_eq!(swept, visit.sweep.abs());
+        let rest = swept - TAU * f64::from(visit.loops);
+        assert!(loops_agree(visit.loops, swept, tolerance), "{visit:?}");
+        assert_eq!(
+            loops_agree(visit.loops + 1, swept, tolerance),
+            rest >= TAU - tolerance,
+            "{visit:?}"
+        );
+        if visit.loops > 0 {
+            assert_eq!(
+                loops_agree(visit.loops - 1, swept, tolerance),
+                rest <= tolerance,
+                "{visit:?}"
+            );
+        }
+    }
+
+    /// The definition agrees with `datamule-timing`'s (the planner's) loop counts: its count
+    /// passes, one more or one fewer fails, at sensor stays (partial turn plus loops) and at
+    /// uploads (full turns completed), including stays that end on a whole turn.
+    #[test]
+    fn loop_counts_agree_with_the_timing_crate() {
+        for rotation in [Rotation::CounterClockwise, Rotation::Clockwise] {
+            let circle =
+                DirectedCircle::new(DVec2::new(20.0, -7.0), 6.0, rotation).expect("valid circle");
+            let motion = datamule_timing::NodeMotion::new(circle, 0.4, 4.0).expect("valid motion");
+            let period = motion.period();
+            let mut checked = 0;
+            for i in 0..40_u32 {
+                let arrival_angle = -3.0 + 0.37 * f64::from(i);
+                let arrival_time = 1.3 * f64::from(i);
+                // Departure angles on the far side, just past the arrival and exactly at it.
+                for departure_angle in [arrival_angle + 2.0, arrival_angle + 1e-12, arrival_angle] {
+                    // Downloads shorter than the direct travel, a few loops, and exactly
+                    // whole periods after the direct travel.
+                    let direct = circle.sweep_to(arrival_angle, departure_angle);
+                    let direct_time = direct / motion.angular_speed();
+                    for download in [
+                        0.0,
+                        0.25 * f64::from(i) * period,
+                        direct_time + 3.0 * period,
+                    ] {
+                        let visit = motion
+                            .visit(arrival_angle, arrival_time, download, departure_angle)
+                            .expect("valid visit");
+                        assert_only_neighbours_at_whole_turns(&visit);
+                        checked += 1;
+                    }
+                }
+                for upload in [0.3 * f64::from(i) * period, f64::from(i % 4) * period] {
+                    let finish = motion
+                        .finish(arrival_angle, arrival_time, upload)
+                        .expect("valid upload");
+                    assert_only_neighbours_at_whole_turns(&finish);
+                    checked += 1;
+                }
+            }
+            assert_eq!(checked, 40 * (3 * 3 + 2));
+        }
+    }
 }

@@ -26,7 +26,8 @@
 //!    circle uploads everything the agent collected;
 //! 4. each sub-path starts at its start pose and ends on an end node's circle;
 //! 5. each sensor node is visited exactly once;
-//! 6. reported times agree with `length / v`, visit records and metrics with the plan.
+//! 6. reported times agree with `length / v`, visit records (loops included) and metrics with
+//!    the plan, and the plan's scenario copy with the scenario given ([`scenario_mismatch`]).
 //!
 //! ```
 //! use datamule::verify::{VerifyReport, Violation};
@@ -44,6 +45,8 @@ pub mod distance;
 pub mod model;
 /// Reading a [`Scenario`] and a [`PlanFile`] into the model, and the record/metric checks.
 mod plan_checks;
+/// The plan's scenario copy against the scenario given.
+mod scenario_copy;
 /// The typed violations.
 pub mod violation;
 
@@ -53,6 +56,7 @@ use std::path::Path;
 pub use plan_checks::{
     scenario_model, verify_plan, verify_plan_json, verify_plan_self, verify_plan_with,
 };
+pub use scenario_copy::scenario_mismatch;
 pub use violation::{VerifyReport, Violation};
 
 use crate::{PlanFile, PlanFileError, Scenario, ScenarioError};

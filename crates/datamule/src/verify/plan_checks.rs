@@ -30,12 +30,17 @@ pub fn verify_plan(scenario: &Scenario, plan: &PlanFile) -> VerifyReport {
 }
 
 /// Verifies `plan` against `scenario` with the given options.
+///
+/// The plan's scenario copy must describe the same problem as `scenario`
+/// ([`super::scenario_mismatch`]: [`Violation::ScenarioMismatch`] names the first differing
+/// part); every other check runs against `scenario`.
 pub fn verify_plan_with(
     scenario: &Scenario,
     plan: &PlanFile,
     options: &VerifyOptions,
 ) -> VerifyReport {
     let mut violations = Vec::new();
+    violations.extend(super::scenario_mismatch(&plan.scenario, scenario.model()));
     let k = plan.agents.len();
     if plan.k != k {
         violations.push(Violation::PlanMismatch {
@@ -495,6 +500,14 @@ fn check_visit_record(
             completion,
             options.time_step + time_tolerance(completion),
         );
+    }
+    if !outcome.loops_agree(record.loops) {
+        violations.push(Violation::LoopsMismatch {
+            agent,
+            node: node.clone(),
+            reported: record.loops,
+            turns: outcome.turns(),
+        });
     }
     zone
 }

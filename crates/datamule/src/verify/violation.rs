@@ -133,6 +133,38 @@ pub enum Violation {
         /// The value re-derived from the segments, the scenario and the rate model.
         expected: f64,
     },
+    /// A visit record's `loops` disagrees with the stay driven on the node's circle: the stay
+    /// turns `turns` times, so it drives `⌊turns⌋` full loops (a sensor node: beyond the
+    /// partial turn from arrival to departure; the end node: completed during the upload), and
+    /// `reported` is off by at least one whole loop (see [`crate::verify::checks::loops_agree`]).
+    #[error(
+        "agent {agent} node {node}: reported {reported} loops, but the stay turns {turns:.6} times on the circle"
+    )]
+    LoopsMismatch {
+        /// Agent index.
+        agent: usize,
+        /// Node id (a sensor node, or the end node for the upload).
+        node: String,
+        /// The reported `loops`.
+        reported: u32,
+        /// The turns driven on the circle during the stay, `swept angle / 2π`.
+        turns: f64,
+    },
+    /// The scenario copy the plan carries (`plan.scenario`) differs from the scenario it is
+    /// verified against, first at `part` (checked in file order: field, robot, rate, start
+    /// nodes, end nodes, sensors, obstacles).
+    #[error(
+        "plan: its scenario copy differs at {part}: `{reported}` in the plan, `{expected}` given"
+    )]
+    ScenarioMismatch {
+        /// The first differing part, e.g. `sensor N3 data`, `obstacle 2 vertices`,
+        /// `robot speed`, `sensors count`.
+        part: String,
+        /// The value in the plan's copy.
+        reported: String,
+        /// The value in the scenario given.
+        expected: String,
+    },
     /// A record names the wrong thing (agent index, start node id, end node id, sequence).
     #[error("agent {agent}: {field} is `{reported}`, expected `{expected}`")]
     RecordMismatch {
@@ -376,6 +408,27 @@ mod tests {
                     expected: 2.0,
                 },
                 &["agent 3", "node N9", "zone"],
+            ),
+            (
+                Violation::LoopsMismatch {
+                    agent: 3,
+                    node: node(),
+                    reported: 2,
+                    turns: 1.25,
+                },
+                &["agent 3", "node N9", "2 loops", "1.250000 times"],
+            ),
+            (
+                Violation::ScenarioMismatch {
+                    part: "sensor N9 data".into(),
+                    reported: "250000.0".into(),
+                    expected: "500000.0".into(),
+                },
+                &[
+                    "sensor N9 data",
+                    "`250000.0` in the plan",
+                    "`500000.0` given",
+                ],
             ),
             (
                 Violation::WrongStart {
