@@ -392,6 +392,21 @@ fn planner_plans_of_the_paper_scenario_are_viable() {
     for k in 2..=5 {
         let plan_file = datamule::plan(&scenario, &datamule::PlanOptions::new(k)).expect("plans");
         check(&scenario, &plan_file, None);
+        // One loop more on the first stay that loops (else the first stay), and on an upload.
+        let (agent, visit) = (0..k)
+            .flat_map(|a| (0..plan_file.agents[a].visits.len()).map(move |v| (a, v)))
+            .find(|&(a, v)| plan_file.agents[a].visits[v].loops > 0)
+            .unwrap_or((0, 0));
+        let loops = plan_file.agents[agent].visits[visit].loops;
+        expect_loops_mismatch(
+            &scenario,
+            &plan_file,
+            agent,
+            Record::Visit(visit),
+            loops + 1,
+        );
+        let loops = plan_file.agents[k - 1].end_visit.loops;
+        expect_loops_mismatch(&scenario, &plan_file, k - 1, Record::Upload, loops + 1);
     }
 }
 
@@ -450,4 +465,191 @@ fn mutated_planner_plans_are_rejected() {
         )),
         "{report}"
     );
+}
+
+/// Which visit record of a plan: a sensor visit by index, or the agent's upload.
+#[derive(Debug, Clone, Copy)]
+enum Record {
+    Visit(usize),
+    Upload,
+}
+
+fn record_mut(plan: &mut PlanFile, agent: usize, record: Record) -> &mut datamule::VisitRecord {
+    match record {
+        Record::Visit(index) => &mut plan.agents[agent].visits[index],
+        Record::Upload => &mut plan.agents[agent].end_visit,
+    }
+}
+
+/// Sets one record's `loops` to `loops` and expects exactly one violation: a
+/// `LoopsMismatch` naming that agent, node and count, whose turns lie strictly between the
+/// original count and one more (the original is never at a whole turn in these plans).
+fn expect_loops_mismatch(
+    scenario: &Scenario,
+    original: &PlanFile,
+    agent: usize,
+    record: Record,
+    loops: u32,
+) {
+    let mut plan = original.clone();
+    let target = record_mut(&mut plan, agent, record);
+    let before = target.loops;
+    target.loops = loops;
+    let node = target.node.clone();
+    let report = verify_plan(scenario, &plan);
+    match report.violations.as_slice() {
+        [
+            Violation::LoopsMismatch {
+                agent: a,
+                node: n,
+                reported,
+                turns,
+            },
+        ] => {
+            assert_eq!((*a, n, *reported), (agent, &node, loops), "{report}");
+            assert!(
+                *turns > f64::from(before) && *turns < f64::from(before) + 1.0,
+                "{before} loops but {turns} turns"
+            );
+        }
+        _ => panic!("agent {agent} {record:?}: {before} → {loops} loops, got:\n{report}"),
+    }
+}
+
+/// Every record of the plan with its loops one higher, and (where positive) one lower.
+fn every_loop_count_off_by_one_is_caught(scenario: &Scenario, plan: &PlanFile) {
+    for (agent, agent_plan) in plan.agents.iter().enumerate() {
+        let records = (0..agent_plan.visits.len())
+            .map(Record::Visit)
+            .chain([Record::Upload]);
+        for record in records {
+            let loops = record_mut(&mut plan.clone(), agent, record).loops;
+            expect_loops_mismatch(scenario, plan, agent, record, loops + 1);
+            if loops > 0 {
+                expect_loops_mismatch(scenario, plan, agent, record, loops - 1);
+            }
+            expect_loops_mismatch(scenario, plan, agent, record, loops + 7);
+        }
+    }
+}
+
+/// A planner-made plan whose loop counts are each off by one (up or down) or by seven is
+/// reported with exactly that record; the counts as planned pass. N2 holds 2 MB (more than
+/// one loop of its circle at any rate), so some sensor count is positive.
+#[test]
+fn wrong_loop_counts_of_a_planner_plan_are_loops_mismatches() {
+    let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("valid");
+    let original = datamule::plan(&scenario, &datamule::PlanOptions::new(2)).expect("plans");
+    check(&scenario, &original, None);
+    let n2 = original
+        .agents
+        .iter()
+        .flat_map(|a| &a.visits)
+        .find(|v| v.node == "N2")
+        .expect("N2 is visited");
+    assert!(n2.loops > 0, "N2 needs loops: {n2:?}");
+    every_loop_count_off_by_one_is_caught(&scenario, &original);
+}
+
+/// The same on the hand-built plans (N2's stay in the two-agent plan needs loops).
+#[test]
+fn wrong_loop_counts_of_hand_built_plans_are_loops_mismatches() {
+    let (_, two) = two_agent_plan();
+    assert!(
+        two.agents[0]
+            .visits
+            .iter()
+            .any(|v| v.node == "N2" && v.loops > 0)
+    );
+    for (scenario, plan) in [one_sensor_plan(), two_agent_plan()] {
+        check(&scenario, &plan, None);
+        every_loop_count_off_by_one_is_caught(&scenario, &plan);
+    }
+}
+
+/// Corrupting one value of the plan's scenario copy gives exactly one violation naming that
+/// part; verified against its own copy (`verify_plan_self`) the same plan is not compared.
+#[test]
+fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
+    let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("valid");
+    let original = datamule::plan(&scenario, &datamule::PlanOptions::new(2)).expect("plans");
+    check(&scenario, &original, None);
+    type Edit = fn(&mut datamule::ScenarioFile);
+    let cases: Vec<(Edit, &str, &str, &str)> = vec![
+        (
+            |s| s.sensors[2].data = 1.0,
+            "sensor N3 data",
+            "1.0",
+            "500000.0",
+        ),
+        (
+            |s| s.sensors[1].priority = 1,
+            "sensor N2 priority",
+            "1",
+            "2",
+        ),
+        (
+            |s| s.obstacles[0].vertices[1] = [116.0, 95.0],
+            "obstacle 0 vertices",
+            "[[100.0, 95.0], [116.0, 95.0], [110.0, 110.0]]",
+            "[[100.0, 95.0], [115.0, 95.0], [110.0, 110.0]]",
+        ),
+        (|s| s.robot.speed = 5.0, "robot speed", "5.0", "4.0"),
+        (
+            |s| s.rate.base_rate = 1.0,
+            "rate base_rate",
+            "1.0",
+            "250000.0",
+        ),
+        (
+            |s| s.agents[1].start_angle = 0.0,
+            "start node S2 start_angle",
+            "0.0",
+            "3.0",
+        ),
+        (
+            |s| s.end_nodes[0].radius = 6.5,
+            "end node E1 radius",
+            "6.5",
+            "6.0",
+        ),
+        (|s| s.field.width = 300.0, "field width", "300.0", "200.0"),
+        (
+            |s| {
+                s.sensors.pop();
+            },
+            "sensors count",
+            "2",
+            "3",
+        ),
+    ];
+    for (edit, part, reported, expected) in cases {
+        let mut plan = original.clone();
+        edit(&mut plan.scenario);
+        let report = verify_plan(&scenario, &plan);
+        assert_eq!(
+            report.violations,
+            vec![Violation::ScenarioMismatch {
+                part: part.into(),
+                reported: reported.into(),
+                expected: expected.into(),
+            }],
+            "{report}"
+        );
+        // Against its own copy nothing is compared (the copy may break other checks).
+        if let Ok(own) = datamule::verify::verify_plan_self(&plan) {
+            assert!(
+                !own.violations
+                    .iter()
+                    .any(|v| matches!(v, Violation::ScenarioMismatch { .. })),
+                "{own}"
+            );
+        }
+    }
+    // How to plan (name, seed, solver) is not part of the problem.
+    let mut plan = original.clone();
+    plan.scenario.name = Some("renamed".into());
+    plan.scenario.seed += 1;
+    plan.scenario.solver.preset = datamule::Preset::Improved;
+    check(&scenario, &plan, None);
 }
