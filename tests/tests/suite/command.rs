@@ -125,9 +125,9 @@ fn hand_written_plan_json_is_read_and_checked() {
         r#"{{
   "format": "datamule-plan", "version": 1,
   "scenario": {{"field": {{"width": 100.0, "height": 40.0}},
-    "agents": [{{"id": "S", "center": [10.0, 20.0], "radius": 4.0, "rotation": "ccw"}}],
-    "end_nodes": [{{"id": "E", "center": [50.0, 20.0], "radius": 4.0, "rotation": "ccw"}}],
-    "sensors": [{{"id": "N", "center": [30.0, 20.0], "radius": 4.0, "rotation": "ccw"}}]}},
+    "agents": [{{"id": "S", "center": [10.0, 20.0], "radius": 4.0, "rotation": "ccw", "start_angle": {a}}}],
+    "end_nodes": [{{"id": "E", "center": [50.0, 20.0], "radius": 4.0, "rotation": "ccw", "initial_angle": {a}}}],
+    "sensors": [{{"id": "N", "center": [30.0, 20.0], "radius": 4.0, "rotation": "ccw", "initial_angle": {a}, "data": 250000.0}}]}},
   "k": 1, "seed": 0, "preset": "paper",
   "agents": [{{
     "agent": 0, "start": "S", "end": "E", "sequence": ["N"], "estimated_time": 0.0,
