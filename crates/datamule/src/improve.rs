@@ -486,11 +486,7 @@ pub fn improved_clustering(
 
 /// Improves `routes` by aco-cluster's local search for the min-max of the routes' matrix costs
 /// (sums of the entries along each route: legs plus expected stays).
-fn matrix_descent(
-    routes: &mut [Vec<usize>],
-    neighbours: &[Vec<usize>],
-    matrix: &DistanceMatrix,
-) {
+fn matrix_descent(routes: &mut [Vec<usize>], neighbours: &[Vec<usize>], matrix: &DistanceMatrix) {
     improve_routes(routes, neighbours, |route| matrix_cost(matrix, route));
 }
 
