@@ -38,8 +38,8 @@ use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 
 use datamule_aco_cluster::{
-    ClusterProblem, Clustering, DistanceMatrix, LocalSearchMode, Route,
-    SensorNode as ClusterSensor, cluster_nodes, improve_routes, neighbour_lists, priority_filter,
+    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, improve_routes,
+    neighbour_lists, priority_filter,
 };
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicError, DynamicParams, EndStop, SensorStop,
@@ -359,23 +359,7 @@ pub fn improved_clustering(
         .with_priority_weight(params.priority_weight)
         .with_priority_cap(reference.map(|r| r.priority_time));
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
-    let sensors = scenario
-        .sensors()
-        .iter()
-        .map(|s| ClusterSensor {
-            data: s.data,
-            priority: s.priority,
-        })
-        .collect();
-    let problem = ClusterProblem::new(
-        k,
-        sensors,
-        scenario.end_nodes().len(),
-        matrix,
-        scenario.robot().speed,
-        scenario.rate().base_rate(),
-    )
-    .map_err(PlanError::Cluster)?;
+    let problem = crate::pipeline::cluster_problem_on(scenario, k, matrix)?;
     let mut colony = cluster_params(scenario.solver(), Preset::Improved, seed);
     if scenario.sensors().len() > params.colony_search_limit {
         colony.local_search = LocalSearchMode::Off;
@@ -538,18 +522,14 @@ pub fn plan_route(
     let timed = timed.and_then(|(alternatives, choice)| {
         time_sub_path(&problem, scenario.hulls(), alternatives, choice).ok()
     });
-    let top_priority = scenario.top_priority();
     let on_time = |sub_path: &SubPath| {
-        let top = sub_path
-            .visits
-            .iter()
-            .filter(|visit| {
-                scenario
-                    .sensor_by_id(&visit.id)
-                    .is_some_and(|(_, s)| Some(s.priority) == top_priority)
-            })
-            .map(|visit| visit.arrival_time + visit.download_time)
-            .fold(0.0, f64::max);
+        let top = crate::pipeline::top_priority_completion(
+            scenario,
+            sub_path
+                .visits
+                .iter()
+                .map(|visit| (visit.id.as_str(), visit.arrival_time + visit.download_time)),
+        );
         priority_cap.is_none_or(|cap| top <= cap * (1.0 + 1e-9))
     };
     match (planned, timed) {
@@ -675,23 +655,6 @@ fn leg_options(table: &[Vec<(usize, Vec<LegOption>)>], from: usize, to: usize) -
     targets
         .binary_search_by_key(&to, |(target, _)| *target)
         .map_or(&[], |at| targets[at].1.as_slice())
-}
-
-/// Stores `route`'s Viterbi state as its start node's prefix.
-fn prefix_route_into(
-    prefixes: &mut BTreeMap<usize, Prefix>,
-    route: &[usize],
-    arrival: Vec<f64>,
-    back: Vec<usize>,
-) {
-    prefixes.insert(
-        route[0],
-        Prefix {
-            route: route.to_vec(),
-            arrival,
-            back,
-        },
-    );
 }
 
 /// One alternative of a leg, as the timer needs it.
@@ -915,7 +878,12 @@ impl<'a> RouteTimer<'a> {
             completions.push(completion);
         }
         let t_full = best.0;
-        prefix_route_into(&mut self.prefixes, route, arrival, back);
+        let prefix = Prefix {
+            route: route.to_vec(),
+            arrival,
+            back,
+        };
+        self.prefixes.insert(route[0], prefix);
         Some(RouteTime {
             t_full,
             priority: if t_full > 0.0 { weighted / t_full } else { 0.0 },
@@ -1239,22 +1207,8 @@ mod tests {
         let alternatives = improved_alternatives(&scenario, 9, k);
         let mut timer = RouteTimer::new(&scenario, k, alternatives, 2);
         let matrix = cost_matrix(&scenario, k, &mut timer, &ImproveParams::new()).expect("matrix");
-        let problem = ClusterProblem::new(
-            k,
-            scenario
-                .sensors()
-                .iter()
-                .map(|s| ClusterSensor {
-                    data: s.data,
-                    priority: s.priority,
-                })
-                .collect(),
-            scenario.end_nodes().len(),
-            matrix.clone(),
-            scenario.robot().speed,
-            scenario.rate().base_rate(),
-        )
-        .expect("problem");
+        let problem =
+            crate::pipeline::cluster_problem_on(&scenario, k, matrix.clone()).expect("problem");
         let neighbours = neighbour_lists(&problem, 8);
         // A poor start: the sensors dealt round-robin in index order.
         let end = k + scenario.sensors().len();

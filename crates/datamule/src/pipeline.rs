@@ -297,9 +297,8 @@ fn better_of(
 /// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
 /// to a relative `1e-9`).
 fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
-    let full = |agents: &[AgentPlan]| agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
     let no_worse = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
-    no_worse(full(ours), full(theirs))
+    no_worse(full_time(ours), full_time(theirs))
         && no_worse(
             priority_time(scenario, ours),
             priority_time(scenario, theirs),
@@ -408,6 +407,16 @@ pub fn cluster_problem(scenario: &Scenario, k: usize) -> Result<ClusterProblem, 
         .map(|c| c.to_array())
         .collect::<Vec<_>>();
     let distances = DistanceMatrix::from_points(&centres).map_err(PlanError::Cluster)?;
+    cluster_problem_on(scenario, k, distances)
+}
+
+/// The clustering problem of Algorithm 2 for the first `k` start nodes on a given matrix (node
+/// indexing as [`cluster_problem`]): the scenario's sensors, end nodes, `v` and `r1`.
+pub(crate) fn cluster_problem_on(
+    scenario: &Scenario,
+    k: usize,
+    distances: DistanceMatrix,
+) -> Result<ClusterProblem, PlanError> {
     let sensors = scenario
         .sensors()
         .iter()
@@ -570,6 +579,21 @@ fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
 
 /// When every top-priority node has been read (the latest end of their downloads), seconds.
 fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
+    top_priority_completion(
+        scenario,
+        agents
+            .iter()
+            .flat_map(|a| &a.visits)
+            .map(|visit| (visit.node.as_str(), visit.arrival + visit.download_time)),
+    )
+}
+
+/// The latest of the `(node id, download end)` pairs whose node has the scenario's top
+/// priority (0 if none), seconds.
+pub(crate) fn top_priority_completion<'a>(
+    scenario: &'a Scenario,
+    downloads: impl IntoIterator<Item = (&'a str, f64)>,
+) -> f64 {
     let top_priority = scenario.top_priority().unwrap_or(1);
     let urgent: std::collections::HashSet<&str> = scenario
         .sensors()
@@ -577,17 +601,21 @@ fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
         .filter(|s| s.priority == top_priority)
         .map(|s| s.id.as_str())
         .collect();
-    agents
-        .iter()
-        .flat_map(|a| &a.visits)
-        .filter(|visit| urgent.contains(visit.node.as_str()))
-        .map(|visit| visit.arrival + visit.download_time)
+    downloads
+        .into_iter()
+        .filter(|(node, _)| urgent.contains(node))
+        .map(|(_, end)| end)
         .fold(0.0, f64::max)
+}
+
+/// The plan's full collection time: the latest agent's `t_full`, seconds.
+fn full_time(agents: &[AgentPlan]) -> f64 {
+    agents.iter().map(|a| a.t_full).fold(0.0, f64::max)
 }
 
 fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -> Metrics {
     let speed = scenario.robot().speed;
-    let full_time = agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+    let full_time = full_time(agents);
     let top_priority = scenario.top_priority().unwrap_or(1);
     let priority_time = priority_time(scenario, agents);
     let mut zone_counts = vec![0u32; usize::from(scenario.rate().zones())];
