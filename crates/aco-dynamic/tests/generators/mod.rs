@@ -103,21 +103,7 @@ prop_compose! {
         ),
         d_safe in 1.0..6.0f64,
     ) -> (SubPathProblem, Vec<SafetyHull>) {
-        let last = circles.len() - 1;
-        let stops: Vec<_> = (1..last).map(|i| (circles[i], angles[i], data[i - 1])).collect();
-        let problem = problem((circles[0], angles[0]), &stops, (circles[last], angles[last]));
-        let points: Vec<Vec<DVec2>> = obstacles
-            .iter()
-            .map(|(x, y, offsets)| offsets.iter().map(|(dx, dy)| DVec2::new(x + dx, y + dy)).collect())
-            .collect();
-        let hulls = safety_hulls(&points, d_safe, R_MIN).expect("valid obstacles");
-        let hulls = hulls
-            .into_iter()
-            .filter(|hull| {
-                circles.iter().all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
-            })
-            .collect();
-        (problem, hulls)
+        field_of(&circles, &angles, &data, &obstacles, d_safe)
     }
 }
 
@@ -147,13 +133,7 @@ prop_compose! {
                 offsets.iter().map(|(dx, dy)| base + DVec2::new(*dx, *dy)).collect()
             })
             .collect();
-        let hulls = safety_hulls(&points, d_safe, R_MIN)
-            .expect("valid obstacles")
-            .into_iter()
-            .filter(|hull| {
-                [from, to].iter().all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
-            })
-            .collect();
+        let hulls = clear_of(safety_hulls(&points, d_safe, R_MIN).expect("valid obstacles"), &[from, to]);
         (from, to, hulls)
     }
 }
@@ -176,20 +156,52 @@ prop_compose! {
         ),
         d_safe in 1.0..4.0f64,
     ) -> (SubPathProblem, Vec<SafetyHull>) {
-        let last = circles.len() - 1;
-        let stops: Vec<_> = (1..last).map(|i| (circles[i], angles[i], data[i - 1])).collect();
-        let problem = problem((circles[0], angles[0]), &stops, (circles[last], angles[last]));
-        let points: Vec<Vec<DVec2>> = obstacles
-            .iter()
-            .map(|(x, y, offsets)| offsets.iter().map(|(dx, dy)| DVec2::new(x + dx, y + dy)).collect())
-            .collect();
-        let hulls = safety_hulls(&points, d_safe, R_MIN).expect("valid obstacles");
-        let hulls = hulls
-            .into_iter()
-            .filter(|hull| {
-                circles.iter().all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
-            })
-            .collect();
-        (problem, hulls)
+        field_of(&circles, &angles, &data, &obstacles, d_safe)
     }
+}
+
+/// Obstacles as `(x, y, vertex offsets)`.
+type Scatter = [(f64, f64, Vec<(f64, f64)>)];
+
+/// The sub-path problem through `circles` (start, stops, end) and the hulls of `obstacles`
+/// that enter none of them.
+fn field_of(
+    circles: &[DirectedCircle],
+    angles: &[f64],
+    data: &[f64],
+    obstacles: &Scatter,
+    d_safe: f64,
+) -> (SubPathProblem, Vec<SafetyHull>) {
+    let last = circles.len() - 1;
+    let stops: Vec<_> = (1..last)
+        .map(|i| (circles[i], angles[i], data[i - 1]))
+        .collect();
+    let problem = problem(
+        (circles[0], angles[0]),
+        &stops,
+        (circles[last], angles[last]),
+    );
+    let points: Vec<Vec<DVec2>> = obstacles
+        .iter()
+        .map(|(x, y, offsets)| {
+            offsets
+                .iter()
+                .map(|(dx, dy)| DVec2::new(x + dx, y + dy))
+                .collect()
+        })
+        .collect();
+    let hulls = safety_hulls(&points, d_safe, R_MIN).expect("valid obstacles");
+    (problem, clear_of(hulls, circles))
+}
+
+/// The `hulls` that enter none of `circles`.
+fn clear_of(hulls: Vec<SafetyHull>, circles: &[DirectedCircle]) -> Vec<SafetyHull> {
+    hulls
+        .into_iter()
+        .filter(|hull| {
+            circles
+                .iter()
+                .all(|circle| !hull.enters(&Segment::Arc(circle.arc(0.0, TAU))))
+        })
+        .collect()
 }
