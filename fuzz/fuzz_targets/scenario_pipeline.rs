@@ -7,8 +7,8 @@
 //! reason.
 #![no_main]
 
-use datamule::scenario::ScenarioFile;
-use datamule::verify::verify_plan;
+use datamule::ScenarioFile;
+use datamule_verify::verify_plan;
 use datamule::{Format, PlanOptions, Scenario, plan};
 use libfuzzer_sys::fuzz_target;
 

@@ -3,7 +3,7 @@
 //! it returns a parse error or a report.
 #![no_main]
 
-use datamule::verify::verify_plan_json;
+use datamule_verify::verify_plan_json;
 use libfuzzer_sys::fuzz_target;
 
 const SCENARIO: &str = r#"(

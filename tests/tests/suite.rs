@@ -8,6 +8,7 @@ mod suite {
     pub mod fixtures;
     pub mod generators;
     pub mod large;
+    pub mod lower_bound;
     pub mod mutation;
     pub mod properties;
 }

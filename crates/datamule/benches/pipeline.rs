@@ -3,7 +3,7 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented function.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use datamule::cli::PAPER_SCENARIO;
+use datamule::PAPER_SCENARIO;
 use datamule::{PlanOptions, Preset, Scenario, plan};
 
 fn paper() -> Scenario {
@@ -35,9 +35,6 @@ fn bench_io(c: &mut Criterion) {
     let planned = plan(&scenario, &PlanOptions::new(3).seed(2)).expect("plans");
     c.bench_function("validate paper field", |b| {
         b.iter(|| Scenario::from_ron_str(PAPER_SCENARIO).expect("valid"))
-    });
-    c.bench_function("svg paper field k=3", |b| {
-        b.iter(|| datamule::svg::plan_svg(&scenario, &planned))
     });
     c.bench_function("plan json paper field k=3", |b| {
         b.iter(|| planned.to_json_string())

@@ -6,7 +6,7 @@
 #![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use datamule::cli::PAPER_SCENARIO;
+use datamule::PAPER_SCENARIO;
 use datamule::generate::{GenerateParams, generate};
 use datamule::improve::{ImproveParams, RouteTimer, cost_matrix, improved_alternatives};
 use datamule::lower_bound::lower_bound;

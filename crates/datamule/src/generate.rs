@@ -13,9 +13,10 @@ use glam::DVec2;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::scenario::{
+use crate::scenario::Scenario;
+use datamule_format::{
     DEFAULT_D_SAFE, DEFAULT_NODE_DATA, EndSpec, FieldSpec, ObstacleSpec, RateSpec, RobotSpec,
-    RotationSpec, Scenario, ScenarioError, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
+    RotationSpec, ScenarioError, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
 
 /// The smallest gap between two node circles, metres.

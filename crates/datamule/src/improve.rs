@@ -52,7 +52,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::pipeline::{PlanError, cluster_params, dynamic_params};
-use crate::scenario::{Preset, Scenario};
+use crate::scenario::Scenario;
+use datamule_format::Preset;
 
 /// Samples of the phase used by [`expected_download`].
 pub const PHASE_SAMPLES: usize = 720;

@@ -1,6 +1,6 @@
 //! datamule: path planning for data-collecting Dubins-car teams that read priority, moving
-//! sensor nodes in a field with obstacles (the facade over the algorithm crates; the only crate
-//! that does IO and owns file formats).
+//! sensor nodes in a field with obstacles: the library over the algorithm crates (no command
+//! line, no terminal, no drawing; those are in `datamule-cli`).
 //!
 //! Entry points:
 //! - [`Scenario`]: a validated scenario, read from RON or JSON ([`Scenario::from_ron_str`],
@@ -10,12 +10,11 @@
 //!   nodes, Algorithms 3-5 plan every sub-path; [`PlanOptions`] picks `k`, seed and [`Preset`].
 //! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1), with the paper's three
 //!   measurements (§4) and Algorithm 2's estimate (Fig. 2) in [`Metrics`].
-//! - [`verify`]: the independent plan checker (Definition 1); [`lower_bound`]: a bound on the
-//!   collection time.
-//! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
-//!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
+//! - [`lower_bound`]: a bound on the collection time.
 //! - [`generate::generate`]: random valid scenarios in the paper's style (§5).
-//! - [`cli::run`]: the `datamule` command line with an injected writer.
+//!
+//! The file formats are in `datamule-format` (re-exported as [`format`]), the independent
+//! verifier in `datamule-verify`, the command line and its outputs in `datamule-cli`.
 //!
 //! ```
 //! let text = r#"(
@@ -42,16 +41,11 @@
 //! assert_eq!(plan.agents[0].sequence.len(), 3);
 //! assert_eq!(plan.metrics.full_time, plan.agents[0].t_full);
 //! assert!(plan.metrics.priority_time <= plan.metrics.full_time);
-//! assert!(datamule::verify::verify_plan(&scenario, &plan).is_viable());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
-/// The HTML animation of a plan.
-pub mod animation;
-/// The `datamule` command line.
-pub mod cli;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 #[cfg(test)]
@@ -60,18 +54,10 @@ pub mod improve;
 pub mod lower_bound;
 /// Algorithm 1: scenario to plan, with the paper's measurements.
 pub mod pipeline;
-/// The plan JSON schema.
-pub mod plan_file;
-/// The tables `datamule plan` prints.
-pub mod report;
+/// Between plan-file segment records and geometry segments.
+pub mod record;
 /// Scenario files and their validation.
 pub mod scenario;
-/// SVG figures of plans (the paper's Fig. 4).
-pub mod svg;
-pub mod sweep;
-/// Sampled trajectories (CSV) for controllers and simulators.
-pub mod trajectory;
-pub mod verify;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
 // The algorithm crates, re-exported so users of the facade need only one dependency.
@@ -80,11 +66,14 @@ pub use datamule_aco_dynamic as aco_dynamic;
 pub use datamule_geometry as geometry;
 pub use datamule_timing as timing;
 pub use datamule_transmission as transmission;
-pub use plan_file::{
-    AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
-    SegmentRole, VisitRecord,
+// The file formats, re-exported: plans and scenarios as written.
+pub use datamule_format as format;
+pub use datamule_format::{
+    AgentPlan, Format, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, Preset,
+    ScenarioError, ScenarioFile, ScenarioProblem, SegmentRecord, SegmentRole, Subject, VisitRecord,
 };
-pub use scenario::{
-    EndNode, Field, Format, Obstacle, Preset, Robot, Scenario, ScenarioError, ScenarioFile,
-    ScenarioProblem, SensorNode, StartNode, Subject,
-};
+pub use scenario::{EndNode, Field, Obstacle, Robot, Scenario, SensorNode, StartNode};
+
+/// The embedded paper scenario (`scenarios/paper.ron`, the generator's seed-2 field: 40 sensor
+/// nodes, 15 obstacles, 5 start nodes).
+pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.ron");

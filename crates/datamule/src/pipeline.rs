@@ -16,11 +16,12 @@ use datamule_aco_dynamic::{
     TimedSegment, VisitReport, plan_sub_path,
 };
 
-use crate::plan_file::{
+use crate::scenario::Scenario;
+use datamule_format::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, SegmentRecord, SegmentRole,
     VisitRecord,
 };
-use crate::scenario::{Preset, Scenario, SolverSpec};
+use datamule_format::{Preset, SolverSpec};
 
 /// The most candidate evaluations (cycles × teams × sensor nodes × candidate-list size) that
 /// `plan` lets Algorithm 2 attempt without a time limit: about a few minutes on one core. The
@@ -505,10 +506,14 @@ pub fn dynamic_params(
         params = params.q0(v);
     }
     if let Some(v) = o.solver {
-        params = params.solver(v);
+        params = params.solver(crate::scenario::solver(v));
     }
     if let Some(v) = o.alternatives {
-        params = params.alternatives(params.alternatives.source(v));
+        params = params.alternatives(
+            params
+                .alternatives
+                .source(crate::scenario::alternative_source(v)),
+        );
     }
     if let Some(v) = o.max_alternatives {
         params = params.alternatives(params.alternatives.max_alternatives(v));
@@ -559,7 +564,7 @@ fn segment_record(timed: &TimedSegment, last_circle: usize) -> SegmentRecord {
             datamule_geometry::Segment::Arc(_) => SegmentRole::Obstacle,
         },
     };
-    SegmentRecord::new(&timed.segment, role, timed.start_time, timed.end_time)
+    crate::record::segment_record(&timed.segment, role, timed.start_time, timed.end_time)
 }
 
 fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {

@@ -1,274 +1,23 @@
-//! Scenario files: the serde input model ([`ScenarioFile`]) and the validated [`Scenario`].
+//! The validated [`Scenario`]: a [`ScenarioFile`] checked value by value and converted into the
+//! algorithm crates' domain types (geometry [`DirectedCircle`], transmission [`RateModel`],
+//! timing [`NodeMotion`]). Every problem found is reported, each naming where it is (see
+//! [`ScenarioProblem`] and [`Subject`]).
 //!
-//! A scenario is read from RON (the default) or JSON into [`ScenarioFile`], a plain serde model
-//! that rejects unknown fields. [`Scenario::from_file_model`] then checks every value at once and
-//! converts the model into validated domain types (geometry
-//! [`DirectedCircle`](datamule_geometry::DirectedCircle), transmission
-//! [`RateModel`](datamule_transmission::RateModel), timing
-//! [`NodeMotion`](datamule_timing::NodeMotion)). Every problem found is reported, each naming where it
-//! is (see [`ScenarioProblem`] and [`Subject`]).
-//!
-//! Units: metres, seconds, radians, bytes. The field spans `[0, width] × [0, height]` with `x`
-//! to the right and `y` up. Angles are polar angles around a circle's centre, counter-clockwise
-//! from `+x`. The format is documented field by field in `docs/scenario-format.md`.
+//! The file model itself lives in `datamule-format`; units: metres, seconds, radians, bytes.
 
-use std::fmt;
 use std::path::Path;
 
 use datamule_aco_dynamic::{AlternativeSource, SharedHulls, Solver};
+use datamule_format::{
+    AlternativeChoice, Format, RADIUS_TOLERANCE, RotationSpec, ScenarioError, ScenarioFile,
+    ScenarioProblem, SolverChoice, SolverSpec, Subject,
+};
 use datamule_geometry::{
     Arc, DirectedCircle, Rotation, SafetyHull, Segment, safety_hulls, tangent_directed,
 };
 use datamule_timing::NodeMotion;
-use datamule_transmission::{PAPER_BASE_RATE, PAPER_NODE_DATA, PAPER_ZONES, RateModel};
+use datamule_transmission::RateModel;
 use glam::DVec2;
-use serde::{Deserialize, Serialize};
-
-/// Default robot speed `v` in m/s (paper, section 5).
-pub const DEFAULT_SPEED: f64 = 4.0;
-/// Default maximum angular velocity `u_M` in rad/s (paper, section 5).
-pub const DEFAULT_MAX_TURN_RATE: f64 = 1.0;
-/// Default safety distance `d_safe` in metres. The paper gives no value; 1 m is our choice.
-pub const DEFAULT_D_SAFE: f64 = 1.0;
-/// Default data stored per sensor node `g_i` in bytes (paper: 0.5 MB).
-pub const DEFAULT_NODE_DATA: f64 = PAPER_NODE_DATA;
-/// Default base transmission rate `r1` in bytes/s (the transmission crate's paper preset).
-pub const DEFAULT_BASE_RATE: f64 = PAPER_BASE_RATE;
-/// Default number of transmission zones (paper, Table 1).
-pub const DEFAULT_ZONES: u8 = PAPER_ZONES;
-/// Relative slack allowed on the Assumption 1 bounds `Rmin <= R <= 2 Rmin`, so that a radius
-/// written as `4.0` passes when `Rmin = 4.0 / 1.0` is computed with rounding.
-pub const RADIUS_TOLERANCE: f64 = 1e-9;
-
-// ---------------------------------------------------------------------------------------------
-// The serde input model.
-// ---------------------------------------------------------------------------------------------
-
-/// The serde model of a scenario file, exactly as written (RON or JSON).
-///
-/// Unknown fields are errors. Optional fields take the defaults stated on them. Build a
-/// validated [`Scenario`] with [`Scenario::from_file_model`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioFile {
-    /// A free-form name, shown in outputs (default: none).
-    #[serde(default)]
-    pub name: Option<String>,
-    /// The size of the sensing field.
-    pub field: FieldSpec,
-    /// The robots' kinematics and safety distance (default: the paper's robot).
-    #[serde(default)]
-    pub robot: RobotSpec,
-    /// The radio model (default: the paper's staircase).
-    #[serde(default)]
-    pub rate: RateSpec,
-    /// The start nodes, one per agent. A run with `k` agents uses the first `k`.
-    pub agents: Vec<StartSpec>,
-    /// The end nodes (at least one), where the robots upload.
-    pub end_nodes: Vec<EndSpec>,
-    /// The sensor nodes.
-    pub sensors: Vec<SensorSpec>,
-    /// The obstacles (default: none).
-    #[serde(default)]
-    pub obstacles: Vec<ObstacleSpec>,
-    /// Solver preset and overrides (default: the paper's preset, no overrides).
-    #[serde(default)]
-    pub solver: SolverSpec,
-    /// Seed of every random number generator of the planner (default 0).
-    #[serde(default)]
-    pub seed: u64,
-}
-
-/// The sensing field `[0, width] × [0, height]`, metres.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FieldSpec {
-    /// Extent along `x`, metres, positive.
-    pub width: f64,
-    /// Extent along `y`, metres, positive.
-    pub height: f64,
-}
-
-/// The robots (all agents are identical Dubins cars).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RobotSpec {
-    /// Constant speed `v`, m/s (default [`DEFAULT_SPEED`], 4).
-    pub speed: f64,
-    /// Maximum angular velocity `u_M`, rad/s (default [`DEFAULT_MAX_TURN_RATE`], 1). The minimum
-    /// turning radius is `Rmin = v / u_M` (Eq. 2).
-    pub max_turn_rate: f64,
-    /// Safety distance `d_safe` between an obstacle and its safety hull, metres (default
-    /// [`DEFAULT_D_SAFE`], 1; the paper gives no value).
-    pub d_safe: f64,
-}
-
-/// The staircase rate model of Eqs. (4)-(5).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RateSpec {
-    /// Base rate `r1` (zone 1), bytes/s (default [`DEFAULT_BASE_RATE`], 250 000).
-    pub base_rate: f64,
-    /// Number of zones (default [`DEFAULT_ZONES`], 7).
-    pub zones: u8,
-}
-
-/// The sense a circle is travelled in, as written in a scenario file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RotationSpec {
-    /// Counter-clockwise (the paper's positive direction); also written `ccw`.
-    #[serde(alias = "ccw")]
-    CounterClockwise,
-    /// Clockwise (the paper's negative direction); also written `cw`.
-    #[serde(alias = "cw")]
-    Clockwise,
-}
-
-/// A start node: the circle an agent starts on, and where on it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StartSpec {
-    /// Identifier, unique among all nodes (e.g. `"S1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres (RON: `(x, y)`).
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]` (Assumption 1).
-    pub radius: f64,
-    /// Direction of travel on the circle.
-    pub rotation: RotationSpec,
-    /// The robot's polar angle on the circle at time 0, radians (default 0).
-    #[serde(default)]
-    pub start_angle: f64,
-}
-
-/// An end node: a moving node on its circle where the robots upload.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EndSpec {
-    /// Identifier, unique among all nodes (e.g. `"E1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres.
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]`.
-    pub radius: f64,
-    /// Direction the node (and a robot uploading to it) travels.
-    pub rotation: RotationSpec,
-    /// The node's polar angle at time 0, radians (default 0).
-    #[serde(default)]
-    pub initial_angle: f64,
-}
-
-/// A sensor node moving on its data collection circle (Assumption 1).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SensorSpec {
-    /// Identifier, unique among all nodes (e.g. `"N1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres.
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]`.
-    pub radius: f64,
-    /// Direction the node (and a robot reading it) travels.
-    pub rotation: RotationSpec,
-    /// The node's polar angle at time 0, radians (default 0).
-    #[serde(default)]
-    pub initial_angle: f64,
-    /// Stored data `g_i`, bytes (default [`DEFAULT_NODE_DATA`], 500 000).
-    #[serde(default = "default_node_data")]
-    pub data: f64,
-    /// Priority, a positive integer; 1 is the most urgent (default 1).
-    #[serde(default = "default_priority")]
-    pub priority: u32,
-}
-
-/// An obstacle: the vertices of a polygon (its convex hull is used).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObstacleSpec {
-    /// Vertices `[x, y]`, metres, in any order; at least one.
-    pub vertices: Vec<[f64; 2]>,
-}
-
-/// Which parameter preset the two colonies start from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Preset {
-    /// The paper's values (section 5).
-    #[default]
-    Paper,
-    /// Tuned values beyond the paper (faster, better plans; still deterministic).
-    Improved,
-}
-
-/// Solver parameters: a preset plus per-colony overrides.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SolverSpec {
-    /// The preset (default [`Preset::Paper`]).
-    pub preset: Preset,
-    /// Overrides of the clustering colony (Algorithm 2).
-    pub cluster: ClusterOverrides,
-    /// Overrides of the dynamic-graph colony (Algorithm 5).
-    pub dynamic: DynamicOverrides,
-}
-
-/// Overrides of Algorithm 2's parameters; each `None` keeps the preset's value.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ClusterOverrides {
-    /// `N_c`, cycles (paper 2000).
-    pub cycles: Option<usize>,
-    /// `m`, ant teams per cycle (paper `n'/2`).
-    pub teams: Option<usize>,
-    /// `α`, pheromone exponent (paper 1).
-    pub alpha: Option<f64>,
-    /// `β`, heuristic exponent (paper 2).
-    pub beta: Option<f64>,
-    /// `ρ`, evaporation in `[0, 1]` (paper 0.1).
-    pub rho: Option<f64>,
-    /// `q0` in `[0, 1]` (paper 0.9).
-    pub q0: Option<f64>,
-    /// Candidate list size as a fraction of `n` (paper 0.2).
-    pub candidate_fraction: Option<f64>,
-}
-
-/// Overrides of Algorithm 5's parameters; each `None` keeps the preset's value.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DynamicOverrides {
-    /// `N_c`, cycles (paper 50).
-    pub cycles: Option<usize>,
-    /// `m`, ants per cycle (paper `n'/4`).
-    pub ants: Option<usize>,
-    /// `α`, pheromone exponent (paper 1).
-    pub alpha: Option<f64>,
-    /// `β`, heuristic exponent (paper 2).
-    pub beta: Option<f64>,
-    /// `q0` in `[0, 1]` (paper 0.9).
-    pub q0: Option<f64>,
-    /// Which search picks one alternative per leg: `aco` (paper), `exact` or `auto` (exact
-    /// when the product of the alternative counts is at most 4096; the improved preset).
-    pub solver: Option<Solver>,
-    /// Where the alternatives of a leg come from: `tree` (paper, Algorithm 4), `visibility`
-    /// or `both` (the improved preset).
-    pub alternatives: Option<AlternativeSource>,
-    /// Keep at most this many alternatives per leg, the shortest (default 16).
-    pub max_alternatives: Option<usize>,
-}
-
-/// The text format of a scenario file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Format {
-    /// Rusty Object Notation (`.ron`), the default.
-    Ron,
-    /// JSON (`.json`).
-    Json,
-}
-
-// ---------------------------------------------------------------------------------------------
-// The validated domain types.
-// ---------------------------------------------------------------------------------------------
 
 /// A validated scenario: every value finite and in range, every leg possible.
 ///
@@ -346,405 +95,6 @@ pub struct SensorNode {
 pub struct Obstacle {
     /// The vertices as written, metres.
     pub vertices: Vec<DVec2>,
-}
-
-// ---------------------------------------------------------------------------------------------
-// Errors.
-// ---------------------------------------------------------------------------------------------
-
-/// Where in a scenario a problem is.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub enum Subject {
-    /// The `field` section.
-    Field,
-    /// The `robot` section.
-    Robot,
-    /// The `rate` section.
-    Rate,
-    /// The `solver` section.
-    Solver,
-    /// The whole scenario (counts of things).
-    Scenario,
-    /// `agents[index]`, the start node `id`.
-    Start {
-        /// Position in `agents`.
-        index: usize,
-        /// The node's id.
-        id: String,
-    },
-    /// `end_nodes[index]`, the end node `id`.
-    End {
-        /// Position in `end_nodes`.
-        index: usize,
-        /// The node's id.
-        id: String,
-    },
-    /// `sensors[index]`, the sensor node `id`.
-    Sensor {
-        /// Position in `sensors`.
-        index: usize,
-        /// The node's id.
-        id: String,
-    },
-    /// `obstacles[index]`.
-    Obstacle {
-        /// Position in `obstacles`.
-        index: usize,
-    },
-}
-
-/// One problem found by validation; [`ScenarioError::Invalid`] lists all of them.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ScenarioProblem {
-    /// A number is NaN or infinite: write a finite number.
-    #[error("{subject}: {field} is not finite ({value})")]
-    NotFinite {
-        /// Where.
-        subject: Subject,
-        /// Which field.
-        field: &'static str,
-        /// The value read.
-        value: f64,
-    },
-    /// A number that must be strictly positive is not: write a positive number.
-    #[error("{subject}: {field} must be positive, got {value}")]
-    NotPositive {
-        /// Where.
-        subject: Subject,
-        /// Which field.
-        field: &'static str,
-        /// The value read.
-        value: f64,
-    },
-    /// A number that must not be negative is: write zero or more.
-    #[error("{subject}: {field} must not be negative, got {value}")]
-    Negative {
-        /// Where.
-        subject: Subject,
-        /// Which field.
-        field: &'static str,
-        /// The value read.
-        value: f64,
-    },
-    /// The rate model has no zones: use 7 (Table 1).
-    #[error("{subject}: zones must be at least 1, got 0")]
-    NoZones {
-        /// Always [`Subject::Rate`].
-        subject: Subject,
-    },
-    /// A sensor node has priority 0: priorities start at 1 (the most urgent).
-    #[error("{subject}: priority must be at least 1, got 0")]
-    ZeroPriority {
-        /// Where.
-        subject: Subject,
-    },
-    /// A circle's radius breaks Assumption 1: use a radius in `[Rmin, 2 Rmin]`.
-    #[error(
-        "{subject}: radius {radius} m is outside [Rmin, 2 Rmin] = [{r_min}, {max}] m (assumption 1)",
-        max = 2.0 * r_min
-    )]
-    RadiusOutOfRange {
-        /// Where.
-        subject: Subject,
-        /// The radius read.
-        radius: f64,
-        /// `Rmin = v / u_M`.
-        r_min: f64,
-    },
-    /// A circle does not lie inside the field: move it or enlarge the field.
-    #[error("{subject}: circle at ({x}, {y}) with radius {radius} m is not inside the field", x = center[0], y = center[1])]
-    OutsideField {
-        /// Where.
-        subject: Subject,
-        /// The centre read.
-        center: [f64; 2],
-        /// The radius read.
-        radius: f64,
-    },
-    /// An id is empty: give every node a name.
-    #[error("{subject}: id is empty")]
-    EmptyId {
-        /// Where.
-        subject: Subject,
-    },
-    /// Two nodes share an id: ids are unique across start, end and sensor nodes.
-    #[error("duplicate id `{id}`: {first} and {second}")]
-    DuplicateId {
-        /// The shared id.
-        id: String,
-        /// The first node with it.
-        first: Subject,
-        /// A later node with it.
-        second: Subject,
-    },
-    /// No start node is listed: list at least one agent.
-    #[error("no agents: list at least one start node in `agents`")]
-    NoAgents,
-    /// No end node is listed: list at least one.
-    #[error("no end nodes: list at least one in `end_nodes`")]
-    NoEndNodes,
-    /// More start nodes than sensor nodes: every agent needs a sensor node to read.
-    #[error(
-        "{agents} agents but only {sensors} sensor nodes: use at most as many agents as sensor nodes"
-    )]
-    TooManyAgents {
-        /// Start nodes listed.
-        agents: usize,
-        /// Sensor nodes listed.
-        sensors: usize,
-    },
-    /// An obstacle has no vertices: give at least one or remove it.
-    #[error("{subject}: obstacle has no vertices")]
-    EmptyObstacle {
-        /// Where.
-        subject: Subject,
-    },
-    /// An obstacle vertex lies more than one field size outside the field (a typo, or a number
-    /// so large that the hull geometry loses precision): move it into or near the field.
-    #[error(
-        "{subject}: vertex ({x}, {y}) lies more than one field size outside the field",
-        x = vertex[0],
-        y = vertex[1]
-    )]
-    VertexFarOutside {
-        /// The obstacle (always [`Subject::Obstacle`]).
-        subject: Subject,
-        /// The vertex read.
-        vertex: [f64; 2],
-    },
-    /// A node's circle enters an obstacle's safety hull: move the node or the obstacle.
-    #[error("{subject}: circle enters the safety hull of {obstacle}")]
-    CircleEntersHull {
-        /// The node.
-        subject: Subject,
-        /// The obstacle (always [`Subject::Obstacle`]).
-        obstacle: Subject,
-    },
-    /// A solver override is out of range: use a value in the stated range.
-    #[error("{subject}: {field} = {value} is out of range (expected {expected})")]
-    SolverOutOfRange {
-        /// Always [`Subject::Solver`].
-        subject: Subject,
-        /// Which override, e.g. `cluster.rho`.
-        field: &'static str,
-        /// The value read.
-        value: f64,
-        /// The allowed range.
-        expected: &'static str,
-    },
-    /// The safety hulls could not be built from the obstacles (Definition 2).
-    #[error("the safety hulls cannot be built: {reason}")]
-    HullConstruction {
-        /// The geometry crate's reason.
-        #[source]
-        reason: datamule_geometry::GeometryError,
-    },
-    /// Two circles are placed so that the direction-correct tangent from one to the other does
-    /// not exist, so a robot could never drive that leg: move them apart.
-    #[error("no direction-correct tangent from {from} to {to}: {reason}")]
-    ImpossibleLeg {
-        /// The circle the leg leaves.
-        from: Subject,
-        /// The circle the leg reaches.
-        to: Subject,
-        /// Why the tangent does not exist.
-        #[source]
-        reason: datamule_geometry::TangentError,
-    },
-}
-
-/// Why a scenario could not be read.
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    /// The file could not be read: check the path.
-    #[error("cannot read {path}")]
-    Io {
-        /// The path given.
-        path: String,
-        /// The IO error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The text is not a valid scenario (syntax, a missing or unknown field, a wrong type): fix
-    /// the text at the given line and column.
-    #[error("{origin}:{line}:{column}: {message}")]
-    Parse {
-        /// The file name (or `<ron>` / `<json>` for text).
-        origin: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What the parser said.
-        message: String,
-    },
-    /// The scenario parsed but has problems; all are listed.
-    #[error("{}", list_problems(.0))]
-    Invalid(Vec<ScenarioProblem>),
-}
-
-// ---------------------------------------------------------------------------------------------
-// Implementations.
-// ---------------------------------------------------------------------------------------------
-
-impl Default for RobotSpec {
-    fn default() -> Self {
-        RobotSpec {
-            speed: DEFAULT_SPEED,
-            max_turn_rate: DEFAULT_MAX_TURN_RATE,
-            d_safe: DEFAULT_D_SAFE,
-        }
-    }
-}
-
-impl Default for RateSpec {
-    fn default() -> Self {
-        RateSpec {
-            base_rate: DEFAULT_BASE_RATE,
-            zones: DEFAULT_ZONES,
-        }
-    }
-}
-
-impl From<RotationSpec> for Rotation {
-    fn from(rotation: RotationSpec) -> Rotation {
-        match rotation {
-            RotationSpec::CounterClockwise => Rotation::CounterClockwise,
-            RotationSpec::Clockwise => Rotation::Clockwise,
-        }
-    }
-}
-
-impl From<Rotation> for RotationSpec {
-    fn from(rotation: Rotation) -> RotationSpec {
-        match rotation {
-            Rotation::CounterClockwise => RotationSpec::CounterClockwise,
-            Rotation::Clockwise => RotationSpec::Clockwise,
-        }
-    }
-}
-
-impl Preset {
-    /// The preset's name as written in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Paper => "paper",
-            Preset::Improved => "improved",
-        }
-    }
-}
-
-impl fmt::Display for Preset {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl Format {
-    /// The format of a file: `.json` is JSON, `.ron` is RON, anything else is JSON when the first
-    /// non-blank character of `text` is `{` and RON otherwise.
-    pub fn detect(path: Option<&Path>, text: &str) -> Format {
-        let extension = path
-            .and_then(|p| p.extension())
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match extension.as_deref() {
-            Some("json") => Format::Json,
-            Some("ron") => Format::Ron,
-            _ if text.trim_start().starts_with('{') => Format::Json,
-            _ => Format::Ron,
-        }
-    }
-}
-
-impl fmt::Display for Subject {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Subject::Field => f.write_str("field"),
-            Subject::Robot => f.write_str("robot"),
-            Subject::Rate => f.write_str("rate"),
-            Subject::Solver => f.write_str("solver"),
-            Subject::Scenario => f.write_str("scenario"),
-            Subject::Start { index, id } => write!(f, "start node `{id}` (agents[{index}])"),
-            Subject::End { index, id } => write!(f, "end node `{id}` (end_nodes[{index}])"),
-            Subject::Sensor { index, id } => write!(f, "sensor node `{id}` (sensors[{index}])"),
-            Subject::Obstacle { index } => write!(f, "obstacle {index} (obstacles[{index}])"),
-        }
-    }
-}
-
-impl ScenarioFile {
-    /// Parses RON text (the `implicit_some` extension is on, so `cycles: 200` may stand for
-    /// `cycles: Some(200)`). `origin` names the text in errors (a file name).
-    ///
-    /// # Errors
-    /// [`ScenarioError::Parse`] with line and column.
-    pub fn from_ron_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
-        ron_options()
-            .from_str(text)
-            .map_err(|error| ScenarioError::Parse {
-                origin: origin.to_string(),
-                line: error.position.line,
-                column: error.position.col,
-                message: error.code.to_string(),
-            })
-    }
-
-    /// Parses JSON text. `origin` names the text in errors (a file name).
-    ///
-    /// # Errors
-    /// [`ScenarioError::Parse`] with line and column.
-    pub fn from_json_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
-        serde_json::from_str(text).map_err(|error| ScenarioError::Parse {
-            origin: origin.to_string(),
-            line: error.line(),
-            column: error.column(),
-            message: strip_json_position(&error.to_string()),
-        })
-    }
-
-    /// Parses text in the given format.
-    ///
-    /// # Errors
-    /// [`ScenarioError::Parse`] with line and column.
-    pub fn parse(text: &str, format: Format, origin: &str) -> Result<ScenarioFile, ScenarioError> {
-        match format {
-            Format::Ron => ScenarioFile::from_ron_str(text, origin),
-            Format::Json => ScenarioFile::from_json_str(text, origin),
-        }
-    }
-
-    /// The model as pretty RON (with `#![enable(implicit_some)]`), ending with a newline.
-    pub fn to_ron_string(&self) -> String {
-        let config = ron::ser::PrettyConfig::new()
-            .struct_names(false)
-            .depth_limit(2)
-            .indentor("  ".to_string())
-            .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
-        // Serialising plain data structs (no maps with non-string keys) cannot fail.
-        let mut text = ron::Options::default()
-            .to_string_pretty(self, config)
-            .unwrap_or_default();
-        text.push('\n');
-        text
-    }
-
-    /// The model as pretty JSON, ending with a newline.
-    pub fn to_json_string(&self) -> String {
-        let mut text = serde_json::to_string_pretty(self).unwrap_or_default();
-        text.push('\n');
-        text
-    }
-
-    /// Every problem of the model (empty when it is valid).
-    pub fn problems(&self) -> Vec<ScenarioProblem> {
-        match Scenario::from_file_model(self.clone()) {
-            Ok(_) => Vec::new(),
-            Err(ScenarioError::Invalid(problems)) => problems,
-            // `from_file_model` only ever returns `Invalid`.
-            Err(_) => Vec::new(),
-        }
-    }
 }
 
 impl Scenario {
@@ -908,42 +258,6 @@ impl Robot {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Helpers.
-// ---------------------------------------------------------------------------------------------
-
-fn default_node_data() -> f64 {
-    DEFAULT_NODE_DATA
-}
-
-fn default_priority() -> u32 {
-    1
-}
-
-fn ron_options() -> ron::Options {
-    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-}
-
-/// serde_json appends " at line L column C" to its messages; the position is reported apart.
-fn strip_json_position(message: &str) -> String {
-    match message.rfind(" at line ") {
-        Some(pos) => message[..pos].to_string(),
-        None => message.to_string(),
-    }
-}
-
-pub(crate) fn list_problems(problems: &[ScenarioProblem]) -> String {
-    let mut text = match problems.len() {
-        1 => "the scenario has 1 problem:".to_string(),
-        n => format!("the scenario has {n} problems:"),
-    };
-    for problem in problems {
-        text.push_str("\n  - ");
-        text.push_str(&problem.to_string());
-    }
-    text
-}
-
 struct Parts {
     field: Field,
     robot: Robot,
@@ -1058,7 +372,8 @@ fn check_circle(
             ok = false;
         }
     }
-    let circle = DirectedCircle::new(DVec2::from_array(center), radius, rotation.into()).ok()?;
+    let circle =
+        DirectedCircle::new(DVec2::from_array(center), radius, self::rotation(rotation)).ok()?;
     ok.then_some(circle)
 }
 
@@ -1284,7 +599,9 @@ fn build(model: &ScenarioFile, problems: &mut Vec<ScenarioProblem>) -> Option<Pa
             match safety_hulls(&polygons, model.robot.d_safe, r_min) {
                 Ok(hulls) => Some(hulls),
                 Err(reason) => {
-                    problems.push(ScenarioProblem::HullConstruction { reason });
+                    problems.push(ScenarioProblem::HullConstruction {
+                        reason: reason.to_string(),
+                    });
                     None
                 }
             }
@@ -1429,7 +746,7 @@ fn check_legs(
             problems.push(ScenarioProblem::ImpossibleLeg {
                 from: from.0.clone(),
                 to: to.0.clone(),
-                reason,
+                reason: reason.to_string(),
             });
         }
     };
@@ -1450,9 +767,46 @@ fn check_legs(
     }
 }
 
+/// The geometry crate's rotation for a rotation as written.
+pub fn rotation(spec: RotationSpec) -> Rotation {
+    match spec {
+        RotationSpec::CounterClockwise => Rotation::CounterClockwise,
+        RotationSpec::Clockwise => Rotation::Clockwise,
+    }
+}
+
+/// The rotation as written for the geometry crate's rotation.
+pub fn rotation_spec(rotation: Rotation) -> RotationSpec {
+    match rotation {
+        Rotation::CounterClockwise => RotationSpec::CounterClockwise,
+        Rotation::Clockwise => RotationSpec::Clockwise,
+    }
+}
+
+/// The planner's search for a search as written.
+pub fn solver(choice: SolverChoice) -> Solver {
+    match choice {
+        SolverChoice::Auto => Solver::Auto,
+        SolverChoice::Aco => Solver::Aco,
+        SolverChoice::Exact => Solver::Exact,
+    }
+}
+
+/// The planner's alternative source for a source as written.
+pub fn alternative_source(choice: AlternativeChoice) -> AlternativeSource {
+    match choice {
+        AlternativeChoice::Tree => AlternativeSource::Tree,
+        AlternativeChoice::Visibility => AlternativeSource::Visibility,
+        AlternativeChoice::Both => AlternativeSource::Both,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use datamule_format::{
+        DEFAULT_BASE_RATE, DEFAULT_D_SAFE, DEFAULT_NODE_DATA, DEFAULT_SPEED, Preset,
+    };
 
     const SMALL: &str = r#"(
     field: (width: 100.0, height: 100.0),

@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use datamule::verify::{VerifyError, verify_command, verify_plan_json};
 use datamule::{PlanFileError, SegmentRecord};
+use datamule_verify::{VerifyError, verify_command, verify_plan_json};
 
 use super::fixtures::{ONE_SENSOR, one_sensor_plan};
 
@@ -163,7 +163,7 @@ fn hand_written_plan_json_is_read_and_checked() {
     assert!(
         report.violations.iter().any(|v| matches!(
             v,
-            datamule::verify::Violation::DownloadIncomplete { node, .. } if node == "N"
+            datamule_verify::Violation::DownloadIncomplete { node, .. } if node == "N"
         )),
         "{report}"
     );
@@ -172,11 +172,11 @@ fn hand_written_plan_json_is_read_and_checked() {
 #[test]
 fn plan_verifies_against_its_own_scenario_copy() {
     let (_, plan) = one_sensor_plan();
-    let report = datamule::verify::verify_plan_self(&plan).expect("embedded copy is valid");
+    let report = datamule_verify::verify_plan_self(&plan).expect("embedded copy is valid");
     assert!(report.is_viable(), "{report}");
     let mut broken = plan.clone();
     broken.scenario.sensors[0].data *= 100.0;
-    let report = datamule::verify::verify_plan_self(&broken).expect("still valid");
+    let report = datamule_verify::verify_plan_self(&broken).expect("still valid");
     assert!(!report.is_viable());
 }
 

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use datamule::verify::verify_plan;
 use datamule::{PlanOptions, Scenario, plan};
+use datamule_verify::verify_plan;
 
 /// How long one corpus case may take before it counts as a hang (a bound, not a benchmark).
 pub const CASE_BOUND: Duration = Duration::from_secs(120);

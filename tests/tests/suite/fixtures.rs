@@ -61,7 +61,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
         let mut role = SegmentRole::Start;
         let mut carried = 0.0;
         let push = |segments: &mut Vec<SegmentRecord>, segment: Segment, role, t: &mut f64| {
-            let record = SegmentRecord::from_segment(&segment, role, *t, speed);
+            let record = datamule::record::segment_record_at_speed(&segment, role, *t, speed);
             *t = record.end_time();
             segments.push(record);
         };

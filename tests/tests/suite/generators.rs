@@ -13,7 +13,7 @@
 use std::f64::consts::TAU;
 
 use datamule::Preset;
-use datamule::scenario::{
+use datamule::format::{
     ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, ObstacleSpec, RateSpec, RobotSpec,
     RotationSpec, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };

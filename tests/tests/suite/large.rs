@@ -2,12 +2,12 @@
 //! (with a few solver cycles) and verify within the corpus bound, or refuse with a clear
 //! message — never hang.
 
-use datamule::scenario::{
+use datamule::format::{
     ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, RateSpec, RobotSpec, RotationSpec,
     ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
-use datamule::verify::verify_plan;
 use datamule::{PlanOptions, Preset, Scenario, plan};
+use datamule_verify::verify_plan;
 
 use super::corpus::bounded;
 

@@ -1,7 +1,7 @@
 //! Mutation tests: corrupt a viable plan and expect the verifier to name the right violation.
 
-use datamule::verify::{VerifyReport, Violation, verify_plan};
 use datamule::{PlanFile, Scenario, SegmentRecord, SegmentRole};
+use datamule_verify::{VerifyReport, Violation, verify_plan};
 
 use super::fixtures::{
     BuildOptions, ONE_SENSOR, TWO_AGENTS, build_plan, one_sensor_plan, two_agent_plan,
@@ -637,7 +637,7 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
             "{report}"
         );
         // Against its own copy nothing is compared (the copy may break other checks).
-        if let Ok(own) = datamule::verify::verify_plan_self(&plan) {
+        if let Ok(own) = datamule_verify::verify_plan_self(&plan) {
             assert!(
                 !own.violations
                     .iter()

@@ -4,8 +4,8 @@
 //! Case count: 16 by default (so `cargo test` stays fast); set `PROPTEST_CASES` for deep runs,
 //! e.g. `PROPTEST_CASES=2000 cargo test -p datamule-tests --release`.
 
-use datamule::verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
 use datamule::{PlanOptions, Preset, Scenario, SegmentRecord, plan};
+use datamule_verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 

@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rayon::prelude::*;
 
-use crate::generate::{GenerateError, GenerateParams, generate};
-use crate::pipeline::{PlanError, PlanOptions, Progress, plan_with_progress};
-use crate::plan_file::PlanFile;
 use crate::report;
-use crate::scenario::{Format, Preset, Scenario, ScenarioError, ScenarioProblem};
+use datamule::PlanFile;
+use datamule::generate::{GenerateError, GenerateParams, generate};
+use datamule::pipeline::{PlanError, PlanOptions, Progress, plan_with_progress};
+use datamule::{Format, Preset, Scenario, ScenarioError, ScenarioProblem};
 
 /// The paper's scenario (`scenarios/paper.ron`), embedded as the default of `plan`.
-pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.ron");
+pub use datamule::PAPER_SCENARIO;
 
 /// The default output directory of `plan`.
 pub const DEFAULT_OUT_DIR: &str = "plans";
@@ -36,7 +36,7 @@ pub enum CliError {
     #[error(transparent)]
     Scenario(ScenarioError),
     /// The scenario has problems; each is listed.
-    #[error("{origin}: {}", crate::scenario::list_problems(.problems))]
+    #[error("{origin}: {}", datamule::format::list_problems(.problems))]
     InvalidScenario {
         /// The file (or `embedded paper scenario`).
         origin: String,
@@ -74,7 +74,7 @@ pub enum CliError {
     },
     /// A plan file is not valid plan JSON.
     #[error(transparent)]
-    PlanFile(crate::plan_file::PlanFileError),
+    PlanFile(datamule::PlanFileError),
     /// Standard output could not be written.
     #[error("cannot write to standard output")]
     Stdout(#[source] std::io::Error),
@@ -86,7 +86,7 @@ pub enum CliError {
     Mtsp(#[source] datamule_aco_cluster::MtspError),
     /// `verify` could not run.
     #[error("verify failed to run")]
-    Verify(#[source] crate::verify::VerifyError),
+    Verify(#[source] datamule_verify::VerifyError),
     /// `sweep` failed.
     #[error("sweep failed")]
     Sweep(#[source] crate::sweep::SweepCommandError),
@@ -383,7 +383,7 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let summary = report::summary_tables(&origin, &plans, &args.out);
     let summary = format!(
         "{summary}\n{}",
-        crate::lower_bound::bound_table(&scenario, &plans)
+        datamule::lower_bound::bound_table(&scenario, &plans)
     );
     write_file(&args.out.join("summary.txt"), &summary)?;
     write_file(&args.out.join("metrics.csv"), &report::metrics_csv(&plans))?;
@@ -532,7 +532,7 @@ fn run_mtsp(args: &MtspArgs, out: &mut impl Write) -> Result<(), CliError> {
 }
 
 fn run_verify(scenario: &Path, plan: &Path, out: &mut impl Write) -> Result<(), CliError> {
-    let passed = crate::verify::verify_command(scenario, plan, out).map_err(CliError::Verify)?;
+    let passed = datamule_verify::verify_command(scenario, plan, out).map_err(CliError::Verify)?;
     if passed {
         Ok(())
     } else {
@@ -564,7 +564,7 @@ fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError>
 fn run_verify_embedded(path: &Path, out: &mut impl Write) -> Result<(), CliError> {
     let plan = read_plan(path)?;
     let scenario = embedded_scenario(&plan, path)?;
-    let report = crate::verify::verify_plan(&scenario, &plan);
+    let report = datamule_verify::verify_plan(&scenario, &plan);
     writeln!(out, "{report}").map_err(CliError::Stdout)?;
     if report.is_viable() {
         Ok(())

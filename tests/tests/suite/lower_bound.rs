@@ -4,8 +4,8 @@
 
 use datamule::generate::{GenerateParams, generate};
 use datamule::lower_bound::{LowerBoundError, lower_bound};
-use datamule::verify::verify_plan;
 use datamule::{PlanOptions, Preset, Scenario};
+use datamule_verify::verify_plan;
 use proptest::prelude::*;
 
 /// Slack for comparing the bound with a plan's times (the verifier accepts transfers that fall
@@ -71,7 +71,7 @@ proptest! {
 fn bound_is_not_vacuous_on_the_paper_scenario() {
     let scenario = Scenario::from_path(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/paper.ron"
+        "/../scenarios/paper.ron"
     )))
     .expect("the paper scenario parses");
     let mut previous = f64::INFINITY;

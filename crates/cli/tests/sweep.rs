@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use datamule::sweep::read_records;
+use datamule_cli::sweep::read_records;
 
 /// A fresh directory under the system's temporary directory.
 fn scratch(name: &str) -> PathBuf {
@@ -16,7 +16,7 @@ fn scratch(name: &str) -> PathBuf {
 
 fn run(args: &[&str]) -> String {
     let mut out = Vec::new();
-    datamule::cli::run(args.iter().copied(), &mut out).expect("the command succeeds");
+    datamule_cli::cli::run(args.iter().copied(), &mut out).expect("the command succeeds");
     String::from_utf8(out).expect("utf-8 output")
 }
 
@@ -111,7 +111,7 @@ fn bad_sweep_arguments_are_errors() {
     ] {
         let mut sink = Vec::new();
         assert!(
-            datamule::cli::run(args.iter().copied(), &mut sink).is_err(),
+            datamule_cli::cli::run(args.iter().copied(), &mut sink).is_err(),
             "{args:?}"
         );
     }

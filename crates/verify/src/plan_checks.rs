@@ -5,17 +5,18 @@ use std::collections::BTreeMap;
 
 use datamule_geometry::{Rotation, safety_hulls};
 
-use super::checks::{AgentOutcome, verify_model};
-use super::distance::convex_hull;
-use super::model::{
+use crate::checks::{AgentOutcome, verify_model};
+use crate::distance::convex_hull;
+use crate::model::{
     AgentPlanModel, HullModel, NodeModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase,
     TimedSegment, VisitClaim,
 };
-use super::{
+use crate::{
     DISTANCE_TOLERANCE, POSITION_TOLERANCE, ROUNDING_RELATIVE_TOLERANCE, VerifyOptions,
     VerifyReport, Violation, time_tolerance,
 };
-use crate::{PlanFile, Scenario, VisitRecord};
+use datamule::Scenario;
+use datamule_format::{PlanFile, VisitRecord};
 
 /// Relative tolerance for reported rates, data amounts and transfer times (they are computed
 /// from the same formulas, so they agree to rounding).
@@ -230,7 +231,7 @@ fn plan_model(
             .segments
             .iter()
             .map(|record| TimedSegment {
-                segment: record.segment(),
+                segment: datamule::record::record_segment(record),
                 start_time: record.start_time(),
                 end_time: record.end_time(),
             })

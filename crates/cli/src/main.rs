@@ -1,11 +1,11 @@
-//! The `datamule` command line: collects the arguments and calls [`datamule::cli::run`].
+//! The `datamule` command line: collects the arguments and calls [`datamule_cli::cli::run`].
 
 use std::error::Error;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut stdout = std::io::stdout().lock();
-    match datamule::cli::run(std::env::args_os().skip(1), &mut stdout) {
+    match datamule_cli::cli::run(std::env::args_os().skip(1), &mut stdout) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("error: {error}");

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::plan_file::PlanFile;
+use datamule::PlanFile;
 
 /// The summary printed by `datamule plan`: a times table (per k: Algorithm 2's estimate, the
 /// planned full collection time, the top-priority collection time) and the zone histogram

@@ -1,14 +1,14 @@
 //! The checks of Definition 1 over the verifier's plain model
-//! ([`ScenarioModel`](crate::verify::model::ScenarioModel),
-//! [`PlanModel`](crate::verify::model::PlanModel)); each appends the violations it finds.
+//! ([`ScenarioModel`](crate::model::ScenarioModel),
+//! [`PlanModel`](crate::model::PlanModel)); each appends the violations it finds.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use super::distance::distance_segment_polygon;
-use super::model::{
+use crate::distance::distance_segment_polygon;
+use crate::model::{
     AgentPlanModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase, TimedSegment,
 };
-use super::{
+use crate::{
     CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, HEADING_TOLERANCE, HULL_TOLERANCE,
     MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, POSITION_TOLERANCE, VerifyOptions, Violation,
     heading_slack, rounding_slack, time_tolerance,
@@ -265,7 +265,7 @@ impl VisitOutcome {
 ///
 /// # Examples
 /// ```
-/// use datamule::verify::checks::loops_agree;
+/// use datamule_verify::checks::loops_agree;
 /// use std::f64::consts::TAU;
 /// // One loop and a quarter turn.
 /// assert!(loops_agree(1, 1.25 * TAU, 1e-6));

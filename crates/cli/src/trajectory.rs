@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use datamule_geometry::{Pose, Segment, angle_difference};
 
-use crate::plan_file::{AgentPlan, SegmentRecord};
+use datamule::{AgentPlan, SegmentRecord};
 
 /// One sample of a trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,7 +81,7 @@ pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
 }
 
 fn sample_segment(record: &SegmentRecord, speed: f64, t: f64) -> Sample {
-    let segment = record.segment();
+    let segment = datamule::record::record_segment(record);
     let duration = record.end_time() - record.start_time();
     let fraction = if duration > 0.0 {
         ((t - record.start_time()) / duration).clamp(0.0, 1.0)
@@ -101,7 +101,7 @@ fn sample_segment(record: &SegmentRecord, speed: f64, t: f64) -> Sample {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{PlanOptions, Scenario, plan};
+    use datamule::{PlanOptions, Scenario, plan};
 
     const SCENARIO: &str = r#"(
         field: (width: 100.0, height: 80.0),

@@ -5,8 +5,6 @@
 //! Field order is fixed by the struct order below, floats are written as they are (shortest
 //! round-trip form), so the same scenario and seed give byte-identical files.
 
-use datamule_geometry::{Arc, Line, Segment};
-use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::scenario::{Preset, ScenarioFile};
@@ -242,60 +240,6 @@ impl PlanFile {
 }
 
 impl SegmentRecord {
-    /// A record of `segment` driven from `start_time` at speed `speed` (m/s).
-    pub fn from_segment(segment: &Segment, role: SegmentRole, start_time: f64, speed: f64) -> Self {
-        SegmentRecord::new(
-            segment,
-            role,
-            start_time,
-            start_time + segment.length() / speed,
-        )
-    }
-
-    /// A record of `segment` driven from `start_time` to `end_time`.
-    pub fn new(segment: &Segment, role: SegmentRole, start_time: f64, end_time: f64) -> Self {
-        match segment {
-            Segment::Line(line) => SegmentRecord::Line {
-                role,
-                from: line.from.to_array(),
-                to: line.to.to_array(),
-                start_time,
-                end_time,
-            },
-            Segment::Arc(arc) => SegmentRecord::Arc {
-                role,
-                center: arc.center.to_array(),
-                radius: arc.radius,
-                start_angle: arc.start_angle,
-                sweep: arc.sweep,
-                start_time,
-                end_time,
-            },
-        }
-    }
-
-    /// The geometric segment.
-    pub fn segment(&self) -> Segment {
-        match *self {
-            SegmentRecord::Line { from, to, .. } => Segment::Line(Line {
-                from: DVec2::from_array(from),
-                to: DVec2::from_array(to),
-            }),
-            SegmentRecord::Arc {
-                center,
-                radius,
-                start_angle,
-                sweep,
-                ..
-            } => Segment::Arc(Arc {
-                center: DVec2::from_array(center),
-                radius,
-                start_angle,
-                sweep,
-            }),
-        }
-    }
-
     /// What the segment is for.
     pub fn role(&self) -> SegmentRole {
         match *self {

@@ -8,8 +8,8 @@
 
 use std::fmt::Debug;
 
-use super::Violation;
-use crate::scenario::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
+use crate::Violation;
+use datamule_format::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
 
 /// The first part where `copy` (the plan's) differs from `given`, in file order: field, robot,
 /// rate, start nodes, end nodes, sensors, obstacles (within a list: element by element, then
@@ -20,7 +20,7 @@ use crate::scenario::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec
 ///
 /// # Examples
 /// ```
-/// use datamule::verify::{Violation, scenario_mismatch};
+/// use datamule_verify::{Violation, scenario_mismatch};
 /// let text = r#"(
 ///     field: (width: 100.0, height: 100.0),
 ///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
@@ -173,7 +173,7 @@ impl Element for ObstacleSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::RotationSpec;
+    use datamule_format::RotationSpec;
 
     const TEXT: &str = r#"(
         name: Some("copy test"),
@@ -217,7 +217,7 @@ mod tests {
         let mut copy = given();
         copy.name = None;
         copy.seed = 99;
-        copy.solver.preset = crate::scenario::Preset::Improved;
+        copy.solver.preset = datamule_format::Preset::Improved;
         copy.solver.dynamic.cycles = Some(3);
         assert_eq!(part(&copy), None);
     }

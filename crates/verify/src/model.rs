@@ -65,7 +65,7 @@ impl Staircase {
         0.0
     }
 
-    /// The rate at distance `d` read with [`crate::verify::DISTANCE_TOLERANCE`] of slack
+    /// The rate at distance `d` read with [`crate::DISTANCE_TOLERANCE`] of slack
     /// towards the closer zone (a NaN distance still gives zero).
     pub fn rate_with_slack(&self, d: f64) -> f64 {
         self.rate(with_slack(d))
@@ -99,7 +99,7 @@ impl Staircase {
 
 /// `d − DISTANCE_TOLERANCE`, clamped at zero; NaN stays NaN (so it reads as out of range).
 fn with_slack(d: f64) -> f64 {
-    let slack = d - crate::verify::DISTANCE_TOLERANCE;
+    let slack = d - crate::DISTANCE_TOLERANCE;
     if slack < 0.0 { 0.0 } else { slack }
 }
 

@@ -30,7 +30,7 @@
 //!    the plan, and the plan's scenario copy with the scenario given ([`scenario_mismatch`]).
 //!
 //! ```
-//! use datamule::verify::{VerifyReport, Violation};
+//! use datamule_verify::{VerifyReport, Violation};
 //! let report = VerifyReport { violations: vec![Violation::NodeMissing { node: "N3".into() }] };
 //! assert!(!report.is_viable());
 //! assert_eq!(report.to_string(), "node N3: not visited by any agent");
@@ -59,7 +59,8 @@ pub use plan_checks::{
 pub use scenario_copy::scenario_mismatch;
 pub use violation::{VerifyReport, Violation};
 
-use crate::{PlanFile, PlanFileError, Scenario, ScenarioError};
+use datamule::Scenario;
+use datamule_format::{PlanFile, PlanFileError, ScenarioError};
 
 /// Joints whose positions differ by more than this (metres) are gaps.
 pub const POSITION_TOLERANCE: f64 = 1e-6;

@@ -7,9 +7,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::plan_file::{PlanFile, SegmentRecord};
-use crate::scenario::Scenario;
 use crate::svg::{Frame, agent_colour, plan_svg, xml_escape};
+use datamule::Scenario;
+use datamule::{PlanFile, SegmentRecord};
 
 #[derive(Serialize)]
 struct AnimationData {

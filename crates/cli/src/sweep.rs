@@ -27,10 +27,10 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::generate::{GenerateParams, generate};
-use crate::lower_bound::lower_bound;
-use crate::pipeline::{PlanOptions, plan};
-use crate::scenario::{Preset, Scenario};
+use datamule::generate::{GenerateParams, generate};
+use datamule::lower_bound::lower_bound;
+use datamule::pipeline::{PlanOptions, plan};
+use datamule::{Preset, Scenario};
 
 /// Chart size, pixels.
 pub const CHART_SIZE: (u32, u32) = (720, 480);
@@ -153,7 +153,7 @@ pub enum SweepError {
         seed: u64,
         /// Why.
         #[source]
-        source: crate::generate::GenerateError,
+        source: datamule::generate::GenerateError,
     },
     /// A generated scenario is invalid (a generator bug).
     #[error("the generated scenario for seed {seed} is invalid")]
@@ -162,7 +162,7 @@ pub enum SweepError {
         seed: u64,
         /// Why.
         #[source]
-        source: crate::scenario::ScenarioError,
+        source: datamule::ScenarioError,
     },
     /// Writing a record failed.
     #[error("cannot write the sweep output")]
@@ -632,7 +632,7 @@ pub enum SweepCommandError {
     Usage(String),
     /// A scenario file could not be read or is invalid.
     #[error(transparent)]
-    Scenario(#[from] crate::scenario::ScenarioError),
+    Scenario(#[from] datamule::ScenarioError),
     /// The sweep failed.
     #[error(transparent)]
     Sweep(#[from] SweepError),
@@ -863,7 +863,7 @@ fn sweep_spec(args: &SweepArgs) -> Result<SweepSpec, SweepCommandError> {
         },
         None if args.scenarios.is_empty() => ScenarioSource::Fixed(vec![(
             "paper".to_owned(),
-            Scenario::from_ron_str(crate::cli::PAPER_SCENARIO)?,
+            Scenario::from_ron_str(datamule::PAPER_SCENARIO)?,
         )]),
         None => ScenarioSource::Fixed(
             args.scenarios

@@ -1,11 +1,11 @@
-//! The command line through `datamule::cli::run` with real argument vectors, and one end-to-end
+//! The command line through `datamule_cli::cli::run` with real argument vectors, and one end-to-end
 //! run of the built binary on `scenarios/fig1.ron`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use datamule::cli::{CliError, run};
 use datamule::{PlanError, PlanFile, Scenario, ScenarioError, ScenarioProblem};
+use datamule_cli::cli::{CliError, run};
 
 fn repo(path: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -101,7 +101,7 @@ fn paper_scenario_has_the_papers_setup() {
     assert!(end.x < 20.0 && end.y < 20.0);
     // The embedded default is the same file.
     assert_eq!(
-        datamule::cli::PAPER_SCENARIO,
+        datamule::PAPER_SCENARIO,
         std::fs::read_to_string(repo("scenarios/paper.ron")).expect("read")
     );
 }
@@ -338,7 +338,7 @@ fn plan_writes_consistent_deterministic_files() {
             scenario.sensors().len()
         );
         // The independent verifier accepts it.
-        let report = datamule::verify::verify_plan(&scenario, &plan);
+        let report = datamule_verify::verify_plan(&scenario, &plan);
         assert!(report.is_viable(), "{report}");
         // Figures, animation and trajectories.
         let svg =

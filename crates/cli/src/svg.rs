@@ -12,8 +12,8 @@ use std::fmt::Write as _;
 use datamule_geometry::{Arc, SafetyHull, Segment};
 use glam::DVec2;
 
-use crate::plan_file::PlanFile;
-use crate::scenario::Scenario;
+use datamule::PlanFile;
+use datamule::Scenario;
 
 /// Width of the drawing area (the field), pixels.
 pub const DRAWING_SIZE: f64 = 800.0;
@@ -307,7 +307,11 @@ fn paths_layer(plan: &PlanFile, frame: &Frame) -> String {
     let mut svg = String::from("<g id=\"paths\">\n");
     for agent in &plan.agents {
         let colour = agent_colour(agent.agent);
-        let segments: Vec<Segment> = agent.segments.iter().map(|s| s.segment()).collect();
+        let segments: Vec<Segment> = agent
+            .segments
+            .iter()
+            .map(datamule::record::record_segment)
+            .collect();
         let d = segments_path_data(&segments, frame);
         let _ = writeln!(
             svg,
@@ -498,7 +502,7 @@ fn node_circle(
 }
 
 /// One series of [`times_chart`]: label, colour and the value it takes from a plan.
-type Series = (&'static str, &'static str, fn(&crate::PlanFile) -> f64);
+type Series = (&'static str, &'static str, fn(&datamule::PlanFile) -> f64);
 
 /// A bar chart of the collection times per number of agents: the paper's Fig. 2 (Algorithm 2's
 /// estimate against the planned full time) and Fig. 3 (full against top-priority time), as
@@ -509,7 +513,7 @@ type Series = (&'static str, &'static str, fn(&crate::PlanFile) -> f64);
 /// let svg = datamule::svg::times_chart(&[]);
 /// assert!(svg.starts_with("<svg") && svg.contains("no plans"));
 /// ```
-pub fn times_chart(plans: &[crate::PlanFile]) -> String {
+pub fn times_chart(plans: &[datamule::PlanFile]) -> String {
     const WIDTH: f64 = 640.0;
     const HEIGHT: f64 = 360.0;
     const LEFT: f64 = 60.0;

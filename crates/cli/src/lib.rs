@@ -1,0 +1,22 @@
+//! datamule-cli: the `datamule` command line and the outputs it writes.
+//!
+//! - [`cli::run`]: the command line with an injected writer (what `main` calls).
+//! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
+//!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
+//! - [`sweep`]: many plans over seeds, agent counts and presets, with the paper's charts.
+//!
+//! The planning itself is the `datamule` library; the verifier is `datamule-verify`.
+
+/// The HTML animation of a plan.
+pub mod animation;
+/// The `datamule` command line.
+pub mod cli;
+#[cfg(test)]
+mod generators;
+/// The tables `datamule plan` prints.
+pub mod report;
+/// SVG figures of plans (the paper's Fig. 4).
+pub mod svg;
+pub mod sweep;
+/// Sampled trajectories (CSV) for controllers and simulators.
+pub mod trajectory;

@@ -1,0 +1,417 @@
+//! Scenario files: the serde input model ([`ScenarioFile`]) as written in RON or JSON.
+//!
+//! [`ScenarioFile`] is a plain serde model that rejects unknown fields; the planner crate
+//! `datamule` validates it into its `Scenario`. Units: metres, seconds, radians, bytes. The
+//! field spans `[0, width] × [0, height]` with `x` to the right and `y` up. Angles are polar
+//! angles around a circle's centre, counter-clockwise from `+x`. The format is documented field
+//! by field in `docs/scenario-format.md`.
+
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::problem::ScenarioError;
+
+/// Default robot speed `v` in m/s (paper, section 5).
+pub const DEFAULT_SPEED: f64 = 4.0;
+/// Default maximum angular velocity `u_M` in rad/s (paper, section 5).
+pub const DEFAULT_MAX_TURN_RATE: f64 = 1.0;
+/// Default safety distance `d_safe` in metres. The paper gives no value; 1 m is our choice.
+pub const DEFAULT_D_SAFE: f64 = 1.0;
+/// Default data stored per sensor node `g_i` in bytes (paper: 0.5 MB).
+pub const DEFAULT_NODE_DATA: f64 = 500_000.0;
+/// Default base transmission rate `r1` in bytes/s (the transmission crate's paper preset).
+pub const DEFAULT_BASE_RATE: f64 = 250_000.0;
+/// Default number of transmission zones (paper, Table 1).
+pub const DEFAULT_ZONES: u8 = 7;
+/// Relative slack allowed on the Assumption 1 bounds `Rmin <= R <= 2 Rmin`, so that a radius
+/// written as `4.0` passes when `Rmin = 4.0 / 1.0` is computed with rounding.
+pub const RADIUS_TOLERANCE: f64 = 1e-9;
+
+// ---------------------------------------------------------------------------------------------
+// The serde input model.
+// ---------------------------------------------------------------------------------------------
+
+/// The serde model of a scenario file, exactly as written (RON or JSON).
+///
+/// Unknown fields are errors. Optional fields take the defaults stated on them. Build a
+/// validated scenario with `datamule::Scenario::from_file_model`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// A free-form name, shown in outputs (default: none).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The size of the sensing field.
+    pub field: FieldSpec,
+    /// The robots' kinematics and safety distance (default: the paper's robot).
+    #[serde(default)]
+    pub robot: RobotSpec,
+    /// The radio model (default: the paper's staircase).
+    #[serde(default)]
+    pub rate: RateSpec,
+    /// The start nodes, one per agent. A run with `k` agents uses the first `k`.
+    pub agents: Vec<StartSpec>,
+    /// The end nodes (at least one), where the robots upload.
+    pub end_nodes: Vec<EndSpec>,
+    /// The sensor nodes.
+    pub sensors: Vec<SensorSpec>,
+    /// The obstacles (default: none).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Solver preset and overrides (default: the paper's preset, no overrides).
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Seed of every random number generator of the planner (default 0).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// The sensing field `[0, width] × [0, height]`, metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldSpec {
+    /// Extent along `x`, metres, positive.
+    pub width: f64,
+    /// Extent along `y`, metres, positive.
+    pub height: f64,
+}
+
+/// The robots (all agents are identical Dubins cars).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotSpec {
+    /// Constant speed `v`, m/s (default [`DEFAULT_SPEED`], 4).
+    pub speed: f64,
+    /// Maximum angular velocity `u_M`, rad/s (default [`DEFAULT_MAX_TURN_RATE`], 1). The minimum
+    /// turning radius is `Rmin = v / u_M` (Eq. 2).
+    pub max_turn_rate: f64,
+    /// Safety distance `d_safe` between an obstacle and its safety hull, metres (default
+    /// [`DEFAULT_D_SAFE`], 1; the paper gives no value).
+    pub d_safe: f64,
+}
+
+/// The staircase rate model of Eqs. (4)-(5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RateSpec {
+    /// Base rate `r1` (zone 1), bytes/s (default [`DEFAULT_BASE_RATE`], 250 000).
+    pub base_rate: f64,
+    /// Number of zones (default [`DEFAULT_ZONES`], 7).
+    pub zones: u8,
+}
+
+/// The sense a circle is travelled in, as written in a scenario file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotationSpec {
+    /// Counter-clockwise (the paper's positive direction); also written `ccw`.
+    #[serde(alias = "ccw")]
+    CounterClockwise,
+    /// Clockwise (the paper's negative direction); also written `cw`.
+    #[serde(alias = "cw")]
+    Clockwise,
+}
+
+/// A start node: the circle an agent starts on, and where on it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    /// Identifier, unique among all nodes (e.g. `"S1"`).
+    pub id: String,
+    /// Centre `[x, y]`, metres (RON: `(x, y)`).
+    pub center: [f64; 2],
+    /// Radius, metres, in `[Rmin, 2 Rmin]` (Assumption 1).
+    pub radius: f64,
+    /// Direction of travel on the circle.
+    pub rotation: RotationSpec,
+    /// The robot's polar angle on the circle at time 0, radians (default 0).
+    #[serde(default)]
+    pub start_angle: f64,
+}
+
+/// An end node: a moving node on its circle where the robots upload.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndSpec {
+    /// Identifier, unique among all nodes (e.g. `"E1"`).
+    pub id: String,
+    /// Centre `[x, y]`, metres.
+    pub center: [f64; 2],
+    /// Radius, metres, in `[Rmin, 2 Rmin]`.
+    pub radius: f64,
+    /// Direction the node (and a robot uploading to it) travels.
+    pub rotation: RotationSpec,
+    /// The node's polar angle at time 0, radians (default 0).
+    #[serde(default)]
+    pub initial_angle: f64,
+}
+
+/// A sensor node moving on its data collection circle (Assumption 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Identifier, unique among all nodes (e.g. `"N1"`).
+    pub id: String,
+    /// Centre `[x, y]`, metres.
+    pub center: [f64; 2],
+    /// Radius, metres, in `[Rmin, 2 Rmin]`.
+    pub radius: f64,
+    /// Direction the node (and a robot reading it) travels.
+    pub rotation: RotationSpec,
+    /// The node's polar angle at time 0, radians (default 0).
+    #[serde(default)]
+    pub initial_angle: f64,
+    /// Stored data `g_i`, bytes (default [`DEFAULT_NODE_DATA`], 500 000).
+    #[serde(default = "default_node_data")]
+    pub data: f64,
+    /// Priority, a positive integer; 1 is the most urgent (default 1).
+    #[serde(default = "default_priority")]
+    pub priority: u32,
+}
+
+/// An obstacle: the vertices of a polygon (its convex hull is used).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Vertices `[x, y]`, metres, in any order; at least one.
+    pub vertices: Vec<[f64; 2]>,
+}
+
+/// Which parameter preset the two colonies start from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// The paper's values (section 5).
+    #[default]
+    Paper,
+    /// Tuned values beyond the paper (faster, better plans; still deterministic).
+    Improved,
+}
+
+/// Solver parameters: a preset plus per-colony overrides.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSpec {
+    /// The preset (default [`Preset::Paper`]).
+    pub preset: Preset,
+    /// Overrides of the clustering colony (Algorithm 2).
+    pub cluster: ClusterOverrides,
+    /// Overrides of the dynamic-graph colony (Algorithm 5).
+    pub dynamic: DynamicOverrides,
+}
+
+/// Overrides of Algorithm 2's parameters; each `None` keeps the preset's value.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClusterOverrides {
+    /// `N_c`, cycles (paper 2000).
+    pub cycles: Option<usize>,
+    /// `m`, ant teams per cycle (paper `n'/2`).
+    pub teams: Option<usize>,
+    /// `α`, pheromone exponent (paper 1).
+    pub alpha: Option<f64>,
+    /// `β`, heuristic exponent (paper 2).
+    pub beta: Option<f64>,
+    /// `ρ`, evaporation in `[0, 1]` (paper 0.1).
+    pub rho: Option<f64>,
+    /// `q0` in `[0, 1]` (paper 0.9).
+    pub q0: Option<f64>,
+    /// Candidate list size as a fraction of `n` (paper 0.2).
+    pub candidate_fraction: Option<f64>,
+}
+
+/// Overrides of Algorithm 5's parameters; each `None` keeps the preset's value.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicOverrides {
+    /// `N_c`, cycles (paper 50).
+    pub cycles: Option<usize>,
+    /// `m`, ants per cycle (paper `n'/4`).
+    pub ants: Option<usize>,
+    /// `α`, pheromone exponent (paper 1).
+    pub alpha: Option<f64>,
+    /// `β`, heuristic exponent (paper 2).
+    pub beta: Option<f64>,
+    /// `q0` in `[0, 1]` (paper 0.9).
+    pub q0: Option<f64>,
+    /// Which search picks one alternative per leg: `aco` (paper), `exact` or `auto` (exact
+    /// when the product of the alternative counts is at most 4096; the improved preset).
+    pub solver: Option<SolverChoice>,
+    /// Where the alternatives of a leg come from: `tree` (paper, Algorithm 4), `visibility`
+    /// or `both` (the improved preset).
+    pub alternatives: Option<AlternativeChoice>,
+    /// Keep at most this many alternatives per leg, the shortest (default 16).
+    pub max_alternatives: Option<usize>,
+}
+
+/// The text format of a scenario file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Rusty Object Notation (`.ron`), the default.
+    Ron,
+    /// JSON (`.json`).
+    Json,
+}
+
+/// Which search picks one alternative per leg (the planner's `datamule_aco_dynamic::Solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverChoice {
+    /// Exact when small enough, otherwise branch and bound within a budget, then the colony.
+    Auto,
+    /// Always the colony of Algorithm 5.
+    Aco,
+    /// Always the exact branch and bound.
+    Exact,
+}
+
+/// Where the alternatives of a leg come from (the planner's
+/// `datamule_aco_dynamic::AlternativeSource`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlternativeChoice {
+    /// The paper's tree-like graph (Algorithm 4).
+    Tree,
+    /// The k shortest routes in the tangent visibility graph.
+    Visibility,
+    /// The union of both.
+    Both,
+}
+
+impl Default for RobotSpec {
+    fn default() -> Self {
+        RobotSpec {
+            speed: DEFAULT_SPEED,
+            max_turn_rate: DEFAULT_MAX_TURN_RATE,
+            d_safe: DEFAULT_D_SAFE,
+        }
+    }
+}
+
+impl Default for RateSpec {
+    fn default() -> Self {
+        RateSpec {
+            base_rate: DEFAULT_BASE_RATE,
+            zones: DEFAULT_ZONES,
+        }
+    }
+}
+
+impl Preset {
+    /// The preset's name as written in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::Improved => "improved",
+        }
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Format {
+    /// The format of a file: `.json` is JSON, `.ron` is RON, anything else is JSON when the first
+    /// non-blank character of `text` is `{` and RON otherwise.
+    pub fn detect(path: Option<&Path>, text: &str) -> Format {
+        let extension = path
+            .and_then(|p| p.extension())
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match extension.as_deref() {
+            Some("json") => Format::Json,
+            Some("ron") => Format::Ron,
+            _ if text.trim_start().starts_with('{') => Format::Json,
+            _ => Format::Ron,
+        }
+    }
+}
+
+impl ScenarioFile {
+    /// Parses RON text (the `implicit_some` extension is on, so `cycles: 200` may stand for
+    /// `cycles: Some(200)`). `origin` names the text in errors (a file name).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] with line and column.
+    pub fn from_ron_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
+        ron_options()
+            .from_str(text)
+            .map_err(|error| ScenarioError::Parse {
+                origin: origin.to_string(),
+                line: error.position.line,
+                column: error.position.col,
+                message: error.code.to_string(),
+            })
+    }
+
+    /// Parses JSON text. `origin` names the text in errors (a file name).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] with line and column.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
+        serde_json::from_str(text).map_err(|error| ScenarioError::Parse {
+            origin: origin.to_string(),
+            line: error.line(),
+            column: error.column(),
+            message: strip_json_position(&error.to_string()),
+        })
+    }
+
+    /// Parses text in the given format.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] with line and column.
+    pub fn parse(text: &str, format: Format, origin: &str) -> Result<ScenarioFile, ScenarioError> {
+        match format {
+            Format::Ron => ScenarioFile::from_ron_str(text, origin),
+            Format::Json => ScenarioFile::from_json_str(text, origin),
+        }
+    }
+
+    /// The model as pretty RON (with `#![enable(implicit_some)]`), ending with a newline.
+    pub fn to_ron_string(&self) -> String {
+        let config = ron::ser::PrettyConfig::new()
+            .struct_names(false)
+            .depth_limit(2)
+            .indentor("  ".to_string())
+            .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
+        // Serialising plain data structs (no maps with non-string keys) cannot fail.
+        let mut text = ron::Options::default()
+            .to_string_pretty(self, config)
+            .unwrap_or_default();
+        text.push('\n');
+        text
+    }
+
+    /// The model as pretty JSON, ending with a newline.
+    pub fn to_json_string(&self) -> String {
+        let mut text = serde_json::to_string_pretty(self).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+}
+
+fn default_node_data() -> f64 {
+    DEFAULT_NODE_DATA
+}
+
+fn default_priority() -> u32 {
+    1
+}
+
+fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// serde_json appends " at line L column C" to its messages; the position is reported apart.
+fn strip_json_position(message: &str) -> String {
+    match message.rfind(" at line ") {
+        Some(pos) => message[..pos].to_string(),
+        None => message.to_string(),
+    }
+}
