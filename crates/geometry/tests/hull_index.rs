@@ -31,7 +31,7 @@ fn hulls_of(obstacles: &[Vec<DVec2>], d_safe: f64, r_min: f64) -> Vec<SafetyHull
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(datamule_testkit::proptest_config(128))]
 
     #[test]
     fn index_queries_equal_a_linear_scan(

@@ -45,7 +45,7 @@ fn full_loop(hull: &SafetyHull) -> Vec<Segment> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(datamule_testkit::proptest_config(128))]
 
     #[test]
     fn hull_contains_obstacle_with_margin_and_has_curvature_at_most_one_over_r_min(

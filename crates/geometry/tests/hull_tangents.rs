@@ -32,7 +32,7 @@ fn gap(circle: &DirectedCircle, hull: &SafetyHull) -> f64 {
 
 proptest! {
     // Circles that overlap the hull are skipped (about one case in twenty).
-    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..ProptestConfig::with_cases(128) })]
+    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..datamule_testkit::proptest_config(128) })]
 
     #[test]
     fn circle_hull_wrap_hull_circle_path_is_smooth_and_stays_outside(

@@ -23,7 +23,7 @@ fn sampled_depth(hull: &SafetyHull, piece: &Segment) -> (f64, f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(datamule_testkit::proptest_config(256))]
 
     #[test]
     fn enters_and_penetration_agree_with_dense_sampling(

@@ -39,7 +39,7 @@ fn check_tangent(a: &DirectedCircle, b: &DirectedCircle) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(datamule_testkit::proptest_config(256))]
 
     #[test]
     fn tangent_exists_exactly_when_geometry_allows_and_is_direction_correct(
