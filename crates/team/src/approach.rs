@@ -1,0 +1,185 @@
+//! The closest approach of two robots: a branch and bound over time with a certified error.
+//!
+//! Both robots move at most at speed `v_a` and `v_b`, so on a time window of width `w` around its
+//! midpoint `m` each stays within `v·w/2` of where it is at `m`, and their distance is at least
+//! `d(m) − (v_a + v_b)·w/2`. Windows whose bound already exceeds what is sought are dropped;
+//! the rest are halved until `(v_a + v_b)·w/2` is below the tolerance. The windows start as the
+//! intervals between the two trajectories' breakpoints, so each is one piece of each robot.
+
+use datamule_geometry::Segment;
+
+use crate::trajectory::Trajectory;
+
+/// The default tolerance on distances, metres: results are within this of the exact minimum.
+pub const DISTANCE_TOLERANCE: f64 = 1e-6;
+
+/// Where and when two robots come closest (or first come too close).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approach {
+    /// Their distance then, metres (within the tolerance of the exact minimum, never below it).
+    pub distance: f64,
+    /// When, seconds.
+    pub time: f64,
+    /// The piece robot `a` drives then (index into its trajectory).
+    pub piece_a: usize,
+    /// The piece robot `b` drives then.
+    pub piece_b: usize,
+}
+
+/// The closest approach of `a` and `b` over `[0, horizon]`, within `tolerance` metres of the
+/// exact minimum distance.
+///
+/// # Examples
+/// ```
+/// use datamule_geometry::{Line, Segment};
+/// use datamule_team::{TimedPiece, Trajectory, closest_approach};
+/// use glam::DVec2;
+/// let line = |from: DVec2, to: DVec2| Trajectory::new(vec![TimedPiece {
+///     segment: Segment::Line(Line { from, to }), start_time: 0.0, end_time: 10.0 }]);
+/// // Two robots crossing at right angles, one passing the crossing 1 s after the other.
+/// let a = line(DVec2::new(-20.0, 0.0), DVec2::new(20.0, 0.0));
+/// let b = line(DVec2::new(0.0, -24.0), DVec2::new(0.0, 16.0));
+/// let closest = closest_approach(&a, &b, 10.0, 1e-9);
+/// // Relative motion: (−20 + 4t, 24 − 4t), closest at t = 5.5 where both coordinates are ±2.
+/// assert!((closest.distance - 8.0_f64.sqrt()).abs() < 1e-6);
+/// assert!((closest.time - 5.5).abs() < 1e-3);
+/// ```
+pub fn closest_approach(a: &Trajectory, b: &Trajectory, horizon: f64, tolerance: f64) -> Approach {
+    let mut best = sample(a, b, 0.0);
+    search(a, b, horizon, tolerance, |window| {
+        if window.lower_bound >= best.distance - tolerance {
+            Verdict::Drop
+        } else {
+            if window.middle.distance < best.distance {
+                best = window.middle;
+            }
+            Verdict::Split
+        }
+    });
+    best
+}
+
+/// The earliest instant in `[0, horizon]` at which `a` and `b` are closer than `separation`
+/// (found to within the time resolution that `tolerance` metres give), or `None` when they
+/// never are by more than `tolerance`.
+///
+/// # Examples
+/// ```
+/// use datamule_geometry::{Line, Segment};
+/// use datamule_team::{TimedPiece, Trajectory, first_conflict};
+/// use glam::DVec2;
+/// let line = |from: DVec2, to: DVec2| Trajectory::new(vec![TimedPiece {
+///     segment: Segment::Line(Line { from, to }), start_time: 0.0, end_time: 10.0 }]);
+/// let a = line(DVec2::new(0.0, 0.0), DVec2::new(40.0, 0.0));
+/// let b = line(DVec2::new(40.0, 0.5), DVec2::new(0.0, 0.5)); // head-on, 0.5 m apart
+/// let conflict = first_conflict(&a, &b, 1.0, 10.0, 1e-6).expect("they pass too close");
+/// assert!(conflict.distance < 1.0 && conflict.time < 5.0);
+/// assert!(first_conflict(&a, &b, 0.4, 10.0, 1e-6).is_none());
+/// ```
+pub fn first_conflict(
+    a: &Trajectory,
+    b: &Trajectory,
+    separation: f64,
+    horizon: f64,
+    tolerance: f64,
+) -> Option<Approach> {
+    let mut found: Option<Approach> = None;
+    search(a, b, horizon, tolerance, |window| {
+        let later = found.is_some_and(|conflict| window.from >= conflict.time);
+        if later || window.lower_bound >= separation - tolerance {
+            return Verdict::Drop;
+        }
+        if window.middle.distance < separation - tolerance {
+            found = Some(window.middle);
+        }
+        // Split even then: the first half may hold an earlier conflict.
+        Verdict::Split
+    });
+    found
+}
+
+/// A time window with the robots' distance at its middle and a lower bound over the window.
+struct Window {
+    from: f64,
+    middle: Approach,
+    lower_bound: f64,
+}
+
+enum Verdict {
+    Drop,
+    Split,
+}
+
+/// Depth-first, earliest window first, over the breakpoint intervals of `[0, horizon]`.
+fn search(
+    a: &Trajectory,
+    b: &Trajectory,
+    horizon: f64,
+    tolerance: f64,
+    mut judge: impl FnMut(&Window) -> Verdict,
+) {
+    let speed = a.max_speed() + b.max_speed();
+    let mut cuts: Vec<f64> = a
+        .breakpoints()
+        .chain(b.breakpoints())
+        .filter(|t| *t > 0.0 && *t < horizon)
+        .collect();
+    cuts.push(0.0);
+    cuts.push(horizon.max(0.0));
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    // Narrowest window worth splitting: below it the bound is within the tolerance.
+    let finest = if speed > 0.0 {
+        2.0 * tolerance / speed
+    } else {
+        f64::INFINITY
+    };
+    let mut stack: Vec<(f64, f64)> = cuts.windows(2).rev().map(|w| (w[0], w[1])).collect();
+    while let Some((from, to)) = stack.pop() {
+        let middle_time = 0.5 * (from + to);
+        let middle = sample(a, b, middle_time);
+        let reach = if same_circle(a, middle.piece_a, b, middle.piece_b) {
+            0.0 // Same circle, same sense, same speed: the distance is constant.
+        } else {
+            0.5 * speed * (to - from)
+        };
+        let window = Window {
+            from,
+            middle,
+            lower_bound: middle.distance - reach,
+        };
+        if let Verdict::Split = judge(&window) {
+            if to - from > finest {
+                // Later half first on the stack, so the earlier half is searched first.
+                stack.push((middle_time, to));
+                stack.push((from, middle_time));
+            }
+        }
+    }
+}
+
+/// Whether pieces `pa` of `a` and `pb` of `b` are arcs of one circle driven in one sense at one
+/// speed, so that the robots' distance stays constant while both are on them.
+fn same_circle(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> bool {
+    let (Some(first), Some(second)) = (a.pieces().get(pa), b.pieces().get(pb)) else {
+        return false;
+    };
+    match (first.segment, second.segment) {
+        (Segment::Arc(x), Segment::Arc(y)) => {
+            x.center == y.center
+                && x.radius == y.radius
+                && x.turn_sign() == y.turn_sign()
+                && a.speed(pa) == b.speed(pb)
+        }
+        _ => false,
+    }
+}
+
+fn sample(a: &Trajectory, b: &Trajectory, time: f64) -> Approach {
+    Approach {
+        distance: a.position(time).distance(b.position(time)),
+        time,
+        piece_a: a.piece_at(time),
+        piece_b: b.piece_at(time),
+    }
+}

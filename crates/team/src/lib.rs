@@ -1,0 +1,20 @@
+//! datamule-team: keeping a team of robots apart.
+//!
+//! The sub-paths of Algorithms 3-5 are planned one agent at a time; nothing in the paper stops
+//! two robots from meeting (uploading side by side on a shared end circle, passing the same hull
+//! in opposite senses). This crate gives the team view:
+//!
+//! - [`Trajectory`]: a robot's position at every instant (timed pieces, then circling on its
+//!   end circle for ever, since a Dubins car cannot stop).
+//! - [`closest_approach`] / [`first_conflict`]: the minimum distance of two robots over time, by
+//!   a branch and bound with a certified error ([`DISTANCE_TOLERANCE`]).
+//!
+//! It knows geometry and time only: no radio, no colonies, no files.
+
+/// Closest approach between two robots.
+pub mod approach;
+/// A robot's motion in time.
+pub mod trajectory;
+
+pub use approach::{Approach, DISTANCE_TOLERANCE, closest_approach, first_conflict};
+pub use trajectory::{TimedPiece, Trajectory};
