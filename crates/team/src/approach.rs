@@ -148,12 +148,12 @@ fn search(
             middle,
             lower_bound: middle.distance - reach,
         };
-        if let Verdict::Split = judge(&window) {
-            if to - from > finest {
-                // Later half first on the stack, so the earlier half is searched first.
-                stack.push((middle_time, to));
-                stack.push((from, middle_time));
-            }
+        if let Verdict::Split = judge(&window)
+            && to - from > finest
+        {
+            // Later half first on the stack, so the earlier half is searched first.
+            stack.push((middle_time, to));
+            stack.push((from, middle_time));
         }
     }
 }
