@@ -11,6 +11,9 @@
 //! * [`priority_filter`]: P^F of Eq. (12).
 //! * [`improve`] / [`improve_routes`]: min-max local search (2-opt, or-opt, relocate, swap,
 //!   cross-exchange, 2-opt*) with the problem's cost or any per-route cost closure.
+//! * [`iterated`]: the pieces of an iterated local search under any route cost
+//!   ([`iterated::matrix_descent`], [`iterated::perturb`], [`iterated::sorted_costs`],
+//!   [`iterated::lexicographic_less`]; beyond the paper).
 //! * [`mtsp`]: TSPLIB reader, [`mtsp::solve_mtsp`] and the `mtsp` command line
 //!   [`mtsp::run_cli`].
 //!
@@ -39,6 +42,8 @@ pub mod colony;
 pub mod cost;
 /// Typed errors.
 pub mod error;
+/// Iterated local search pieces: matrix descent, perturbation, lexicographic comparison.
+pub mod iterated;
 /// Min-max local search beyond the paper.
 pub mod local_search;
 /// The min-max mTSP benchmark mode and TSPLIB reader.

@@ -2,7 +2,7 @@
 
 use crate::DynamicError;
 use crate::aco::Solution;
-use crate::walk::{WalkError, Walker};
+use crate::walk::{WalkError, Walker, arrival_after};
 
 /// The result of the branch and bound.
 pub(crate) enum ExactOutcome {
@@ -125,7 +125,7 @@ impl Search<'_, '_> {
                 Err(WalkError::Fatal(error)) => return Err(error),
             };
             self.choice[leg] = index;
-            let arrival = stay.visit.departure_time + alternative.length / speed;
+            let arrival = arrival_after(&stay, alternative.length, speed);
             if leg + 1 == legs.len() {
                 match self.walker.end_stay(alternative.arrive_angle, arrival) {
                     Ok(end) => {

@@ -14,6 +14,12 @@
 //!   branch and bound when the instance is small or the search completes within its budget
 //!   ([`Solver`], [`Decision`]), and the timed [`SubPath`].
 //! - [`time_sub_path`]: the timed sub-path of a given choice (one ant's walk of Algorithm 5).
+//! - [`RouteTimer`]: a team's routes timed as Algorithms 3-5 time them, by the same stays as
+//!   Algorithm 5's walk, with the best alternative per leg chosen by a Viterbi pass and the
+//!   state of a shared prefix reused (beyond the paper); [`RouteTime`], [`TeamProblem`] (every
+//!   node of the field in one indexing, each route's [`SubPathProblem`] cut from it).
+//! - [`leg_cost_matrix`], [`expected_download`]: Algorithm 2's matrix from the real legs and
+//!   the expected stays (beyond the paper).
 //! - [`DynamicParams`] (presets [`DynamicParams::paper`] and [`DynamicParams::new`]),
 //!   [`AlternativeParams`]: parameters, serde-derivable, with chained setters.
 //! - [`SubPathProblem`], [`StartStop`], [`SensorStop`], [`EndStop`]: the input.
@@ -63,11 +69,14 @@ mod aco;
 mod alternatives;
 mod error;
 mod exact;
+mod matrix;
 mod params;
 mod plan;
 mod problem;
 mod route;
 mod shared;
+mod team;
+mod timer;
 mod tree;
 mod visibility;
 mod walk;
@@ -75,6 +84,7 @@ mod walk;
 pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
 pub use alternatives::{Alternative, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
+pub use matrix::{PHASE_SAMPLES, expected_download, leg_cost_matrix};
 pub use params::{AlternativeParams, AlternativeSource, DynamicParams, Solver};
 pub use plan::{
     Decision, PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
@@ -83,3 +93,5 @@ pub use plan::{
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;
 pub use shared::{HullSet, SLICE_TREE_MIN_HULLS, SharedHulls};
+pub use team::{TeamProblem, TeamSensor};
+pub use timer::{PRIORITY_CAP_PENALTY, RouteTime, RouteTimer};

@@ -1,8 +1,14 @@
 //! The time-dependent walk of Algorithm 5: from `t = 0` along one choice of alternatives, each
 //! arrival time fixing a node's phase, hence distance, rate, download time and loops.
 
-use datamule_timing::{NodeMotion, Visit};
-use datamule_transmission::TransmissionError;
+//!
+//! The stay functions at the end of this file ([`start_stay`], [`sensor_stay`], [`end_stay`],
+//! [`arrival_after`]) are the one timing of a circle: the walker, the exact search and the
+//! route timer ([`crate::RouteTimer`]) all call them.
+
+use datamule_geometry::DirectedCircle;
+use datamule_timing::{NodeMotion, TimingError, Visit};
+use datamule_transmission::{RateModel, TransmissionError};
 
 use crate::{Alternative, DynamicError, SubPathProblem};
 
@@ -49,13 +55,12 @@ impl<'a> Walker<'a> {
         problem: &'a SubPathProblem,
         legs: &'a [Vec<Alternative>],
     ) -> Result<Self, DynamicError> {
-        let start_motion =
-            NodeMotion::new(problem.start.circle, 0.0, problem.speed).map_err(|source| {
-                DynamicError::Timing {
-                    node: problem.start.id.clone(),
-                    source,
-                }
-            })?;
+        let start_motion = start_motion(problem.start.circle, problem.speed).map_err(|source| {
+            DynamicError::Timing {
+                node: problem.start.id.clone(),
+                source,
+            }
+        })?;
         Ok(Self {
             problem,
             legs,
@@ -79,13 +84,13 @@ impl<'a> Walker<'a> {
         let mut stays = Vec::with_capacity(self.legs.len() + 1);
         let first = &self.legs[0][choice[0]];
         let start = self.start_stay(first.depart_angle)?;
-        let mut time = start.visit.departure_time + first.length / self.problem.speed;
+        let mut time = arrival_after(&start, first.length, self.problem.speed);
         let mut angle = first.arrive_angle;
         stays.push(start);
         for (stop_index, &alternative_index) in choice.iter().enumerate().skip(1) {
             let alternative = &self.legs[stop_index][alternative_index];
             let stay = self.sensor_stay(stop_index - 1, angle, time, alternative.depart_angle)?;
-            time = stay.visit.departure_time + alternative.length / self.problem.speed;
+            time = arrival_after(&stay, alternative.length, self.problem.speed);
             angle = alternative.arrive_angle;
             stays.push(stay);
         }
@@ -97,19 +102,16 @@ impl<'a> Walker<'a> {
 
     /// The stay on the start circle, leaving at `depart_angle`.
     pub fn start_stay(&self, depart_angle: f64) -> Result<Stay, WalkError> {
-        let visit = self
-            .start_motion
-            .start(self.problem.start.start_angle, depart_angle)
-            .map_err(|source| {
-                WalkError::Fatal(DynamicError::Timing {
-                    node: self.problem.start.id.clone(),
-                    source,
-                })
-            })?;
-        Ok(Stay {
-            visit,
-            zone: None,
-            rate: 0.0,
+        start_stay(
+            &self.start_motion,
+            self.problem.start.start_angle,
+            depart_angle,
+        )
+        .map_err(|source| {
+            WalkError::Fatal(DynamicError::Timing {
+                node: self.problem.start.id.clone(),
+                source,
+            })
         })
     }
 
@@ -123,77 +125,29 @@ impl<'a> Walker<'a> {
         depart_angle: f64,
     ) -> Result<Stay, WalkError> {
         let sensor = &self.problem.stops[stop];
-        let timing = |source| {
-            WalkError::Fatal(DynamicError::Timing {
-                node: sensor.id.clone(),
-                source,
-            })
-        };
-        let distance = sensor
-            .motion
-            .phase_distance(arrival_angle, arrival_time)
-            .map_err(timing)?;
-        let (zone, rate, download_time) = self.transfer(&sensor.id, sensor.data_bytes, distance)?;
-        let visit = sensor
-            .motion
-            .visit(arrival_angle, arrival_time, download_time, depart_angle)
-            .map_err(timing)?;
-        Ok(Stay { visit, zone, rate })
+        sensor_stay(
+            &self.problem.rates,
+            &sensor.motion,
+            sensor.data_bytes,
+            arrival_angle,
+            arrival_time,
+            depart_angle,
+        )
+        .map_err(|error| error.for_node(&sensor.id))
     }
 
     /// The stay on the end circle, joined at `arrival_angle` at `arrival_time`; it lasts the
     /// upload of everything collected.
     pub fn end_stay(&self, arrival_angle: f64, arrival_time: f64) -> Result<Stay, WalkError> {
         let end = &self.problem.end;
-        let timing = |source| {
-            WalkError::Fatal(DynamicError::Timing {
-                node: end.id.clone(),
-                source,
-            })
-        };
-        let distance = end
-            .motion
-            .phase_distance(arrival_angle, arrival_time)
-            .map_err(timing)?;
-        let (zone, rate, upload_time) = self.transfer(&end.id, self.total_data, distance)?;
-        let visit = end
-            .motion
-            .finish(arrival_angle, arrival_time, upload_time)
-            .map_err(timing)?;
-        Ok(Stay { visit, zone, rate })
-    }
-
-    /// Zone, rate and transfer time of `bytes` at `distance`. Nothing to transfer takes no
-    /// time even out of range.
-    fn transfer(
-        &self,
-        node: &str,
-        bytes: f64,
-        distance: f64,
-    ) -> Result<(Option<u8>, f64, f64), WalkError> {
-        let rates = &self.problem.rates;
-        let fatal = |source| {
-            WalkError::Fatal(DynamicError::Transmission {
-                node: node.to_owned(),
-                source,
-            })
-        };
-        let zone = rates.zone(distance).map_err(fatal)?;
-        let rate = zone.map_or(0.0, |zone| zone.rate);
-        if bytes == 0.0 {
-            return Ok((zone.map(|zone| zone.index), rate, 0.0));
-        }
-        match rates.contact_time(bytes, distance) {
-            Ok(time) => Ok((zone.map(|zone| zone.index), rate, time)),
-            Err(TransmissionError::OutOfRange { distance, max }) => {
-                Err(WalkError::Infeasible(DynamicError::OutOfRange {
-                    node: node.to_owned(),
-                    distance,
-                    max,
-                }))
-            }
-            Err(source) => Err(fatal(source)),
-        }
+        end_stay(
+            &self.problem.rates,
+            &end.motion,
+            self.total_data,
+            arrival_angle,
+            arrival_time,
+        )
+        .map_err(|error| error.for_node(&end.id))
     }
 
     /// A lower bound on the time from leaving circle `circle` (0 = start) to `t_full`: the
@@ -217,4 +171,121 @@ impl<'a> Walker<'a> {
             .sum();
         travel + downloads + self.total_data / base_rate
     }
+}
+
+/// Why a stay cannot be timed.
+#[derive(Debug, Clone)]
+pub(crate) enum StayError {
+    /// The node's motion refused the numbers.
+    Timing(TimingError),
+    /// The radio model refused them (out of range, or a bad amount or distance).
+    Transmission(TransmissionError),
+}
+
+impl StayError {
+    /// The walk error naming `node`: out of range is [`WalkError::Infeasible`] (another choice
+    /// may arrive at a better phase), everything else [`WalkError::Fatal`].
+    fn for_node(self, node: &str) -> WalkError {
+        match self {
+            StayError::Timing(source) => WalkError::Fatal(DynamicError::Timing {
+                node: node.to_owned(),
+                source,
+            }),
+            StayError::Transmission(TransmissionError::OutOfRange { distance, max }) => {
+                WalkError::Infeasible(DynamicError::OutOfRange {
+                    node: node.to_owned(),
+                    distance,
+                    max,
+                })
+            }
+            StayError::Transmission(source) => WalkError::Fatal(DynamicError::Transmission {
+                node: node.to_owned(),
+                source,
+            }),
+        }
+    }
+}
+
+/// The motion of a start circle: the robot's own circle at speed `speed`, phase 0 at `t = 0`.
+pub(crate) fn start_motion(circle: DirectedCircle, speed: f64) -> Result<NodeMotion, TimingError> {
+    NodeMotion::new(circle, 0.0, speed)
+}
+
+/// When the robot joins the next circle after leaving `stay` along a leg of `length` metres
+/// at `speed`.
+pub(crate) fn arrival_after(stay: &Stay, length: f64, speed: f64) -> f64 {
+    stay.visit.departure_time + length / speed
+}
+
+/// The stay on a start circle (`motion` from [`start_motion`]): from `start_angle` at `t = 0`
+/// to `depart_angle`, nothing transferred.
+pub(crate) fn start_stay(
+    motion: &NodeMotion,
+    start_angle: f64,
+    depart_angle: f64,
+) -> Result<Stay, TimingError> {
+    let visit = motion.start(start_angle, depart_angle)?;
+    Ok(Stay {
+        visit,
+        zone: None,
+        rate: 0.0,
+    })
+}
+
+/// The stay on a sensor's circle: joined at `arrival_angle` at `arrival_time` (which fix the
+/// phase, hence the distance, zone and rate), long enough to download `bytes` (whole loops
+/// added as needed), left at `depart_angle`.
+pub(crate) fn sensor_stay(
+    rates: &RateModel,
+    motion: &NodeMotion,
+    bytes: f64,
+    arrival_angle: f64,
+    arrival_time: f64,
+    depart_angle: f64,
+) -> Result<Stay, StayError> {
+    let (zone, rate, download_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
+    let visit = motion
+        .visit(arrival_angle, arrival_time, download_time, depart_angle)
+        .map_err(StayError::Timing)?;
+    Ok(Stay { visit, zone, rate })
+}
+
+/// The stay on the end circle: joined at `arrival_angle` at `arrival_time`, it lasts the
+/// upload of `bytes` (its departure is `t_full`).
+pub(crate) fn end_stay(
+    rates: &RateModel,
+    motion: &NodeMotion,
+    bytes: f64,
+    arrival_angle: f64,
+    arrival_time: f64,
+) -> Result<Stay, StayError> {
+    let (zone, rate, upload_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
+    let visit = motion
+        .finish(arrival_angle, arrival_time, upload_time)
+        .map_err(StayError::Timing)?;
+    Ok(Stay { visit, zone, rate })
+}
+
+/// Zone, rate and transfer time of `bytes` for a robot joining `motion`'s circle at
+/// `arrival_angle` at `arrival_time`. Nothing to transfer takes no time even out of range.
+pub(crate) fn contact(
+    rates: &RateModel,
+    motion: &NodeMotion,
+    bytes: f64,
+    arrival_angle: f64,
+    arrival_time: f64,
+) -> Result<(Option<u8>, f64, f64), StayError> {
+    let distance = motion
+        .phase_distance(arrival_angle, arrival_time)
+        .map_err(StayError::Timing)?;
+    let zone = rates.zone(distance).map_err(StayError::Transmission)?;
+    let rate = zone.map_or(0.0, |zone| zone.rate);
+    let index = zone.map(|zone| zone.index);
+    if bytes == 0.0 {
+        return Ok((index, rate, 0.0));
+    }
+    let time = rates
+        .contact_time(bytes, distance)
+        .map_err(StayError::Transmission)?;
+    Ok((index, rate, time))
 }

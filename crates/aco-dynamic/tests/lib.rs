@@ -8,3 +8,4 @@ mod obstacles;
 mod properties;
 mod shared;
 mod solvers;
+mod timer;

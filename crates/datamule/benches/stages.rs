@@ -6,11 +6,13 @@
 #![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use datamule::aco_dynamic::RouteTimer;
 use datamule::cli::PAPER_SCENARIO;
 use datamule::generate::{GenerateParams, generate};
-use datamule::improve::{ImproveParams, RouteTimer, cost_matrix, improved_alternatives};
+use datamule::improve::{ImproveParams, cost_matrix, improved_alternatives};
 use datamule::lower_bound::lower_bound;
 use datamule::pipeline::{cluster_params, cluster_problem, dynamic_params};
+use datamule::problem::team_problem;
 use datamule::{PlanOptions, Preset, Scenario, plan};
 use datamule_aco_cluster::cluster_nodes;
 use datamule_aco_dynamic::{AlternativeParams, leg_alternatives, plan_sub_path};
@@ -75,7 +77,8 @@ fn bench_stages(c: &mut Criterion) {
     });
     let clustering = cluster_nodes(&problem, &params).expect("clusters");
     let route = clustering.routes[0].nodes.clone();
-    let sub_problem = datamule::improve::route_problem(&scenario, k, &route);
+    let team = team_problem(&scenario, k);
+    let sub_problem = team.sub_path(&route);
     let n_prime = problem.n_nodes();
     for preset in [Preset::Paper, Preset::Improved] {
         let dynamic = dynamic_params(scenario.solver(), preset, seed, n_prime);
@@ -99,11 +102,11 @@ fn bench_stages(c: &mut Criterion) {
     let alternatives = improved_alternatives(&scenario, seed, k);
     group.bench_function("improved: obstacle-aware matrix", |b| {
         b.iter(|| {
-            let mut timer = RouteTimer::new(&scenario, k, alternatives, 2);
+            let mut timer = RouteTimer::new(&team, alternatives, 2);
             cost_matrix(&scenario, k, &mut timer, &ImproveParams::new()).expect("matrix")
         })
     });
-    let mut timer = RouteTimer::new(&scenario, k, alternatives, 2);
+    let mut timer = RouteTimer::new(&team, alternatives, 2);
     timer.time(&route);
     group.bench_function("improved: time one route (cached legs)", |b| {
         b.iter(|| timer.time(&route))

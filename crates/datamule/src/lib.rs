@@ -52,16 +52,22 @@
 pub mod animation;
 /// The `datamule` command line.
 pub mod cli;
+/// Why a plan could not be made.
+pub mod error;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 #[cfg(test)]
 mod generators;
 pub mod improve;
 pub mod lower_bound;
+/// The algorithms' parameters for a scenario.
+pub mod params;
 /// Algorithm 1: scenario to plan, with the paper's measurements.
 pub mod pipeline;
 /// The plan JSON schema.
 pub mod plan_file;
+/// The algorithms' inputs built from a scenario (clustering and team problems).
+pub mod problem;
 /// The tables `datamule plan` prints.
 pub mod report;
 /// Scenario files and their validation.

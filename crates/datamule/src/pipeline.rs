@@ -7,20 +7,21 @@
 //! 3. The paper's measurements (§4) are taken: the full collection time, the time by which every
 //!    top-priority node has been read, and the visits per transmission zone.
 
-use datamule_aco_cluster::{
-    ClusterError, ClusterParams, ClusterProblem, Clustering, DistanceMatrix,
-    SensorNode as ClusterSensor, cluster_nodes,
-};
+use datamule_aco_cluster::{ClusterParams, Clustering, cluster_nodes};
 use datamule_aco_dynamic::{
-    AlternativeSource, DynamicError, DynamicParams, PathPart, SubPath, SubPathProblem,
-    TimedSegment, VisitReport, plan_sub_path,
+    DynamicError, PathPart, SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
 };
 
 use crate::plan_file::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, SegmentRecord, SegmentRole,
     VisitRecord,
 };
-use crate::scenario::{Preset, Scenario, SolverSpec};
+use crate::problem::{check_counts, team_problem, top_priority_completion};
+use crate::scenario::{Preset, Scenario};
+
+pub use crate::error::PlanError;
+pub use crate::params::{cluster_params, dynamic_params};
+pub use crate::problem::cluster_problem;
 
 /// The most candidate evaluations (cycles × teams × sensor nodes × candidate-list size) that
 /// `plan` lets Algorithm 2 attempt without a time limit: about a few minutes on one core. The
@@ -59,62 +60,6 @@ pub enum Progress {
     },
     /// The plan is complete.
     Done,
-}
-
-/// Why a plan could not be made.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlanError {
-    /// `k = 0`: plan with at least one agent.
-    #[error("k = 0: plan with at least one agent")]
-    NoAgents,
-    /// The scenario lists fewer start nodes than agents requested: add start nodes or use fewer
-    /// agents.
-    #[error("{k} agents requested but the scenario lists only {starts} start nodes")]
-    NotEnoughStarts {
-        /// Agents requested.
-        k: usize,
-        /// Start nodes listed.
-        starts: usize,
-    },
-    /// More agents than sensor nodes: every agent needs a node to read.
-    #[error("{k} agents requested but the scenario has only {sensors} sensor nodes")]
-    TooManyAgents {
-        /// Agents requested.
-        k: usize,
-        /// Sensor nodes listed.
-        sensors: usize,
-    },
-    /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
-    /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
-    /// `solver.cluster.max_teams` / `max_candidates`, or a `time_limit`.
-    #[error(
-        "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
-         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams, \
-         max_candidates or time_limit"
-    )]
-    TooLarge {
-        /// Sensor nodes in the scenario.
-        sensors: usize,
-        /// Estimated candidate evaluations: cycles × teams × n × candidate-list size.
-        work: f64,
-        /// [`CLUSTER_WORK_LIMIT`].
-        limit: f64,
-    },
-    /// Algorithm 2 failed (bad parameters).
-    #[error("clustering (algorithm 2) failed")]
-    Cluster(#[source] ClusterError),
-    /// Algorithms 3-5 failed for one agent's sequence (a leg that cannot be driven, a node out
-    /// of range): change the scenario near the nodes named.
-    #[error("planning the sub-path of agent {agent} (start `{start}`) failed")]
-    SubPath {
-        /// The agent index (0-based).
-        agent: usize,
-        /// Its start node.
-        start: String,
-        /// The planner's error.
-        #[source]
-        source: DynamicError,
-    },
 }
 
 impl PlanOptions {
@@ -216,6 +161,7 @@ fn paper_plan(
     check_cluster_work(&params, problem.n_nodes(), scenario.sensors().len())?;
     let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
     let n_prime = problem.n_nodes();
+    let team = team_problem(scenario, k);
     let agents = plan_agents(scenario, &clustering, progress, |agent, route| {
         let params = dynamic_params(
             scenario.solver(),
@@ -223,11 +169,7 @@ fn paper_plan(
             seed.wrapping_add(1 + agent as u64),
             n_prime,
         );
-        plan_sub_path(
-            &crate::improve::route_problem(scenario, k, route),
-            scenario.hulls(),
-            &params,
-        )
+        plan_sub_path(&team.sub_path(route), team.hulls, &params)
     })?;
     Ok((clustering, agents))
 }
@@ -261,6 +203,7 @@ fn improved_plan(
         crate::improve::improved_clustering(scenario, k, seed, improve, reference.as_ref())?;
     let cap = reference.as_ref().map(|r| r.priority_time);
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
+    let team = team_problem(scenario, k);
     let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
         let params = dynamic_params(
             scenario.solver(),
@@ -271,7 +214,7 @@ fn improved_plan(
         let timed = found.choices[agent]
             .as_deref()
             .map(|choice| (&found.alternatives, choice));
-        crate::improve::plan_route(scenario, k, route, &params, timed, use_visibility, cap)
+        crate::improve::plan_route(scenario, &team, route, &params, timed, use_visibility, cap)
     });
     better_of(
         scenario,
@@ -316,6 +259,7 @@ fn plan_agents(
     use rayon::prelude::*;
     let k = clustering.routes.len();
     let speed = scenario.robot().speed;
+    let team = team_problem(scenario, k);
     clustering
         .routes
         .par_iter()
@@ -328,31 +272,10 @@ fn plan_agents(
                     start: scenario.starts()[agent].id.clone(),
                     source,
                 })?;
-            let problem = crate::improve::route_problem(scenario, k, &route.nodes);
+            let problem = team.sub_path(&route.nodes);
             Ok(agent_plan(agent, &problem, &sub_path, route.length / speed))
         })
         .collect()
-}
-
-/// Checks that `k` agents can be planned: at least one, no more than the start nodes listed and
-/// no more than the sensor nodes.
-pub(crate) fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanError> {
-    if k == 0 {
-        return Err(PlanError::NoAgents);
-    }
-    if k > scenario.starts().len() {
-        return Err(PlanError::NotEnoughStarts {
-            k,
-            starts: scenario.starts().len(),
-        });
-    }
-    if k > scenario.sensors().len() {
-        return Err(PlanError::TooManyAgents {
-            k,
-            sensors: scenario.sensors().len(),
-        });
-    }
-    Ok(())
 }
 
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`] (unless a time
@@ -382,138 +305,6 @@ fn cluster_work(params: &ClusterParams, n_prime: usize, sensors: usize) -> f64 {
     let teams = datamule_aco_cluster::team_count(params, n_prime);
     let candidates = datamule_aco_cluster::candidate_count(params, sensors);
     params.cycles as f64 * teams as f64 * sensors as f64 * candidates as f64
-}
-
-/// The clustering problem of Algorithm 2 for the first `k` start nodes.
-///
-/// Node indexing (as `datamule-aco-cluster` documents): start nodes `0..k`, sensor `i` is node
-/// `k + i`, end node `e` is node `k + n + e`. Distances are Euclidean between circle centres.
-///
-/// # Errors
-/// [`PlanError::NoAgents`], [`PlanError::NotEnoughStarts`], [`PlanError::TooManyAgents`],
-/// [`PlanError::Cluster`].
-pub fn cluster_problem(scenario: &Scenario, k: usize) -> Result<ClusterProblem, PlanError> {
-    check_counts(scenario, k)?;
-    let centres = scenario.starts()[..k]
-        .iter()
-        .map(|s| s.circle.center)
-        .chain(scenario.sensors().iter().map(|s| s.motion.circle().center))
-        .chain(
-            scenario
-                .end_nodes()
-                .iter()
-                .map(|e| e.motion.circle().center),
-        )
-        .map(|c| c.to_array())
-        .collect::<Vec<_>>();
-    let distances = DistanceMatrix::from_points(&centres).map_err(PlanError::Cluster)?;
-    cluster_problem_on(scenario, k, distances)
-}
-
-/// The clustering problem of Algorithm 2 for the first `k` start nodes on a given matrix (node
-/// indexing as [`cluster_problem`]): the scenario's sensors, end nodes, `v` and `r1`.
-pub(crate) fn cluster_problem_on(
-    scenario: &Scenario,
-    k: usize,
-    distances: DistanceMatrix,
-) -> Result<ClusterProblem, PlanError> {
-    let sensors = scenario
-        .sensors()
-        .iter()
-        .map(|s| ClusterSensor {
-            data: s.data,
-            priority: s.priority,
-        })
-        .collect();
-    ClusterProblem::new(
-        k,
-        sensors,
-        scenario.end_nodes().len(),
-        distances,
-        scenario.robot().speed,
-        scenario.rate().base_rate(),
-    )
-    .map_err(PlanError::Cluster)
-}
-
-/// Algorithm 2's parameters: the preset ([`ClusterParams::paper`] or
-/// [`ClusterParams::improved`]), then the scenario's overrides, then `seed`.
-pub fn cluster_params(solver: &SolverSpec, preset: Preset, seed: u64) -> ClusterParams {
-    let mut params = match preset {
-        Preset::Paper => ClusterParams::paper(),
-        Preset::Improved => ClusterParams::improved(),
-    };
-    let o = &solver.cluster;
-    if let Some(v) = o.cycles {
-        params = params.cycles(v);
-    }
-    if let Some(v) = o.teams {
-        params = params.teams(Some(v));
-    }
-    if let Some(v) = o.alpha {
-        params = params.alpha(v);
-    }
-    if let Some(v) = o.beta {
-        params = params.beta(v);
-    }
-    if let Some(v) = o.rho {
-        params = params.rho(v);
-    }
-    if let Some(v) = o.q0 {
-        params = params.q0(v);
-    }
-    if let Some(v) = o.candidate_fraction {
-        params = params.candidate_fraction(v);
-    }
-    params.seed(seed)
-}
-
-/// Algorithm 5's parameters: the preset, then the scenario's overrides, then `seed`.
-///
-/// The paper preset is [`DynamicParams::paper`] (always the colony, 50 cycles) with
-/// `m = max(1, n'/4)` ants, `n'` the number of nodes of the field (`n_prime`); the improved preset
-/// is [`DynamicParams::new`] (exact when small) with the alternatives of both the tree and the
-/// visibility graph.
-pub fn dynamic_params(
-    solver: &SolverSpec,
-    preset: Preset,
-    seed: u64,
-    n_prime: usize,
-) -> DynamicParams {
-    let mut params = match preset {
-        Preset::Paper => DynamicParams::paper().n_ants((n_prime / 4).max(1)),
-        Preset::Improved => {
-            let base = DynamicParams::new();
-            base.alternatives(base.alternatives.source(AlternativeSource::Both))
-                .n_ants((n_prime / 4).max(1))
-        }
-    };
-    let o = &solver.dynamic;
-    if let Some(v) = o.cycles {
-        params = params.n_cycles(v);
-    }
-    if let Some(v) = o.ants {
-        params = params.n_ants(v);
-    }
-    if let Some(v) = o.alpha {
-        params = params.alpha(v);
-    }
-    if let Some(v) = o.beta {
-        params = params.beta(v);
-    }
-    if let Some(v) = o.q0 {
-        params = params.q0(v);
-    }
-    if let Some(v) = o.solver {
-        params = params.solver(v);
-    }
-    if let Some(v) = o.alternatives {
-        params = params.alternatives(params.alternatives.source(v));
-    }
-    if let Some(v) = o.max_alternatives {
-        params = params.alternatives(params.alternatives.max_alternatives(v));
-    }
-    params.seed(seed)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -586,26 +377,6 @@ fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
             .flat_map(|a| &a.visits)
             .map(|visit| (visit.node.as_str(), visit.arrival + visit.download_time)),
     )
-}
-
-/// The latest of the `(node id, download end)` pairs whose node has the scenario's top
-/// priority (0 if none), seconds.
-pub(crate) fn top_priority_completion<'a>(
-    scenario: &'a Scenario,
-    downloads: impl IntoIterator<Item = (&'a str, f64)>,
-) -> f64 {
-    let top_priority = scenario.top_priority().unwrap_or(1);
-    let urgent: std::collections::HashSet<&str> = scenario
-        .sensors()
-        .iter()
-        .filter(|s| s.priority == top_priority)
-        .map(|s| s.id.as_str())
-        .collect();
-    downloads
-        .into_iter()
-        .filter(|(node, _)| urgent.contains(node))
-        .map(|(_, end)| end)
-        .fold(0.0, f64::max)
 }
 
 /// The plan's full collection time: the latest agent's `t_full`, seconds.

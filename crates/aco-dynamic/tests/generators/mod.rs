@@ -195,7 +195,7 @@ fn field_of(
 }
 
 /// The `hulls` that enter none of `circles`.
-fn clear_of(hulls: Vec<SafetyHull>, circles: &[DirectedCircle]) -> Vec<SafetyHull> {
+pub fn clear_of(hulls: Vec<SafetyHull>, circles: &[DirectedCircle]) -> Vec<SafetyHull> {
     hulls
         .into_iter()
         .filter(|hull| {

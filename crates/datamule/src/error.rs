@@ -1,0 +1,60 @@
+//! The facade's error: why a plan could not be made.
+
+use datamule_aco_cluster::ClusterError;
+use datamule_aco_dynamic::DynamicError;
+
+/// Why a plan could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// `k = 0`: plan with at least one agent.
+    #[error("k = 0: plan with at least one agent")]
+    NoAgents,
+    /// The scenario lists fewer start nodes than agents requested: add start nodes or use fewer
+    /// agents.
+    #[error("{k} agents requested but the scenario lists only {starts} start nodes")]
+    NotEnoughStarts {
+        /// Agents requested.
+        k: usize,
+        /// Start nodes listed.
+        starts: usize,
+    },
+    /// More agents than sensor nodes: every agent needs a node to read.
+    #[error("{k} agents requested but the scenario has only {sensors} sensor nodes")]
+    TooManyAgents {
+        /// Agents requested.
+        k: usize,
+        /// Sensor nodes listed.
+        sensors: usize,
+    },
+    /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
+    /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
+    /// `solver.cluster.max_teams` / `max_candidates`, or a `time_limit`.
+    #[error(
+        "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
+         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams, \
+         max_candidates or time_limit"
+    )]
+    TooLarge {
+        /// Sensor nodes in the scenario.
+        sensors: usize,
+        /// Estimated candidate evaluations: cycles × teams × n × candidate-list size.
+        work: f64,
+        /// [`crate::pipeline::CLUSTER_WORK_LIMIT`].
+        limit: f64,
+    },
+    /// Algorithm 2 failed (bad parameters).
+    #[error("clustering (algorithm 2) failed")]
+    Cluster(#[source] ClusterError),
+    /// Algorithms 3-5 failed for one agent's sequence (a leg that cannot be driven, a node out
+    /// of range): change the scenario near the nodes named.
+    #[error("planning the sub-path of agent {agent} (start `{start}`) failed")]
+    SubPath {
+        /// The agent index (0-based).
+        agent: usize,
+        /// Its start node.
+        start: String,
+        /// The planner's error.
+        #[source]
+        source: DynamicError,
+    },
+}
