@@ -1,5 +1,6 @@
 //! Algorithm 2: m ant teams of k ants build k sub-permutations per cycle on shared pheromone.
 
+use datamule_colony::{paper_rule, roulette_subtracting};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -390,11 +391,10 @@ impl<'p> Colony<'p> {
         }
         match params.rule {
             ChoiceRule::Paper => {
-                if q > params.q0 {
-                    feasible[rng.random_range(0..feasible.len())]
-                } else {
-                    roulette(rng, feasible, &self.weights)
-                }
+                let weights = &self.weights;
+                feasible[paper_rule(rng, q, params.q0, feasible.len(), |rng| {
+                    roulette_subtracting(rng, weights)
+                })]
             }
             ChoiceRule::Acs => {
                 if q <= params.q0 {
@@ -406,7 +406,7 @@ impl<'p> Colony<'p> {
                     }
                     feasible[best]
                 } else {
-                    roulette(rng, feasible, &self.weights)
+                    feasible[roulette_subtracting(rng, &self.weights)]
                 }
             }
         }
@@ -468,21 +468,6 @@ impl<'p> Colony<'p> {
             }
         }
     }
-}
-
-fn roulette(rng: &mut impl RngCore, feasible: &[usize], weights: &[f64]) -> usize {
-    let total: f64 = weights.iter().sum();
-    if !(total.is_finite() && total > 0.0) {
-        return feasible[rng.random_range(0..feasible.len())];
-    }
-    let mut target = rng.random::<f64>() * total;
-    for (idx, &w) in weights.iter().enumerate() {
-        target -= w;
-        if target < 0.0 {
-            return feasible[idx];
-        }
-    }
-    feasible[feasible.len() - 1]
 }
 
 /// Length-time of one agent going from start 0 always to the nearest unvisited sensor node, then to
@@ -642,20 +627,5 @@ mod tests {
         assert_eq!(candidate_count(&ClusterParams::improved(), 7), 7);
         assert_eq!(candidate_count(&ClusterParams::improved(), 40), 10);
         assert_eq!(candidate_count(&ClusterParams::improved(), 1000), 15);
-    }
-
-    #[test]
-    fn roulette_follows_weights() {
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let feasible = [10, 20, 30];
-        let weights = [1.0, 0.0, 3.0];
-        let mut counts = [0usize; 3];
-        for _ in 0..4000 {
-            let pick = roulette(&mut rng, &feasible, &weights);
-            counts[feasible.iter().position(|&f| f == pick).unwrap()] += 1;
-        }
-        assert_eq!(counts[1], 0);
-        let ratio = counts[2] as f64 / counts[0] as f64;
-        assert!((ratio - 3.0).abs() < 0.4, "{counts:?}");
     }
 }

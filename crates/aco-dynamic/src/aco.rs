@@ -1,5 +1,6 @@
 //! Algorithm 5: the ant colony that picks one alternative per leg to minimise `t_full`.
 
+use datamule_colony::{paper_rule, roulette_cumulative};
 use rand::{Rng, RngCore};
 
 use crate::walk::{Walk, WalkError, Walker};
@@ -60,17 +61,18 @@ pub(crate) fn solve_aco(
             for (leg_index, leg) in legs.iter().enumerate() {
                 choice[leg_index] = if leg.len() == 1 {
                     0
-                } else if rng.random::<f64>() > params.q0 {
-                    rng.random_range(0..leg.len())
                 } else {
-                    weights.clear();
-                    weights.extend(
-                        pheromone[leg_index]
-                            .iter()
-                            .zip(&heuristic[leg_index])
-                            .map(|(tau, eta)| tau.powf(params.alpha) * eta),
-                    );
-                    roulette(rng, &weights)
+                    let q = rng.random::<f64>();
+                    paper_rule(rng, q, params.q0, leg.len(), |rng| {
+                        weights.clear();
+                        weights.extend(
+                            pheromone[leg_index]
+                                .iter()
+                                .zip(&heuristic[leg_index])
+                                .map(|(tau, eta)| tau.powf(params.alpha) * eta),
+                        );
+                        roulette_cumulative(rng, &weights)
+                    })
                 };
             }
             let walk = match walker.walk(&choice) {
@@ -189,24 +191,6 @@ fn deposit(
     }
 }
 
-/// Index drawn with probability proportional to `weights` (uniform when they sum to zero or
-/// overflow).
-fn roulette(rng: &mut impl RngCore, weights: &[f64]) -> usize {
-    let total: f64 = weights.iter().sum();
-    if !(total.is_finite() && total > 0.0) {
-        return rng.random_range(0..weights.len());
-    }
-    let target = rng.random::<f64>() * total;
-    let mut cumulative = 0.0;
-    for (index, weight) in weights.iter().enumerate() {
-        cumulative += weight;
-        if target < cumulative {
-            return index;
-        }
-    }
-    weights.len() - 1
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -216,8 +200,6 @@ mod tests {
     use datamule_timing::NodeMotion;
     use datamule_transmission::RateModel;
     use glam::DVec2;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
 
     fn line_problem() -> SubPathProblem {
         let circle = |x: f64, rotation| {
@@ -280,26 +262,5 @@ mod tests {
         let mut pheromone = vec![vec![2.0, 4.0, 1.0], vec![0.5]];
         normalise(&mut pheromone);
         assert_eq!(pheromone, vec![vec![0.5, 1.0, 0.25], vec![1.0]]);
-    }
-
-    #[test]
-    fn roulette_follows_the_weights() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let weights = [1.0, 0.0, 3.0];
-        let mut counts = [0usize; 3];
-        for _ in 0..4000 {
-            counts[roulette(&mut rng, &weights)] += 1;
-        }
-        assert_eq!(counts[1], 0);
-        let ratio = counts[2] as f64 / counts[0] as f64;
-        assert!((ratio - 3.0).abs() < 0.4, "ratio {ratio}");
-    }
-
-    #[test]
-    fn roulette_with_zero_weights_is_uniform_in_range() {
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        for _ in 0..100 {
-            assert!(roulette(&mut rng, &[0.0, 0.0]) < 2);
-        }
     }
 }
