@@ -46,14 +46,20 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// Why a plan could not be made.
+pub mod error;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 #[cfg(test)]
 mod generators;
 pub mod improve;
 pub mod lower_bound;
+/// The algorithms' parameters for a scenario.
+pub mod params;
 /// Algorithm 1: scenario to plan, with the paper's measurements.
 pub mod pipeline;
+/// The algorithms' inputs built from a scenario (clustering and team problems).
+pub mod problem;
 /// Between plan-file segment records and geometry segments.
 pub mod record;
 /// Scenario files and their validation.

@@ -1,6 +1,6 @@
 //! A provable lower bound on the full collection time of any viable plan (beyond the paper).
 //!
-//! Every plan the model admits (and [`crate::verify`] accepts) drives each agent at speed `v`
+//! Every plan the model admits (and `datamule-verify` accepts) drives each agent at speed `v`
 //! from its start pose at `t = 0`, reads each sensor node while driving on the node's circle at a
 //! rate of at most `r1` (the staircase's best rate), and ends with the upload of everything it
 //! collected on an end circle, again at a rate of at most `r1`. Straight-line distances between
@@ -223,7 +223,7 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
 /// # Examples
 /// ```
 /// let text = datamule::lower_bound::bound_table(
-///     &datamule::Scenario::from_ron_str(datamule::cli::PAPER_SCENARIO)?,
+///     &datamule::Scenario::from_ron_str(datamule::PAPER_SCENARIO)?,
 ///     &[],
 /// );
 /// assert!(text.starts_with("Lower bound"));
