@@ -3,7 +3,7 @@
 
 use std::collections::BTreeSet;
 
-use datamule_geometry::{DirectedCircle, Rotation, SafetyHull, Segment, tangent_directed};
+use datamule_geometry::{DirectedCircle, Rect, Rotation, SafetyHull, Segment, tangent_directed};
 use serde::{Deserialize, Serialize};
 
 use crate::route::{Field, route_key};
@@ -144,6 +144,18 @@ pub(crate) fn check_hulls(hulls: &[SafetyHull]) -> Result<(), DynamicError> {
     Ok(())
 }
 
+/// How far outside its boundary an alternative may go, metres (rounding of hull arcs that run
+/// along the boundary).
+pub const BOUNDARY_TOLERANCE: f64 = 1e-9;
+
+/// Whether every piece of `alternative` stays inside `boundary`.
+fn inside(boundary: &Rect, alternative: &Alternative) -> bool {
+    alternative
+        .segments
+        .iter()
+        .all(|segment| boundary.excursion(segment) <= BOUNDARY_TOLERANCE)
+}
+
 /// The alternatives of one leg, or why there are none.
 pub(crate) fn alternatives_between(
     from: &DirectedCircle,
@@ -171,12 +183,19 @@ pub(crate) fn alternatives_between(
         .filter(|passes| seen.insert(route_key(passes)))
         .filter_map(|passes| field.build(&passes))
         .collect();
+    let all = alternatives.len();
+    if let Some(boundary) = params.boundary {
+        alternatives.retain(|alternative| inside(&boundary, alternative));
+    }
     alternatives.sort_by(|a, b| {
         a.length
             .total_cmp(&b.length)
             .then_with(|| route_key(&a.passes).cmp(&route_key(&b.passes)))
     });
     alternatives.truncate(params.max_alternatives);
+    if alternatives.is_empty() && all > 0 {
+        return Err(NoAlternativeReason::LeavesField { candidates: all });
+    }
     if alternatives.is_empty() {
         return Err(match tangent_directed(from, to) {
             Err(error) => NoAlternativeReason::NoTangent(error),

@@ -148,4 +148,11 @@ pub enum NoAlternativeReason {
         /// The depth bound used.
         max_detour_depth: usize,
     },
+    /// Every collision-free candidate leaves the field (round a hull that reaches past its
+    /// edge): move the obstacle or the node, or switch the boundary off.
+    #[error("every one of the {candidates} collision-free candidates leaves the field")]
+    LeavesField {
+        /// How many collision-free candidates there were.
+        candidates: usize,
+    },
 }

@@ -79,19 +79,21 @@ mod team;
 mod timer;
 mod tree;
 mod visibility;
+mod waiting;
 mod walk;
 
 pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
-pub use alternatives::{Alternative, Pass, leg_alternatives};
+pub use alternatives::{Alternative, BOUNDARY_TOLERANCE, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
 pub use matrix::{PHASE_SAMPLES, expected_download, leg_cost_matrix};
 pub use params::{AlternativeParams, AlternativeSource, DynamicParams, Solver};
 pub use plan::{
     Decision, PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
-    plan_sub_path_with_rng, time_sub_path,
+    plan_sub_path_with_rng, retime_sub_path, time_sub_path,
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;
 pub use shared::{HullSet, SLICE_TREE_MIN_HULLS, SharedHulls};
 pub use team::{TeamProblem, TeamSensor};
 pub use timer::{PRIORITY_CAP_PENALTY, RouteTime, RouteTimer};
+pub use waiting::{MAX_WAIT_REPAIRS, MAX_WAITS_PER_CIRCLE};

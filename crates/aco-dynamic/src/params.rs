@@ -1,5 +1,6 @@
 //! Parameters: how alternatives are enumerated and how one is chosen per leg.
 
+use datamule_geometry::Rect;
 use serde::{Deserialize, Serialize};
 
 use crate::DynamicError;
@@ -43,6 +44,10 @@ pub struct AlternativeParams {
     pub max_routes: usize,
     /// Which graph the alternatives come from (default [`AlternativeSource::Tree`], the paper).
     pub source: AlternativeSource,
+    /// The field the robots must stay inside (default none: no boundary). Alternatives with a
+    /// piece outside it by more than [`crate::BOUNDARY_TOLERANCE`] are discarded before the
+    /// shortest are kept.
+    pub boundary: Option<Rect>,
 }
 
 impl AlternativeParams {
@@ -54,6 +59,7 @@ impl AlternativeParams {
             max_alternatives: 16,
             max_routes: 20_000,
             source: AlternativeSource::Tree,
+            boundary: None,
         }
     }
 
@@ -78,6 +84,12 @@ impl AlternativeParams {
     /// Sets [`Self::source`].
     pub fn source(mut self, source: AlternativeSource) -> Self {
         self.source = source;
+        self
+    }
+
+    /// Sets [`Self::boundary`].
+    pub fn boundary(mut self, boundary: Option<Rect>) -> Self {
+        self.boundary = boundary;
         self
     }
 

@@ -13,6 +13,7 @@ use crate::alternatives::{alternatives_between, check_hulls};
 use crate::exact::{ExactOutcome, solve_exact};
 use crate::route::MIN_SEGMENT_LENGTH;
 use crate::shared::{HullSet, SharedHulls};
+use crate::waiting::add_wait_before;
 use crate::walk::{Stay, WalkError, Walker};
 use crate::{Alternative, AlternativeParams, DynamicError, DynamicParams, Solver, SubPathProblem};
 
@@ -202,7 +203,38 @@ pub fn plan_sub_path_with_rng<H: HullSet + ?Sized>(
 ) -> Result<SubPath, DynamicError> {
     params.validate()?;
     let legs = prepare(problem, &hulls.shared_hulls(), &params.alternatives)?;
-    let walker = Walker::new(problem, &legs)?;
+    let mut problem = problem.clone();
+    loop {
+        match choose(rng, &problem, &legs, params) {
+            Err(DynamicError::OutOfRange {
+                node,
+                distance,
+                max,
+            }) => {
+                // Every choice reaches `node` at a phase out of radio range: wait a loop
+                // somewhere before it, which shifts the phase there, and search again.
+                if !add_wait_before(&mut problem, &node) {
+                    return Err(DynamicError::OutOfRange {
+                        node,
+                        distance,
+                        max,
+                    });
+                }
+            }
+            Err(error) => return Err(error),
+            Ok((solution, decision)) => return Ok(assemble(&problem, &legs, solution, decision)),
+        }
+    }
+}
+
+/// The time-dependent choice among the legs' alternatives for one set of waiting loops.
+fn choose(
+    rng: &mut impl RngCore,
+    problem: &SubPathProblem,
+    legs: &[Vec<Alternative>],
+    params: &DynamicParams,
+) -> Result<(Solution, Decision), DynamicError> {
+    let walker = Walker::new(problem, legs)?;
     let combinations = legs
         .iter()
         .try_fold(1u64, |product, leg| product.checked_mul(leg.len() as u64));
@@ -242,7 +274,7 @@ pub fn plan_sub_path_with_rng<H: HullSet + ?Sized>(
     } else {
         (solve_aco(rng, &walker, params)?, Decision::Colony)
     };
-    Ok(assemble(problem, &legs, solution, decision))
+    Ok((solution, decision))
 }
 
 /// The sub-path for a given choice of alternatives (one index per leg into the alternatives
@@ -286,6 +318,61 @@ pub fn time_sub_path<H: HullSet + ?Sized>(
         walk,
     };
     Ok(assemble(problem, &legs, solution, Decision::Given))
+}
+
+/// `previous` (a sub-path of `problem`'s sequence) driven again along the same alternatives
+/// with `problem.waits` waiting loops.
+///
+/// # Errors
+/// [`DynamicError::OutOfRange`] when the new timing reaches a node out of radio range, and the
+/// input errors of [`crate::time_sub_path`].
+///
+/// # Examples
+/// ```
+/// use datamule_aco_dynamic::{plan_sub_path, retime_sub_path, DynamicParams, EndStop, SensorStop, StartStop, SubPathProblem};
+/// use datamule_geometry::{DirectedCircle, Rotation};
+/// use datamule_timing::NodeMotion;
+/// use datamule_transmission::{RateModel, PAPER_NODE_DATA};
+/// use glam::DVec2;
+/// let v = 4.0;
+/// let circle = |x: f64, rotation| DirectedCircle::new(DVec2::new(x, 0.0), 4.0, rotation);
+/// let problem = SubPathProblem::new(
+///     v,
+///     RateModel::paper(4.0)?,
+///     StartStop { id: "S".into(), circle: circle(0.0, Rotation::CounterClockwise)?, start_angle: 0.0 },
+///     vec![SensorStop { id: "N".into(), motion: NodeMotion::new(circle(40.0, Rotation::Clockwise)?, 0.0, v)?, data_bytes: PAPER_NODE_DATA }],
+///     EndStop { id: "E".into(), motion: NodeMotion::new(circle(80.0, Rotation::CounterClockwise)?, 1.0, v)? },
+/// );
+/// let planned = plan_sub_path(&problem, &[], &DynamicParams::new())?;
+/// // One loop on the start circle: everything happens 2π s later (period 2π·4 m / 4 m/s).
+/// let later = retime_sub_path(&problem.clone().with_waits(vec![1]), &planned)?;
+/// let period = std::f64::consts::TAU;
+/// assert!((later.visits[0].arrival_time - planned.visits[0].arrival_time - period).abs() < 1e-9);
+/// assert_eq!(later.legs, planned.legs);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn retime_sub_path(
+    problem: &SubPathProblem,
+    previous: &SubPath,
+) -> Result<SubPath, DynamicError> {
+    let legs: Vec<Vec<_>> = previous.legs.iter().map(|leg| vec![leg.clone()]).collect();
+    if legs.len() != problem.stops.len() + 1 {
+        return Err(DynamicError::InvalidChoice {
+            leg: legs.len().min(problem.stops.len() + 1),
+            index: 0,
+            count: problem.stops.len() + 1,
+        });
+    }
+    let choice = vec![0; legs.len()];
+    let walker = Walker::new(problem, &legs)?;
+    let walk = walker.walk(&choice).map_err(|error| match error {
+        WalkError::Infeasible(error) | WalkError::Fatal(error) => error,
+    })?;
+    let mut sub_path = assemble(problem, &legs, Solution { choice, walk }, Decision::Given);
+    sub_path.alternatives_per_leg = previous.alternatives_per_leg.clone();
+    sub_path.chosen = previous.chosen.clone();
+    sub_path.decided_by = previous.decided_by;
+    Ok(sub_path)
 }
 
 /// Validates the problem and enumerates the alternatives of every leg.

@@ -50,6 +50,11 @@ pub struct SubPathProblem {
     pub stops: Vec<SensorStop>,
     /// Where the robot uploads.
     pub end: EndStop,
+    /// Whole waiting loops before leaving each circle: index 0 the start circle, `i` the
+    /// `i`-th sensor node (1-based in visiting order); missing entries are 0. A loop delays
+    /// everything after it by the circle's period and shifts the phase at every later node.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub waits: Vec<u32>,
 }
 
 impl SubPathProblem {
@@ -67,7 +72,19 @@ impl SubPathProblem {
             start,
             stops,
             end,
+            waits: Vec::new(),
         }
+    }
+
+    /// The same problem with `waits` waiting loops per circle (see [`SubPathProblem::waits`]).
+    pub fn with_waits(mut self, waits: Vec<u32>) -> Self {
+        self.waits = waits;
+        self
+    }
+
+    /// The waiting loops before leaving circle `circle` (0 the start, `i` the `i`-th sensor).
+    pub fn waits_at(&self, circle: usize) -> u32 {
+        self.waits.get(circle).copied().unwrap_or(0)
     }
 
     /// The node ids in visiting order: start, sensors, end.

@@ -205,7 +205,7 @@ impl<'a> RouteTimer<'a> {
         if arrival.is_empty() {
             for a in 0..keep {
                 let time = leg(0).get(a).map_or(f64::INFINITY, |option| {
-                    start_stay(&start, start_angle, option.depart_angle)
+                    start_stay(&start, start_angle, option.depart_angle, 0)
                         .map_or(f64::INFINITY, |stay| {
                             arrival_after(&stay, option.length, speed)
                         })
@@ -233,6 +233,7 @@ impl<'a> RouteTimer<'a> {
                             incoming.arrive_angle,
                             time,
                             option.depart_angle,
+                            0,
                         ) else {
                             continue;
                         };

@@ -106,6 +106,7 @@ impl<'a> Walker<'a> {
             &self.start_motion,
             self.problem.start.start_angle,
             depart_angle,
+            self.problem.waits_at(0),
         )
         .map_err(|source| {
             WalkError::Fatal(DynamicError::Timing {
@@ -132,6 +133,7 @@ impl<'a> Walker<'a> {
             arrival_angle,
             arrival_time,
             depart_angle,
+            self.problem.waits_at(stop + 1),
         )
         .map_err(|error| error.for_node(&sensor.id))
     }
@@ -218,13 +220,14 @@ pub(crate) fn arrival_after(stay: &Stay, length: f64, speed: f64) -> f64 {
 }
 
 /// The stay on a start circle (`motion` from [`start_motion`]): from `start_angle` at `t = 0`
-/// to `depart_angle`, nothing transferred.
+/// to `depart_angle` after `waiting` whole loops, nothing transferred.
 pub(crate) fn start_stay(
     motion: &NodeMotion,
     start_angle: f64,
     depart_angle: f64,
+    waiting: u32,
 ) -> Result<Stay, TimingError> {
-    let visit = motion.start(start_angle, depart_angle)?;
+    let visit = motion.start_waiting(start_angle, depart_angle, waiting)?;
     Ok(Stay {
         visit,
         zone: None,
@@ -234,7 +237,7 @@ pub(crate) fn start_stay(
 
 /// The stay on a sensor's circle: joined at `arrival_angle` at `arrival_time` (which fix the
 /// phase, hence the distance, zone and rate), long enough to download `bytes` (whole loops
-/// added as needed), left at `depart_angle`.
+/// added as needed, then `waiting` more), left at `depart_angle`.
 pub(crate) fn sensor_stay(
     rates: &RateModel,
     motion: &NodeMotion,
@@ -242,10 +245,17 @@ pub(crate) fn sensor_stay(
     arrival_angle: f64,
     arrival_time: f64,
     depart_angle: f64,
+    waiting: u32,
 ) -> Result<Stay, StayError> {
     let (zone, rate, download_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
     let visit = motion
-        .visit(arrival_angle, arrival_time, download_time, depart_angle)
+        .visit_waiting(
+            arrival_angle,
+            arrival_time,
+            download_time,
+            depart_angle,
+            waiting,
+        )
         .map_err(StayError::Timing)?;
     Ok(Stay { visit, zone, rate })
 }

@@ -84,6 +84,7 @@ mod error;
 pub mod generators;
 mod hull;
 mod path;
+mod rect;
 mod tangents;
 
 pub use angle::{angle_difference, heading_of, normalize_angle};
@@ -95,6 +96,7 @@ pub use hull::{
     safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
 pub use path::{Arc, Line, Path, Segment};
+pub use rect::Rect;
 pub use tangents::{
     CONCENTRIC_TOLERANCE, Tangent, common_tangents, inner_tangents_circle_circle,
     outer_tangents_circle_circle, tangent_directed,

@@ -59,7 +59,7 @@ pub struct Visit {
     pub download_time: f64,
     /// Extra full loops: at a sensor node, loops added beyond the direct travel from arrival to
     /// departure so that the stay covers the download; at the end node, the full loops
-    /// completed during the upload; zero at the start node.
+    /// completed during the upload; at the start node, the waiting loops before leaving.
     pub loops: u32,
     /// When the robot leaves the circle (or, at the end node, when the path ends), seconds.
     pub departure_time: f64,
@@ -172,6 +172,47 @@ impl NodeMotion {
         download_time: f64,
         departure_angle: f64,
     ) -> Result<Visit, TimingError> {
+        self.visit_waiting(
+            arrival_angle,
+            arrival_time,
+            download_time,
+            departure_angle,
+            0,
+        )
+    }
+
+    /// [`NodeMotion::visit`] with `waiting_loops` more whole loops after the download: the
+    /// robot leaves one period later per loop, at the same angle (a constant-speed car's only
+    /// way to wait; it shifts the phase at every later node).
+    ///
+    /// # Errors
+    ///
+    /// As [`NodeMotion::visit`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use datamule_geometry::{DirectedCircle, Rotation};
+    /// use datamule_timing::NodeMotion;
+    /// use glam::DVec2;
+    /// use std::f64::consts::PI;
+    ///
+    /// let node = NodeMotion::new(DirectedCircle::new(DVec2::ZERO, 4.0, Rotation::CounterClockwise)?, 0.0, 4.0)?;
+    /// let direct = node.visit(0.0, 0.0, 1.0, PI / 2.0)?;
+    /// let waiting = node.visit_waiting(0.0, 0.0, 1.0, PI / 2.0, 2)?;
+    /// assert_eq!(waiting.loops, direct.loops + 2);
+    /// assert!((waiting.departure_time - direct.departure_time - 2.0 * node.period()).abs() < 1e-12);
+    /// assert_eq!(waiting.departure_angle, direct.departure_angle);
+    /// # Ok::<(), datamule_timing::TimingError>(())
+    /// ```
+    pub fn visit_waiting(
+        &self,
+        arrival_angle: f64,
+        arrival_time: f64,
+        download_time: f64,
+        departure_angle: f64,
+        waiting_loops: u32,
+    ) -> Result<Visit, TimingError> {
         check_finite("arrival angle", arrival_angle)?;
         check_finite("arrival time", arrival_time)?;
         check_duration("download time", download_time)?;
@@ -182,7 +223,8 @@ impl NodeMotion {
         }
         let direct_time = direct / self.angular_speed();
         let shortfall_in_periods = (download_time - direct_time) / self.period();
-        let loops = (shortfall_in_periods - LOOP_TOLERANCE).ceil().max(0.0);
+        let loops =
+            (shortfall_in_periods - LOOP_TOLERANCE).ceil().max(0.0) + f64::from(waiting_loops);
         if loops > f64::from(u32::MAX) {
             return Err(TimingError::TooManyLoops { loops });
         }
@@ -226,7 +268,22 @@ impl NodeMotion {
     /// # Ok::<(), datamule_timing::TimingError>(())
     /// ```
     pub fn start(&self, start_angle: f64, departure_angle: f64) -> Result<Visit, TimingError> {
-        let mut visit = self.visit(start_angle, 0.0, 0.0, departure_angle)?;
+        self.start_waiting(start_angle, departure_angle, 0)
+    }
+
+    /// [`NodeMotion::start`] with `waiting_loops` whole loops before leaving (a later start).
+    ///
+    /// # Errors
+    ///
+    /// As [`NodeMotion::start`].
+    pub fn start_waiting(
+        &self,
+        start_angle: f64,
+        departure_angle: f64,
+        waiting_loops: u32,
+    ) -> Result<Visit, TimingError> {
+        let mut visit =
+            self.visit_waiting(start_angle, 0.0, 0.0, departure_angle, waiting_loops)?;
         visit.kind = VisitKind::Start;
         Ok(visit)
     }
