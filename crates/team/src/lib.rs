@@ -8,13 +8,17 @@
 //!   end circle for ever, since a Dubins car cannot stop).
 //! - [`closest_approach`] / [`first_conflict`]: the minimum distance of two robots over time, by
 //!   a branch and bound with a certified error ([`DISTANCE_TOLERANCE`]).
+//! - [`separate`]: prioritized planning with waiting loops, the lever a constant-speed car has.
 //!
 //! It knows geometry and time only: no radio, no colonies, no files.
 
 /// Closest approach between two robots.
 pub mod approach;
+/// Prioritized conflict resolution by waiting loops.
+pub mod resolve;
 /// A robot's motion in time.
 pub mod trajectory;
 
 pub use approach::{Approach, DISTANCE_TOLERANCE, closest_approach, first_conflict};
+pub use resolve::{Separated, SeparationError, Timed, horizon, separate};
 pub use trajectory::{TimedPiece, Trajectory};

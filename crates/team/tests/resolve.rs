@@ -1,0 +1,121 @@
+//! Prioritized separation by waiting loops, on hand-made robots that share an end circle.
+
+use std::f64::consts::TAU;
+
+use datamule_geometry::{Arc, Line, Segment};
+use datamule_team::{
+    SeparationError, Timed, TimedPiece, Trajectory, closest_approach, horizon, separate,
+};
+use glam::DVec2;
+
+const SPEED: f64 = 4.0;
+const END: DVec2 = DVec2::new(0.0, 0.0);
+const END_RADIUS: f64 = 4.0;
+
+/// A robot that loops `1 + waits[0]` times on a start circle of radius `start_radius` whose
+/// lowest point is `(x, 30)`, drives straight down to the end circle's top, and uploads for 30 s
+/// on it clockwise (headings do not matter to distances).
+fn robot(x: f64, start_radius: f64, waits: &[u32]) -> Timed {
+    let loops = 1.0 + f64::from(waits.first().copied().unwrap_or(0));
+    let start_center = DVec2::new(x, 30.0 + start_radius);
+    let start = Segment::Arc(Arc {
+        center: start_center,
+        radius: start_radius,
+        start_angle: -std::f64::consts::FRAC_PI_2,
+        sweep: loops * TAU,
+    });
+    let top = END + DVec2::new(0.0, END_RADIUS);
+    let line = Segment::Line(Line {
+        from: DVec2::new(x, 30.0),
+        to: top,
+    });
+    let upload = Segment::Arc(Arc {
+        center: END,
+        radius: END_RADIUS,
+        start_angle: std::f64::consts::FRAC_PI_2,
+        sweep: -30.0 * SPEED / END_RADIUS,
+    });
+    let mut time = 0.0;
+    let pieces: Vec<TimedPiece> = [start, line, upload]
+        .into_iter()
+        .map(|segment| {
+            let start_time = time;
+            time += segment.length() / SPEED;
+            TimedPiece {
+                segment,
+                start_time,
+                end_time: time,
+            }
+        })
+        .collect();
+    let departures = vec![pieces[0].end_time];
+    Timed {
+        trajectory: Trajectory::new(pieces),
+        departures,
+    }
+}
+
+fn min_distance(robots: &[Timed]) -> f64 {
+    closest_approach(
+        &robots[0].trajectory,
+        &robots[1].trajectory,
+        horizon(robots),
+        1e-6,
+    )
+    .distance
+}
+
+#[test]
+fn a_waiting_loop_separates_two_robots_uploading_on_one_circle() {
+    // Mirror images: both reach the end circle's top at the same instant.
+    let radius = 5.0;
+    let robots = vec![robot(-20.0, radius, &[]), robot(20.0, radius, &[])];
+    assert!(
+        min_distance(&robots) < 0.1,
+        "the test needs a conflict to start with"
+    );
+    let separated = separate(&robots, 1.0, |index, waits| {
+        Ok::<_, ()>(robot(if index == 0 { -20.0 } else { 20.0 }, radius, waits))
+    })
+    .expect("one loop on a 5 m circle shifts the phase on the 4 m end circle");
+    assert!(min_distance(&separated.robots) >= 1.0 - 1e-6);
+    // Exactly one robot waited, and only as long as needed.
+    let waited: Vec<u32> = separated.waits.iter().map(|w| w.iter().sum()).collect();
+    assert_eq!(waited.iter().filter(|&&w| w > 0).count(), 1, "{waited:?}");
+    assert!(waited.iter().sum::<u32>() <= 2, "{waited:?}");
+}
+
+#[test]
+fn loops_of_the_end_circle_s_period_cannot_help_and_the_error_names_the_agents() {
+    // A start circle of the end circle's radius: a loop there is a loop of the end node too,
+    // so the robots meet at the same phase however long one waits.
+    let radius = END_RADIUS;
+    let robots = vec![robot(-20.0, radius, &[]), robot(20.0, radius, &[])];
+    let error = separate(&robots, 1.0, |index, waits| {
+        Ok::<_, ()>(robot(if index == 0 { -20.0 } else { 20.0 }, radius, waits))
+    })
+    .expect_err("no waiting loop changes the phase");
+    let SeparationError::Unresolved {
+        first,
+        second,
+        separation,
+        ..
+    } = &error;
+    assert_ne!(first, second);
+    assert_eq!(*separation, 1.0);
+    let message = error.to_string();
+    assert!(
+        message.contains("agents 1 and 2") || message.contains("agents 2 and 1"),
+        "{message}"
+    );
+}
+
+#[test]
+fn robots_already_apart_are_left_alone() {
+    // One robot a loop later than the other: apart by some margin; ask for half of it.
+    let far = vec![robot(-20.0, 5.0, &[]), robot(20.0, 5.0, &[1])];
+    let min = min_distance(&far);
+    let separated = separate(&far, min * 0.5, |_, _| Err::<Timed, ()>(())).expect("apart");
+    assert_eq!(separated.waits, vec![vec![0], vec![0]]);
+    assert_eq!(separated.robots, far);
+}
