@@ -4,7 +4,11 @@
 //! midpoint `m` each stays within `v·w/2` of where it is at `m`, and their distance is at least
 //! `d(m) − (v_a + v_b)·w/2`. Windows whose bound already exceeds what is sought are dropped;
 //! the rest are halved until `(v_a + v_b)·w/2` is below the tolerance. The windows start as the
-//! intervals between the two trajectories' breakpoints, so each is one piece of each robot.
+//! intervals between the two trajectories' breakpoints, so each is one piece of each robot. The
+//! minimum is searched best first (smallest bound first), the first conflict earliest first.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 use datamule_geometry::Segment;
 
@@ -45,17 +49,28 @@ pub struct Approach {
 /// assert!((closest.time - 5.5).abs() < 1e-3);
 /// ```
 pub fn closest_approach(a: &Trajectory, b: &Trajectory, horizon: f64, tolerance: f64) -> Approach {
+    let speed = a.max_speed() + b.max_speed();
+    let finest = finest_width(speed, tolerance);
+    let window = |from: f64, to: f64| Window::new(a, b, from, to, speed);
     let mut best = sample(a, b, 0.0);
-    search(a, b, horizon, tolerance, |window| {
-        if window.lower_bound >= best.distance - tolerance {
-            Verdict::Drop
-        } else {
-            if window.middle.distance < best.distance {
-                best = window.middle;
-            }
-            Verdict::Split
+    // Best first: always the window with the smallest lower bound, until none can beat `best`.
+    let mut heap: BinaryHeap<Reverse<Window>> = breakpoints(a, b, horizon)
+        .windows(2)
+        .map(|w| Reverse(window(w[0], w[1])))
+        .collect();
+    while let Some(Reverse(current)) = heap.pop() {
+        if current.lower_bound >= best.distance - tolerance {
+            break;
         }
-    });
+        if current.middle.distance < best.distance {
+            best = current.middle;
+        }
+        if current.to - current.from > finest {
+            let middle = current.middle.time;
+            heap.push(Reverse(window(current.from, middle)));
+            heap.push(Reverse(window(middle, current.to)));
+        }
+    }
     best
 }
 
@@ -101,8 +116,51 @@ pub fn first_conflict(
 /// A time window with the robots' distance at its middle and a lower bound over the window.
 struct Window {
     from: f64,
+    to: f64,
     middle: Approach,
     lower_bound: f64,
+}
+
+impl Window {
+    /// The window `[from, to]`: robots within `speed · width / 2` (together) of where they are
+    /// at the middle, exactly where both drive one circle alike.
+    fn new(a: &Trajectory, b: &Trajectory, from: f64, to: f64, speed: f64) -> Self {
+        let middle = sample(a, b, 0.5 * (from + to));
+        let reach = if same_circle(a, middle.piece_a, b, middle.piece_b) {
+            0.0 // Same circle, same sense, same speed: the distance is constant.
+        } else {
+            0.5 * speed * (to - from)
+        };
+        Window {
+            from,
+            to,
+            middle,
+            lower_bound: middle.distance - reach,
+        }
+    }
+}
+
+impl PartialEq for Window {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+
+impl Eq for Window {}
+
+impl PartialOrd for Window {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Window {
+    /// By lower bound, then by time (earlier first), so the search is deterministic.
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.lower_bound
+            .total_cmp(&other.lower_bound)
+            .then(self.from.total_cmp(&other.from))
+    }
 }
 
 enum Verdict {
@@ -119,6 +177,24 @@ fn search(
     mut judge: impl FnMut(&Window) -> Verdict,
 ) {
     let speed = a.max_speed() + b.max_speed();
+    let finest = finest_width(speed, tolerance);
+    let cuts = breakpoints(a, b, horizon);
+    let mut stack: Vec<(f64, f64)> = cuts.windows(2).rev().map(|w| (w[0], w[1])).collect();
+    while let Some((from, to)) = stack.pop() {
+        let window = Window::new(a, b, from, to, speed);
+        if let Verdict::Split = judge(&window)
+            && to - from > finest
+        {
+            // Later half first on the stack, so the earlier half is searched first.
+            let middle = window.middle.time;
+            stack.push((middle, to));
+            stack.push((from, middle));
+        }
+    }
+}
+
+/// `0`, `horizon` and every piece boundary of either robot in between, sorted.
+fn breakpoints(a: &Trajectory, b: &Trajectory, horizon: f64) -> Vec<f64> {
     let mut cuts: Vec<f64> = a
         .breakpoints()
         .chain(b.breakpoints())
@@ -128,33 +204,15 @@ fn search(
     cuts.push(horizon.max(0.0));
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
-    // Narrowest window worth splitting: below it the bound is within the tolerance.
-    let finest = if speed > 0.0 {
+    cuts
+}
+
+/// The narrowest window worth splitting: below it the bound is within the tolerance.
+fn finest_width(speed: f64, tolerance: f64) -> f64 {
+    if speed > 0.0 {
         2.0 * tolerance / speed
     } else {
         f64::INFINITY
-    };
-    let mut stack: Vec<(f64, f64)> = cuts.windows(2).rev().map(|w| (w[0], w[1])).collect();
-    while let Some((from, to)) = stack.pop() {
-        let middle_time = 0.5 * (from + to);
-        let middle = sample(a, b, middle_time);
-        let reach = if same_circle(a, middle.piece_a, b, middle.piece_b) {
-            0.0 // Same circle, same sense, same speed: the distance is constant.
-        } else {
-            0.5 * speed * (to - from)
-        };
-        let window = Window {
-            from,
-            middle,
-            lower_bound: middle.distance - reach,
-        };
-        if let Verdict::Split = judge(&window)
-            && to - from > finest
-        {
-            // Later half first on the stack, so the earlier half is searched first.
-            stack.push((middle_time, to));
-            stack.push((from, middle_time));
-        }
     }
 }
 
