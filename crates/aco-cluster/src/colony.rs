@@ -68,6 +68,26 @@ pub fn cluster_nodes(
     cluster_nodes_with_rng(&mut rng, problem, params)
 }
 
+/// [`cluster_nodes`] that also ends early, before a cycle, once `stop()` returns `true` and a
+/// solution exists (at least one cycle always runs). The caller owns the clock: a time budget is
+/// `|| started.elapsed() >= budget`, which makes the result depend on the machine. With a `stop`
+/// that never fires the result equals [`cluster_nodes`]'s.
+///
+/// # Errors
+///
+/// As [`cluster_nodes`].
+pub fn cluster_nodes_until(
+    problem: &ClusterProblem,
+    params: &ClusterParams,
+    stop: &dyn Fn() -> bool,
+) -> Result<Clustering, ClusterError> {
+    params.validate()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let mut colony = Colony::new(problem, params);
+    let routes = colony.run(&mut rng, stop);
+    Ok(clustering_from_routes(problem, &colony.filter, &routes))
+}
+
 /// [`cluster_nodes`] with a caller-supplied random number generator (`params.seed` is ignored).
 ///
 /// # Errors
@@ -80,7 +100,7 @@ pub fn cluster_nodes_with_rng(
 ) -> Result<Clustering, ClusterError> {
     params.validate()?;
     let mut colony = Colony::new(problem, params);
-    let routes = colony.run(rng);
+    let routes = colony.run(rng, &|| false);
     Ok(clustering_from_routes(problem, &colony.filter, &routes))
 }
 
@@ -194,11 +214,8 @@ impl<'p> Colony<'p> {
         }
     }
 
-    fn run(&mut self, rng: &mut impl RngCore) -> Vec<Vec<usize>> {
+    fn run(&mut self, rng: &mut impl RngCore, stop: &dyn Fn() -> bool) -> Vec<Vec<usize>> {
         let params = self.params;
-        let start_time = params
-            .time_limit
-            .map(|limit| (std::time::Instant::now(), limit));
         let n_teams = team_count(params, self.n_nodes);
         let k = self.problem.n_agents();
         let mut teams: Vec<Team> = (0..n_teams)
@@ -211,10 +228,7 @@ impl<'p> Colony<'p> {
         let mut best_cost = f64::INFINITY;
         let mut since_improvement = 0;
         for _cycle in 0..params.cycles {
-            if let Some((start, limit)) = start_time
-                && !best_routes.is_empty()
-                && start.elapsed().as_secs_f64() >= limit
-            {
+            if !best_routes.is_empty() && stop() {
                 break;
             }
             for team in teams.iter_mut() {

@@ -121,58 +121,9 @@ pub enum ClusterError {
     },
 }
 
-/// Errors of the TSPLIB reader and of the min-max mTSP mode and its command line.
+/// Errors of the min-max mTSP mode.
 #[derive(Debug, Error)]
 pub enum MtspError {
-    /// The file could not be read.
-    #[error("cannot read {path}")]
-    Io {
-        /// Path as given.
-        path: String,
-        /// The IO error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A header line is malformed (not `KEY : VALUE`) or a value cannot be parsed.
-    #[error("line {line}: {message}")]
-    Malformed {
-        /// 1-based line number.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// The file is not of a supported kind: only `TYPE : TSP` with `EDGE_WEIGHT_TYPE : EUC_2D` and a
-    /// `NODE_COORD_SECTION` are read.
-    #[error(
-        "unsupported TSPLIB {key} {value:?}: only TYPE TSP with EDGE_WEIGHT_TYPE EUC_2D and NODE_COORD_SECTION are supported"
-    )]
-    Unsupported {
-        /// Header key.
-        key: String,
-        /// Its value.
-        value: String,
-    },
-    /// `DIMENSION` is missing, or the number of coordinate lines differs from it.
-    #[error("DIMENSION is {declared:?} but the NODE_COORD_SECTION has {found} nodes")]
-    Dimension {
-        /// Declared dimension, if any.
-        declared: Option<usize>,
-        /// Coordinate lines found.
-        found: usize,
-    },
-    /// Node ids are not 1..=n in order.
-    #[error("line {line}: node id {found}, expected {expected} (ids must be 1..=n in order)")]
-    NodeId {
-        /// 1-based line number.
-        line: usize,
-        /// Expected id.
-        expected: usize,
-        /// Id found.
-        found: usize,
-    },
-    /// No `NODE_COORD_SECTION`.
-    #[error("no NODE_COORD_SECTION found")]
-    NoCoordinates,
     /// Bad salesman count: need 1 ≤ m ≤ number of cities − 1.
     #[error("{salesmen} salesmen for {cities} cities besides the depot; need 1..={cities}")]
     Salesmen {
@@ -181,14 +132,6 @@ pub enum MtspError {
         /// Cities besides the depot.
         cities: usize,
     },
-    /// A command-line argument is missing or malformed.
-    #[error(
-        "{0}\nusage: mtsp FILE.tsp --salesmen M [--seed S] [--time-limit SECONDS] [--preset paper|improved]"
-    )]
-    Usage(String),
-    /// Writing the output failed.
-    #[error("cannot write output")]
-    Write(#[source] std::io::Error),
     /// The clustering colony rejected the problem or the parameters.
     #[error(transparent)]
     Cluster(#[from] ClusterError),

@@ -11,8 +11,10 @@
 //! * [`priority_filter`]: P^F of Eq. (12).
 //! * [`improve`] / [`improve_routes`]: min-max local search (2-opt, or-opt, relocate, swap,
 //!   cross-exchange, 2-opt*) with the problem's cost or any per-route cost closure.
-//! * [`mtsp`]: TSPLIB reader, [`mtsp::solve_mtsp`] and the `mtsp` command line
-//!   [`mtsp::run_cli`].
+//! * [`cluster_nodes_until`]: Algorithm 2 with a caller-supplied stop check (a time budget is the
+//!   caller's clock; no crate here reads one).
+//! * [`mtsp`]: the min-max mTSP on city coordinates, [`mtsp::solve_mtsp`] (the TSPLIB reader and
+//!   the `mtsp` command are in `datamule-cli`).
 //!
 //! Node indexing is documented in [`problem`]: starts `0..k`, sensors `k..k+n`, ends after.
 //!
@@ -41,14 +43,16 @@ pub mod cost;
 pub mod error;
 /// Min-max local search beyond the paper.
 pub mod local_search;
-/// The min-max mTSP benchmark mode and TSPLIB reader.
+/// The min-max mTSP benchmark mode on city coordinates.
 pub mod mtsp;
 /// Colony parameters and presets.
 pub mod params;
 /// The validated problem and node indexing.
 pub mod problem;
 
-pub use colony::{candidate_count, cluster_nodes, cluster_nodes_with_rng, team_count};
+pub use colony::{
+    candidate_count, cluster_nodes, cluster_nodes_until, cluster_nodes_with_rng, team_count,
+};
 pub use cost::{Clustering, Route, evaluate_routes, priority_filter};
 pub use error::{ClusterError, MtspError};
 pub use local_search::{improve, improve_routes, neighbour_lists};

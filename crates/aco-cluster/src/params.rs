@@ -93,9 +93,6 @@ pub struct ClusterParams {
     pub local_search: LocalSearchMode,
     /// Reset the pheromone to τ0 after this many cycles without a new best (paper: never).
     pub restart_after: Option<usize>,
-    /// Stop after this many seconds of wall-clock time even if N_c is not reached (paper: none).
-    /// A time budget makes the result depend on the machine; it is used only when set explicitly.
-    pub time_limit: Option<f64>,
     /// Seed of the `ChaCha8Rng` created by [`crate::cluster_nodes`].
     pub seed: u64,
 }
@@ -128,7 +125,6 @@ impl ClusterParams {
             symmetric_pheromone: false,
             local_search: LocalSearchMode::Off,
             restart_after: None,
-            time_limit: None,
             seed: 0,
         }
     }
@@ -213,11 +209,6 @@ impl ClusterParams {
             && !(tau.is_finite() && tau > 0.0)
         {
             return bad("initial_pheromone", tau, "finite and positive");
-        }
-        if let Some(limit) = self.time_limit
-            && !(limit.is_finite() && limit > 0.0)
-        {
-            return bad("time_limit", limit, "finite and positive seconds");
         }
         if self.restart_after == Some(0) {
             return bad("restart_after", 0.0, "at least 1");
@@ -333,11 +324,6 @@ impl ClusterParams {
     /// Sets [`Self::restart_after`].
     pub fn restart_after(mut self, cycles: Option<usize>) -> Self {
         self.restart_after = cycles;
-        self
-    }
-    /// Sets [`Self::time_limit`] (seconds).
-    pub fn time_limit(mut self, seconds: Option<f64>) -> Self {
-        self.time_limit = seconds;
         self
     }
     /// Sets [`Self::seed`].

@@ -83,7 +83,7 @@ pub enum CliError {
     Generate(#[source] GenerateError),
     /// `mtsp` failed.
     #[error("mtsp failed")]
-    Mtsp(#[source] datamule_aco_cluster::MtspError),
+    Mtsp(#[source] crate::mtsp::MtspCommandError),
     /// `verify` could not run.
     #[error("verify failed to run")]
     Verify(#[source] datamule_verify::VerifyError),
@@ -127,7 +127,7 @@ enum Command {
     Generate(GenerateArgs),
     /// Solve a TSPLIB instance as a min-max mTSP with Algorithm 2 (benchmark mode); the last
     /// line printed is the longest tour length.
-    Mtsp(MtspArgs),
+    Mtsp(crate::mtsp::MtspArgs),
     /// Run many plans over seeds, agent counts and presets: one JSON line per run, the
     /// paper's Fig. 2 and Fig. 3 as SVG with the spread over seeds; `--shard I/N` for job
     /// arrays.
@@ -205,27 +205,6 @@ struct GenerateArgs {
     out: Option<PathBuf>,
 }
 
-#[derive(Debug, Args)]
-struct MtspArgs {
-    /// The TSPLIB file (EUC_2D).
-    file: PathBuf,
-    /// Number of salesmen.
-    #[arg(long, short = 'm', value_name = "M")]
-    salesmen: usize,
-    /// Seed.
-    #[arg(long, value_name = "S", default_value_t = 0)]
-    seed: u64,
-    /// Wall-clock budget; makes the result machine-dependent.
-    #[arg(long, value_name = "SECONDS")]
-    time_limit: Option<f64>,
-    /// Number of cycles (overrides the preset).
-    #[arg(long, value_name = "N")]
-    cycles: Option<usize>,
-    /// Parameter preset.
-    #[arg(long, value_enum, default_value_t = PresetArg::Improved)]
-    preset: PresetArg,
-}
-
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum PresetArg {
     /// The paper's values (section 5).
@@ -280,7 +259,9 @@ where
         Some(Command::Plan(args)) => run_plan(&args, out),
         Some(Command::Validate { scenario }) => run_validate(&scenario, out),
         Some(Command::Generate(args)) => run_generate(&args, out),
-        Some(Command::Mtsp(args)) => run_mtsp(&args, out),
+        Some(Command::Mtsp(args)) => crate::mtsp::mtsp_command(&args, out)
+            .map(|_| ())
+            .map_err(CliError::Mtsp),
         Some(Command::Sweep(args)) => {
             crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
         }
@@ -505,30 +486,6 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
         }
         None => out.write_all(ron.as_bytes()).map_err(CliError::Stdout),
     }
-}
-
-fn run_mtsp(args: &MtspArgs, out: &mut impl Write) -> Result<(), CliError> {
-    let mut forwarded = vec![
-        args.file.display().to_string(),
-        "--salesmen".to_string(),
-        args.salesmen.to_string(),
-        "--seed".to_string(),
-        args.seed.to_string(),
-        "--preset".to_string(),
-        match args.preset {
-            PresetArg::Paper => "paper".to_string(),
-            PresetArg::Improved => "improved".to_string(),
-        },
-    ];
-    if let Some(limit) = args.time_limit {
-        forwarded.extend(["--time-limit".to_string(), limit.to_string()]);
-    }
-    if let Some(cycles) = args.cycles {
-        forwarded.extend(["--cycles".to_string(), cycles.to_string()]);
-    }
-    datamule_aco_cluster::mtsp::run_cli(forwarded, out)
-        .map(|_| ())
-        .map_err(CliError::Mtsp)
 }
 
 fn run_verify(scenario: &Path, plan: &Path, out: &mut impl Write) -> Result<(), CliError> {

@@ -3,6 +3,7 @@
 //! - [`cli::run`]: the command line with an injected writer (what `main` calls).
 //! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
 //!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
+//! - [`mtsp::mtsp_command`], [`mtsp::parse_tsplib`]: the min-max mTSP benchmark on TSPLIB files.
 //! - [`sweep`]: many plans over seeds, agent counts and presets, with the paper's charts.
 //!
 //! The planning itself is the `datamule` library; the verifier is `datamule-verify`.
@@ -13,6 +14,8 @@ pub mod animation;
 pub mod cli;
 #[cfg(test)]
 mod generators;
+/// The `mtsp` command and the TSPLIB reader.
+pub mod mtsp;
 /// The tables `datamule plan` prints.
 pub mod report;
 /// SVG figures of plans (the paper's Fig. 4).

@@ -87,11 +87,11 @@ pub enum PlanError {
     },
     /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
     /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
-    /// `solver.cluster.max_teams` / `max_candidates`, or a `time_limit`.
+    /// `solver.cluster.max_teams` / `max_candidates`.
     #[error(
         "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
-         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams, \
-         max_candidates or time_limit"
+         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams \
+         or max_candidates"
     )]
     TooLarge {
         /// Sensor nodes in the scenario.
@@ -356,16 +356,13 @@ pub(crate) fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanErro
     Ok(())
 }
 
-/// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`] (unless a time
-/// limit bounds them), so that `plan` never hangs on a huge scenario.
+/// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`], so that `plan`
+/// never hangs on a huge scenario.
 fn check_cluster_work(
     params: &ClusterParams,
     n_prime: usize,
     sensors: usize,
 ) -> Result<(), PlanError> {
-    if params.time_limit.is_some() {
-        return Ok(());
-    }
     let work = cluster_work(params, n_prime, sensors);
     if work > CLUSTER_WORK_LIMIT {
         return Err(PlanError::TooLarge {
@@ -667,10 +664,9 @@ mod tests {
         let message = error.to_string();
         assert!(message.contains("1000 sensor nodes"), "{message}");
         assert!(message.contains("solver.cluster.cycles"), "{message}");
-        // Capping the teams and the candidate lists, or a time limit, brings it back in.
+        // Capping the teams and the candidate lists brings it back in.
         let capped = params.clone().max_teams(Some(20)).max_candidates(Some(20));
         assert!(check_cluster_work(&capped, n_prime, 1000).is_ok());
-        assert!(check_cluster_work(&params.time_limit(Some(30.0)), n_prime, 1000).is_ok());
     }
 
     #[test]

@@ -138,7 +138,6 @@ fn out_of_range_params_are_rejected() {
             ClusterParams::paper().candidate_fraction(0.0),
             "candidate_fraction",
         ),
-        (ClusterParams::paper().time_limit(Some(-1.0)), "time_limit"),
     ] {
         match cluster_nodes(&problem, &params) {
             Err(ClusterError::InvalidParam { name: got, .. }) => assert_eq!(got, name),

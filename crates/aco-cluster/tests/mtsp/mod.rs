@@ -1,248 +1,87 @@
-//! The min-max mTSP mode: TSPLIB reader, solver and command line.
+//! The min-max mTSP mode on coordinates: the mapping onto a cluster problem, the solver and the
+//! caller's stop check (the TSPLIB reader and the command are tested in `datamule-cli`).
 
 use datamule_aco_cluster::MtspError;
 use datamule_aco_cluster::mtsp::{
-    MtspPreset, mtsp_params, parse_tsplib, read_tsplib, run_cli, solve_mtsp, tour_length,
+    MtspPreset, mtsp_params, mtsp_problem, solve_mtsp, solve_mtsp_until, tour_length,
 };
+use std::cell::Cell;
 
-fn data(file: &str) -> String {
-    format!("{}/data/{file}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Checks that an error is the expected variant.
-type ErrorCheck = fn(&MtspError) -> bool;
-
-const HEADER: &str = "NAME : t\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\n";
-
-#[test]
-fn reads_the_shipped_instances() {
-    for (file, n, first, last) in [
-        ("eil51.tsp", 51, [37.0, 52.0], [30.0, 40.0]),
-        ("berlin52.tsp", 52, [565.0, 575.0], [1740.0, 245.0]),
-        ("eil76.tsp", 76, [22.0, 22.0], [40.0, 40.0]),
-        ("rat99.tsp", 99, [6.0, 4.0], [85.0, 204.0]),
-    ] {
-        let instance = read_tsplib(&data(file)).unwrap();
-        assert_eq!(instance.coordinates.len(), n);
-        assert_eq!(instance.coordinates[0], first);
-        assert_eq!(instance.coordinates[n - 1], last);
+/// A depot at the origin and twelve cities on two rings around it.
+fn cities() -> Vec<[f64; 2]> {
+    let mut points = vec![[0.0, 0.0]];
+    for i in 0..12 {
+        let angle = i as f64 * std::f64::consts::TAU / 12.0;
+        let radius = if i % 2 == 0 { 10.0 } else { 17.0 };
+        points.push([radius * angle.cos(), radius * angle.sin()]);
     }
+    points
 }
 
 #[test]
-fn rejects_malformed_files() {
-    let coords = "NODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nEOF\n";
-    assert!(parse_tsplib(&format!("{HEADER}{coords}")).is_ok());
-    let cases: Vec<(String, ErrorCheck)> = vec![
-        (
-            format!("{}{coords}", HEADER.replace("EUC_2D", "GEO")),
-            |e| matches!(e, MtspError::Unsupported { key, .. } if key == "EDGE_WEIGHT_TYPE"),
-        ),
-        (
-            format!("{}{coords}", HEADER.replace("TYPE : TSP", "TYPE : ATSP")),
-            |e| matches!(e, MtspError::Unsupported { key, .. } if key == "TYPE"),
-        ),
-        (
-            format!("{}{coords}", HEADER.replace("DIMENSION : 3\n", "")),
-            |e| {
-                matches!(
-                    e,
-                    MtspError::Dimension {
-                        declared: None,
-                        found: 3
-                    }
-                )
-            },
-        ),
-        (format!("{}{coords}", HEADER.replace("3", "4")), |e| {
-            matches!(
-                e,
-                MtspError::Dimension {
-                    declared: Some(4),
-                    found: 3
-                }
-            )
-        }),
-        (format!("{}{coords}", HEADER.replace("3", "x")), |e| {
-            matches!(e, MtspError::Malformed { line: 3, .. })
-        }),
-        (
-            format!("{HEADER}NODE_COORD_SECTION\n1 0 0\n3 1 0\n2 0 1\n"),
-            |e| {
-                matches!(
-                    e,
-                    MtspError::NodeId {
-                        line: 7,
-                        expected: 2,
-                        found: 3
-                    }
-                )
-            },
-        ),
-        (
-            format!("{HEADER}NODE_COORD_SECTION\n1 0 0\n2 1 zero\n3 0 1\n"),
-            |e| matches!(e, MtspError::Malformed { line: 7, .. }),
-        ),
-        (
-            format!("{HEADER}NODE_COORD_SECTION\n1 0 0\n2 1\n3 0 1\n"),
-            |e| matches!(e, MtspError::Malformed { line: 7, .. }),
-        ),
-        (
-            format!("{HEADER}NODE_COORD_SECTION\n1 0 0\n2 inf 0\n3 0 1\n"),
-            |e| matches!(e, MtspError::Malformed { line: 7, .. }),
-        ),
-        (HEADER.to_string(), |e| {
-            matches!(e, MtspError::NoCoordinates)
-        }),
-        (
-            format!("{HEADER}EDGE_WEIGHT_SECTION\n0 1 2\n"),
-            |e| matches!(e, MtspError::Unsupported { key, .. } if key == "EDGE_WEIGHT_SECTION"),
-        ),
-        (format!("{HEADER}garbage line\n{coords}"), |e| {
-            matches!(e, MtspError::Malformed { line: 5, .. })
-        }),
-    ];
-    for (text, expected) in cases {
-        let error = parse_tsplib(&text).unwrap_err();
-        assert!(expected(&error), "{text:?} gave {error:?}");
-    }
-    assert!(matches!(
-        read_tsplib("/nonexistent/file.tsp"),
-        Err(MtspError::Io { .. })
-    ));
-}
-
-#[test]
-fn solves_eil51_with_valid_closed_tours() {
-    let instance = read_tsplib(&data("eil51.tsp")).unwrap();
-    // The trivial bound 2·max_i d(1, i) = 112.071 (benchmarks README).
-    let lower_bound = 2.0
-        * (1..51)
-            .map(|i| tour_length(&instance.coordinates, &[0, i]))
-            .fold(0.0, f64::max);
-    assert!((lower_bound - 112.071).abs() < 1e-3);
+fn solves_with_valid_closed_tours() {
+    let coordinates = cities();
     for (m, params) in [
-        (7, mtsp_params(MtspPreset::Paper).cycles(20)),
+        (4, mtsp_params(MtspPreset::Paper).cycles(20)),
         (3, mtsp_params(MtspPreset::Improved).cycles(5)),
     ] {
-        let solution = solve_mtsp(&instance.coordinates, m, &params).unwrap();
+        let solution = solve_mtsp(&coordinates, m, &params).unwrap();
         assert_eq!(solution.tours.len(), m);
-        let mut cities: Vec<usize> = solution
+        let mut visited: Vec<usize> = solution
             .tours
             .iter()
             .flat_map(|t| t[1..t.len() - 1].to_vec())
             .collect();
-        cities.sort();
-        assert_eq!(cities, (1..51).collect::<Vec<_>>());
+        visited.sort();
+        assert_eq!(visited, (1..13).collect::<Vec<_>>());
         for (tour, length) in solution.tours.iter().zip(&solution.lengths) {
             assert_eq!((tour[0], tour[tour.len() - 1]), (0, 0));
-            assert!((tour_length(&instance.coordinates, tour) - length).abs() < 1e-9);
+            assert!((tour_length(&coordinates, tour) - length).abs() < 1e-9);
         }
         assert_eq!(
             solution.longest,
             solution.lengths.iter().copied().fold(0.0, f64::max)
         );
-        assert!(solution.longest >= lower_bound - 1e-9);
+        // Every tour reaches a city on the outer ring at least once: 2 · 17 is a lower bound.
+        assert!(solution.longest >= 34.0 - 1e-9);
     }
 }
 
 #[test]
-fn improved_preset_beats_paper_preset_on_eil51() {
-    let instance = read_tsplib(&data("eil51.tsp")).unwrap();
-    let paper = solve_mtsp(
-        &instance.coordinates,
-        3,
-        &mtsp_params(MtspPreset::Paper).cycles(100),
-    )
-    .unwrap();
-    let improved = solve_mtsp(
-        &instance.coordinates,
-        3,
-        &mtsp_params(MtspPreset::Improved).cycles(40),
-    )
-    .unwrap();
-    assert!(
-        improved.longest < paper.longest,
-        "{} vs {}",
-        improved.longest,
-        paper.longest
+fn a_stop_that_never_fires_changes_nothing() {
+    let coordinates = cities();
+    let params = mtsp_params(MtspPreset::Improved).cycles(15).seed(4);
+    let checks = Cell::new(0);
+    let stop = || {
+        checks.set(checks.get() + 1);
+        false
+    };
+    assert_eq!(
+        solve_mtsp_until(&coordinates, 3, &params, &stop).unwrap(),
+        solve_mtsp(&coordinates, 3, &params).unwrap()
     );
-    // Within 10 % of the best known 159.57 even with few cycles.
-    assert!(improved.longest < 159.57 * 1.10, "{}", improved.longest);
+    // Asked before every cycle after the first.
+    assert_eq!(checks.get(), 14);
 }
 
 #[test]
-fn cli_prints_tours_and_longest_on_the_last_line() {
-    let file = data("eil51.tsp");
-    let mut out = Vec::new();
-    let solution = run_cli(
-        [
-            file.as_str(),
-            "--salesmen",
-            "2",
-            "--preset",
-            "paper",
-            "--seed",
-            "3",
-            "--cycles",
-            "10",
-        ],
-        &mut out,
-    )
-    .unwrap();
-    let text = String::from_utf8(out).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 4);
-    let last: f64 = lines[3].rsplit(' ').next().unwrap().parse().unwrap();
-    assert!((last - solution.longest).abs() < 1e-4);
-    assert!(lines[1].starts_with("tour 1 length"));
-    let ids: Vec<usize> = lines[1]
-        .split(": ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .map(|s| s.parse().unwrap())
-        .collect();
-    assert_eq!((ids[0], ids[ids.len() - 1]), (1, 1));
+fn a_stop_that_fires_ends_after_the_first_cycle() {
+    let coordinates = cities();
+    let params = mtsp_params(MtspPreset::Paper).seed(2);
+    let stopped = solve_mtsp_until(&coordinates, 3, &params.clone().cycles(500), &|| true).unwrap();
+    assert_eq!(
+        stopped,
+        solve_mtsp(&coordinates, 3, &params.cycles(1)).unwrap()
+    );
 }
 
 #[test]
-fn cli_rejects_bad_arguments() {
-    let file = data("eil51.tsp");
-    let run = |args: &[&str]| run_cli(args, &mut Vec::new());
-    assert!(matches!(run(&[file.as_str()]), Err(MtspError::Usage(_))));
-    assert!(matches!(
-        run(&["--salesmen", "2"]),
-        Err(MtspError::Usage(_))
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "two"]),
-        Err(MtspError::Usage(_))
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "2", "--preset", "best"]),
-        Err(MtspError::Usage(_))
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "2", "--time-limit", "-1"]),
-        Err(MtspError::Usage(_))
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "2", "--bogus"]),
-        Err(MtspError::Usage(_))
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "0"]),
-        Err(MtspError::Salesmen {
-            salesmen: 0,
-            cities: 50
-        })
-    ));
-    assert!(matches!(
-        run(&[file.as_str(), "--salesmen", "51"]),
-        Err(MtspError::Salesmen {
-            salesmen: 51,
-            cities: 50
-        })
-    ));
+fn rejects_bad_salesman_counts() {
+    for salesmen in [0, 13] {
+        assert!(matches!(
+            mtsp_problem(&cities(), salesmen),
+            Err(MtspError::Salesmen { cities: 12, .. })
+        ));
+    }
+    assert!(mtsp_problem(&cities(), 12).is_ok());
 }
