@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::svg::{Frame, agent_colour, plan_svg, xml_escape};
+use crate::chart::{palette_colour, xml_escape};
+use crate::svg::{Frame, plan_svg};
 use datamule::Scenario;
 use datamule::{PlanFile, SegmentRecord};
 
@@ -62,7 +63,7 @@ struct VisitData {
 ///     sensors: [(id: "N1", center: (30.0, 28.0), radius: 5.0, rotation: cw)],
 /// )"#)?;
 /// let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(1))?;
-/// let html = datamule::animation::plan_html(&scenario, &plan);
+/// let html = datamule_cli::animation::plan_html(&scenario, &plan);
 /// assert!(html.starts_with("<!DOCTYPE html>") && html.contains("requestAnimationFrame"));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -96,7 +97,7 @@ pub fn plan_html(scenario: &Scenario, plan: &PlanFile) -> String {
         .agents
         .iter()
         .map(|agent| AgentData {
-            colour: agent_colour(agent.agent),
+            colour: palette_colour(agent.agent),
             segments: agent.segments.iter().map(segment_data).collect(),
             visits: agent
                 .visits

@@ -232,9 +232,9 @@ impl From<PresetArg> for Preset {
 /// # Examples
 /// ```
 /// let mut out = Vec::new();
-/// datamule::cli::run(["validate", "--help"], &mut out)?;
+/// datamule_cli::cli::run(["validate", "--help"], &mut out)?;
 /// assert!(String::from_utf8_lossy(&out).contains("SCENARIO"));
-/// # Ok::<(), datamule::cli::CliError>(())
+/// # Ok::<(), datamule_cli::cli::CliError>(())
 /// ```
 pub fn run<I, T>(args: I, out: &mut impl Write) -> Result<(), CliError>
 where
@@ -371,7 +371,7 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     if !args.no_svg {
         write_file(
             &args.out.join("times.svg"),
-            &crate::svg::times_chart(&plans),
+            &crate::chart::times_chart(&plans),
         )?;
     }
     out.write_all(summary.as_bytes()).map_err(CliError::Stdout)

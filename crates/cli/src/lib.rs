@@ -1,7 +1,7 @@
 //! datamule-cli: the `datamule` command line and the outputs it writes.
 //!
 //! - [`cli::run`]: the command line with an injected writer (what `main` calls).
-//! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
+//! - [`svg::plan_svg`] (Fig. 4), [`chart::times_chart`], [`animation::plan_html`], [`trajectory::trajectory_csv`],
 //!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
 //! - [`mtsp::mtsp_command`], [`mtsp::parse_tsplib`]: the min-max mTSP benchmark on TSPLIB files.
 //! - [`sweep`]: many plans over seeds, agent counts and presets, with the paper's charts.
@@ -10,6 +10,8 @@
 
 /// The HTML animation of a plan.
 pub mod animation;
+/// The SVG writer of the charts, and the palette of every figure.
+pub mod chart;
 /// The `datamule` command line.
 pub mod cli;
 #[cfg(test)]
@@ -20,6 +22,7 @@ pub mod mtsp;
 pub mod report;
 /// SVG figures of plans (the paper's Fig. 4).
 pub mod svg;
+/// Sweeps over seeds, agent counts and presets, with the paper's charts.
 pub mod sweep;
 /// Sampled trajectories (CSV) for controllers and simulators.
 pub mod trajectory;

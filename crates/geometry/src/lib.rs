@@ -12,7 +12,8 @@
 //!   (§2.2, Definition 2), corner circles of radius `Rmin` round the obstacle grown by `d_safe`;
 //!   overlapping hulls merged. Queries: [`SafetyHull::signed_distance`], [`SafetyHull::enters`]
 //!   (Definition 1 condition 2, within [`TOUCH_TOLERANCE`]), [`SafetyHull::penetration`],
-//!   [`SafetyHull::clearance_to_obstacle`], [`SafetyHull::aabb`].
+//!   [`SafetyHull::clearance_to_obstacle`], [`SafetyHull::aabb`]. [`convex_hull_ccw`]: the convex
+//!   hull of an obstacle's vertices, as the safety hull builds it (the CLI draws it).
 //! - [`HullIndex`]: the hulls with a bounding-volume hierarchy (parry2d's `Bvh`) over their
 //!   boxes, built once: the hulls a piece enters and each hull's neighbours, exactly as a linear
 //!   scan gives them.
@@ -91,8 +92,8 @@ pub use circle::{DirectedCircle, Pose, Rotation};
 pub use error::{GeometryError, HullTangentError, TangentError};
 pub use hull::{
     HullHullTangent, HullIndex, HullTangent, MAX_INDEXED_COORDINATE, MAX_MITRE_TURN,
-    POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, safety_hull,
-    safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
+    POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, convex_hull_ccw,
+    safety_hull, safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
 pub use path::{Arc, Line, Path, Segment};
 pub use tangents::{

@@ -161,7 +161,7 @@ pub(crate) fn hulls_overlap(a: &SafetyHull, b: &SafetyHull) -> bool {
 ///
 /// Returns one point when all points coincide (within [`POINT_MERGE_TOLERANCE`]), two for
 /// collinear points, and an empty vector for no points.
-pub(crate) fn convex_hull_ccw(points: &[DVec2]) -> Vec<DVec2> {
+pub fn convex_hull_ccw(points: &[DVec2]) -> Vec<DVec2> {
     let scale = 1.0
         + points
             .iter()

@@ -14,7 +14,9 @@ mod tangent;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-pub use build::{MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, safety_hull, safety_hulls};
+pub use build::{
+    MAX_MITRE_TURN, POINT_MERGE_TOLERANCE, convex_hull_ccw, safety_hull, safety_hulls,
+};
 pub use index::{HullIndex, MAX_INDEXED_COORDINATE};
 pub use tangent::{
     HullHullTangent, HullTangent, WRAP_ANGLE_TOLERANCE, tangent_circle_hull, tangent_hull_circle,

@@ -1,0 +1,254 @@
+//! `datamule sweep`: the arguments and the command that writes the records, charts and summary.
+
+use std::io::Write;
+
+use datamule::{Preset, Scenario};
+
+use super::charts::{preset_label, presets_of};
+use super::{
+    ScenarioSource, Shard, SweepError, SweepRecord, SweepSpec, comparison_table, fig2_svg,
+    fig3_svg, read_records, run_sweep, spread,
+};
+
+/// `datamule sweep`: the arguments.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    /// Scenario files (default: the embedded paper scenario); every seed plans each of them.
+    pub scenarios: Vec<std::path::PathBuf>,
+    /// Instead of files, generate a scenario per seed with NODES sensor nodes and OBSTACLES
+    /// obstacles (as many start nodes as the largest k), e.g. `--generate 40,15`.
+    #[arg(long, value_name = "NODES,OBSTACLES", value_delimiter = ',')]
+    pub generate: Option<Vec<usize>>,
+    /// Field side of generated scenarios, metres.
+    #[arg(long, value_name = "METRES", default_value_t = 200.0)]
+    pub field: f64,
+    /// Seeds: a comma-separated list and/or ranges `A..B` (inclusive), e.g. `1..5` or `1,4,9`.
+    #[arg(long, value_name = "SEEDS", default_value = "1..5")]
+    pub seeds: String,
+    /// Comma-separated agent counts.
+    #[arg(
+        long,
+        value_name = "K,...",
+        value_delimiter = ',',
+        default_value = "2,3,4,5"
+    )]
+    pub agents: Vec<usize>,
+    /// Comma-separated presets (`paper`, `improved`).
+    #[arg(
+        long,
+        value_name = "PRESET,...",
+        value_delimiter = ',',
+        default_value = "paper,improved"
+    )]
+    pub presets: Vec<String>,
+    /// Run only piece I of N (0 <= I < N): runs whose position in the sweep is I modulo N.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Output directory (created if missing): `sweep.jsonl` (or `sweep-I-of-N.jsonl`), and for an
+    /// unsharded sweep `fig2.svg` and `fig3.svg`.
+    #[arg(long, value_name = "DIR", default_value = "sweep")]
+    pub out: std::path::PathBuf,
+    /// Record 0 instead of wall-clock seconds (byte-identical outputs).
+    #[arg(long)]
+    pub no_timing: bool,
+    /// Draw `fig2.svg` and `fig3.svg` from these JSON-lines files (e.g. every shard's output)
+    /// instead of running a sweep.
+    #[arg(long, value_name = "FILE", num_args = 1..)]
+    pub charts: Vec<std::path::PathBuf>,
+}
+
+/// Why `datamule sweep` failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepCommandError {
+    /// Bad arguments.
+    #[error("{0}")]
+    Usage(String),
+    /// A scenario file could not be read or is invalid.
+    #[error(transparent)]
+    Scenario(#[from] datamule::ScenarioError),
+    /// The sweep failed.
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    /// A file could not be read or written.
+    #[error("cannot access {path}")]
+    Io {
+        /// The file.
+        path: String,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Parses `1..5,8` into `[1, 2, 3, 4, 5, 8]` (ranges inclusive, order kept, duplicates dropped).
+///
+/// # Errors
+/// [`SweepCommandError::Usage`] for anything else.
+pub fn parse_seeds(text: &str) -> Result<Vec<u64>, SweepCommandError> {
+    let bad =
+        || SweepCommandError::Usage(format!("bad seeds `{text}`: expected e.g. 1..5 or 1,4,9"));
+    let mut seeds = Vec::new();
+    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        if let Some((a, b)) = part.split_once("..") {
+            let a: u64 = a.trim().parse().map_err(|_| bad())?;
+            let b: u64 = b.trim().parse().map_err(|_| bad())?;
+            if b < a || b - a > 1_000_000 {
+                return Err(bad());
+            }
+            seeds.extend(a..=b);
+        } else {
+            seeds.push(part.parse().map_err(|_| bad())?);
+        }
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    seeds.retain(|s| seen.insert(*s));
+    if seeds.is_empty() {
+        return Err(bad());
+    }
+    Ok(seeds)
+}
+
+/// Runs `datamule sweep`, writing the files and a summary table to `out`.
+///
+/// # Errors
+/// [`SweepCommandError`].
+pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), SweepCommandError> {
+    let io = |path: &std::path::Path| {
+        let path = path.display().to_string();
+        move |source| SweepCommandError::Io { path, source }
+    };
+    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    let records = if args.charts.is_empty() {
+        let spec = sweep_spec(args)?;
+        let name = if spec.shard == Shard::WHOLE {
+            "sweep.jsonl".to_owned()
+        } else {
+            format!("sweep-{}-of-{}.jsonl", spec.shard.index, spec.shard.count)
+        };
+        let path = args.out.join(name);
+        let mut file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
+        let records = run_sweep(&spec, &mut file)?;
+        file.flush().map_err(io(&path))?;
+        writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io(&path))?;
+        if spec.shard != Shard::WHOLE {
+            return Ok(());
+        }
+        records
+    } else {
+        let mut records = Vec::new();
+        for path in &args.charts {
+            let text = std::fs::read_to_string(path).map_err(io(path))?;
+            records.extend(read_records(&text)?);
+        }
+        records
+    };
+    let comparison = comparison_table(&records);
+    if !comparison.is_empty() {
+        let path = args.out.join("comparison.md");
+        std::fs::write(&path, comparison).map_err(io(&path))?;
+        writeln!(out, "{}", path.display()).map_err(io(&path))?;
+    }
+    for (name, svg) in [
+        ("fig2.svg", fig2_svg(&records)),
+        ("fig3.svg", fig3_svg(&records)),
+    ] {
+        let path = args.out.join(name);
+        std::fs::write(&path, svg).map_err(io(&path))?;
+        writeln!(out, "{}", path.display()).map_err(io(&path))?;
+    }
+    write_summary(&records, out).map_err(io(&args.out))?;
+    Ok(())
+}
+
+/// The mean full time, top-priority time and bound ratio per preset and k.
+fn write_summary(records: &[SweepRecord], out: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "preset    k  runs  full mean  (min..max)        priority mean  ratio mean"
+    )?;
+    for preset in presets_of(records) {
+        let full = spread(records, preset, |r| r.full_time);
+        let priority = spread(records, preset, |r| r.priority_time);
+        let ratio = spread(records, preset, |r| r.ratio);
+        for f in &full {
+            let p = priority
+                .iter()
+                .find(|s| s.k == f.k)
+                .map_or(f64::NAN, |s| s.mean);
+            let q = ratio
+                .iter()
+                .find(|s| s.k == f.k)
+                .map_or(f64::NAN, |s| s.mean);
+            writeln!(
+                out,
+                "{:<8} {:>2} {:>5} {:>10.1}  ({:>7.1}..{:>7.1}) {:>14.1} {:>11.2}",
+                preset_label(preset),
+                f.k,
+                f.runs,
+                f.mean,
+                f.min,
+                f.max,
+                p,
+                q
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The [`SweepSpec`] of the arguments.
+fn sweep_spec(args: &SweepArgs) -> Result<SweepSpec, SweepCommandError> {
+    let presets = args
+        .presets
+        .iter()
+        .map(|name| match name.trim() {
+            "paper" => Ok(Preset::Paper),
+            "improved" => Ok(Preset::Improved),
+            other => Err(SweepCommandError::Usage(format!(
+                "unknown preset `{other}` (paper or improved)"
+            ))),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let scenarios = match &args.generate {
+        Some(counts) => match counts.as_slice() {
+            &[nodes, obstacles] => ScenarioSource::Generated {
+                nodes,
+                obstacles,
+                field: args.field,
+            },
+            _ => {
+                return Err(SweepCommandError::Usage(
+                    "--generate takes NODES,OBSTACLES".to_owned(),
+                ));
+            }
+        },
+        None if args.scenarios.is_empty() => ScenarioSource::Fixed(vec![(
+            "paper".to_owned(),
+            Scenario::from_ron_str(datamule::PAPER_SCENARIO)?,
+        )]),
+        None => ScenarioSource::Fixed(
+            args.scenarios
+                .iter()
+                .map(|path| {
+                    let label = path.file_stem().map_or_else(
+                        || path.display().to_string(),
+                        |s| s.to_string_lossy().into_owned(),
+                    );
+                    Scenario::from_path(path).map(|scenario| (label, scenario))
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+    };
+    let shard = match &args.shard {
+        Some(text) => text.parse()?,
+        None => Shard::WHOLE,
+    };
+    Ok(SweepSpec {
+        scenarios,
+        seeds: parse_seeds(&args.seeds)?,
+        agents: args.agents.clone(),
+        presets,
+        shard,
+        timing: !args.no_timing,
+    })
+}
