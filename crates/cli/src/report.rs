@@ -11,7 +11,7 @@ use datamule::PlanFile;
 ///
 /// # Examples
 /// ```
-/// use datamule::report::times_table;
+/// use datamule_cli::report::times_table;
 /// let table = times_table(&[]);
 /// assert!(table.lines().next().unwrap().contains("estimate"));
 /// ```

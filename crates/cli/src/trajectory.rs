@@ -65,7 +65,7 @@ pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
 ///         to: [8.0, 0.0], start_time: 0.0, end_time: 2.0 }],
 ///     visits: vec![], end_visit: visit, t_full: 2.0,
 /// };
-/// let csv = datamule::trajectory::trajectory_csv(&agent, 4.0, 1.0);
+/// let csv = datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1.0);
 /// assert_eq!(csv.lines().nth(2), Some("1,4,0,0,0"));
 /// ```
 pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
