@@ -1,22 +1,28 @@
 //! datamule-cli: the `datamule` command line and the outputs it writes.
 //!
 //! - [`cli::run`]: the command line with an injected writer (what `main` calls).
-//! - [`svg::plan_svg`] (Fig. 4), [`animation::plan_html`], [`trajectory::trajectory_csv`],
+//! - [`svg::plan_svg`] (Fig. 4), [`chart::times_chart`], [`animation::plan_html`], [`trajectory::trajectory_csv`],
 //!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
+//! - [`mtsp::mtsp_command`], [`mtsp::parse_tsplib`]: the min-max mTSP benchmark on TSPLIB files.
 //! - [`sweep`]: many plans over seeds, agent counts and presets, with the paper's charts.
 //!
 //! The planning itself is the `datamule` library; the verifier is `datamule-verify`.
 
 /// The HTML animation of a plan.
 pub mod animation;
+/// The SVG writer of the charts, and the palette of every figure.
+pub mod chart;
 /// The `datamule` command line.
 pub mod cli;
 #[cfg(test)]
 mod generators;
+/// The `mtsp` command and the TSPLIB reader.
+pub mod mtsp;
 /// The tables `datamule plan` prints.
 pub mod report;
 /// SVG figures of plans (the paper's Fig. 4).
 pub mod svg;
+/// Sweeps over seeds, agent counts and presets, with the paper's charts.
 pub mod sweep;
 /// Sampled trajectories (CSV) for controllers and simulators.
 pub mod trajectory;
