@@ -15,8 +15,8 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::scenario::Scenario;
 use datamule_format::{
-    DEFAULT_D_SAFE, DEFAULT_NODE_DATA, EndSpec, FieldSpec, ObstacleSpec, RateSpec, RobotSpec,
-    RotationSpec, ScenarioError, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
+    CircleSpec, DEFAULT_D_SAFE, DEFAULT_NODE_DATA, EndSpec, FieldSpec, ObstacleSpec, RateSpec,
+    RobotSpec, RotationSpec, ScenarioError, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
 
 /// The smallest gap between two node circles, metres.
@@ -176,11 +176,13 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
     let end_radius = r_min;
     circles.push((end_center, end_radius));
     let end = EndSpec {
-        id: "E1".into(),
-        center: round_point(end_center),
-        radius: end_radius,
-        rotation: RotationSpec::CounterClockwise,
-        initial_angle: 0.0,
+        circle: CircleSpec {
+            id: "E1".into(),
+            center: round_point(end_center),
+            radius: end_radius,
+            rotation: RotationSpec::CounterClockwise,
+            angle: 0.0,
+        },
     };
 
     let mut agents = Vec::with_capacity(params.agents);
@@ -191,11 +193,13 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
         })?;
         circles.push((center, radius));
         agents.push(StartSpec {
-            id: format!("S{}", index + 1),
-            center: round_point(center),
-            radius,
-            rotation: random_rotation(&mut rng),
-            start_angle: round(rng.random_range(0.0..TAU)),
+            circle: CircleSpec {
+                id: format!("S{}", index + 1),
+                center: round_point(center),
+                radius,
+                rotation: random_rotation(&mut rng),
+                angle: round(rng.random_range(0.0..TAU)),
+            },
         });
     }
 
@@ -211,11 +215,13 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
         })?;
         circles.push((center, radius));
         sensors.push(SensorSpec {
-            id,
-            center: round_point(center),
-            radius,
-            rotation: random_rotation(&mut rng),
-            initial_angle: round(rng.random_range(0.0..TAU)),
+            circle: CircleSpec {
+                id,
+                center: round_point(center),
+                radius,
+                rotation: random_rotation(&mut rng),
+                angle: round(rng.random_range(0.0..TAU)),
+            },
             data: DEFAULT_NODE_DATA,
             priority: if index < top { 1 } else { 2 },
         });
@@ -329,14 +335,18 @@ mod tests {
         assert_eq!(scenario.sensors().len(), 40);
         assert_eq!(scenario.obstacles().len(), 15);
         for radius in [4.0, 5.0, 6.0, 7.0, 8.0] {
-            let count = model.sensors.iter().filter(|s| s.radius == radius).count();
+            let count = model
+                .sensors
+                .iter()
+                .filter(|s| s.circle.radius == radius)
+                .count();
             assert_eq!(count, 8, "radius {radius}");
         }
         let top = model.sensors.iter().filter(|s| s.priority == 1).count();
         assert_eq!(top, 10);
         assert!(model.sensors[..10].iter().all(|s| s.priority == 1));
         // The end node is in the lower-left corner.
-        let end = model.end_nodes[0].center;
+        let end = model.end_nodes[0].circle.center;
         assert!(end[0] < 20.0 && end[1] < 20.0);
     }
 

@@ -440,32 +440,11 @@ pub(crate) fn cluster_problem_on(
 /// Algorithm 2's parameters: the preset ([`ClusterParams::paper`] or
 /// [`ClusterParams::improved`]), then the scenario's overrides, then `seed`.
 pub fn cluster_params(solver: &SolverSpec, preset: Preset, seed: u64) -> ClusterParams {
-    let mut params = match preset {
+    let params = match preset {
         Preset::Paper => ClusterParams::paper(),
         Preset::Improved => ClusterParams::improved(),
     };
-    let o = &solver.cluster;
-    if let Some(v) = o.cycles {
-        params = params.cycles(v);
-    }
-    if let Some(v) = o.teams {
-        params = params.teams(Some(v));
-    }
-    if let Some(v) = o.alpha {
-        params = params.alpha(v);
-    }
-    if let Some(v) = o.beta {
-        params = params.beta(v);
-    }
-    if let Some(v) = o.rho {
-        params = params.rho(v);
-    }
-    if let Some(v) = o.q0 {
-        params = params.q0(v);
-    }
-    if let Some(v) = o.candidate_fraction {
-        params = params.candidate_fraction(v);
-    }
+    let params = crate::scenario::overrides::apply_cluster_overrides(params, &solver.cluster);
     params.seed(seed)
 }
 
@@ -481,7 +460,7 @@ pub fn dynamic_params(
     seed: u64,
     n_prime: usize,
 ) -> DynamicParams {
-    let mut params = match preset {
+    let params = match preset {
         Preset::Paper => DynamicParams::paper().n_ants((n_prime / 4).max(1)),
         Preset::Improved => {
             let base = DynamicParams::new();
@@ -489,35 +468,7 @@ pub fn dynamic_params(
                 .n_ants((n_prime / 4).max(1))
         }
     };
-    let o = &solver.dynamic;
-    if let Some(v) = o.cycles {
-        params = params.n_cycles(v);
-    }
-    if let Some(v) = o.ants {
-        params = params.n_ants(v);
-    }
-    if let Some(v) = o.alpha {
-        params = params.alpha(v);
-    }
-    if let Some(v) = o.beta {
-        params = params.beta(v);
-    }
-    if let Some(v) = o.q0 {
-        params = params.q0(v);
-    }
-    if let Some(v) = o.solver {
-        params = params.solver(crate::scenario::solver(v));
-    }
-    if let Some(v) = o.alternatives {
-        params = params.alternatives(
-            params
-                .alternatives
-                .source(crate::scenario::alternative_source(v)),
-        );
-    }
-    if let Some(v) = o.max_alternatives {
-        params = params.alternatives(params.alternatives.max_alternatives(v));
-    }
+    let params = crate::scenario::overrides::apply_dynamic_overrides(params, &solver.dynamic);
     params.seed(seed)
 }
 

@@ -1,7 +1,11 @@
 //! datamule-format: the file formats of datamule, as plain serde types with no planner inside.
 //!
 //! - [`ScenarioFile`]: a scenario as written (RON or JSON), unknown fields rejected, defaults
-//!   filled in ([`ScenarioFile::parse`], [`ScenarioFile::to_ron_string`]).
+//!   filled in ([`ScenarioFile::parse`], [`ScenarioFile::to_ron_string`]); its nodes share one
+//!   circle type, [`CircleSpec`] ([`ScenarioFile::circles`]).
+//! - [`ScenarioFile::field_problems`]: every check that needs no geometry (numbers, ids, counts,
+//!   Assumption 1, circles inside the field, obstacles, solver ranges); the planner adds the
+//!   geometric ones.
 //! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1) that `datamule plan`
 //!   writes and `datamule verify` reads.
 //! - [`ScenarioProblem`] / [`ScenarioError`]: what can be wrong with a scenario, each naming the
@@ -28,13 +32,18 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// The nodes of a scenario file (one circle type for all three kinds).
+pub mod node;
 /// The plan JSON schema.
 pub mod plan;
 /// Problems and errors of scenario files.
 pub mod problem;
 /// The scenario file model.
 pub mod scenario;
+/// Field-level validation of scenario files (everything that needs no geometry).
+mod validate;
 
+pub use node::{CircleSpec, DEFAULT_NODE_DATA, EndSpec, RotationSpec, SensorSpec, StartSpec};
 pub use plan::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
     SegmentRole, VisitRecord,
@@ -42,7 +51,6 @@ pub use plan::{
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
     AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE, DEFAULT_MAX_TURN_RATE,
-    DEFAULT_NODE_DATA, DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides, EndSpec, FieldSpec, Format,
-    ObstacleSpec, Preset, RADIUS_TOLERANCE, RateSpec, RobotSpec, RotationSpec, ScenarioFile,
-    SensorSpec, SolverChoice, SolverSpec, StartSpec,
+    DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format, ObstacleSpec, Preset,
+    RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
 };

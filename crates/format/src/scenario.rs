@@ -11,7 +11,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::problem::ScenarioError;
+use crate::node::{CircleSpec, EndSpec, SensorSpec, StartSpec};
+use crate::problem::{ScenarioError, Subject};
 
 /// Default robot speed `v` in m/s (paper, section 5).
 pub const DEFAULT_SPEED: f64 = 4.0;
@@ -19,8 +20,6 @@ pub const DEFAULT_SPEED: f64 = 4.0;
 pub const DEFAULT_MAX_TURN_RATE: f64 = 1.0;
 /// Default safety distance `d_safe` in metres. The paper gives no value; 1 m is our choice.
 pub const DEFAULT_D_SAFE: f64 = 1.0;
-/// Default data stored per sensor node `g_i` in bytes (paper: 0.5 MB).
-pub const DEFAULT_NODE_DATA: f64 = 500_000.0;
 /// Default base transmission rate `r1` in bytes/s (the transmission crate's paper preset).
 pub const DEFAULT_BASE_RATE: f64 = 250_000.0;
 /// Default number of transmission zones (paper, Table 1).
@@ -100,75 +99,6 @@ pub struct RateSpec {
     pub base_rate: f64,
     /// Number of zones (default [`DEFAULT_ZONES`], 7).
     pub zones: u8,
-}
-
-/// The sense a circle is travelled in, as written in a scenario file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RotationSpec {
-    /// Counter-clockwise (the paper's positive direction); also written `ccw`.
-    #[serde(alias = "ccw")]
-    CounterClockwise,
-    /// Clockwise (the paper's negative direction); also written `cw`.
-    #[serde(alias = "cw")]
-    Clockwise,
-}
-
-/// A start node: the circle an agent starts on, and where on it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StartSpec {
-    /// Identifier, unique among all nodes (e.g. `"S1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres (RON: `(x, y)`).
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]` (Assumption 1).
-    pub radius: f64,
-    /// Direction of travel on the circle.
-    pub rotation: RotationSpec,
-    /// The robot's polar angle on the circle at time 0, radians (default 0).
-    #[serde(default)]
-    pub start_angle: f64,
-}
-
-/// An end node: a moving node on its circle where the robots upload.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EndSpec {
-    /// Identifier, unique among all nodes (e.g. `"E1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres.
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]`.
-    pub radius: f64,
-    /// Direction the node (and a robot uploading to it) travels.
-    pub rotation: RotationSpec,
-    /// The node's polar angle at time 0, radians (default 0).
-    #[serde(default)]
-    pub initial_angle: f64,
-}
-
-/// A sensor node moving on its data collection circle (Assumption 1).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SensorSpec {
-    /// Identifier, unique among all nodes (e.g. `"N1"`).
-    pub id: String,
-    /// Centre `[x, y]`, metres.
-    pub center: [f64; 2],
-    /// Radius, metres, in `[Rmin, 2 Rmin]`.
-    pub radius: f64,
-    /// Direction the node (and a robot reading it) travels.
-    pub rotation: RotationSpec,
-    /// The node's polar angle at time 0, radians (default 0).
-    #[serde(default)]
-    pub initial_angle: f64,
-    /// Stored data `g_i`, bytes (default [`DEFAULT_NODE_DATA`], 500 000).
-    #[serde(default = "default_node_data")]
-    pub data: f64,
-    /// Priority, a positive integer; 1 is the most urgent (default 1).
-    #[serde(default = "default_priority")]
-    pub priority: u32,
 }
 
 /// An obstacle: the vertices of a polygon (its convex hull is used).
@@ -373,6 +303,24 @@ impl ScenarioFile {
         }
     }
 
+    /// Every node's circle with the node it belongs to, in file order: the start nodes
+    /// (`agents`), then `end_nodes`, then `sensors`.
+    pub fn circles(&self) -> impl Iterator<Item = (Subject, &CircleSpec)> {
+        let starts = self.agents.iter().enumerate().map(|(index, node)| {
+            let id = node.circle.id.clone();
+            (Subject::Start { index, id }, &node.circle)
+        });
+        let ends = self.end_nodes.iter().enumerate().map(|(index, node)| {
+            let id = node.circle.id.clone();
+            (Subject::End { index, id }, &node.circle)
+        });
+        let sensors = self.sensors.iter().enumerate().map(|(index, node)| {
+            let id = node.circle.id.clone();
+            (Subject::Sensor { index, id }, &node.circle)
+        });
+        starts.chain(ends).chain(sensors)
+    }
+
     /// The model as pretty RON (with `#![enable(implicit_some)]`), ending with a newline.
     pub fn to_ron_string(&self) -> String {
         let config = ron::ser::PrettyConfig::new()
@@ -396,14 +344,6 @@ impl ScenarioFile {
     }
 }
 
-fn default_node_data() -> f64 {
-    DEFAULT_NODE_DATA
-}
-
-fn default_priority() -> u32 {
-    1
-}
-
 fn ron_options() -> ron::Options {
     ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 }
@@ -413,5 +353,127 @@ fn strip_json_position(message: &str) -> String {
     match message.rfind(" at line ") {
         Some(pos) => message[..pos].to_string(),
         None => message.to_string(),
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::node::DEFAULT_NODE_DATA;
+
+    /// A small valid scenario, shared by the format crate's tests.
+    pub(crate) const SMALL: &str = r#"(
+    field: (width: 100.0, height: 100.0),
+    agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+    end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: counter_clockwise)],
+    sensors: [
+        (id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1),
+        (id: "N2", center: (70.0, 60.0), radius: 8.0, rotation: clockwise, data: 1000.0, priority: 2),
+    ],
+    obstacles: [(vertices: [(20.0, 70.0), (30.0, 70.0), (25.0, 80.0)])],
+    solver: (preset: improved, cluster: (cycles: 10)),
+)"#;
+
+    #[test]
+    fn json_round_trip_gives_the_same_model() {
+        let model = ScenarioFile::from_ron_str(SMALL, "<ron>").expect("valid");
+        let json = model.to_json_string();
+        let again = ScenarioFile::from_json_str(&json, "<json>").expect("valid json");
+        assert_eq!(again, model);
+        let ron = model.to_ron_string();
+        let again = ScenarioFile::from_ron_str(&ron, "<ron>").expect("valid ron");
+        assert_eq!(again, model);
+    }
+
+    #[test]
+    fn unknown_field_is_a_parse_error_with_position() {
+        let text = SMALL.replace("radius: 5.0,", "radius: 5.0, colour: 3,");
+        match ScenarioFile::from_ron_str(&text, "<ron>") {
+            Err(ScenarioError::Parse {
+                line,
+                column,
+                message,
+                ..
+            }) => {
+                assert_eq!(line, 6);
+                assert!(column > 1);
+                assert!(message.contains("colour"), "{message}");
+            }
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn json_errors_carry_line_and_column() {
+        let text = "{\n  \"field\": {\"width\": 1.0, \"height\": 1.0},\n  \"oops\": 1\n}";
+        match ScenarioFile::from_json_str(text, "<json>") {
+            Err(ScenarioError::Parse {
+                line,
+                column,
+                message,
+                ..
+            }) => {
+                assert_eq!(line, 3);
+                assert!(column > 1);
+                assert!(message.contains("oops"), "{message}");
+            }
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn format_detection() {
+        assert_eq!(Format::detect(Some(Path::new("a.json")), "("), Format::Json);
+        assert_eq!(Format::detect(Some(Path::new("a.RON")), "{"), Format::Ron);
+        assert_eq!(Format::detect(None, "  \n{"), Format::Json);
+        assert_eq!(Format::detect(Some(Path::new("a.txt")), "("), Format::Ron);
+    }
+
+    #[test]
+    fn each_kind_accepts_only_its_own_angle_field() {
+        let start_with_initial =
+            SMALL.replace("rotation: ccw)]", "rotation: ccw, initial_angle: 1.0)]");
+        let error = ScenarioFile::from_ron_str(&start_with_initial, "<ron>").expect_err("rejected");
+        assert!(error.to_string().contains("initial_angle"), "{error}");
+        let sensor_with_start = SMALL.replace("rotation: cw,", "rotation: cw, start_angle: 1.0,");
+        let error = ScenarioFile::from_ron_str(&sensor_with_start, "<ron>").expect_err("rejected");
+        assert!(error.to_string().contains("start_angle"), "{error}");
+        let model = ScenarioFile::from_ron_str(SMALL, "<ron>").expect("valid");
+        assert_eq!(model.agents[0].circle.angle, 0.0);
+        assert_eq!(model.sensors[0].priority, 1);
+        assert_eq!(model.sensors[0].data, DEFAULT_NODE_DATA);
+    }
+
+    #[test]
+    fn a_missing_node_field_names_the_node_type() {
+        let text = SMALL.replace(
+            "(id: \"E1\", center: (90.0, 10.0), radius: 4.0,",
+            "(id: \"E1\", center: (90.0, 10.0),",
+        );
+        let error = ScenarioFile::from_ron_str(&text, "<ron>").expect_err("rejected");
+        assert!(
+            error.to_string().contains("`radius` in `EndSpec`"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn circles_lists_every_node_in_file_order() {
+        let model = ScenarioFile::from_ron_str(SMALL, "<ron>").expect("valid");
+        let subjects: Vec<String> = model
+            .circles()
+            .map(|(subject, _)| subject.to_string())
+            .collect();
+        assert_eq!(
+            subjects,
+            vec![
+                "start node `S1` (agents[0])",
+                "end node `E1` (end_nodes[0])",
+                "sensor node `N1` (sensors[0])",
+                "sensor node `N2` (sensors[1])",
+            ]
+        );
+        let radii: Vec<f64> = model.circles().map(|(_, circle)| circle.radius).collect();
+        assert_eq!(radii, vec![4.0, 4.0, 5.0, 8.0]);
     }
 }

@@ -9,7 +9,7 @@
 use std::fmt::Debug;
 
 use crate::Violation;
-use datamule_format::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
+use datamule_format::{CircleSpec, EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
 
 /// The first part where `copy` (the plan's) differs from `given`, in file order: field, robot,
 /// rate, start nodes, end nodes, sensors, obstacles (within a list: element by element, then
@@ -106,58 +106,43 @@ trait Element {
 
 impl Element for StartSpec {
     fn name(&self, _: usize) -> String {
-        self.id.clone()
+        self.circle.id.clone()
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} start_angle"),
-            &self.start_angle,
-            &given.start_angle,
-        );
+        compare_circle(diff, name, "start_angle", &self.circle, &given.circle);
     }
 }
 
 impl Element for EndSpec {
     fn name(&self, _: usize) -> String {
-        self.id.clone()
+        self.circle.id.clone()
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} initial_angle"),
-            &self.initial_angle,
-            &given.initial_angle,
-        );
+        compare_circle(diff, name, "initial_angle", &self.circle, &given.circle);
     }
 }
 
 impl Element for SensorSpec {
     fn name(&self, _: usize) -> String {
-        self.id.clone()
+        self.circle.id.clone()
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} initial_angle"),
-            &self.initial_angle,
-            &given.initial_angle,
-        );
+        compare_circle(diff, name, "initial_angle", &self.circle, &given.circle);
         diff.value(&format!("{name} data"), &self.data, &given.data);
         diff.value(&format!("{name} priority"), &self.priority, &given.priority);
     }
+}
+
+/// A node's circle field by field; `angle` is how the file names its angle.
+fn compare_circle(diff: &mut Diff, name: &str, angle: &str, copy: &CircleSpec, given: &CircleSpec) {
+    diff.value(&format!("{name} id"), &copy.id, &given.id);
+    diff.value(&format!("{name} center"), &copy.center, &given.center);
+    diff.value(&format!("{name} radius"), &copy.radius, &given.radius);
+    diff.value(&format!("{name} rotation"), &copy.rotation, &given.rotation);
+    diff.value(&format!("{name} {angle}"), &copy.angle, &given.angle);
 }
 
 impl Element for ObstacleSpec {
@@ -231,11 +216,11 @@ mod tests {
             (|s| s.robot.d_safe = 2.0, "robot d_safe"),
             (|s| s.rate.zones = 6, "rate zones"),
             (
-                |s| s.agents[1].rotation = RotationSpec::CounterClockwise,
+                |s| s.agents[1].circle.rotation = RotationSpec::CounterClockwise,
                 "start node S2 rotation",
             ),
             (
-                |s| s.agents[0].start_angle = 0.0,
+                |s| s.agents[0].circle.angle = 0.0,
                 "start node S1 start_angle",
             ),
             (
@@ -245,13 +230,13 @@ mod tests {
                 "start nodes count",
             ),
             (
-                |s| s.end_nodes[0].initial_angle = 1.0,
+                |s| s.end_nodes[0].circle.angle = 1.0,
                 "end node E1 initial_angle",
             ),
-            (|s| s.end_nodes[0].id = "E9".into(), "end node E1 id"),
+            (|s| s.end_nodes[0].circle.id = "E9".into(), "end node E1 id"),
             (|s| s.sensors[0].data = 1001.0, "sensor N1 data"),
             (|s| s.sensors[1].priority = 1, "sensor N2 priority"),
-            (|s| s.sensors[1].center[0] = 70.5, "sensor N2 center"),
+            (|s| s.sensors[1].circle.center[0] = 70.5, "sensor N2 center"),
             (|s| s.sensors.swap(0, 1), "sensor N1 id"),
             (
                 |s| s.obstacles[0].vertices[2][1] = 37.0,

@@ -14,8 +14,8 @@ use std::f64::consts::TAU;
 
 use datamule::Preset;
 use datamule::format::{
-    ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, ObstacleSpec, RateSpec, RobotSpec,
-    RotationSpec, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
+    CircleSpec, ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, ObstacleSpec, RateSpec,
+    RobotSpec, RotationSpec, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
 use proptest::prelude::*;
 
@@ -95,31 +95,37 @@ prop_compose! {
         let agents = (0..k).map(|i| {
             let draw = &circles[i];
             StartSpec {
-                id: format!("S{}", i + 1),
-                center: center(next_cell(), draw.jitter),
-                radius: draw.radius,
-                rotation: rotation(draw),
-                start_angle: draw.angle,
+                circle: CircleSpec {
+                    id: format!("S{}", i + 1),
+                    center: center(next_cell(), draw.jitter),
+                    radius: draw.radius,
+                    rotation: rotation(draw),
+                    angle: draw.angle,
+                },
             }
         }).collect();
         let end_nodes = (0..n_ends).map(|i| {
             let draw = &circles[3 + i];
             EndSpec {
-                id: format!("E{}", i + 1),
-                center: center(next_cell(), draw.jitter),
-                radius: draw.radius,
-                rotation: rotation(draw),
-                initial_angle: draw.angle,
+                circle: CircleSpec {
+                    id: format!("E{}", i + 1),
+                    center: center(next_cell(), draw.jitter),
+                    radius: draw.radius,
+                    rotation: rotation(draw),
+                    angle: draw.angle,
+                },
             }
         }).collect();
         let sensors = (0..n_sensors).map(|i| {
             let draw = &circles[5 + i];
             SensorSpec {
-                id: format!("N{}", i + 1),
-                center: center(next_cell(), draw.jitter),
-                radius: draw.radius,
-                rotation: rotation(draw),
-                initial_angle: draw.angle,
+                circle: CircleSpec {
+                    id: format!("N{}", i + 1),
+                    center: center(next_cell(), draw.jitter),
+                    radius: draw.radius,
+                    rotation: rotation(draw),
+                    angle: draw.angle,
+                },
                 data: data[i],
                 priority: priorities[i],
             }

@@ -3,8 +3,8 @@
 //! message — never hang.
 
 use datamule::format::{
-    ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, RateSpec, RobotSpec, RotationSpec,
-    ScenarioFile, SensorSpec, SolverSpec, StartSpec,
+    CircleSpec, ClusterOverrides, DynamicOverrides, EndSpec, FieldSpec, RateSpec, RobotSpec,
+    RotationSpec, ScenarioFile, SensorSpec, SolverSpec, StartSpec,
 };
 use datamule::{PlanOptions, Preset, Scenario, plan};
 use datamule_verify::verify_plan;
@@ -23,28 +23,32 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
     let height = (rows as f64 * 20.0).max(200.0);
     let sensors = (0..n)
         .map(|i| SensorSpec {
-            id: format!("N{}", i + 1),
-            center: [
-                (i % columns) as f64 * 20.0 + 10.0,
-                (i / columns) as f64 * 20.0 + 10.0,
-            ],
-            radius: 4.0 + (i % 5) as f64,
-            rotation: if i % 3 == 0 {
-                RotationSpec::CounterClockwise
-            } else {
-                RotationSpec::Clockwise
+            circle: CircleSpec {
+                id: format!("N{}", i + 1),
+                center: [
+                    (i % columns) as f64 * 20.0 + 10.0,
+                    (i / columns) as f64 * 20.0 + 10.0,
+                ],
+                radius: 4.0 + (i % 5) as f64,
+                rotation: if i % 3 == 0 {
+                    RotationSpec::CounterClockwise
+                } else {
+                    RotationSpec::Clockwise
+                },
+                angle: (i as f64 * 0.37) % std::f64::consts::TAU,
             },
-            initial_angle: (i as f64 * 0.37) % std::f64::consts::TAU,
             data: 500_000.0,
             priority: 1 + (i % 3) as u32,
         })
         .collect();
     let side = |y: f64, id: &str, rotation| StartSpec {
-        id: id.to_string(),
-        center: [width - 50.0, y],
-        radius: 4.0,
-        rotation,
-        start_angle: 0.0,
+        circle: CircleSpec {
+            id: id.to_string(),
+            center: [width - 50.0, y],
+            radius: 4.0,
+            rotation,
+            angle: 0.0,
+        },
     };
     ScenarioFile {
         name: Some(format!("grid of {n} sensor nodes")),
@@ -56,11 +60,13 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
             side(height - 20.0, "S2", RotationSpec::Clockwise),
         ],
         end_nodes: vec![EndSpec {
-            id: "E1".to_string(),
-            center: [width - 50.0, height / 2.0],
-            radius: 5.0,
-            rotation: RotationSpec::CounterClockwise,
-            initial_angle: 0.0,
+            circle: CircleSpec {
+                id: "E1".to_string(),
+                center: [width - 50.0, height / 2.0],
+                radius: 5.0,
+                rotation: RotationSpec::CounterClockwise,
+                angle: 0.0,
+            },
         }],
         sensors,
         obstacles: Vec::new(),

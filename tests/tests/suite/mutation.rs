@@ -602,13 +602,13 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
             "250000.0",
         ),
         (
-            |s| s.agents[1].start_angle = 0.0,
+            |s| s.agents[1].circle.angle = 0.0,
             "start node S2 start_angle",
             "0.0",
             "3.0",
         ),
         (
-            |s| s.end_nodes[0].radius = 6.5,
+            |s| s.end_nodes[0].circle.radius = 6.5,
             "end node E1 radius",
             "6.5",
             "6.0",

@@ -1,0 +1,253 @@
+//! The geometric checks of a scenario, after the field-level ones of `datamule-format`
+//! ([`ScenarioFile::field_problems`]): the safety hulls can be built (Definition 2), no node
+//! circle enters one, and every leg has its direction-correct tangent.
+
+use datamule_format::{ScenarioFile, ScenarioProblem, Subject};
+use datamule_geometry::{Arc, DirectedCircle, SafetyHull, Segment, safety_hulls, tangent_directed};
+use glam::DVec2;
+
+use super::build::directed_circle;
+
+/// Every problem of `model`, or the safety hulls of its obstacles when there is none.
+///
+/// # Algorithm
+/// 1. The field-level problems ([`ScenarioFile::field_problems`]).
+/// 2. The geometric problems, looking only at the circles and obstacles that passed step 1
+///    ([`ScenarioFile::sound_circles`], [`ScenarioFile::sound_obstacles`]): impossible legs,
+///    then the safety hulls, then circles entering a hull.
+/// 3. The problems in file order: the geometric ones stand before those of the solver
+///    section, which comes last in the file.
+pub(super) fn validate(model: &ScenarioFile) -> Result<Vec<SafetyHull>, Vec<ScenarioProblem>> {
+    let mut problems = model.field_problems();
+    let mut geometric = Vec::new();
+    let circles = Circles::of(model);
+    check_legs(&mut geometric, &circles);
+    let hulls = hulls(&mut geometric, model);
+    if let Some((hulls, file_index)) = &hulls {
+        check_hull_entries(&mut geometric, &circles, hulls, file_index);
+    }
+    let solver_at = problems
+        .iter()
+        .position(|problem| matches!(problem, ScenarioProblem::SolverOutOfRange { .. }))
+        .unwrap_or(problems.len());
+    problems.splice(solver_at..solver_at, geometric);
+    match hulls {
+        Some((hulls, _)) if problems.is_empty() => Ok(hulls),
+        _ => Err(problems),
+    }
+}
+
+/// The sound node circles by kind, each with the node it belongs to.
+struct Circles {
+    starts: Vec<(Subject, DirectedCircle)>,
+    end_nodes: Vec<(Subject, DirectedCircle)>,
+    sensors: Vec<(Subject, DirectedCircle)>,
+}
+
+impl Circles {
+    fn of(model: &ScenarioFile) -> Circles {
+        let mut circles = Circles {
+            starts: Vec::new(),
+            end_nodes: Vec::new(),
+            sensors: Vec::new(),
+        };
+        for (subject, spec) in model.sound_circles() {
+            let Some(circle) = directed_circle(spec) else {
+                continue;
+            };
+            let list = match subject {
+                Subject::Start { .. } => &mut circles.starts,
+                Subject::End { .. } => &mut circles.end_nodes,
+                _ => &mut circles.sensors,
+            };
+            list.push((subject, circle));
+        }
+        circles
+    }
+}
+
+/// Every start → sensor, sensor → sensor and sensor → end leg between sound circles must have
+/// its direction-correct tangent.
+fn check_legs(problems: &mut Vec<ScenarioProblem>, circles: &Circles) {
+    let mut leg = |from: &(Subject, DirectedCircle), to: &(Subject, DirectedCircle)| {
+        if let Err(reason) = tangent_directed(&from.1, &to.1) {
+            problems.push(ScenarioProblem::ImpossibleLeg {
+                from: from.0.clone(),
+                to: to.0.clone(),
+                reason: reason.to_string(),
+            });
+        }
+    };
+    let sensors = &circles.sensors;
+    for start in &circles.starts {
+        for sensor in sensors {
+            leg(start, sensor);
+        }
+    }
+    for (from_index, from) in sensors.iter().enumerate() {
+        // The tangent exists one way exactly when it exists the other way (containment and
+        // overlap are symmetric), so each pair of sensor nodes is checked once.
+        for to in &sensors[from_index + 1..] {
+            leg(from, to);
+        }
+        for end in &circles.end_nodes {
+            leg(from, end);
+        }
+    }
+}
+
+/// The safety hulls of the sound obstacles (Definition 2), with the file index of each sound
+/// obstacle; `None` without a valid `Rmin` and `d_safe`, or when the hulls cannot be built.
+fn hulls(
+    problems: &mut Vec<ScenarioProblem>,
+    model: &ScenarioFile,
+) -> Option<(Vec<SafetyHull>, Vec<usize>)> {
+    let r_min = model.robot.r_min()?;
+    let d_safe = model.robot.safe_distance()?;
+    let (file_index, polygons): (Vec<usize>, Vec<Vec<DVec2>>) = model
+        .sound_obstacles()
+        .map(|(index, obstacle)| {
+            let vertices = obstacle.vertices.iter().map(|v| DVec2::from_array(*v));
+            (index, vertices.collect())
+        })
+        .unzip();
+    match safety_hulls(&polygons, d_safe, r_min) {
+        Ok(hulls) => Some((hulls, file_index)),
+        Err(reason) => {
+            problems.push(ScenarioProblem::HullConstruction {
+                reason: reason.to_string(),
+            });
+            None
+        }
+    }
+}
+
+/// No node circle may enter a safety hull: the robot drives whole loops on them. A hull is
+/// named by the first obstacle it covers (`file_index` maps hull sources to `obstacles`).
+fn check_hull_entries(
+    problems: &mut Vec<ScenarioProblem>,
+    circles: &Circles,
+    hulls: &[SafetyHull],
+    file_index: &[usize],
+) {
+    let all = circles
+        .starts
+        .iter()
+        .chain(&circles.sensors)
+        .chain(&circles.end_nodes);
+    for (subject, circle) in all {
+        let loop_arc = Segment::Arc(Arc {
+            center: circle.center,
+            radius: circle.radius,
+            start_angle: 0.0,
+            sweep: std::f64::consts::TAU,
+        });
+        for hull in hulls {
+            if hull.enters(&loop_arc) {
+                let index = hull
+                    .sources
+                    .first()
+                    .map_or(0, |&s| file_index.get(s).copied().unwrap_or(s));
+                problems.push(ScenarioProblem::CircleEntersHull {
+                    subject: subject.clone(),
+                    obstacle: Subject::Obstacle { index },
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SMALL: &str = r#"(
+    field: (width: 100.0, height: 100.0),
+    agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+    end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: counter_clockwise)],
+    sensors: [
+        (id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1),
+        (id: "N2", center: (70.0, 60.0), radius: 8.0, rotation: clockwise, data: 1000.0, priority: 2),
+    ],
+    obstacles: [(vertices: [(20.0, 70.0), (30.0, 70.0), (25.0, 80.0)])],
+    solver: (preset: improved, cluster: (cycles: 10)),
+)"#;
+
+    fn model(text: &str) -> ScenarioFile {
+        ScenarioFile::from_ron_str(text, "<ron>").expect("parses")
+    }
+
+    fn invalid(text: &str) -> Vec<ScenarioProblem> {
+        match validate(&model(text)) {
+            Err(problems) => problems,
+            Ok(_) => panic!("expected problems"),
+        }
+    }
+
+    #[test]
+    fn small_scenario_is_valid() {
+        assert_eq!(validate(&model(SMALL)).map(|hulls| hulls.len()), Ok(1));
+    }
+
+    #[test]
+    fn overlapping_opposite_circles_make_an_impossible_leg() {
+        // N1 is clockwise at (50, 50) r 5; a counter-clockwise node 6 m away overlaps it.
+        let text = SMALL.replace(
+            "(id: \"N2\", center: (70.0, 60.0), radius: 8.0, rotation: clockwise",
+            "(id: \"N2\", center: (56.0, 50.0), radius: 4.0, rotation: ccw",
+        );
+        let problems = invalid(&text);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(matches!(
+            &problems[0],
+            ScenarioProblem::ImpossibleLeg { from: Subject::Sensor { id, .. }, to: Subject::Sensor { id: to, .. }, .. }
+                if id == "N1" && to == "N2"
+        ));
+    }
+
+    #[test]
+    fn circle_entering_a_safety_hull_is_reported() {
+        // The obstacle at (25, 70)-(30, 80) with d_safe 1 reaches x = 19; a circle at x = 14
+        // with radius 6 reaches x = 20.
+        let text = SMALL.replace(
+            "(id: \"N1\", center: (50.0, 50.0), radius: 5.0",
+            "(id: \"N1\", center: (14.0, 75.0), radius: 6.0",
+        );
+        let problems = invalid(&text);
+        assert_eq!(
+            problems,
+            vec![ScenarioProblem::CircleEntersHull {
+                subject: Subject::Sensor {
+                    index: 0,
+                    id: "N1".into()
+                },
+                obstacle: Subject::Obstacle { index: 0 },
+            }]
+        );
+        // 2 m further left it clears the hull.
+        let text = text.replace("center: (14.0, 75.0)", "center: (12.0, 75.0)");
+        assert!(validate(&model(&text)).is_ok());
+    }
+
+    #[test]
+    fn geometric_problems_stand_before_the_solver_section() {
+        // The solver section comes last in the file, so its problems are listed last.
+        let text = SMALL
+            .replace(
+                "(id: \"N1\", center: (50.0, 50.0), radius: 5.0",
+                "(id: \"N1\", center: (14.0, 75.0), radius: 6.0",
+            )
+            .replace("cluster: (cycles: 10)", "cluster: (cycles: 0)");
+        let problems = invalid(&text);
+        assert!(
+            matches!(
+                problems[..],
+                [
+                    ScenarioProblem::CircleEntersHull { .. },
+                    ScenarioProblem::SolverOutOfRange { .. }
+                ]
+            ),
+            "{problems:?}"
+        );
+    }
+}
