@@ -351,6 +351,21 @@ mod tests {
     }
 
     #[test]
+    fn every_node_circle_keeps_the_gap_to_every_other() {
+        let model = generate(&GenerateParams::new(40, 15, 5).seed(3)).expect("generated");
+        let circles: Vec<_> = model.circles().collect();
+        assert_eq!(circles.len(), 40 + 5 + 1);
+        for (position, (subject, a)) in circles.iter().enumerate() {
+            for (other, b) in &circles[position + 1..] {
+                let centers = DVec2::from_array(a.center).distance(DVec2::from_array(b.center));
+                let gap = centers - a.radius - b.radius;
+                // Centres are rounded when written, so allow a little less than the gap.
+                assert!(gap > CIRCLE_GAP - 0.1, "{subject} and {other}: gap {gap}");
+            }
+        }
+    }
+
+    #[test]
     fn same_seed_same_scenario_other_seed_other_scenario() {
         let a = generate(&GenerateParams::new(10, 4, 2).seed(9)).expect("a");
         let b = generate(&GenerateParams::new(10, 4, 2).seed(9)).expect("b");

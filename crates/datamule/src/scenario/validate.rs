@@ -230,6 +230,37 @@ mod tests {
     }
 
     #[test]
+    fn a_hull_is_named_by_its_obstacle_after_a_skipped_one() {
+        // Obstacle 0 lies far outside (skipped for the hulls); the circle enters obstacle 1's
+        // hull, which must be named obstacles[1], not the first hull's position.
+        let text = SMALL
+            .replace(
+                "obstacles: [(vertices: [(20.0, 70.0), (30.0, 70.0), (25.0, 80.0)])]",
+                "obstacles: [(vertices: [(1.0e6, 1.0e6)]), \
+                 (vertices: [(20.0, 70.0), (30.0, 70.0), (25.0, 80.0)])]",
+            )
+            .replace(
+                "(id: \"N1\", center: (50.0, 50.0), radius: 5.0",
+                "(id: \"N1\", center: (14.0, 75.0), radius: 6.0",
+            );
+        let problems = invalid(&text);
+        assert!(
+            matches!(problems[..], [ScenarioProblem::VertexFarOutside { .. }, _]),
+            "{problems:?}"
+        );
+        assert_eq!(
+            problems[1],
+            ScenarioProblem::CircleEntersHull {
+                subject: Subject::Sensor {
+                    index: 0,
+                    id: "N1".into()
+                },
+                obstacle: Subject::Obstacle { index: 1 },
+            }
+        );
+    }
+
+    #[test]
     fn geometric_problems_stand_before_the_solver_section() {
         // The solver section comes last in the file, so its problems are listed last.
         let text = SMALL
