@@ -222,10 +222,13 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
 ///
 /// # Examples
 /// ```
-/// let text = datamule::lower_bound::bound_table(
-///     &datamule::Scenario::from_ron_str(datamule::cli::PAPER_SCENARIO)?,
-///     &[],
-/// );
+/// let scenario = datamule::Scenario::from_ron_str(r#"(
+///     field: (width: 100.0, height: 100.0),
+///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
+/// )"#)?;
+/// let text = datamule::lower_bound::bound_table(&scenario, &[]);
 /// assert!(text.starts_with("Lower bound"));
 /// # Ok::<(), datamule::ScenarioError>(())
 /// ```
