@@ -48,7 +48,7 @@ fuzz_target!(|data: &[u8]| {
         let Ok(plan_file) = plan(&scenario, &PlanOptions::new(k)) else {
             continue;
         };
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         assert!(
             report.is_viable(),
             "k = {k}: the planner's plan is not viable:\n{report}"

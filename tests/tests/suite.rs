@@ -2,6 +2,7 @@
 //! (random scenarios → plan → verifier) and determinism.
 
 mod suite {
+    pub mod architecture;
     pub mod command;
     pub mod corpus;
     pub mod determinism;
@@ -11,4 +12,5 @@ mod suite {
     pub mod lower_bound;
     pub mod mutation;
     pub mod properties;
+    pub mod verifier_agreement;
 }

@@ -84,9 +84,6 @@ pub enum CliError {
     /// `mtsp` failed.
     #[error("mtsp failed")]
     Mtsp(#[source] datamule_aco_cluster::MtspError),
-    /// `verify` could not run.
-    #[error("verify failed to run")]
-    Verify(#[source] datamule_verify::VerifyError),
     /// `sweep` failed.
     #[error("sweep failed")]
     Sweep(#[source] crate::sweep::SweepCommandError),
@@ -531,13 +528,36 @@ fn run_mtsp(args: &MtspArgs, out: &mut impl Write) -> Result<(), CliError> {
         .map_err(CliError::Mtsp)
 }
 
-fn run_verify(scenario: &Path, plan: &Path, out: &mut impl Write) -> Result<(), CliError> {
-    let passed = datamule_verify::verify_command(scenario, plan, out).map_err(CliError::Verify)?;
-    if passed {
+/// `datamule verify SCENARIO PLAN.json`: the scenario is validated by the library first (so
+/// an invalid scenario is an error naming its problems), then the plan is verified against the
+/// scenario as written.
+fn run_verify(
+    scenario_path: &Path,
+    plan_path: &Path,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    let (_, scenario) = load_scenario(Some(scenario_path))?;
+    let plan = read_plan(plan_path)?;
+    report_verdict(
+        datamule_verify::verify_plan(scenario.model(), &plan),
+        plan_path,
+        out,
+    )
+}
+
+/// Writes `viable` or the violations and their count; violations make the command fail.
+fn report_verdict(
+    report: datamule_verify::VerifyReport,
+    plan_path: &Path,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    writeln!(out, "{report}").map_err(CliError::Stdout)?;
+    if report.is_viable() {
         Ok(())
     } else {
+        writeln!(out, "{} violation(s)", report.violations.len()).map_err(CliError::Stdout)?;
         Err(CliError::PlanRejected {
-            plan: plan.display().to_string(),
+            plan: plan_path.display().to_string(),
         })
     }
 }
@@ -564,16 +584,11 @@ fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError>
 fn run_verify_embedded(path: &Path, out: &mut impl Write) -> Result<(), CliError> {
     let plan = read_plan(path)?;
     let scenario = embedded_scenario(&plan, path)?;
-    let report = datamule_verify::verify_plan(&scenario, &plan);
-    writeln!(out, "{report}").map_err(CliError::Stdout)?;
-    if report.is_viable() {
-        Ok(())
-    } else {
-        writeln!(out, "{} violation(s)", report.violations.len()).map_err(CliError::Stdout)?;
-        Err(CliError::PlanRejected {
-            plan: path.display().to_string(),
-        })
-    }
+    report_verdict(
+        datamule_verify::verify_plan(scenario.model(), &plan),
+        path,
+        out,
+    )
 }
 
 fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(), CliError> {

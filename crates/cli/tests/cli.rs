@@ -338,7 +338,7 @@ fn plan_writes_consistent_deterministic_files() {
             scenario.sensors().len()
         );
         // The independent verifier accepts it.
-        let report = datamule_verify::verify_plan(&scenario, &plan);
+        let report = datamule_verify::verify_plan(scenario.model(), &plan);
         assert!(report.is_viable(), "{report}");
         // Figures, animation and trajectories.
         let svg =

@@ -3,7 +3,8 @@
 
 use std::f64::consts::TAU;
 
-use datamule_geometry::{Arc, Line, Segment, normalize_angle};
+use crate::angle::normalize_angle;
+use crate::path::{Arc, Line, Segment};
 use glam::DVec2;
 
 /// The distance from point `p` to the closed segment `a`–`b`.
@@ -72,6 +73,28 @@ pub fn distance_segment_polygon(piece: &Segment, polygon: &[DVec2]) -> f64 {
                 .fold(f64::INFINITY, f64::min)
         }
     }
+}
+
+/// The distance between two closed polygon regions (one vertex is a point, two a segment);
+/// zero when they meet or one contains the other, infinite when either is empty.
+pub fn distance_polygon_polygon(a: &[DVec2], b: &[DVec2]) -> f64 {
+    if a.is_empty() || b.is_empty() {
+        return f64::INFINITY;
+    }
+    if point_in_polygon(b[0], a) {
+        return 0.0;
+    }
+    let n = a.len();
+    let edges = if n <= 2 { n - 1 } else { n };
+    (0..edges.max(1))
+        .map(|i| {
+            let edge = Segment::Line(Line {
+                from: a[i],
+                to: a[(i + 1) % n],
+            });
+            distance_segment_polygon(&edge, b)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Whether `p` lies inside or on the boundary of the polygon (even-odd rule, any orientation).
@@ -348,50 +371,6 @@ mod tests {
         };
         assert!(arc_contains_angle(&arc, -0.5));
         assert!(!arc_contains_angle(&arc, 0.5));
-    }
-
-    #[test]
-    fn hull_depth_agrees_with_the_geometry_crate() {
-        // A small deterministic sweep of pieces against a triangle's and a segment's hulls.
-        let obstacles = [
-            vec![
-                DVec2::new(0.0, 0.0),
-                DVec2::new(10.0, 1.0),
-                DVec2::new(4.0, 8.0),
-            ],
-            vec![DVec2::new(-3.0, 2.0), DVec2::new(6.0, -4.0)],
-        ];
-        for (obstacle, d_safe) in obstacles.iter().zip([1.0, 6.0]) {
-            let hull = datamule_geometry::safety_hull(obstacle, d_safe, 4.0).expect("valid hull");
-            for i in 0..40 {
-                let a = f64::from(i) * 0.37;
-                let from = DVec2::new(-15.0 + 0.9 * f64::from(i), 20.0 * a.sin());
-                let to = DVec2::new(18.0 * a.cos(), -12.0 + 0.6 * f64::from(i));
-                let pieces = [
-                    Segment::Line(Line { from, to }),
-                    Segment::Arc(Arc {
-                        center: from,
-                        radius: 4.0 + f64::from(i % 5),
-                        start_angle: a,
-                        sweep: if i % 2 == 0 { 2.5 } else { -7.0 },
-                    }),
-                ];
-                for piece in pieces {
-                    let ours = (hull.corner_radius
-                        - distance_segment_polygon(&piece, &hull.corners))
-                    .max(0.0);
-                    // Our depth stops at the corner radius once the piece reaches the corner
-                    // polygon (the distance is then zero); the geometry crate goes on inside.
-                    let theirs = hull.penetration(&piece).min(hull.corner_radius);
-                    assert!(
-                        (ours - theirs).abs() < 1e-9,
-                        "piece {piece:?}: {ours} vs {theirs}"
-                    );
-                    let clearance = distance_segment_polygon(&piece, &convex_hull(obstacle));
-                    assert!((clearance - hull.clearance_to_obstacle(&piece)).abs() < 1e-9);
-                }
-            }
-        }
     }
 
     #[test]

@@ -2,11 +2,14 @@
 //! obstacles and hulls, and timed segments. Everything here is re-derived from the scenario and
 //! the plan file, never taken from the planner.
 
-use datamule_geometry::{Rotation, Segment};
+use datamule_format::RotationSpec;
 use glam::DVec2;
 
+use crate::angle::rotation_sign;
+use crate::path::Segment;
+
 /// A node moving on its data collection circle at constant speed in the circle's rotation
-/// (Assumption 1), written out independently of `datamule-timing`.
+/// (Assumption 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Orbit {
     /// Centre of the data collection circle.
@@ -14,7 +17,7 @@ pub struct Orbit {
     /// Radius of the circle, metres.
     pub radius: f64,
     /// Direction of travel.
-    pub rotation: Rotation,
+    pub rotation: RotationSpec,
     /// Polar angle of the node at time 0, radians.
     pub initial_angle: f64,
     /// Speed of the node (equal to the robots' speed), m/s.
@@ -24,7 +27,7 @@ pub struct Orbit {
 impl Orbit {
     /// Polar angle (not wrapped) of the node at time `t`.
     pub fn angle_at(&self, t: f64) -> f64 {
-        self.initial_angle + self.rotation.sign() * self.speed / self.radius * t
+        self.initial_angle + rotation_sign(self.rotation) * self.speed / self.radius * t
     }
 
     /// Position of the node at time `t`.
@@ -33,7 +36,7 @@ impl Orbit {
     }
 }
 
-/// The staircase rate of Eqs. (4)-(5), written out independently of `datamule-transmission`:
+/// The staircase rate of Eqs. (4)-(5):
 /// zone 1 is `0 ≤ d ≤ Rmin` at `r1`; zone `n ≥ 2` is `(n/2)·Rmin < d ≤ ((n+1)/2)·Rmin` at
 /// `r1·2/(n+1)`; beyond the last zone the rate is zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,7 +68,7 @@ impl Staircase {
         0.0
     }
 
-    /// The rate at distance `d` read with [`crate::DISTANCE_TOLERANCE`] of slack
+    /// The rate at distance `d` read with [`crate::tolerance::DISTANCE_TOLERANCE`] of slack
     /// towards the closer zone (a NaN distance still gives zero).
     pub fn rate_with_slack(&self, d: f64) -> f64 {
         self.rate(with_slack(d))
@@ -99,7 +102,7 @@ impl Staircase {
 
 /// `d − DISTANCE_TOLERANCE`, clamped at zero; NaN stays NaN (so it reads as out of range).
 fn with_slack(d: f64) -> f64 {
-    let slack = d - crate::DISTANCE_TOLERANCE;
+    let slack = d - crate::tolerance::DISTANCE_TOLERANCE;
     if slack < 0.0 { 0.0 } else { slack }
 }
 
@@ -260,66 +263,11 @@ mod tests {
     }
 
     #[test]
-    fn staircase_agrees_with_the_transmission_crate() {
-        for zones in [1_u8, 3, 7, 12] {
-            let model = datamule_transmission::RateModel::new(250_000.0, 4.0)
-                .and_then(|m| m.with_zones(zones))
-                .expect("valid model");
-            let rates = Staircase {
-                base_rate: 250_000.0,
-                r_min: 4.0,
-                zones,
-            };
-            // Every bound, just above it, and a fine sweep.
-            let mut distances: Vec<f64> = (0..=4000).map(|i| f64::from(i) * 0.01).collect();
-            for zone in 1..=zones {
-                let bound = (f64::from(zone) + 1.0) / 2.0 * 4.0;
-                distances.extend([bound, bound.next_up(), bound.next_down()]);
-            }
-            for d in distances {
-                let expected = model.rate(d).expect("valid distance");
-                assert_eq!(rates.rate(d), expected, "rate at {d} with {zones} zones");
-                let zone = model.zone(d).expect("valid distance").map(|z| z.index);
-                assert_eq!(rates.zone(d), zone, "zone at {d}");
-                if let Some(index) = zone {
-                    assert_eq!(rates.zone_rate(index), expected);
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn orbit_agrees_with_the_timing_crate() {
-        for (rotation, initial_angle) in [
-            (Rotation::Clockwise, 0.3),
-            (Rotation::CounterClockwise, -2.0),
-        ] {
-            let circle =
-                datamule_geometry::DirectedCircle::new(DVec2::new(3.0, -1.0), 6.0, rotation)
-                    .expect("valid circle");
-            let motion =
-                datamule_timing::NodeMotion::new(circle, initial_angle, 4.0).expect("valid");
-            let orbit = Orbit {
-                center: circle.center,
-                radius: 6.0,
-                rotation,
-                initial_angle,
-                speed: 4.0,
-            };
-            for i in 0..100 {
-                let t = f64::from(i) * 0.731;
-                let expected = motion.position_at(t).expect("finite time");
-                assert!((orbit.position_at(t) - expected).length() < 1e-9, "t = {t}");
-            }
-        }
-    }
-
-    #[test]
     fn orbit_advances_in_its_rotation() {
         let orbit = Orbit {
             center: DVec2::new(1.0, 1.0),
             radius: 4.0,
-            rotation: Rotation::Clockwise,
+            rotation: RotationSpec::Clockwise,
             initial_angle: 0.0,
             speed: 4.0,
         };

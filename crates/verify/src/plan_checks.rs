@@ -1,47 +1,60 @@
-//! Reading a [`Scenario`] and a [`PlanFile`] into the verifier's model, and the checks on the
-//! plan's own records (visit records, ids, metrics) that only the file has.
+//! Reading a [`ScenarioFile`] and a [`PlanFile`] into the verifier's model, and the checks on
+//! the plan's own records (visit records, ids, metrics) that only the file has.
 
 use std::collections::BTreeMap;
 
-use datamule_geometry::{Rotation, safety_hulls};
+use datamule_format::{Format, PlanFile, RotationSpec, ScenarioFile, VisitRecord};
+use glam::DVec2;
 
-use crate::checks::{AgentOutcome, verify_model};
+use crate::checks::{AgentOutcome, VisitOutcome, verify_model};
+use crate::command::VerifyError;
 use crate::distance::convex_hull;
+use crate::hull::safety_hulls;
 use crate::model::{
     AgentPlanModel, HullModel, NodeModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase,
     TimedSegment, VisitClaim,
 };
-use crate::{
-    DISTANCE_TOLERANCE, POSITION_TOLERANCE, ROUNDING_RELATIVE_TOLERANCE, VerifyOptions,
-    VerifyReport, Violation, time_tolerance,
+use crate::options::VerifyOptions;
+use crate::path::Segment;
+use crate::scenario_check::scenario_problems;
+use crate::scenario_copy::scenario_mismatch;
+use crate::tolerance::{
+    DISTANCE_TOLERANCE, POSITION_TOLERANCE, ROUNDING_RELATIVE_TOLERANCE, time_tolerance, within,
 };
-use datamule::Scenario;
-use datamule_format::{PlanFile, VisitRecord};
+use crate::violation::{VerifyReport, Violation};
 
 /// Relative tolerance for reported rates, data amounts and transfer times (they are computed
 /// from the same formulas, so they agree to rounding).
 const RECORD_RELATIVE_TOLERANCE: f64 = 1e-9;
 
-/// Verifies `plan` against `scenario` with the default [`VerifyOptions`].
+/// Verifies `plan` against `scenario` (as written in its file) with the default
+/// [`VerifyOptions`].
 ///
 /// # Returns
 /// A [`VerifyReport`] listing every violation (empty: the plan is viable).
-pub fn verify_plan(scenario: &Scenario, plan: &PlanFile) -> VerifyReport {
+pub fn verify_plan(scenario: &ScenarioFile, plan: &PlanFile) -> VerifyReport {
     verify_plan_with(scenario, plan, &VerifyOptions::new())
 }
 
 /// Verifies `plan` against `scenario` with the given options.
 ///
 /// The plan's scenario copy must describe the same problem as `scenario`
-/// ([`super::scenario_mismatch`]: [`Violation::ScenarioMismatch`] names the first differing
-/// part); every other check runs against `scenario`.
+/// ([`scenario_mismatch`]: [`Violation::ScenarioMismatch`] names the first differing part);
+/// every other check runs against `scenario`. A scenario that breaks a fact the verifier
+/// relies on (see [`Violation::ScenarioInvalid`]) is reported and the plan is not checked
+/// further.
 pub fn verify_plan_with(
-    scenario: &Scenario,
+    scenario: &ScenarioFile,
     plan: &PlanFile,
     options: &VerifyOptions,
 ) -> VerifyReport {
     let mut violations = Vec::new();
-    violations.extend(super::scenario_mismatch(&plan.scenario, scenario.model()));
+    violations.extend(scenario_mismatch(&plan.scenario, scenario));
+    let problems = scenario_problems(scenario);
+    if !problems.is_empty() {
+        violations.extend(problems);
+        return VerifyReport { violations };
+    }
     let k = plan.agents.len();
     if plan.k != k {
         violations.push(Violation::PlanMismatch {
@@ -51,7 +64,7 @@ pub fn verify_plan_with(
         });
     }
     // More agent plans than start nodes is reported by the model check (`AgentCount`).
-    let (model, hull_problem) = scenario_model(scenario, k.min(scenario.starts().len()));
+    let (model, hull_problem) = scenario_model(scenario, k.min(scenario.agents.len()));
     violations.extend(hull_problem);
     let ids = node_ids(&model);
     let plan_model = plan_model(&model, &ids, plan, &mut violations);
@@ -71,23 +84,17 @@ pub fn verify_plan_with(
 
 /// Verifies `plan` against the copy of the scenario it carries (`plan.scenario`), for plan
 /// files that travel without their scenario.
-///
-/// # Errors
-/// [`crate::ScenarioError::Invalid`] when the embedded scenario does not validate.
-pub fn verify_plan_self(plan: &PlanFile) -> Result<VerifyReport, crate::ScenarioError> {
-    let scenario = Scenario::from_file_model(plan.scenario.clone())?;
-    Ok(verify_plan(&scenario, plan))
+pub fn verify_plan_self(plan: &PlanFile) -> VerifyReport {
+    verify_plan(&plan.scenario, plan)
 }
 
 /// Verifies plan JSON against scenario text (RON or JSON, detected from the content).
 ///
 /// # Errors
-/// A message naming what could not be read (the scenario or the plan).
-pub fn verify_plan_json(
-    scenario_text: &str,
-    plan_json: &str,
-) -> Result<VerifyReport, super::VerifyError> {
-    let scenario = Scenario::from_str_auto(scenario_text, None, "<scenario>")?;
+/// [`VerifyError::Scenario`] or [`VerifyError::Plan`] when a text cannot be parsed.
+pub fn verify_plan_json(scenario_text: &str, plan_json: &str) -> Result<VerifyReport, VerifyError> {
+    let format = Format::detect(None, scenario_text);
+    let scenario = ScenarioFile::parse(scenario_text, format, "<scenario>")?;
     let plan = PlanFile::from_json_str(plan_json, "<plan>")?;
     Ok(verify_plan(&scenario, &plan))
 }
@@ -95,93 +102,74 @@ pub fn verify_plan_json(
 /// The verifier's model of `scenario` for a run with its first `k` start nodes.
 ///
 /// Nodes are listed sensors first (in file order), then the first `k` start nodes, then the
-/// end nodes. The hulls come from [`safety_hulls`] (the model's definition of Definition 2);
-/// if they cannot be built, the second value says why and the hull check is skipped.
-pub fn scenario_model(scenario: &Scenario, k: usize) -> (ScenarioModel, Option<Violation>) {
-    let speed = scenario.robot().speed;
-    let r_min = scenario.r_min();
+/// end nodes. `Rmin = speed / max_turn_rate`. The hulls come from the verifier's own
+/// [`safety_hulls`] (Definition 2); if they cannot be built, the second value says why and the
+/// hull check is skipped. On a scenario that breaks the facts [`verify_plan`] checks first the
+/// model is still built (never a panic), but its numbers may be NaN or infinite.
+pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Option<Violation>) {
+    let speed = scenario.robot.speed;
+    let r_min = speed / scenario.robot.max_turn_rate;
+    let d_safe = scenario.robot.d_safe;
+    let node =
+        |id: &str, role, center: [f64; 2], radius, rotation, initial_angle, data| NodeModel {
+            id: id.to_string(),
+            role,
+            orbit: orbit(center, radius, rotation, initial_angle, speed),
+            data,
+        };
     let mut nodes = Vec::new();
-    for sensor in scenario.sensors() {
-        let circle = sensor.motion.circle();
-        nodes.push(NodeModel {
-            id: sensor.id.clone(),
-            role: NodeRole::Sensor,
-            orbit: orbit(
-                circle.center,
-                circle.radius,
-                circle.rotation,
-                sensor.motion.initial_angle(),
-                speed,
-            ),
-            data: sensor.data,
-        });
+    for sensor in &scenario.sensors {
+        nodes.push(node(
+            &sensor.id,
+            NodeRole::Sensor,
+            sensor.center,
+            sensor.radius,
+            sensor.rotation,
+            sensor.initial_angle,
+            sensor.data,
+        ));
     }
     let mut agent_starts = Vec::new();
-    for start in scenario.starts().iter().take(k) {
+    for start in scenario.agents.iter().take(k) {
         agent_starts.push(nodes.len());
-        let circle = &start.circle;
-        nodes.push(NodeModel {
-            id: start.id.clone(),
-            role: NodeRole::Start,
-            orbit: orbit(
-                circle.center,
-                circle.radius,
-                circle.rotation,
-                start.start_angle,
-                speed,
-            ),
-            data: 0.0,
-        });
+        nodes.push(node(
+            &start.id,
+            NodeRole::Start,
+            start.center,
+            start.radius,
+            start.rotation,
+            start.start_angle,
+            0.0,
+        ));
     }
-    for end in scenario.end_nodes() {
-        let circle = end.motion.circle();
-        nodes.push(NodeModel {
-            id: end.id.clone(),
-            role: NodeRole::End,
-            orbit: orbit(
-                circle.center,
-                circle.radius,
-                circle.rotation,
-                end.motion.initial_angle(),
-                speed,
-            ),
-            data: 0.0,
-        });
+    for end in &scenario.end_nodes {
+        nodes.push(node(
+            &end.id,
+            NodeRole::End,
+            end.center,
+            end.radius,
+            end.rotation,
+            end.initial_angle,
+            0.0,
+        ));
     }
-    let raw: Vec<Vec<glam::DVec2>> = scenario
-        .obstacles()
+    let raw: Vec<Vec<DVec2>> = scenario
+        .obstacles
         .iter()
-        .map(|o| o.vertices.clone())
+        .map(|o| o.vertices.iter().copied().map(DVec2::from_array).collect())
         .collect();
-    let d_safe = scenario.robot().d_safe;
-    let (hulls, problem) = match safety_hulls(&raw, d_safe, r_min) {
-        Ok(hulls) => (
-            hulls
-                .into_iter()
-                .map(|hull| HullModel {
-                    core: hull.corners,
-                    inflation: hull.corner_radius,
-                    obstacle: hull.sources.first().copied().unwrap_or(0),
-                })
-                .collect(),
-            None,
-        ),
-        Err(error) => (
-            Vec::new(),
-            Some(Violation::HullsUnavailable {
-                reason: error.to_string(),
-            }),
-        ),
+    let (hulls, problem): (Vec<HullModel>, _) = match safety_hulls(&raw, d_safe, r_min) {
+        Ok(hulls) => (hulls, None),
+        Err(reason) => (Vec::new(), Some(Violation::HullsUnavailable { reason })),
     };
-    let rate = scenario.rate();
     let model = ScenarioModel {
         speed,
         r_min,
         d_safe,
         rates: Staircase {
-            base_rate: rate.base_rate(),
-            r_min: rate.r_min(),
-            zones: rate.zones(),
+            base_rate: scenario.rate.base_rate,
+            r_min,
+            zones: scenario.rate.zones,
         },
         nodes,
         agent_starts,
@@ -192,14 +180,14 @@ pub fn scenario_model(scenario: &Scenario, k: usize) -> (ScenarioModel, Option<V
 }
 
 fn orbit(
-    center: glam::DVec2,
+    center: [f64; 2],
     radius: f64,
-    rotation: Rotation,
+    rotation: RotationSpec,
     initial_angle: f64,
     speed: f64,
 ) -> Orbit {
     Orbit {
-        center,
+        center: DVec2::from_array(center),
         radius,
         rotation,
         initial_angle,
@@ -231,7 +219,7 @@ fn plan_model(
             .segments
             .iter()
             .map(|record| TimedSegment {
-                segment: datamule::record::record_segment(record),
+                segment: Segment::from_record(record),
                 start_time: record.start_time(),
                 end_time: record.end_time(),
             })
@@ -278,14 +266,14 @@ fn plan_model(
 fn check_records(
     model: &ScenarioModel,
     plan_model: &PlanModel,
-    scenario: &Scenario,
+    scenario: &ScenarioFile,
     plan: &PlanFile,
     outcomes: &[AgentOutcome],
     options: &VerifyOptions,
     violations: &mut Vec<Violation>,
 ) {
     let mut zone_counts = vec![0_u32; usize::from(model.rates.zones)];
-    let top_priority = scenario.top_priority();
+    let top_priority = scenario.sensors.iter().map(|s| s.priority).min();
     let mut priority_time: f64 = 0.0;
     for (agent, (agent_plan, outcome)) in plan.agents.iter().zip(outcomes).enumerate() {
         if agent_plan.agent != agent {
@@ -296,7 +284,7 @@ fn check_records(
                 expected: agent.to_string(),
             });
         }
-        if let Some(start) = scenario.starts().get(agent)
+        if let Some(start) = scenario.agents.get(agent)
             && agent_plan.start != start.id
         {
             violations.push(Violation::RecordMismatch {
@@ -333,8 +321,10 @@ fn check_records(
                 zone_counts[usize::from(zone) - 1] += 1;
             }
             let priority = scenario
-                .sensor_by_id(&node.id)
-                .map(|(_, sensor)| sensor.priority);
+                .sensors
+                .iter()
+                .find(|sensor| sensor.id == node.id)
+                .map(|sensor| sensor.priority);
             if priority.is_some() && priority == top_priority {
                 priority_time = priority_time.max(visit.completion.unwrap_or(f64::INFINITY));
             }
@@ -366,7 +356,7 @@ fn check_records(
         .fold(0.0, f64::max);
     let metrics = &plan.metrics;
     let mut compare = |metric: &str, reported: f64, expected: f64, tolerance: f64| {
-        if !super::within(reported, expected, tolerance) {
+        if !within(reported, expected, tolerance) {
             violations.push(Violation::MetricMismatch {
                 metric: metric.to_string(),
                 reported,
@@ -424,14 +414,14 @@ fn check_visit_record(
     agent: usize,
     record: &VisitRecord,
     data: f64,
-    outcome: &super::checks::VisitOutcome,
+    outcome: &VisitOutcome,
     model: &ScenarioModel,
     options: &VerifyOptions,
     violations: &mut Vec<Violation>,
 ) -> Option<u8> {
     let node = &model.nodes[outcome.node].id;
     let mut compare = |field: &'static str, reported: f64, expected: f64, tolerance: f64| {
-        if !super::within(reported, expected, tolerance) {
+        if !within(reported, expected, tolerance) {
             violations.push(Violation::VisitMismatch {
                 agent,
                 node: node.clone(),

@@ -8,8 +8,9 @@
 
 use std::fmt::Debug;
 
-use crate::Violation;
-use datamule_format::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
+use datamule_format::{EndSpec, ObstacleSpec, RotationSpec, ScenarioFile, SensorSpec, StartSpec};
+
+use crate::violation::Violation;
 
 /// The first part where `copy` (the plan's) differs from `given`, in file order: field, robot,
 /// rate, start nodes, end nodes, sensors, obstacles (within a list: element by element, then
@@ -27,7 +28,7 @@ use datamule_format::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec
 ///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
 ///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
 /// )"#;
-/// let given = datamule::ScenarioFile::from_ron_str(text, "<ron>")?;
+/// let given = datamule_format::ScenarioFile::from_ron_str(text, "<ron>")?;
 /// assert_eq!(scenario_mismatch(&given, &given), None);
 /// let mut copy = given.clone();
 /// copy.sensors[0].data = 1.0;
@@ -40,7 +41,7 @@ use datamule_format::{EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec
 ///         expected: "500000.0".into(),
 ///     })
 /// );
-/// # Ok::<(), datamule::ScenarioError>(())
+/// # Ok::<(), datamule_format::ScenarioError>(())
 /// ```
 pub fn scenario_mismatch(copy: &ScenarioFile, given: &ScenarioFile) -> Option<Violation> {
     let mut diff = Diff::default();
@@ -104,21 +105,83 @@ trait Element {
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self);
 }
 
+/// What the three node kinds share: id, centre, radius, rotation and the polar angle at time 0
+/// (`start_angle` for start nodes, `initial_angle` otherwise), with the angle field's name.
+struct CircleFields<'a> {
+    id: &'a str,
+    center: [f64; 2],
+    radius: f64,
+    rotation: RotationSpec,
+    angle_field: &'static str,
+    angle: f64,
+}
+
+impl Diff {
+    /// Records the first of id, centre, radius, rotation and angle where the copy differs.
+    fn circle(&mut self, name: &str, copy: &CircleFields<'_>, given: &CircleFields<'_>) {
+        self.value(&format!("{name} id"), copy.id, given.id);
+        self.value(&format!("{name} center"), &copy.center, &given.center);
+        self.value(&format!("{name} radius"), &copy.radius, &given.radius);
+        self.value(&format!("{name} rotation"), &copy.rotation, &given.rotation);
+        self.value(
+            &format!("{name} {}", given.angle_field),
+            &copy.angle,
+            &given.angle,
+        );
+    }
+}
+
+/// A node spec read as its circle.
+trait CircleSpec {
+    fn circle(&self) -> CircleFields<'_>;
+}
+
+impl CircleSpec for StartSpec {
+    fn circle(&self) -> CircleFields<'_> {
+        CircleFields {
+            id: &self.id,
+            center: self.center,
+            radius: self.radius,
+            rotation: self.rotation,
+            angle_field: "start_angle",
+            angle: self.start_angle,
+        }
+    }
+}
+
+impl CircleSpec for EndSpec {
+    fn circle(&self) -> CircleFields<'_> {
+        CircleFields {
+            id: &self.id,
+            center: self.center,
+            radius: self.radius,
+            rotation: self.rotation,
+            angle_field: "initial_angle",
+            angle: self.initial_angle,
+        }
+    }
+}
+
+impl CircleSpec for SensorSpec {
+    fn circle(&self) -> CircleFields<'_> {
+        CircleFields {
+            id: &self.id,
+            center: self.center,
+            radius: self.radius,
+            rotation: self.rotation,
+            angle_field: "initial_angle",
+            angle: self.initial_angle,
+        }
+    }
+}
+
 impl Element for StartSpec {
     fn name(&self, _: usize) -> String {
         self.id.clone()
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} start_angle"),
-            &self.start_angle,
-            &given.start_angle,
-        );
+        diff.circle(name, &self.circle(), &given.circle());
     }
 }
 
@@ -128,15 +191,7 @@ impl Element for EndSpec {
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} initial_angle"),
-            &self.initial_angle,
-            &given.initial_angle,
-        );
+        diff.circle(name, &self.circle(), &given.circle());
     }
 }
 
@@ -146,15 +201,7 @@ impl Element for SensorSpec {
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
-        diff.value(&format!("{name} id"), &self.id, &given.id);
-        diff.value(&format!("{name} center"), &self.center, &given.center);
-        diff.value(&format!("{name} radius"), &self.radius, &given.radius);
-        diff.value(&format!("{name} rotation"), &self.rotation, &given.rotation);
-        diff.value(
-            &format!("{name} initial_angle"),
-            &self.initial_angle,
-            &given.initial_angle,
-        );
+        diff.circle(name, &self.circle(), &given.circle());
         diff.value(&format!("{name} data"), &self.data, &given.data);
         diff.value(&format!("{name} priority"), &self.priority, &given.priority);
     }
@@ -173,7 +220,6 @@ impl Element for ObstacleSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use datamule_format::RotationSpec;
 
     const TEXT: &str = r#"(
         name: Some("copy test"),

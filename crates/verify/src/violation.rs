@@ -187,6 +187,16 @@ pub enum Violation {
         /// The value re-derived from the plan.
         expected: String,
     },
+    /// The scenario breaks a fact the verifier relies on (validation would reject it: a speed,
+    /// turn rate, radius or rate that is not positive, a number that is not finite, two nodes
+    /// with one id), so the plan was not checked against it.
+    #[error("scenario: {part} {reason}")]
+    ScenarioInvalid {
+        /// What is wrong, e.g. `robot speed`, `sensor N3 radius`, `node id N3`.
+        part: String,
+        /// Why, e.g. `must be positive and finite, got 0`.
+        reason: String,
+    },
     /// The scenario's safety hulls could not be built, so hull penetration was not checked.
     #[error("safety hulls could not be built: {reason}")]
     HullsUnavailable {
@@ -417,6 +427,13 @@ mod tests {
                     turns: 1.25,
                 },
                 &["agent 3", "node N9", "2 loops", "1.250000 times"],
+            ),
+            (
+                Violation::ScenarioInvalid {
+                    part: "sensor N9 radius".into(),
+                    reason: "must be positive and finite, got 0".into(),
+                },
+                &["scenario: sensor N9 radius must be positive"],
             ),
             (
                 Violation::ScenarioMismatch {

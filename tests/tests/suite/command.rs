@@ -68,6 +68,21 @@ fn unreadable_inputs_are_typed_errors() {
     let plan_path = scratch("any.json", &one_sensor_plan().1.to_json_string());
     let error = verify_command(&bad_scenario, &plan_path, &mut Vec::new()).expect_err("invalid");
     assert!(matches!(error, VerifyError::Scenario(_)), "{error}");
+
+    // A scenario that parses but breaks a fact the verifier relies on is a report, not an
+    // error: the verifier checks it itself and does not judge the plan against it.
+    let (scenario, _) = one_sensor_plan();
+    let mut broken = scenario.model().clone();
+    broken.robot.speed = 0.0;
+    let zero_speed = scratch("zero-speed.ron", &broken.to_ron_string());
+    let mut out = Vec::new();
+    let passed = verify_command(&zero_speed, &plan_path, &mut out).expect("runs");
+    assert!(!passed);
+    let printed = String::from_utf8(out).expect("utf-8");
+    assert!(
+        printed.contains("scenario: robot speed must be positive"),
+        "{printed}"
+    );
 }
 
 /// A plan written by hand in the documented format (`docs/plan-format.md`): one agent drives
@@ -172,11 +187,11 @@ fn hand_written_plan_json_is_read_and_checked() {
 #[test]
 fn plan_verifies_against_its_own_scenario_copy() {
     let (_, plan) = one_sensor_plan();
-    let report = datamule_verify::verify_plan_self(&plan).expect("embedded copy is valid");
+    let report = datamule_verify::verify_plan_self(&plan);
     assert!(report.is_viable(), "{report}");
     let mut broken = plan.clone();
     broken.scenario.sensors[0].data *= 100.0;
-    let report = datamule_verify::verify_plan_self(&broken).expect("still valid");
+    let report = datamule_verify::verify_plan_self(&broken);
     assert!(!report.is_viable());
 }
 

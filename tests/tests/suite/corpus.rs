@@ -128,7 +128,7 @@ pub fn run_text(text: &str, path: Option<&Path>, origin: &str) -> Result<usize, 
     let mut plans = 0;
     for k in 1..=scenario.starts().len().min(scenario.sensors().len()) {
         let plan_file = plan(&scenario, &PlanOptions::new(k)).map_err(|e| chain(&e))?;
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         assert!(
             report.is_viable(),
             "{origin}: the planner's plan for k = {k} is not viable:\n{report}"

@@ -92,7 +92,7 @@ proptest! {
         let scenario = Scenario::from_file_model(file).expect("valid");
         let k = scenario.starts().len();
         let plan_file = plan(&scenario, &PlanOptions::new(k).seed(seed)).expect("plannable");
-        let report = datamule_verify::verify_plan(&scenario, &plan_file);
+        let report = datamule_verify::verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.is_viable(), "{}", report);
     }
 }

@@ -87,7 +87,7 @@ fn run(n: usize) -> Result<usize, String> {
     let scenario = Scenario::from_ron_str(&text).map_err(|e| e.to_string())?;
     assert_eq!(scenario.sensors().len(), n);
     let plan_file = plan(&scenario, &PlanOptions::new(2)).map_err(|e| e.to_string())?;
-    let report = verify_plan(&scenario, &plan_file);
+    let report = verify_plan(scenario.model(), &plan_file);
     assert!(report.is_viable(), "{n} nodes: plan not viable:\n{report}");
     Ok(plan_file.agents.iter().map(|a| a.visits.len()).sum())
 }

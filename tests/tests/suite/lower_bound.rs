@@ -46,7 +46,7 @@ proptest! {
             else {
                 continue; // an unplannable case says nothing about the bound
             };
-            let report = verify_plan(&scenario, &plan);
+            let report = verify_plan(scenario.model(), &plan);
             prop_assert!(report.is_viable(), "planner output rejected: {report}");
             let full = plan.metrics.full_time;
             prop_assert!(bound.value <= full + SLACK, "bound {} > full time {full}", bound.value);

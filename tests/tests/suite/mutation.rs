@@ -13,7 +13,7 @@ type Expected<'a> = Option<(&'a str, fn(&Violation) -> bool)>;
 /// Verifies `plan` and checks that some violation matches `expected` (or, with `None`, that
 /// the plan is viable).
 fn check(scenario: &Scenario, plan: &PlanFile, expected: Expected<'_>) {
-    let report = verify_plan(scenario, plan);
+    let report = verify_plan(scenario.model(), plan);
     match expected {
         None => assert!(report.is_viable(), "expected viable, got:\n{report}"),
         Some((what, matches)) => assert!(
@@ -45,7 +45,7 @@ fn hand_built_plans_are_viable() {
 #[test]
 fn viable_report_reads_viable() {
     let (scenario, plan) = one_sensor_plan();
-    assert_eq!(verify_plan(&scenario, &plan).to_string(), "viable");
+    assert_eq!(verify_plan(scenario.model(), &plan).to_string(), "viable");
 }
 
 #[test]
@@ -72,7 +72,7 @@ fn flipped_arc_sweep_is_a_heading_gap_and_an_undriven_visit() {
     if let SegmentRecord::Arc { sweep, .. } = &mut plan.agents[0].segments[visit] {
         *sweep = -*sweep;
     }
-    let report = verify_plan(&scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     assert!(
         report.violations.iter().any(
             |v| matches!(v, Violation::HeadingGap { agent: 0, segment, .. } if *segment == visit)
@@ -114,7 +114,7 @@ fn segment_pushed_into_a_hull_is_a_penetration_and_a_clearance_violation() {
         *from = [100.0, 150.0];
         *to = [110.0, 80.0];
     }
-    let report = verify_plan(&scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     assert!(
         report.violations.iter().any(|v| matches!(
             v,
@@ -147,7 +147,7 @@ fn downloads_cut_short_are_exactly_the_ones_that_needed_loops() {
     // N2 holds 2 MB: at any rate of Table 1 that needs more than one loop of its 7 m circle.
     assert!(needed_loops.contains(&"N2".to_string()));
     let cut = build_plan(&scenario, sequences, BuildOptions { skip_loops: true });
-    let report = verify_plan(&scenario, &cut);
+    let report = verify_plan(scenario.model(), &cut);
     let mut incomplete: Vec<String> = report
         .violations
         .iter()
@@ -213,7 +213,7 @@ fn dropped_node_is_missing() {
     let (scenario, mut plan) = two_agent_plan();
     plan.agents[0].visits.remove(0);
     plan.agents[0].sequence.remove(0);
-    let report = verify_plan(&scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     assert!(
         report
             .violations
@@ -236,7 +236,7 @@ fn node_visited_by_two_agents_is_reported_with_both() {
     let stolen = plan.agents[0].visits[0].clone();
     plan.agents[1].visits.push(stolen);
     plan.agents[1].sequence.push("N1".to_string());
-    let report = verify_plan(&scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     assert!(
         report.violations.iter().any(|v| matches!(
             v,
@@ -304,7 +304,7 @@ fn path_cut_before_the_end_circle_is_a_wrong_end() {
 fn path_that_stops_on_reaching_the_end_circle_has_not_uploaded() {
     let (scenario, mut plan) = one_sensor_plan();
     plan.agents[0].segments.pop();
-    let report = verify_plan(&scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     assert!(
         report.violations.iter().any(|v| matches!(
             v,
@@ -378,7 +378,7 @@ fn report_lists_every_violation_once_per_line() {
     plan.agents[0].visits.remove(0);
     plan.agents[0].sequence.remove(0);
     plan.metrics.full_time += 3.0;
-    let report: VerifyReport = verify_plan(&scenario, &plan);
+    let report: VerifyReport = verify_plan(scenario.model(), &plan);
     let text = report.to_string();
     assert_eq!(text.lines().count(), report.violations.len());
     assert!(text.contains("node N1: not visited by any agent"), "{text}");
@@ -424,7 +424,7 @@ fn mutated_planner_plans_are_rejected() {
     let mut dropped = original.clone();
     let node = dropped.agents[busiest].visits.remove(0).node;
     dropped.agents[busiest].sequence.retain(|id| *id != node);
-    let report = verify_plan(&scenario, &dropped);
+    let report = verify_plan(scenario.model(), &dropped);
     assert!(
         report
             .violations
@@ -439,7 +439,7 @@ fn mutated_planner_plans_are_rejected() {
     let visit = twice.agents[busiest].visits[0].clone();
     twice.agents[other].visits.push(visit.clone());
     twice.agents[other].sequence.push(visit.node.clone());
-    let report = verify_plan(&scenario, &twice);
+    let report = verify_plan(scenario.model(), &twice);
     assert!(
         report.violations.iter().any(
             |v| matches!(v, Violation::NodeVisitedTwice { node, agents } if *node == visit.node && agents.len() == 2)
@@ -457,7 +457,7 @@ fn mutated_planner_plans_are_rejected() {
         }
         SegmentRecord::Arc { center, .. } => center[1] += 0.3,
     }
-    let report = verify_plan(&scenario, &moved);
+    let report = verify_plan(scenario.model(), &moved);
     assert!(
         report.violations.iter().any(|v| matches!(
             v,
@@ -496,7 +496,7 @@ fn expect_loops_mismatch(
     let before = target.loops;
     target.loops = loops;
     let node = target.node.clone();
-    let report = verify_plan(scenario, &plan);
+    let report = verify_plan(scenario.model(), &plan);
     match report.violations.as_slice() {
         [
             Violation::LoopsMismatch {
@@ -626,7 +626,7 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
     for (edit, part, reported, expected) in cases {
         let mut plan = original.clone();
         edit(&mut plan.scenario);
-        let report = verify_plan(&scenario, &plan);
+        let report = verify_plan(scenario.model(), &plan);
         assert_eq!(
             report.violations,
             vec![Violation::ScenarioMismatch {
@@ -637,14 +637,13 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
             "{report}"
         );
         // Against its own copy nothing is compared (the copy may break other checks).
-        if let Ok(own) = datamule_verify::verify_plan_self(&plan) {
-            assert!(
-                !own.violations
-                    .iter()
-                    .any(|v| matches!(v, Violation::ScenarioMismatch { .. })),
-                "{own}"
-            );
-        }
+        let own = datamule_verify::verify_plan_self(&plan);
+        assert!(
+            !own.violations
+                .iter()
+                .any(|v| matches!(v, Violation::ScenarioMismatch { .. })),
+            "{own}"
+        );
     }
     // How to plan (name, seed, solver) is not part of the problem.
     let mut plan = original.clone();

@@ -50,10 +50,10 @@ proptest! {
         let k = scenario.starts().len();
         let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
             .expect("generated scenarios can be planned");
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
         // A ten times finer integration step agrees.
-        let fine = verify_plan_with(&scenario, &plan_file, &VerifyOptions::new().time_step(0.001));
+        let fine = verify_plan_with(scenario.model(), &plan_file, &VerifyOptions::new().time_step(0.001));
         prop_assert!(fine.is_viable(), "k = {} with 1 ms steps:\n{}", k, fine);
     }
 
@@ -63,7 +63,7 @@ proptest! {
         let k = scenario.starts().len();
         let plan_file = plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
             .expect("generated scenarios can be planned");
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
     }
 
@@ -73,7 +73,7 @@ proptest! {
         let k = scenario.starts().len();
         let options = PlanOptions::new(k).seed(scenario.seed()).preset(Preset::Improved);
         let plan_file = plan(&scenario, &options).expect("generated scenarios can be planned");
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.is_viable(), "k = {}:\n{}", k, report);
     }
 
@@ -90,7 +90,7 @@ proptest! {
         let borrowed: Vec<Vec<&str>> = sequences.iter().map(|s| s.iter().map(String::as_str).collect()).collect();
         let slices: Vec<&[&str]> = borrowed.iter().map(Vec::as_slice).collect();
         let mut plan_file = build_plan(&scenario, &slices, BuildOptions::default());
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.is_viable(), "{}", report);
 
         // Move the end of one tangent: the joint after it must be reported.
@@ -101,7 +101,7 @@ proptest! {
         if let SegmentRecord::Line { to, .. } = &mut plan_file.agents[agent].segments[index] {
             to[0] += shift;
         }
-        let report = verify_plan(&scenario, &plan_file);
+        let report = verify_plan(scenario.model(), &plan_file);
         prop_assert!(report.violations.iter().any(|v| matches!(
             v,
             Violation::PositionGap { agent: a, segment, gap } if *a == agent && *segment == index + 1 && (*gap - shift).abs() < 1e-6
