@@ -6,6 +6,7 @@ use std::path::Path;
 use datamule_format::{Format, PlanFile, PlanFileError, ScenarioError, ScenarioFile};
 
 use crate::plan_checks::verify_plan;
+use crate::violation::VerifyReport;
 #[cfg(doc)]
 use crate::violation::Violation;
 
@@ -67,4 +68,15 @@ pub fn verify_command(
         writeln!(out, "{} violation(s)", report.violations.len()).map_err(VerifyError::Write)?;
     }
     Ok(report.is_viable())
+}
+
+/// Verifies plan JSON against scenario text (RON or JSON, detected from the content).
+///
+/// # Errors
+/// [`VerifyError::Scenario`] or [`VerifyError::Plan`] when a text cannot be parsed.
+pub fn verify_plan_json(scenario_text: &str, plan_json: &str) -> Result<VerifyReport, VerifyError> {
+    let format = Format::detect(None, scenario_text);
+    let scenario = ScenarioFile::parse(scenario_text, format, "<scenario>")?;
+    let plan = PlanFile::from_json_str(plan_json, "<plan>")?;
+    Ok(verify_plan(&scenario, &plan))
 }

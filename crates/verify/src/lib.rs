@@ -67,11 +67,9 @@ mod tolerance;
 /// The typed violations.
 pub mod violation;
 
-pub use command::{VerifyError, verify_command};
+pub use command::{VerifyError, verify_command, verify_plan_json};
 pub use options::VerifyOptions;
-pub use plan_checks::{
-    scenario_model, verify_plan, verify_plan_json, verify_plan_self, verify_plan_with,
-};
+pub use plan_checks::{scenario_model, verify_plan, verify_plan_self, verify_plan_with};
 pub use scenario_copy::scenario_mismatch;
 pub use tolerance::{
     CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, DEFAULT_DATA_TOLERANCE, DEFAULT_TIME_STEP,

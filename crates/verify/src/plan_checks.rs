@@ -3,11 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use datamule_format::{Format, PlanFile, RotationSpec, ScenarioFile, VisitRecord};
+use datamule_format::{PlanFile, RotationSpec, ScenarioFile, VisitRecord};
 use glam::DVec2;
 
 use crate::checks::{AgentOutcome, VisitOutcome, verify_model};
-use crate::command::VerifyError;
 use crate::distance::convex_hull;
 use crate::hull::safety_hulls;
 use crate::model::{
@@ -86,17 +85,6 @@ pub fn verify_plan_with(
 /// files that travel without their scenario.
 pub fn verify_plan_self(plan: &PlanFile) -> VerifyReport {
     verify_plan(&plan.scenario, plan)
-}
-
-/// Verifies plan JSON against scenario text (RON or JSON, detected from the content).
-///
-/// # Errors
-/// [`VerifyError::Scenario`] or [`VerifyError::Plan`] when a text cannot be parsed.
-pub fn verify_plan_json(scenario_text: &str, plan_json: &str) -> Result<VerifyReport, VerifyError> {
-    let format = Format::detect(None, scenario_text);
-    let scenario = ScenarioFile::parse(scenario_text, format, "<scenario>")?;
-    let plan = PlanFile::from_json_str(plan_json, "<plan>")?;
-    Ok(verify_plan(&scenario, &plan))
 }
 
 /// The verifier's model of `scenario` for a run with its first `k` start nodes.

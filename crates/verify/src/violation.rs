@@ -136,7 +136,7 @@ pub enum Violation {
     /// A visit record's `loops` disagrees with the stay driven on the node's circle: the stay
     /// turns `turns` times, so it drives `⌊turns⌋` full loops (a sensor node: beyond the
     /// partial turn from arrival to departure; the end node: completed during the upload), and
-    /// `reported` is off by at least one whole loop (see [`crate::checks::loops_agree`]).
+    /// `reported` is off by at least one whole loop (see `checks::loops_agree`).
     #[error(
         "agent {agent} node {node}: reported {reported} loops, but the stay turns {turns:.6} times on the circle"
     )]
