@@ -8,8 +8,9 @@
 
 use std::fmt::Debug;
 
-use crate::Violation;
 use datamule_format::{CircleSpec, EndSpec, ObstacleSpec, ScenarioFile, SensorSpec, StartSpec};
+
+use crate::violation::Violation;
 
 /// The first part where `copy` (the plan's) differs from `given`, in file order: field, robot,
 /// rate, start nodes, end nodes, sensors, obstacles (within a list: element by element, then
@@ -27,7 +28,7 @@ use datamule_format::{CircleSpec, EndSpec, ObstacleSpec, ScenarioFile, SensorSpe
 ///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
 ///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
 /// )"#;
-/// let given = datamule::ScenarioFile::from_ron_str(text, "<ron>")?;
+/// let given = datamule_format::ScenarioFile::from_ron_str(text, "<ron>")?;
 /// assert_eq!(scenario_mismatch(&given, &given), None);
 /// let mut copy = given.clone();
 /// copy.sensors[0].data = 1.0;
@@ -40,7 +41,7 @@ use datamule_format::{CircleSpec, EndSpec, ObstacleSpec, ScenarioFile, SensorSpe
 ///         expected: "500000.0".into(),
 ///     })
 /// );
-/// # Ok::<(), datamule::ScenarioError>(())
+/// # Ok::<(), datamule_format::ScenarioError>(())
 /// ```
 pub fn scenario_mismatch(copy: &ScenarioFile, given: &ScenarioFile) -> Option<Violation> {
     let mut diff = Diff::default();
