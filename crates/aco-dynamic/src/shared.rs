@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 
 use datamule_geometry::{HullIndex, Rotation, SafetyHull, Segment, tangent_hull_hull};
 
-use crate::route::{Link, Waypoint, link_of, wrap_length_between};
+use crate::link::{Link, Waypoint, link_of, wrap_length_between};
 
 /// Safety hulls indexed once for many legs: a [`HullIndex`] (a bounding-volume hierarchy over
 /// the hull boxes) and a cache of the hull–hull supporting tangents and of the wraps between

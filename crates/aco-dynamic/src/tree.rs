@@ -5,7 +5,8 @@ use std::collections::BTreeSet;
 
 use datamule_geometry::{Rotation, Segment};
 
-use crate::route::{Field, Waypoint, hull_of, route_key};
+use crate::link::Waypoint;
+use crate::route::{Field, hull_of, route_key};
 use crate::{AlternativeParams, Pass};
 
 /// Algorithm 4: every route of the tree of blocking obstacles, within the bounds.

@@ -4,7 +4,8 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use crate::route::{Field, Link, Waypoint};
+use crate::link::{Link, Waypoint};
+use crate::route::Field;
 use crate::{AlternativeParams, Pass};
 
 /// A partial route of the visibility search, ordered by its estimate (smallest first).

@@ -426,7 +426,7 @@ pub fn uses_visibility(scenario: &Scenario, params: &ImproveParams) -> bool {
 }
 
 /// The improved preset's alternatives for Algorithms 3-5 (the same parameters
-/// [`crate::pipeline::dynamic_params`] gives the pipeline, so the timer's choice indexes the
+/// [`crate::params::dynamic_params`] gives the pipeline, so the timer's choice indexes the
 /// same alternatives).
 pub fn improved_alternatives(scenario: &Scenario, seed: u64, k: usize) -> AlternativeParams {
     let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
