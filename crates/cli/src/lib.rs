@@ -14,8 +14,6 @@ pub mod animation;
 pub mod chart;
 /// The `datamule` command line.
 pub mod cli;
-#[cfg(test)]
-mod generators;
 /// The `mtsp` command and the TSPLIB reader.
 pub mod mtsp;
 /// The tables `datamule plan` prints.

@@ -375,7 +375,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(crate::generators::config(16))]
+        #![proptest_config(datamule_testkit::proptest_config(16))]
 
         /// Every generated scenario validates, and survives RON and JSON round trips unchanged.
         #[test]

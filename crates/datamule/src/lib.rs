@@ -50,8 +50,6 @@
 pub mod error;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
-#[cfg(test)]
-mod generators;
 pub mod improve;
 pub mod lower_bound;
 /// The algorithms' parameters for a scenario.

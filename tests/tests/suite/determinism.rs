@@ -79,13 +79,10 @@ fn plan_files_round_trip_byte_for_byte() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 8,
-        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(
-            "proptest-regressions/determinism.txt",
-        ))),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(datamule_testkit::proptest_config_saving_to(
+        8,
+        "proptest-regressions/determinism.txt"
+    ))]
 
     #[test]
     fn different_seeds_still_verify(file in scenario_file(), seed in any::<u64>()) {

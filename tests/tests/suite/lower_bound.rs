@@ -26,7 +26,7 @@ fn small_scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> S
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(datamule_testkit::proptest_config(24))]
 
     /// Never above a verified plan, for both presets and every k the scenario allows.
     #[test]

@@ -7,7 +7,6 @@
 use datamule::{PlanOptions, Preset, Scenario, SegmentRecord, plan};
 use datamule_verify::{VerifyOptions, Violation, verify_plan, verify_plan_with};
 use proptest::prelude::*;
-use proptest::test_runner::FileFailurePersistence;
 
 use super::fixtures::{BuildOptions, build_plan};
 use super::generators::{cluttered_scenario_file, scenario_file};
@@ -16,19 +15,12 @@ use super::generators::{cluttered_scenario_file, scenario_file};
 const DEFAULT_CASES: u32 = 16;
 
 fn config() -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(DEFAULT_CASES);
-    ProptestConfig {
-        cases,
-        // Shrunk failures go to `tests/proptest-regressions/` (cargo runs tests from the
-        // package root); commit the file so they are replayed first from then on.
-        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
-            "proptest-regressions/properties.txt",
-        ))),
-        ..ProptestConfig::default()
-    }
+    // Shrunk failures go to `tests/proptest-regressions/` (cargo runs tests from the package
+    // root); commit the file so they are replayed first from then on.
+    datamule_testkit::proptest_config_saving_to(
+        DEFAULT_CASES,
+        "proptest-regressions/properties.txt",
+    )
 }
 
 /// Splits the sensors round-robin over the agents (every agent gets at least one).

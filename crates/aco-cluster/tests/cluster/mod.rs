@@ -14,7 +14,7 @@ use crate::generators::{assert_valid, brute_force_optimum, problem_spec};
 const OPTIMUM_TOLERANCE: f64 = 1e-9;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(datamule_testkit::proptest_config(48))]
 
     #[test]
     fn paper_preset_returns_a_valid_partition(spec in problem_spec(10), seed in 0u64..1000) {

@@ -19,7 +19,7 @@ fn all_neighbours(n: usize) -> Vec<Vec<usize>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(datamule_testkit::proptest_config(64))]
 
     /// The search keeps every interior node exactly once, keeps first and last nodes, never empties
     /// a route, never raises the max, and reports the true max.

@@ -11,11 +11,7 @@ use std::f64::consts::TAU;
 /// A proptest configuration with `default_cases` cases, or `PROPTEST_CASES` when it is set
 /// (deep sweeps).
 pub fn config(default_cases: u32) -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|text| text.parse().ok())
-        .unwrap_or(default_cases);
-    ProptestConfig::with_cases(cases)
+    datamule_testkit::proptest_config(default_cases)
 }
 
 /// The paper's robot: v = 4 m/s, u_M = 1 rad/s, so Rmin = 4 m.

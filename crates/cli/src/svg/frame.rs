@@ -239,7 +239,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(crate::generators::config(256))]
+        #![proptest_config(datamule_testkit::proptest_config(256))]
 
         /// Whatever the sweep, the commands end at the arc's end point, with one `A` per half
         /// loop plus one for the remainder, the flags of the remainder matching its size and
