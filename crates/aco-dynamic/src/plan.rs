@@ -100,6 +100,10 @@ pub struct SubPath {
     pub legs: Vec<Alternative>,
     /// Who chose the alternatives.
     pub decided_by: Decision,
+    /// The waiting loops driven per circle (as [`SubPathProblem::waits`]): those the problem
+    /// asked for plus any Algorithm 3 added to reach a node in radio range.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub waits: Vec<u32>,
 }
 
 /// Who chose the alternatives of a [`SubPath`].
@@ -554,5 +558,6 @@ fn assemble(
             .collect(),
         chosen: solution.choice,
         decided_by,
+        waits: problem.waits.clone(),
     }
 }

@@ -1,7 +1,7 @@
 //! The small SVG writer behind every chart: one palette, one layout (title, y grid with ticks,
 //! k categories on x, a legend column on the right) and one way of drawing bars, lines, markers
-//! and min-max bars. `times.svg` ([`times_chart`]) and the sweep's `fig2.svg` / `fig3.svg` use it;
-//! the plan figure takes its agent colours from [`PALETTE`].
+//! and min-max bars. `times.svg` ([`times_chart`](crate::chart::times_chart)) and the sweep's `fig2.svg` / `fig3.svg` use it;
+//! the plan figure takes its agent colours from [`PALETTE`](crate::chart::PALETTE).
 
 use std::fmt::Write as _;
 

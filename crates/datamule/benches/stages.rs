@@ -81,7 +81,7 @@ fn bench_stages(c: &mut Criterion) {
     let sub_problem = team.sub_path(&route);
     let n_prime = problem.n_nodes();
     for preset in [Preset::Paper, Preset::Improved] {
-        let dynamic = dynamic_params(scenario.solver(), preset, seed, n_prime);
+        let dynamic = dynamic_params(&scenario, preset, seed, n_prime);
         group.bench_function(format!("algorithms 3-5, one agent ({preset:?})"), |b| {
             b.iter(|| plan_sub_path(&sub_problem, scenario.hulls(), &dynamic).expect("plans"))
         });

@@ -57,4 +57,17 @@ pub enum PlanError {
         #[source]
         source: DynamicError,
     },
+    /// No waiting loops keep two robots `robot.min_separation` apart: move their start nodes,
+    /// give the shared end node a radius other than the circles before it, or lower the
+    /// separation.
+    #[error(transparent)]
+    Separation(datamule_team::SeparationError),
+    /// Re-timing a sub-path with the waiting loops the separation chose failed (a bug: the
+    /// resolver drove exactly that timing).
+    #[error("re-timing a sub-path with its waiting loops failed")]
+    Retime {
+        /// The planner's error.
+        #[source]
+        source: DynamicError,
+    },
 }

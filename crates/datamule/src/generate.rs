@@ -233,6 +233,7 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
             params.nodes, params.obstacles, params.agents, params.seed
         )),
         field: FieldSpec {
+            boundary: true,
             width: size,
             height: size,
         },

@@ -430,7 +430,7 @@ pub fn uses_visibility(scenario: &Scenario, params: &ImproveParams) -> bool {
 /// same alternatives).
 pub fn improved_alternatives(scenario: &Scenario, seed: u64, k: usize) -> AlternativeParams {
     let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
-    dynamic_params(scenario.solver(), Preset::Improved, seed, n_prime).alternatives
+    dynamic_params(scenario, Preset::Improved, seed, n_prime).alternatives
 }
 
 #[cfg(test)]
@@ -468,7 +468,7 @@ mod tests {
                 assert_eq!(route.nodes[0], agent);
                 assert_eq!(*route.nodes.last().expect("non-empty"), 12);
                 // The estimate is the timer's time of the route: the planned route is no slower.
-                let params = dynamic_params(scenario.solver(), Preset::Improved, seed, 13);
+                let params = dynamic_params(&scenario, Preset::Improved, seed, 13);
                 let choice = improved.choices[agent].as_deref().expect("timed");
                 let timed = Some((&improved.alternatives, choice));
                 let team = team_problem(&scenario, 3);

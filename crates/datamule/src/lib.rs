@@ -13,7 +13,7 @@
 //! - [`lower_bound`]: a bound on the collection time.
 //! - [`generate::generate`]: random valid scenarios in the paper's style (§5).
 //!
-//! The file formats are in `datamule-format` (re-exported as [`format`]), the independent
+//! The file formats are in `datamule-format` (re-exported as [`format`](mod@format)), the independent
 //! verifier in `datamule-verify`, the command line and its outputs in `datamule-cli`.
 //!
 //! ```
@@ -62,6 +62,8 @@ pub mod problem;
 pub mod record;
 /// Scenario files and their validation.
 pub mod scenario;
+/// Robots kept apart by waiting loops.
+mod separation;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
 // The algorithm crates, re-exported so users of the facade need only one dependency.

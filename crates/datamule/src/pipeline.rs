@@ -165,7 +165,7 @@ fn paper_plan(
     let team = team_problem(scenario, k);
     let agents = plan_agents(scenario, &clustering, progress, |agent, route| {
         let params = dynamic_params(
-            scenario.solver(),
+            scenario,
             Preset::Paper,
             seed.wrapping_add(1 + agent as u64),
             n_prime,
@@ -207,7 +207,7 @@ fn improved_plan(
     let team = team_problem(scenario, k);
     let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
         let params = dynamic_params(
-            scenario.solver(),
+            scenario,
             Preset::Improved,
             seed.wrapping_add(1 + agent as u64),
             n_prime,
@@ -261,22 +261,40 @@ fn plan_agents(
     let k = clustering.routes.len();
     let speed = scenario.robot().speed;
     let team = team_problem(scenario, k);
-    clustering
+    let planned: Vec<SubPath> = clustering
         .routes
         .par_iter()
         .enumerate()
         .map(|(agent, route)| {
             progress(Progress::SubPath { agent, agents: k });
-            let sub_path =
-                plan_route(agent, &route.nodes).map_err(|source| PlanError::SubPath {
-                    agent,
-                    start: scenario.starts()[agent].id.clone(),
-                    source,
-                })?;
-            let problem = team.sub_path(&route.nodes);
-            Ok(agent_plan(agent, &problem, &sub_path, route.length / speed))
+            plan_route(agent, &route.nodes).map_err(|source| PlanError::SubPath {
+                agent,
+                start: scenario.starts()[agent].id.clone(),
+                source,
+            })
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    let problems: Vec<SubPathProblem> = clustering
+        .routes
+        .iter()
+        .map(|route| team.sub_path(&route.nodes))
+        .collect();
+    let robot = scenario.robot();
+    let separated = crate::separation::separate_sub_paths(
+        &problems,
+        planned,
+        robot.min_separation,
+        robot.after_upload,
+    )?;
+    Ok(separated
+        .iter()
+        .zip(&problems)
+        .zip(&clustering.routes)
+        .enumerate()
+        .map(|(agent, ((sub_path, problem), route))| {
+            agent_plan(agent, problem, sub_path, route.length / speed)
+        })
+        .collect())
 }
 
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`], so that `plan`
@@ -407,6 +425,7 @@ fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -
         zone_counts,
         estimated_time,
         cluster_cost: clustering.cost,
+        min_separation: crate::separation::min_separation(agents, scenario.robot().after_upload),
     }
 }
 

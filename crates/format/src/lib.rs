@@ -50,7 +50,8 @@ pub use plan::{
 };
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
-    AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE, DEFAULT_MAX_TURN_RATE,
-    DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format, ObstacleSpec, Preset,
-    RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
+    AfterUpload, AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE,
+    DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides,
+    FieldSpec, Format, ObstacleSpec, Preset, RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile,
+    SolverChoice, SolverSpec,
 };

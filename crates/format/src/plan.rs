@@ -159,6 +159,10 @@ pub struct Metrics {
     pub estimated_time: f64,
     /// Algorithm 2's team cost `J = max_s J_s` (Eq. 11), metres.
     pub cluster_cost: f64,
+    /// The least distance between two robots at any instant of the plan (each robot circling
+    /// its end circle after its upload), metres; absent for one robot. Not in the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_separation: Option<f64>,
 }
 
 /// Why a plan file could not be read.

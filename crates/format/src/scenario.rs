@@ -20,6 +20,8 @@ pub const DEFAULT_SPEED: f64 = 4.0;
 pub const DEFAULT_MAX_TURN_RATE: f64 = 1.0;
 /// Default safety distance `d_safe` in metres. The paper gives no value; 1 m is our choice.
 pub const DEFAULT_D_SAFE: f64 = 1.0;
+/// Default least distance between two robots, metres. Not in the paper: our choice.
+pub const DEFAULT_MIN_SEPARATION: f64 = 1.0;
 /// Default base transmission rate `r1` in bytes/s (the transmission crate's paper preset).
 pub const DEFAULT_BASE_RATE: f64 = 250_000.0;
 /// Default number of transmission zones (paper, Table 1).
@@ -75,6 +77,10 @@ pub struct FieldSpec {
     pub width: f64,
     /// Extent along `y`, metres, positive.
     pub height: f64,
+    /// Whether the field's edge is a boundary no path may cross (default `true`; `false` lets
+    /// paths run round hulls that reach past the edge, as the paper's model does).
+    #[serde(default = "default_boundary")]
+    pub boundary: bool,
 }
 
 /// The robots (all agents are identical Dubins cars).
@@ -89,6 +95,25 @@ pub struct RobotSpec {
     /// Safety distance `d_safe` between an obstacle and its safety hull, metres (default
     /// [`DEFAULT_D_SAFE`], 1; the paper gives no value).
     pub d_safe: f64,
+    /// The least distance between any two robots at any instant, metres (default
+    /// [`DEFAULT_MIN_SEPARATION`], 1; 0 switches the check off). Not in the paper: a team that
+    /// drives the plan must not collide.
+    pub min_separation: f64,
+    /// What a robot does once its upload is complete (default [`AfterUpload::Dock`]): the
+    /// separation is kept while both robots of a pair are in the field.
+    pub after_upload: AfterUpload,
+}
+
+/// What a robot does once its upload at the end node is complete.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AfterUpload {
+    /// It docks at the end node and leaves the field (the default).
+    #[default]
+    Dock,
+    /// It keeps circling its end circle at its speed for ever, a Dubins car that cannot stop;
+    /// every later robot must keep clear of it.
+    Circle,
 }
 
 /// The staircase rate model of Eqs. (4)-(5).
@@ -216,6 +241,8 @@ impl Default for RobotSpec {
             speed: DEFAULT_SPEED,
             max_turn_rate: DEFAULT_MAX_TURN_RATE,
             d_safe: DEFAULT_D_SAFE,
+            min_separation: DEFAULT_MIN_SEPARATION,
+            after_upload: AfterUpload::Dock,
         }
     }
 }
@@ -354,6 +381,10 @@ fn strip_json_position(message: &str) -> String {
         Some(pos) => message[..pos].to_string(),
         None => message.to_string(),
     }
+}
+
+fn default_boundary() -> bool {
+    true
 }
 
 #[cfg(test)]

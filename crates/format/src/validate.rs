@@ -120,6 +120,11 @@ impl Checks<'_> {
         self.positive(&Subject::Robot, "speed", model.robot.speed);
         self.positive(&Subject::Robot, "max_turn_rate", model.robot.max_turn_rate);
         self.non_negative(&Subject::Robot, "d_safe", model.robot.d_safe);
+        self.non_negative(
+            &Subject::Robot,
+            "min_separation",
+            model.robot.min_separation,
+        );
         self.positive(&Subject::Rate, "base_rate", model.rate.base_rate);
         if model.rate.zones == 0 {
             self.problems.push(ScenarioProblem::NoZones {

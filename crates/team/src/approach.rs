@@ -126,11 +126,8 @@ impl Window {
     /// at the middle, exactly where both drive one circle alike.
     fn new(a: &Trajectory, b: &Trajectory, from: f64, to: f64, speed: f64) -> Self {
         let middle = sample(a, b, 0.5 * (from + to));
-        let reach = if same_circle(a, middle.piece_a, b, middle.piece_b) {
-            0.0 // Same circle, same sense, same speed: the distance is constant.
-        } else {
-            0.5 * speed * (to - from)
-        };
+        let rate = same_circle_rate(a, middle.piece_a, b, middle.piece_b).unwrap_or(speed);
+        let reach = 0.5 * rate * (to - from);
         Window {
             from,
             to,
@@ -216,20 +213,19 @@ fn finest_width(speed: f64, tolerance: f64) -> f64 {
     }
 }
 
-/// Whether pieces `pa` of `a` and `pb` of `b` are arcs of one circle driven in one sense at one
-/// speed, so that the robots' distance stays constant while both are on them.
-fn same_circle(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> bool {
-    let (Some(first), Some(second)) = (a.pieces().get(pa), b.pieces().get(pb)) else {
-        return false;
-    };
+/// When pieces `pa` of `a` and `pb` of `b` are arcs of one circle driven in one sense, how fast
+/// the robots' distance can change: at most `|v_a − v_b|` (the chord between two points of a
+/// circle changes no faster than their arc speeds differ), so nearly nothing when they drive
+/// the circle alike; `None` for other pieces.
+fn same_circle_rate(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Option<f64> {
+    let (first, second) = (a.pieces().get(pa)?, b.pieces().get(pb)?);
     match (first.segment, second.segment) {
-        (Segment::Arc(x), Segment::Arc(y)) => {
-            x.center == y.center
-                && x.radius == y.radius
-                && x.turn_sign() == y.turn_sign()
-                && a.speed(pa) == b.speed(pb)
+        (Segment::Arc(x), Segment::Arc(y))
+            if x.center == y.center && x.radius == y.radius && x.turn_sign() == y.turn_sign() =>
+        {
+            Some((a.speed(pa) - b.speed(pb)).abs())
         }
-        _ => false,
+        _ => None,
     }
 }
 

@@ -20,5 +20,5 @@ pub mod resolve;
 pub mod trajectory;
 
 pub use approach::{Approach, DISTANCE_TOLERANCE, closest_approach, first_conflict};
-pub use resolve::{Separated, SeparationError, Timed, horizon, separate};
+pub use resolve::{AfterUpload, Separated, SeparationError, Timed, pair_horizon, separate};
 pub use trajectory::{TimedPiece, Trajectory};

@@ -12,6 +12,10 @@ pub const MAX_ROUNDS: usize = 40;
 /// At most this many circles before a conflict are tried for a waiting loop.
 pub const CANDIDATE_CIRCLES: usize = 8;
 
+/// Up to this many robots every priority order is tried (5! = 120 orders); beyond, the
+/// rotations of the longest-first order.
+pub const MAX_PERMUTED: usize = 5;
+
 /// A robot's plan as the resolver sees it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Timed {
@@ -64,17 +68,19 @@ pub enum SeparationError {
 ///
 /// `robots` are the plans without waits; `retime(robot, waits)` drives robot `robot` again with
 /// `waits[circle]` waiting loops (an error when that timing is infeasible, say a node out of
-/// radio range). The robots are fixed in order of decreasing end time (the longest is never
-/// delayed), then in the rotations of that order if one fails; each robot, against the fixed
-/// ones, finds its first conflict and waits one more loop on the circle (among the
+/// radio range). Robots are fixed one at a time in a priority order; each robot, against the
+/// fixed ones, finds its first conflict and waits one more loop on the circle (among the
 /// [`CANDIDATE_CIRCLES`] left last before the conflict) that moves the conflict furthest, at
-/// most [`MAX_ROUNDS`] times.
+/// most [`MAX_ROUNDS`] times. Every order is tried for up to [`MAX_PERMUTED`] robots (the
+/// rotations of the longest-first order beyond), and the separated team that finishes first
+/// (then with the least total time) is kept.
 ///
 /// # Errors
 /// [`SeparationError::Unresolved`] naming the robots, time and place of the last conflict.
 pub fn separate<E>(
     robots: &[Timed],
     separation: f64,
+    after: AfterUpload,
     mut retime: impl FnMut(usize, &[u32]) -> Result<Timed, E>,
 ) -> Result<Separated, SeparationError> {
     let mut base: Vec<usize> = (0..robots.len()).collect();
@@ -82,21 +88,77 @@ pub fn separate<E>(
         let end = |r: usize| robots[r].trajectory.end_time();
         end(b).total_cmp(&end(a)).then(a.cmp(&b))
     });
+    let mut best: Option<(f64, f64, Separated)> = None;
     let mut last_error = None;
-    for rotation in 0..robots.len().max(1) {
-        let mut order = base.clone();
-        order.rotate_left(rotation);
-        match separate_in_order(robots, separation, &order, &mut retime) {
-            Ok(separated) => return Ok(separated),
+    for order in orders(&base) {
+        match separate_in_order(robots, separation, after, &order, &mut retime) {
+            Ok(separated) => {
+                let ends = separated.robots.iter().map(|r| r.trajectory.end_time());
+                let makespan = ends.clone().fold(0.0, f64::max);
+                let total: f64 = ends.sum();
+                let better = best
+                    .as_ref()
+                    .is_none_or(|(m, t, _)| makespan < *m || (makespan == *m && total < *t));
+                if better {
+                    best = Some((makespan, total, separated));
+                }
+                if best
+                    .as_ref()
+                    .is_some_and(|(_, _, s)| s.waits.iter().flatten().all(|&w| w == 0))
+                {
+                    break; // Nothing had to wait: no order does better.
+                }
+            }
             Err(error) => last_error = Some(error),
         }
     }
-    Err(last_error.expect("at least one order is tried"))
+    match (best, last_error) {
+        (Some((_, _, separated)), _) => Ok(separated),
+        (None, Some(error)) => Err(error),
+        (None, None) => Ok(Separated {
+            waits: Vec::new(),
+            robots: Vec::new(),
+            order: Vec::new(),
+        }),
+    }
+}
+
+/// The priority orders tried: every permutation of `base` for up to [`MAX_PERMUTED`] robots
+/// (starting with `base` itself), otherwise the rotations of `base`.
+fn orders(base: &[usize]) -> Vec<Vec<usize>> {
+    if base.len() > MAX_PERMUTED {
+        return (0..base.len())
+            .map(|rotation| {
+                let mut order = base.to_vec();
+                order.rotate_left(rotation);
+                order
+            })
+            .collect();
+    }
+    let mut all = Vec::new();
+    permute(base.to_vec(), 0, &mut all);
+    all
+}
+
+/// Every permutation of `items[from..]` after `items[..from]`, in lexicographic order of
+/// positions (the identity first).
+fn permute(items: Vec<usize>, from: usize, out: &mut Vec<Vec<usize>>) {
+    if from + 1 >= items.len() {
+        out.push(items);
+        return;
+    }
+    for pick in from..items.len() {
+        let mut next = items.clone();
+        let chosen = next.remove(pick);
+        next.insert(from, chosen);
+        permute(next, from + 1, out);
+    }
 }
 
 fn separate_in_order<E>(
     robots: &[Timed],
     separation: f64,
+    after: AfterUpload,
     order: &[usize],
     retime: &mut impl FnMut(usize, &[u32]) -> Result<Timed, E>,
 ) -> Result<Separated, SeparationError> {
@@ -108,7 +170,9 @@ fn separate_in_order<E>(
     let mut fixed: Vec<usize> = Vec::new();
     for &robot in order {
         let mut rounds = 0;
-        while let Some((other, conflict)) = earliest_conflict(&current, robot, &fixed, separation) {
+        while let Some((other, conflict)) =
+            earliest_conflict(&current, robot, &fixed, separation, after)
+        {
             let unresolved = || SeparationError::Unresolved {
                 first: robot,
                 second: other,
@@ -137,7 +201,7 @@ fn separate_in_order<E>(
                 };
                 let mut scratch = current.clone();
                 scratch[robot] = timed.clone();
-                let found = earliest_conflict(&scratch, robot, &fixed, separation);
+                let found = earliest_conflict(&scratch, robot, &fixed, separation, after);
                 let progress = progress_of(&timed, found);
                 let end = timed.trajectory.end_time();
                 let better = best
@@ -180,16 +244,18 @@ fn earliest_conflict(
     robot: usize,
     fixed: &[usize],
     separation: f64,
+    after: AfterUpload,
 ) -> Option<(usize, Approach)> {
-    let horizon = horizon(robots);
+    let own = &robots[robot].trajectory;
     fixed
         .iter()
         .filter_map(|&other| {
+            let theirs = &robots[other].trajectory;
             first_conflict(
-                &robots[robot].trajectory,
-                &robots[other].trajectory,
+                own,
+                theirs,
                 separation,
-                horizon,
+                pair_horizon(own, theirs, after),
                 DISTANCE_TOLERANCE,
             )
             .map(|conflict| (other, conflict))
@@ -197,12 +263,22 @@ fn earliest_conflict(
         .min_by(|a, b| a.1.time.total_cmp(&b.1.time))
 }
 
-/// Until every robot has finished, plus one second of circling (robots on one end circle keep
-/// a constant distance from then on).
-pub fn horizon(robots: &[Timed]) -> f64 {
-    robots
-        .iter()
-        .map(|robot| robot.trajectory.end_time())
-        .fold(0.0, f64::max)
-        + 1.0
+/// What a robot does once its upload is complete.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum AfterUpload {
+    /// It docks at the end node and leaves the field: it meets no robot after its `t_full`.
+    #[default]
+    Dock,
+    /// It keeps circling its end circle at its speed for ever (a Dubins car cannot stop).
+    Circle,
+}
+
+/// Until when two robots share the field: the earlier end when robots dock, the later end plus
+/// one second when they circle on (robots on one end circle keep a constant distance from then
+/// on, and distinct end circles are checked at validation to be far enough apart).
+pub fn pair_horizon(a: &Trajectory, b: &Trajectory, after: AfterUpload) -> f64 {
+    match after {
+        AfterUpload::Dock => a.end_time().min(b.end_time()),
+        AfterUpload::Circle => a.end_time().max(b.end_time()) + 1.0,
+    }
 }

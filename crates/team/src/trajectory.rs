@@ -16,9 +16,9 @@ pub struct TimedPiece {
 
 /// Where a robot is at every instant from `t = 0`.
 ///
-/// A Dubins car cannot stop: after its last piece (the upload arc on the end circle) the robot
-/// keeps circling that circle at the same speed, so it is an obstacle to the robots that arrive
-/// later. A last piece that is a line leaves the robot at the line's end.
+/// After its last piece (the upload arc on the end circle) the position goes on round that
+/// circle at the same speed, for robots that keep circling instead of docking
+/// ([`crate::AfterUpload`]); a last piece that is a line leaves the robot at the line's end.
 ///
 /// # Examples
 /// ```

@@ -4,7 +4,8 @@ use std::f64::consts::TAU;
 
 use datamule_geometry::{Arc, Line, Segment};
 use datamule_team::{
-    SeparationError, Timed, TimedPiece, Trajectory, closest_approach, horizon, separate,
+    AfterUpload, SeparationError, Timed, TimedPiece, Trajectory, closest_approach, pair_horizon,
+    separate,
 };
 use glam::DVec2;
 
@@ -55,14 +56,9 @@ fn robot(x: f64, start_radius: f64, waits: &[u32]) -> Timed {
     }
 }
 
-fn min_distance(robots: &[Timed]) -> f64 {
-    closest_approach(
-        &robots[0].trajectory,
-        &robots[1].trajectory,
-        horizon(robots),
-        1e-6,
-    )
-    .distance
+fn min_distance(robots: &[Timed], after: AfterUpload) -> f64 {
+    let (a, b) = (&robots[0].trajectory, &robots[1].trajectory);
+    closest_approach(a, b, pair_horizon(a, b, after), 1e-6).distance
 }
 
 #[test]
@@ -71,14 +67,14 @@ fn a_waiting_loop_separates_two_robots_uploading_on_one_circle() {
     let radius = 5.0;
     let robots = vec![robot(-20.0, radius, &[]), robot(20.0, radius, &[])];
     assert!(
-        min_distance(&robots) < 0.1,
+        min_distance(&robots, AfterUpload::Circle) < 0.1,
         "the test needs a conflict to start with"
     );
-    let separated = separate(&robots, 1.0, |index, waits| {
+    let separated = separate(&robots, 1.0, AfterUpload::Circle, |index, waits| {
         Ok::<_, ()>(robot(if index == 0 { -20.0 } else { 20.0 }, radius, waits))
     })
     .expect("one loop on a 5 m circle shifts the phase on the 4 m end circle");
-    assert!(min_distance(&separated.robots) >= 1.0 - 1e-6);
+    assert!(min_distance(&separated.robots, AfterUpload::Circle) >= 1.0 - 1e-6);
     // Exactly one robot waited, and only as long as needed.
     let waited: Vec<u32> = separated.waits.iter().map(|w| w.iter().sum()).collect();
     assert_eq!(waited.iter().filter(|&&w| w > 0).count(), 1, "{waited:?}");
@@ -91,7 +87,7 @@ fn loops_of_the_end_circle_s_period_cannot_help_and_the_error_names_the_agents()
     // so the robots meet at the same phase however long one waits.
     let radius = END_RADIUS;
     let robots = vec![robot(-20.0, radius, &[]), robot(20.0, radius, &[])];
-    let error = separate(&robots, 1.0, |index, waits| {
+    let error = separate(&robots, 1.0, AfterUpload::Circle, |index, waits| {
         Ok::<_, ()>(robot(if index == 0 { -20.0 } else { 20.0 }, radius, waits))
     })
     .expect_err("no waiting loop changes the phase");
@@ -114,8 +110,28 @@ fn loops_of_the_end_circle_s_period_cannot_help_and_the_error_names_the_agents()
 fn robots_already_apart_are_left_alone() {
     // One robot a loop later than the other: apart by some margin; ask for half of it.
     let far = vec![robot(-20.0, 5.0, &[]), robot(20.0, 5.0, &[1])];
-    let min = min_distance(&far);
-    let separated = separate(&far, min * 0.5, |_, _| Err::<Timed, ()>(())).expect("apart");
+    let min = min_distance(&far, AfterUpload::Circle);
+    let separated = separate(&far, min * 0.5, AfterUpload::Circle, |_, _| {
+        Err::<Timed, ()>(())
+    })
+    .expect("apart");
     assert_eq!(separated.waits, vec![vec![0], vec![0]]);
     assert_eq!(separated.robots, far);
+}
+
+#[test]
+fn docking_robots_only_wait_until_the_other_has_left() {
+    // Equal radii: no loop shifts the phase, but with docking robots the later one only has to
+    // arrive after the earlier one's 30 s upload: five loops of 2π s.
+    let radius = END_RADIUS;
+    let robots = vec![robot(-20.0, radius, &[]), robot(20.0, radius, &[])];
+    let separated = separate(&robots, 1.0, AfterUpload::Dock, |index, waits| {
+        Ok::<_, ()>(robot(if index == 0 { -20.0 } else { 20.0 }, radius, waits))
+    })
+    .expect("waiting out the other robot's upload works");
+    assert!(min_distance(&separated.robots, AfterUpload::Dock) >= 1.0 - 1e-6);
+    let waited: u32 = separated.waits.iter().flatten().sum();
+    assert_eq!(waited, 5, "{:?}", separated.waits);
+    // Circling robots could never be separated this way (the test above).
+    assert!(min_distance(&separated.robots, AfterUpload::Circle) < 1.0);
 }

@@ -6,12 +6,12 @@
 //! obstacle's convex hull `K` grown by `d_safe`:
 //! 1. `K` is the convex hull of the obstacle's points (a point, a segment or a polygon).
 //! 2. If `d_safe ≥ Rmin`, the corner centres are the vertices of `K`'s mitred outward offset by
-//!    `d_safe − Rmin`, a vertex whose outward normal turns by more than [`MAX_MITRE_TURN`]
+//!    `d_safe − Rmin`, a vertex whose outward normal turns by more than [`MAX_MITRE_TURN`](crate::hull::MAX_MITRE_TURN)
 //!    getting several mitres; if `d_safe < Rmin`, each vertex of `K` moves inward along its
 //!    bisector by `Rmin − d_safe` (a segment's ends at most to its midpoint).
 //! 3. The corner polygon is the convex hull of the centres.
 //! 4. Hulls whose interiors overlap (corner polygons closer than `2·Rmin −`
-//!    [`TOUCH_TOLERANCE`]) are replaced, first pair in index order first, by the hull of the
+//!    [`TOUCH_TOLERANCE`](crate::hull::TOUCH_TOLERANCE)) are replaced, first pair in index order first, by the hull of the
 //!    union of their obstacles, until none overlap.
 
 use std::f64::consts::{FRAC_PI_2, TAU};

@@ -153,6 +153,13 @@ pub struct ScenarioModel {
     pub r_min: f64,
     /// Required clearance to the raw obstacles, metres.
     pub d_safe: f64,
+    /// The field `(width, height)` no path may leave, `None` when its boundary is off.
+    pub field: Option<(f64, f64)>,
+    /// The least distance between two robots at any instant, metres (0: not checked).
+    pub min_separation: f64,
+    /// Whether a robot keeps circling its end circle after its upload (`false`: it docks and
+    /// leaves the field).
+    pub circles_after_upload: bool,
     /// The rate staircase.
     pub rates: Staircase,
     /// All nodes: sensors, starts and ends, in scenario order.

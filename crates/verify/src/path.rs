@@ -1,4 +1,4 @@
-//! The verifier's own path pieces, read straight from the plan's [`SegmentRecord`]s: position
+//! The verifier's own path pieces, read straight from the plan's [`SegmentRecord`](datamule_format::SegmentRecord)s: position
 //! and heading at an arc length, length, end points and curvature.
 
 use std::f64::consts::{FRAC_PI_2, TAU};

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use datamule_format::{PlanFile, RotationSpec, ScenarioFile, VisitRecord};
+use datamule_format::{AfterUpload, PlanFile, RotationSpec, ScenarioFile, VisitRecord};
 use glam::DVec2;
 
 use crate::checks::{AgentOutcome, VisitOutcome, verify_model};
@@ -154,6 +154,12 @@ pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Opti
         speed,
         r_min,
         d_safe,
+        field: scenario
+            .field
+            .boundary
+            .then_some((scenario.field.width, scenario.field.height)),
+        min_separation: scenario.robot.min_separation,
+        circles_after_upload: scenario.robot.after_upload == AfterUpload::Circle,
         rates: Staircase {
             base_rate: scenario.rate.base_rate,
             r_min,

@@ -50,6 +50,47 @@ pub enum Violation {
         /// What is wrong.
         reason: String,
     },
+    /// Beyond Definition 1: a segment leaves the field `[0, width] × [0, height]`.
+    #[error(
+        "agent {} segment {}: leaves the field by {excursion:.6} m",
+        agent + 1,
+        segment + 1
+    )]
+    OutsideField {
+        /// Agent index.
+        agent: usize,
+        /// Segment index.
+        segment: usize,
+        /// How far outside, metres.
+        excursion: f64,
+    },
+    /// Beyond Definition 1: two robots come closer than `robot.min_separation`.
+    #[error(
+        "agents {} and {} are {distance:.3} m apart at t = {time:.2} s (at least {separation} m \
+         wanted; sampled to within {resolution:.4} m), on their segments {} and {}",
+        first + 1,
+        second + 1,
+        first_segment + 1,
+        second_segment + 1
+    )]
+    RobotsTooClose {
+        /// The first agent's index.
+        first: usize,
+        /// The second agent's index.
+        second: usize,
+        /// When they are closest, seconds.
+        time: f64,
+        /// Their distance then, metres.
+        distance: f64,
+        /// The separation wanted, metres.
+        separation: f64,
+        /// The segment the first agent drives then (index into its segments).
+        first_segment: usize,
+        /// The segment the second agent drives then.
+        second_segment: usize,
+        /// The sampling's bound on the error of `distance`, metres.
+        resolution: f64,
+    },
     /// Condition 2: a segment enters a safety hull.
     #[error(
         "agent {agent} segment {segment}: enters the safety hull of obstacle {hull} by {depth:.6} m"

@@ -193,6 +193,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             zone_counts,
             estimated_time: 0.0,
             cluster_cost: 0.0,
+            min_separation: None,
         },
     }
 }

@@ -141,8 +141,12 @@ prop_compose! {
         }).collect();
         ScenarioFile {
             name: None,
-            field: FieldSpec { width: CELL * CELLS as f64, height: CELL * CELLS as f64 },
-            robot: RobotSpec { speed: 4.0, max_turn_rate: 1.0, d_safe },
+            field: FieldSpec {
+                width: CELL * CELLS as f64,
+                height: CELL * CELLS as f64,
+                boundary: true,
+            },
+            robot: RobotSpec { speed: 4.0, max_turn_rate: 1.0, d_safe, ..RobotSpec::default() },
             rate: RateSpec::default(),
             agents,
             end_nodes,

@@ -52,7 +52,11 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
     };
     ScenarioFile {
         name: Some(format!("grid of {n} sensor nodes")),
-        field: FieldSpec { width, height },
+        field: FieldSpec {
+            width,
+            height,
+            boundary: true,
+        },
         robot: RobotSpec::default(),
         rate: RateSpec::default(),
         agents: vec![

@@ -1,4 +1,4 @@
-//! World metres to SVG pixels: the [`Frame`], the canvas size, and path data for segments, arcs
+//! World metres to SVG pixels: the [`Frame`](crate::svg::Frame), the canvas size, and path data for segments, arcs
 //! and safety hulls.
 //!
 //! World coordinates are metres with `y` up; the SVG's `y` points down, so `y` is flipped. The flip

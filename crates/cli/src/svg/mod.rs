@@ -1,4 +1,4 @@
-//! SVG figures of a plan (the paper's Fig. 4): [`plan_svg`], drawn through a [`Frame`] that maps
+//! SVG figures of a plan (the paper's Fig. 4): [`plan_svg`](crate::svg::plan_svg), drawn through a [`Frame`](crate::svg::Frame) that maps
 //! world metres (y up) to pixels (y down). The charts are in [`crate::chart`].
 
 /// World metres to pixels, and path data for segments, arcs and hulls.

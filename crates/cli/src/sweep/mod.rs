@@ -2,11 +2,11 @@
 //! line per run, and the charts of Fig. 2 (Algorithm 2's estimate against the planned time) and
 //! Fig. 3 (full and top-priority collection time) with the spread over seeds.
 //!
-//! A sweep is a fixed, ordered list of runs ([`runs`]): scenario, then seed, then preset, then
-//! `k`. [`Shard`] `I/N` keeps the runs whose position is `I` modulo `N`, so `N` independent
+//! A sweep is a fixed, ordered list of runs ([`runs`](fn@crate::sweep::runs)): scenario, then seed, then preset, then
+//! `k`. [`Shard`](crate::sweep::Shard) `I/N` keeps the runs whose position is `I` modulo `N`, so `N` independent
 //! jobs (a job array on a cluster scheduler) cover the sweep exactly once and their JSON lines,
-//! concatenated in any order, chart the same as one run ([`read_records`], [`fig2_svg`],
-//! [`fig3_svg`] sort and group them).
+//! concatenated in any order, chart the same as one run ([`read_records`](crate::sweep::read_records), [`fig2_svg`](crate::sweep::fig2_svg),
+//! [`fig3_svg`](crate::sweep::fig3_svg) sort and group them).
 //!
 //! ```
 //! use datamule_cli::sweep::Shard;

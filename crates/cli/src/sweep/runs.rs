@@ -1,4 +1,4 @@
-//! What a sweep runs ([`SweepSpec`], [`runs`]) and running it ([`run_sweep`]).
+//! What a sweep runs ([`SweepSpec`](crate::sweep::SweepSpec), [`runs`](fn@crate::sweep::runs)) and running it ([`run_sweep`](crate::sweep::run_sweep)).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;

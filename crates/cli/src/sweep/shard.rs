@@ -1,4 +1,4 @@
-//! [`Shard`]: one piece `I/N` of a sweep, for job arrays.
+//! [`Shard`](crate::sweep::Shard): one piece `I/N` of a sweep, for job arrays.
 
 use std::str::FromStr;
 
@@ -17,7 +17,7 @@ impl Shard {
     /// The whole sweep, `0/1`.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
-    /// Whether run number `run` (its position in [`runs`]) belongs to this piece.
+    /// Whether run number `run` (its position in [`runs`](fn@crate::sweep::runs)) belongs to this piece.
     pub fn keeps(&self, run: usize) -> bool {
         run % self.count == self.index
     }

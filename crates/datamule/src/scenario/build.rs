@@ -1,5 +1,5 @@
 //! Conversion of a validated [`ScenarioFile`] into the algorithm crates' domain types: geometry
-//! [`DirectedCircle`], timing [`NodeMotion`], transmission [`RateModel`] and the shared safety
+//! [`DirectedCircle`](datamule_geometry::DirectedCircle), timing [`NodeMotion`](datamule_timing::NodeMotion), transmission [`RateModel`](datamule_transmission::RateModel) and the shared safety
 //! hulls ([`SharedHulls`]) of the planners.
 
 use datamule_aco_dynamic::{AlternativeSource, SharedHulls, Solver};
@@ -16,6 +16,16 @@ pub struct Field {
     pub width: f64,
     /// Extent along `y`, metres.
     pub height: f64,
+    /// Whether no path may leave `[0, width] × [0, height]`.
+    pub boundary: bool,
+}
+
+impl Field {
+    /// The rectangle paths must stay in, `None` when the boundary is switched off.
+    pub fn boundary_rect(&self) -> Option<datamule_geometry::Rect> {
+        self.boundary
+            .then(|| datamule_geometry::Rect::new(DVec2::ZERO, DVec2::new(self.width, self.height)))
+    }
 }
 
 /// The validated robot.
@@ -27,6 +37,10 @@ pub struct Robot {
     pub max_turn_rate: f64,
     /// Safety distance `d_safe`, metres.
     pub d_safe: f64,
+    /// The least distance between two robots at any instant, metres (0: not checked).
+    pub min_separation: f64,
+    /// What a robot does after its upload.
+    pub after_upload: datamule_team::AfterUpload,
 }
 
 /// A validated start node.
@@ -141,6 +155,11 @@ pub(super) fn build(model: &ScenarioFile, hulls: Vec<SafetyHull>) -> Option<Part
         speed: model.robot.speed,
         max_turn_rate: model.robot.max_turn_rate,
         d_safe: model.robot.d_safe,
+        min_separation: model.robot.min_separation,
+        after_upload: match model.robot.after_upload {
+            datamule_format::AfterUpload::Dock => datamule_team::AfterUpload::Dock,
+            datamule_format::AfterUpload::Circle => datamule_team::AfterUpload::Circle,
+        },
     };
     let speed = robot.speed;
     let rate = RateModel::new(model.rate.base_rate, robot.r_min())
@@ -178,6 +197,7 @@ pub(super) fn build(model: &ScenarioFile, hulls: Vec<SafetyHull>) -> Option<Part
         field: Field {
             width: model.field.width,
             height: model.field.height,
+            boundary: model.field.boundary,
         },
         robot,
         rate,

@@ -1,5 +1,5 @@
 //! The validated [`Scenario`]: a [`ScenarioFile`] checked value by value and converted into the
-//! algorithm crates' domain types (geometry `DirectedCircle`, transmission [`RateModel`],
+//! algorithm crates' domain types (geometry `DirectedCircle`, transmission [`RateModel`](datamule_transmission::RateModel),
 //! timing `NodeMotion`). Every problem found is reported, each naming where it is (see
 //! `ScenarioProblem` and `Subject`).
 //!
@@ -47,7 +47,7 @@ impl Scenario {
     /// Validates the model and converts it into domain types.
     ///
     /// # Errors
-    /// [`ScenarioError::Invalid`] listing every problem (see [`ScenarioProblem`]).
+    /// [`ScenarioError::Invalid`] listing every problem (see [`ScenarioProblem`](datamule_format::ScenarioProblem)).
     pub fn from_file_model(model: ScenarioFile) -> Result<Scenario, ScenarioError> {
         let hulls = validate::validate(&model).map_err(ScenarioError::Invalid)?;
         let Some(parts) = build::build(&model, hulls) else {

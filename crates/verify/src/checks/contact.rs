@@ -447,7 +447,7 @@ fn runs_near(
 
 /// Integrates `rate(distance(robot, node))` over the segments' reported times with midpoint
 /// steps of at most `time_step` (exactly splitting each segment's interval), using the node's
-/// re-simulated position at each step. Distances get [`super::DISTANCE_TOLERANCE`] of slack at zone
+/// re-simulated position at each step. Distances get [`DISTANCE_TOLERANCE`](crate::DISTANCE_TOLERANCE) of slack at zone
 /// bounds.
 ///
 /// # Returns

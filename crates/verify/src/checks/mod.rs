@@ -1,10 +1,12 @@
 //! The checks of Definition 1 over the verifier's plain model
 //! ([`ScenarioModel`](crate::model::ScenarioModel),
 //! [`PlanModel`](crate::model::PlanModel)); each appends the violations it finds. The contact
-//! time checks (condition 3 and the stays) are in [`contact`].
+//! time checks (condition 3 and the stays) are in [`contact`](mod@crate::checks::contact).
 
 /// Condition 3: the stays on the nodes' circles and the transfers integrated over them.
 pub mod contact;
+/// The field boundary and robot separation.
+pub mod team;
 
 pub use contact::{
     VisitOutcome, check_contact, integrate_transfer, loops_agree, on_orbit, runs_on_orbit,
@@ -71,8 +73,12 @@ pub fn verify_model(
             check_start(agent, segments, scenario, start, &mut violations);
         }
         check_times(agent, agent_plan, scenario.speed, &mut violations);
+        if let Some(field) = scenario.field {
+            team::check_field(agent, segments, field, &mut violations);
+        }
     }
     check_coverage(scenario, plan, &mut violations);
+    team::check_separation(scenario, plan, &mut violations);
     (violations, outcomes)
 }
 

@@ -1,0 +1,112 @@
+//! Robots kept apart: after every agent's sub-path is planned, the team is re-timed with
+//! waiting loops until every pair stays `robot.min_separation` apart at every instant
+//! (`datamule-team`'s prioritized planning), and the plan reports the least distance reached.
+
+use datamule_aco_dynamic::{SubPath, SubPathProblem, retime_sub_path};
+use datamule_format::AgentPlan;
+use datamule_team::{
+    AfterUpload, DISTANCE_TOLERANCE, Separated, Timed, TimedPiece, Trajectory, closest_approach,
+    pair_horizon, separate,
+};
+
+use crate::error::PlanError;
+use crate::record::record_segment;
+
+/// The sub-paths re-timed so that no two robots come closer than `separation` metres (no
+/// change when `separation` is 0 or there is one robot).
+///
+/// # Errors
+/// [`PlanError::Separation`] naming the two agents, the time and the place where no waiting
+/// loops keep them apart.
+pub(crate) fn separate_sub_paths(
+    problems: &[SubPathProblem],
+    sub_paths: Vec<SubPath>,
+    separation: f64,
+    after: AfterUpload,
+) -> Result<Vec<SubPath>, PlanError> {
+    if separation <= 0.0 || sub_paths.len() < 2 {
+        return Ok(sub_paths);
+    }
+    let robots: Vec<Timed> = sub_paths.iter().map(timed).collect();
+    let retimed = |agent: usize, waits: &[u32]| {
+        retime_with(&problems[agent], &sub_paths[agent], waits).map(|sub_path| timed(&sub_path))
+    };
+    let Separated { waits, .. } =
+        separate(&robots, separation, after, retimed).map_err(PlanError::Separation)?;
+    sub_paths
+        .iter()
+        .zip(problems)
+        .zip(&waits)
+        .map(|((sub_path, problem), waits)| {
+            if waits.iter().all(|&w| w == 0) {
+                Ok(sub_path.clone())
+            } else {
+                // The resolver drove exactly this timing, so it succeeds.
+                retime_with(problem, sub_path, waits).map_err(|source| PlanError::Retime { source })
+            }
+        })
+        .collect()
+}
+
+/// `sub_path` driven with `extra` more waiting loops per circle than it already has.
+fn retime_with(
+    problem: &SubPathProblem,
+    sub_path: &SubPath,
+    extra: &[u32],
+) -> Result<SubPath, datamule_aco_dynamic::DynamicError> {
+    let circles = extra.len().max(sub_path.waits.len());
+    let waits = (0..circles)
+        .map(|c| sub_path.waits.get(c).copied().unwrap_or(0) + extra.get(c).copied().unwrap_or(0))
+        .collect();
+    retime_sub_path(&problem.clone().with_waits(waits), sub_path)
+}
+
+/// The resolver's view of a sub-path: its timed pieces and when it leaves each circle it may
+/// wait on (the start, then every sensor node).
+fn timed(sub_path: &SubPath) -> Timed {
+    let pieces = sub_path
+        .segments
+        .iter()
+        .map(|timed| TimedPiece {
+            segment: timed.segment,
+            start_time: timed.start_time,
+            end_time: timed.end_time,
+        })
+        .collect();
+    let departures = std::iter::once(sub_path.start_visit.leave_time)
+        .chain(sub_path.visits.iter().map(|visit| visit.leave_time))
+        .collect();
+    Timed {
+        trajectory: Trajectory::new(pieces),
+        departures,
+    }
+}
+
+/// The least distance between two robots of the plan while both are in the field (see
+/// [`AfterUpload`]), metres; `None` for one robot.
+pub(crate) fn min_separation(agents: &[AgentPlan], after: AfterUpload) -> Option<f64> {
+    let robots: Vec<Timed> = agents
+        .iter()
+        .map(|agent| Timed {
+            trajectory: Trajectory::new(
+                agent
+                    .segments
+                    .iter()
+                    .map(|record| TimedPiece {
+                        segment: record_segment(record),
+                        start_time: record.start_time(),
+                        end_time: record.end_time(),
+                    })
+                    .collect(),
+            ),
+            departures: Vec::new(),
+        })
+        .collect();
+    (0..robots.len())
+        .flat_map(|a| (a + 1..robots.len()).map(move |b| (a, b)))
+        .map(|(a, b)| {
+            let (a, b) = (&robots[a].trajectory, &robots[b].trajectory);
+            closest_approach(a, b, pair_horizon(a, b, after), DISTANCE_TOLERANCE).distance
+        })
+        .reduce(f64::min)
+}

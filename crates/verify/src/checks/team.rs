@@ -1,0 +1,169 @@
+//! The checks a team in a real field needs beyond Definition 1: every path stays in the field,
+//! and no two robots come closer than the scenario's `min_separation` at any instant.
+//!
+//! Separation is checked by sampling, independently of the planner's branch and bound: both
+//! robots move at most at `v`, so between samples `h` apart their distance changes by at most
+//! `2 v h / 2 = v h` from the nearer sample. The step is chosen so that `v h` is at most
+//! [`SEPARATION_RESOLUTION`](crate::checks::team::SEPARATION_RESOLUTION) of the separation (1 %): a reported distance is within that of the
+//! true minimum. A pair is checked while both robots are in the field: until the first of them
+//! finishes when robots dock after their upload, or until the last finishes (plus one second)
+//! when they keep circling their end circles.
+
+use glam::DVec2;
+
+use crate::model::{PlanModel, ScenarioModel, TimedSegment};
+use crate::path::Segment;
+use crate::tolerance::DISTANCE_TOLERANCE;
+use crate::violation::Violation;
+
+/// The largest error of the sampled separation, as a fraction of the separation.
+pub const SEPARATION_RESOLUTION: f64 = 0.01;
+
+/// At most this many samples per robot pair (the step grows on very long plans, and the
+/// reported bound with it).
+pub const MAX_SEPARATION_SAMPLES: f64 = 2e7;
+
+/// Every segment of `agent` inside `[0, width] × [0, height]` (exact for lines and arcs).
+pub fn check_field(
+    agent: usize,
+    segments: &[TimedSegment],
+    field: (f64, f64),
+    violations: &mut Vec<Violation>,
+) {
+    for (segment, timed) in segments.iter().enumerate() {
+        let excursion = excursion(&timed.segment, field);
+        if excursion > DISTANCE_TOLERANCE {
+            violations.push(Violation::OutsideField {
+                agent,
+                segment,
+                excursion,
+            });
+            return;
+        }
+    }
+}
+
+/// How far `segment` leaves the field: its endpoints and, for an arc, the points of its circle
+/// at polar angles 0, π/2, π, 3π/2 that it passes.
+fn excursion(segment: &Segment, (width, height): (f64, f64)) -> f64 {
+    let outside = |p: DVec2| (-p.x).max(p.x - width).max(-p.y).max(p.y - height).max(0.0);
+    match segment {
+        Segment::Line(line) => outside(line.from).max(outside(line.to)),
+        Segment::Arc(arc) => {
+            let mut worst = outside(arc.center + arc.radius * DVec2::from_angle(arc.start_angle));
+            worst = worst.max(outside(
+                arc.center + arc.radius * DVec2::from_angle(arc.start_angle + arc.sweep),
+            ));
+            for quarter in 0..4 {
+                let angle = f64::from(quarter) * std::f64::consts::FRAC_PI_2;
+                if passes(arc.start_angle, arc.sweep, angle) {
+                    worst = worst.max(outside(arc.center + arc.radius * DVec2::from_angle(angle)));
+                }
+            }
+            worst
+        }
+    }
+}
+
+/// Whether an arc from `start` sweeping `sweep` passes polar angle `angle`.
+fn passes(start: f64, sweep: f64, angle: f64) -> bool {
+    if sweep.abs() >= std::f64::consts::TAU {
+        return true;
+    }
+    let travelled = (sweep.signum() * (angle - start)).rem_euclid(std::f64::consts::TAU);
+    travelled <= sweep.abs()
+}
+
+/// Every pair of robots at least `scenario.min_separation` apart at every sampled instant;
+/// one violation per pair, at the closest sample.
+pub fn check_separation(
+    scenario: &ScenarioModel,
+    plan: &PlanModel,
+    violations: &mut Vec<Violation>,
+) {
+    let separation = scenario.min_separation;
+    if separation.is_nan() || separation <= 0.0 || plan.agents.len() < 2 {
+        return;
+    }
+    let ends: Vec<f64> = plan
+        .agents
+        .iter()
+        .map(|agent| agent.segments.last().map_or(0.0, |s| s.end_time))
+        .collect();
+    let horizon = ends.iter().copied().fold(0.0, f64::max) + 1.0;
+    let speed = scenario.speed;
+    let step = (SEPARATION_RESOLUTION * separation / speed).max(horizon / MAX_SEPARATION_SAMPLES);
+    let samples = (horizon / step).ceil() as usize;
+    let tracks: Vec<Vec<DVec2>> = plan
+        .agents
+        .iter()
+        .map(|agent| track(&agent.segments, step, samples))
+        .collect();
+    for first in 0..tracks.len() {
+        for second in first + 1..tracks.len() {
+            let together = if scenario.circles_after_upload {
+                samples
+            } else {
+                ((ends[first].min(ends[second]) / step).floor() as usize).min(samples)
+            };
+            let closest = (0..=together)
+                .map(|i| (i, tracks[first][i].distance(tracks[second][i])))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            if let Some((i, distance)) = closest
+                && distance < separation
+            {
+                let time = i as f64 * step;
+                violations.push(Violation::RobotsTooClose {
+                    first,
+                    second,
+                    time,
+                    distance,
+                    separation,
+                    first_segment: segment_at(&plan.agents[first].segments, time),
+                    second_segment: segment_at(&plan.agents[second].segments, time),
+                    resolution: speed * step,
+                });
+            }
+        }
+    }
+}
+
+/// The robot's positions at `0, step, 2 step, …` (`samples + 1` of them), circling on after
+/// its last segment when that is an arc.
+fn track(segments: &[TimedSegment], step: f64, samples: usize) -> Vec<DVec2> {
+    let mut positions = Vec::with_capacity(samples + 1);
+    let mut index = 0;
+    for i in 0..=samples {
+        let t = i as f64 * step;
+        while index + 1 < segments.len() && segments[index].end_time < t {
+            index += 1;
+        }
+        let Some(timed) = segments.get(index) else {
+            positions.push(DVec2::splat(f64::NAN));
+            continue;
+        };
+        let position = match timed.segment {
+            Segment::Arc(arc) if index + 1 == segments.len() && t > timed.end_time => {
+                // After the upload: on round the end circle at the same speed.
+                let duration = timed.end_time - timed.start_time;
+                let rate = if duration > 0.0 {
+                    arc.sweep / duration
+                } else {
+                    0.0
+                };
+                let angle = arc.start_angle + rate * (t - timed.start_time);
+                arc.center + arc.radius * DVec2::from_angle(angle)
+            }
+            _ => timed.position_at(t),
+        };
+        positions.push(position);
+    }
+    positions
+}
+
+/// The index of the segment driven at `time`.
+fn segment_at(segments: &[TimedSegment], time: f64) -> usize {
+    segments
+        .partition_point(|segment| segment.start_time <= time)
+        .saturating_sub(1)
+}
