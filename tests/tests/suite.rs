@@ -12,5 +12,6 @@ mod suite {
     pub mod lower_bound;
     pub mod mutation;
     pub mod properties;
+    pub mod team;
     pub mod verifier_agreement;
 }

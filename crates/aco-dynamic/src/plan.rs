@@ -558,6 +558,6 @@ fn assemble(
             .collect(),
         chosen: solution.choice,
         decided_by,
-        waits: problem.waits.clone(),
+        waits: solution.walk.waits,
     }
 }

@@ -30,6 +30,9 @@ pub(crate) struct Walk {
     pub stays: Vec<Stay>,
     /// `t_full`, when the upload at the end node completes.
     pub t_full: f64,
+    /// The waiting loops driven per circle (the problem's, plus those the walk added to reach
+    /// a node in radio range), as [`SubPathProblem::waits`].
+    pub waits: Vec<u32>,
 }
 
 /// Why a walk failed.
@@ -40,6 +43,9 @@ pub(crate) enum WalkError {
     /// Bad input that no choice can fix.
     Fatal(DynamicError),
 }
+
+/// How many circles before an out-of-range node a walk may wait on to reach it in range.
+pub const REPAIR_CIRCLES: usize = 3;
 
 /// Everything a walk needs, built once per sub-path.
 pub(crate) struct Walker<'a> {
@@ -80,33 +86,127 @@ impl<'a> Walker<'a> {
     }
 
     /// The whole walk for `choice` (one alternative index per leg).
+    ///
+    /// When a node is reached at a phase out of radio range, the walk waits whole loops on one
+    /// earlier circle whose loops move the phase there (of the [`REPAIR_CIRCLES`] nearest
+    /// such, nearest first, up to [`crate::MAX_WAITS_PER_CIRCLE`] loops) and drives on from
+    /// there; only when none helps is the choice infeasible.
     pub fn walk(&self, choice: &[usize]) -> Result<Walk, WalkError> {
-        let mut stays = Vec::with_capacity(self.legs.len() + 1);
-        let first = &self.legs[0][choice[0]];
-        let start = self.start_stay(first.depart_angle)?;
-        let mut time = arrival_after(&start, first.length, self.problem.speed);
-        let mut angle = first.arrive_angle;
-        stays.push(start);
-        for (stop_index, &alternative_index) in choice.iter().enumerate().skip(1) {
-            let alternative = &self.legs[stop_index][alternative_index];
-            let stay = self.sensor_stay(stop_index - 1, angle, time, alternative.depart_angle)?;
-            time = arrival_after(&stay, alternative.length, self.problem.speed);
-            angle = alternative.arrive_angle;
-            stays.push(stay);
+        let circles = self.legs.len();
+        let mut waits: Vec<u32> = (0..circles).map(|c| self.problem.waits_at(c)).collect();
+        let mut stays: Vec<Stay> = Vec::with_capacity(circles + 1);
+        while stays.len() <= circles {
+            let circle = stays.len();
+            match self.stay_at(circle, choice, &stays, &waits) {
+                Ok(stay) => stays.push(stay),
+                Err(WalkError::Infeasible(error)) => {
+                    if !self.repair(circle, choice, &mut stays, &mut waits) {
+                        return Err(WalkError::Infeasible(error));
+                    }
+                }
+                Err(fatal) => return Err(fatal),
+            }
         }
-        let end = self.end_stay(angle, time)?;
-        let t_full = end.visit.departure_time;
-        stays.push(end);
-        Ok(Walk { stays, t_full })
+        let t_full = stays[circles].visit.departure_time;
+        Ok(Walk {
+            stays,
+            t_full,
+            waits,
+        })
+    }
+
+    /// Tries waiting loops on the circles before `failed` until circle `failed` is in range;
+    /// on success `stays` and `waits` hold the repaired walk up to and including `failed`.
+    fn repair(
+        &self,
+        failed: usize,
+        choice: &[usize],
+        stays: &mut Vec<Stay>,
+        waits: &mut [u32],
+    ) -> bool {
+        let radius = self.circle_radius(failed);
+        let useful = (0..failed)
+            .rev()
+            .filter(|&c| {
+                let turns = (self.circle_radius(c) / radius).fract();
+                turns > 1e-6 && turns < 1.0 - 1e-6
+            })
+            .take(REPAIR_CIRCLES);
+        for circle in useful {
+            for extra in 1..=crate::MAX_WAITS_PER_CIRCLE {
+                let mut trial_waits = waits.to_vec();
+                trial_waits[circle] += extra;
+                let mut trial: Vec<Stay> = stays[..circle].to_vec();
+                let reached = (circle..=failed).all(|c| {
+                    match self.stay_at(c, choice, &trial, &trial_waits) {
+                        Ok(stay) => {
+                            trial.push(stay);
+                            true
+                        }
+                        Err(_) => false,
+                    }
+                });
+                if reached {
+                    *stays = trial;
+                    waits.copy_from_slice(&trial_waits);
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// The radius of circle `circle` of the sequence (0 the start, `legs.len()` the end).
+    fn circle_radius(&self, circle: usize) -> f64 {
+        if circle == 0 {
+            self.problem.start.circle.radius
+        } else if circle > self.problem.stops.len() {
+            self.problem.end.motion.circle().radius
+        } else {
+            self.problem.stops[circle - 1].motion.circle().radius
+        }
+    }
+
+    /// The stay on circle `circle` (0 the start, `legs.len()` the end) after `stays` (the
+    /// circles before it), with `waits[circle]` waiting loops.
+    fn stay_at(
+        &self,
+        circle: usize,
+        choice: &[usize],
+        stays: &[Stay],
+        waits: &[u32],
+    ) -> Result<Stay, WalkError> {
+        if circle == 0 {
+            let first = &self.legs[0][choice[0]];
+            return self.start_stay_waiting(first.depart_angle, waits[0]);
+        }
+        let incoming = &self.legs[circle - 1][choice[circle - 1]];
+        let time = arrival_after(&stays[circle - 1], incoming.length, self.problem.speed);
+        if circle == self.legs.len() {
+            return self.end_stay(incoming.arrive_angle, time);
+        }
+        let outgoing = &self.legs[circle][choice[circle]];
+        self.sensor_stay_waiting(
+            circle - 1,
+            incoming.arrive_angle,
+            time,
+            outgoing.depart_angle,
+            waits[circle],
+        )
     }
 
     /// The stay on the start circle, leaving at `depart_angle`.
     pub fn start_stay(&self, depart_angle: f64) -> Result<Stay, WalkError> {
+        self.start_stay_waiting(depart_angle, self.problem.waits_at(0))
+    }
+
+    /// The stay on the start circle, leaving at `depart_angle` after `waiting` loops.
+    fn start_stay_waiting(&self, depart_angle: f64, waiting: u32) -> Result<Stay, WalkError> {
         start_stay(
             &self.start_motion,
             self.problem.start.start_angle,
             depart_angle,
-            self.problem.waits_at(0),
+            waiting,
         )
         .map_err(|source| {
             WalkError::Fatal(DynamicError::Timing {
@@ -125,6 +225,19 @@ impl<'a> Walker<'a> {
         arrival_time: f64,
         depart_angle: f64,
     ) -> Result<Stay, WalkError> {
+        let waiting = self.problem.waits_at(stop + 1);
+        self.sensor_stay_waiting(stop, arrival_angle, arrival_time, depart_angle, waiting)
+    }
+
+    /// [`Walker::sensor_stay`] with `waiting` waiting loops.
+    fn sensor_stay_waiting(
+        &self,
+        stop: usize,
+        arrival_angle: f64,
+        arrival_time: f64,
+        depart_angle: f64,
+        waiting: u32,
+    ) -> Result<Stay, WalkError> {
         let sensor = &self.problem.stops[stop];
         sensor_stay(
             &self.problem.rates,
@@ -133,7 +246,7 @@ impl<'a> Walker<'a> {
             arrival_angle,
             arrival_time,
             depart_angle,
-            self.problem.waits_at(stop + 1),
+            waiting,
         )
         .map_err(|error| error.for_node(&sensor.id))
     }
