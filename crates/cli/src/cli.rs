@@ -11,11 +11,13 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rayon::prelude::*;
 
+pub use crate::error::CliError;
+use crate::error::usage;
 use crate::report;
 use datamule::PlanFile;
-use datamule::generate::{GenerateError, GenerateParams, generate};
-use datamule::pipeline::{PlanError, PlanOptions, Progress, plan_with_progress};
-use datamule::{Format, Preset, Scenario, ScenarioError, ScenarioProblem};
+use datamule::generate::{GenerateParams, generate};
+use datamule::pipeline::{PlanOptions, Progress, plan_with_progress};
+use datamule::{Format, Preset, Scenario, ScenarioError};
 
 /// The paper's scenario (`scenarios/paper.ron`), embedded as the default of `plan`.
 pub use datamule::PAPER_SCENARIO;
@@ -26,75 +28,6 @@ pub const DEFAULT_OUT_DIR: &str = "plans";
 /// The default agent counts of `plan`: the paper's k = 2..5.
 pub const DEFAULT_AGENTS: [usize; 4] = [2, 3, 4, 5];
 
-/// Why a command failed. `main` prints `error: {self}` and the source chain, and exits 1.
-#[derive(Debug, thiserror::Error)]
-pub enum CliError {
-    /// The arguments are wrong: see `datamule --help`.
-    #[error("{}", strip_error_prefix(.0))]
-    Usage(#[source] clap::Error),
-    /// The scenario could not be read or parsed (the message names the file, line and column).
-    #[error(transparent)]
-    Scenario(ScenarioError),
-    /// The scenario has problems; each is listed.
-    #[error("{origin}: {}", datamule::format::list_problems(.problems))]
-    InvalidScenario {
-        /// The file (or `embedded paper scenario`).
-        origin: String,
-        /// Every problem found.
-        problems: Vec<ScenarioProblem>,
-    },
-    /// Planning failed for one number of agents.
-    #[error("planning {origin} with k = {k} agents failed")]
-    Plan {
-        /// The scenario.
-        origin: String,
-        /// The number of agents.
-        k: usize,
-        /// Why (boxed: the planner's errors are large).
-        #[source]
-        source: Box<PlanError>,
-    },
-    /// A file could not be written: check the output directory.
-    #[error("cannot write {path}")]
-    Write {
-        /// The file.
-        path: String,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A file could not be read: check the path.
-    #[error("cannot read {path}")]
-    Read {
-        /// The file.
-        path: String,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A plan file is not valid plan JSON.
-    #[error(transparent)]
-    PlanFile(datamule::PlanFileError),
-    /// Standard output could not be written.
-    #[error("cannot write to standard output")]
-    Stdout(#[source] std::io::Error),
-    /// `generate` failed.
-    #[error("generate failed")]
-    Generate(#[source] GenerateError),
-    /// `mtsp` failed.
-    #[error("mtsp failed")]
-    Mtsp(#[source] crate::mtsp::MtspCommandError),
-    /// `sweep` failed.
-    #[error("sweep failed")]
-    Sweep(#[source] crate::sweep::SweepCommandError),
-    /// `verify` ran and found violations (listed on standard output).
-    #[error("{plan} violates the plan conditions (see the report above)")]
-    PlanRejected {
-        /// The plan file.
-        plan: String,
-    },
-}
-
 #[derive(Debug, Parser)]
 #[command(
     name = "datamule",
@@ -102,7 +35,8 @@ pub enum CliError {
     about = "Path planning for data-collecting Dubins-car teams with priority and moving sensor nodes",
     long_about = "Path planning for data-collecting Dubins-car teams with priority and moving \
                   sensor nodes (Algorithms 1-5 of the paper).\n\nWithout a subcommand, runs \
-                  `datamule plan` on the embedded paper scenario for k = 2, 3, 4, 5."
+                  `datamule plan` on the embedded paper scenario for k = 2, 3, 4, 5.",
+    after_help = crate::error::EXIT_CODES_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -113,33 +47,45 @@ struct Cli {
 enum Command {
     /// Plan a scenario for each number of agents; print the paper's tables and write plans,
     /// figures and animations.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Plan(PlanArgs),
-    /// Check a scenario and list every problem with where it is.
+    /// Check scenario files: one line per file, `FILE: ok (...)` or its problems.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Validate {
-        /// The scenario file (RON, or JSON for `.json` or text starting with `{`).
-        scenario: PathBuf,
+        /// Scenario files (RON, or JSON for `.json` or text starting with `{`).
+        #[arg(value_name = "SCENARIO", required = true)]
+        scenarios: Vec<PathBuf>,
     },
     /// Generate a random valid scenario in the paper's style (RON on standard output or to
     /// --out).
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Generate(GenerateArgs),
     /// Solve a TSPLIB instance as a min-max mTSP with Algorithm 2 (benchmark mode); the last
     /// line printed is the longest tour length.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Mtsp(crate::mtsp::MtspArgs),
     /// Run many plans over seeds, agent counts and presets: one JSON line per run, the
     /// paper's Fig. 2 and Fig. 3 as SVG with the spread over seeds; `--shard I/N` for job
     /// arrays.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Sweep(crate::sweep::SweepArgs),
-    /// Check a plan file against its scenario (Definition 1); exits non-zero on a violation.
+    /// Check plan files (Definition 1): one line per plan, `PLAN: viable (...)` or its
+    /// violations.
     ///
-    /// `datamule verify SCENARIO PLAN.json` checks the plan against the scenario file;
-    /// `datamule verify PLAN.json` against the copy of the scenario inside the plan.
+    /// Each plan is checked against the copy of its scenario inside the plan; with `--scenario
+    /// S`, that copy must equal S and the plan is checked against S.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Verify {
-        /// `SCENARIO PLAN.json`, or just `PLAN.json`.
-        #[arg(value_name = "[SCENARIO] PLAN", num_args = 1..=2, required = true)]
-        files: Vec<PathBuf>,
+        /// Check every plan against this scenario file (RON or JSON).
+        #[arg(long, value_name = "SCENARIO")]
+        scenario: Option<PathBuf>,
+        /// Plan files written by `datamule plan`.
+        #[arg(value_name = "PLAN", required = true)]
+        plans: Vec<PathBuf>,
     },
     /// Draw a plan file on its own: write its SVG figure and HTML animation (from the scenario
     /// copy inside the plan).
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Draw {
         /// The plan JSON written by `datamule plan`.
         plan: PathBuf,
@@ -153,14 +99,17 @@ enum Command {
 struct PlanArgs {
     /// The scenario file (default: the embedded paper scenario, scenarios/paper.ron).
     scenario: Option<PathBuf>,
-    /// Comma-separated agent counts k; each run uses the scenario's first k start nodes
-    /// [default: 2,3,4,5, limited to the start nodes listed].
-    #[arg(long, value_delimiter = ',', value_name = "K,...")]
-    agents: Option<Vec<usize>>,
+    /// Agent counts k: a comma-separated list and/or ranges `A..B`, e.g. `2..5` or `2,4`; each
+    /// run uses the scenario's first k start nodes [default: 2..5, limited to the start nodes
+    /// listed].
+    #[arg(long, value_name = "K,...")]
+    agents: Option<String>,
     /// Seed of both colonies [default: the scenario's seed].
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
-    /// Output directory (created if missing).
+    /// Output directory (created if missing); each run writes into its own folder `DIR/NAME`,
+    /// named after the scenario file (`paper` for the embedded scenario), replacing the plans
+    /// of an earlier run there.
     #[arg(long, value_name = "DIR", default_value = DEFAULT_OUT_DIR)]
     out: PathBuf,
     /// Parameter preset [default: the scenario's, `paper` unless it says otherwise].
@@ -169,9 +118,9 @@ struct PlanArgs {
     /// Also write a trajectory CSV per agent (t, x, y, heading, turn rate) sampled every --dt.
     #[arg(long)]
     trajectory: bool,
-    /// Sampling step of --trajectory, seconds.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.1)]
-    dt: f64,
+    /// Sampling step of --trajectory, seconds [default: 0.1].
+    #[arg(long, value_name = "SECONDS", requires = "trajectory")]
+    dt: Option<f64>,
     /// Do not write the SVG figures.
     #[arg(long)]
     no_svg: bool,
@@ -254,7 +203,7 @@ where
     match cli.command {
         None => run_plan(&PlanArgs::default_for_bare_run(), out),
         Some(Command::Plan(args)) => run_plan(&args, out),
-        Some(Command::Validate { scenario }) => run_validate(&scenario, out),
+        Some(Command::Validate { scenarios }) => crate::check::run_validate(&scenarios, out),
         Some(Command::Generate(args)) => run_generate(&args, out),
         Some(Command::Mtsp(args)) => crate::mtsp::mtsp_command(&args, out)
             .map(|_| ())
@@ -262,11 +211,9 @@ where
         Some(Command::Sweep(args)) => {
             crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
         }
-        Some(Command::Verify { files }) => match files.as_slice() {
-            [scenario, plan] => run_verify(scenario, plan, out),
-            [plan] => run_verify_embedded(plan, out),
-            _ => unreachable!("clap takes one or two files"),
-        },
+        Some(Command::Verify { scenario, plans }) => {
+            crate::check::run_verify(scenario.as_deref(), &plans, out)
+        }
         Some(Command::Draw { plan, out: dir }) => run_draw(&plan, dir.as_deref(), out),
     }
 }
@@ -275,7 +222,6 @@ impl PlanArgs {
     fn default_for_bare_run() -> PlanArgs {
         PlanArgs {
             out: PathBuf::from(DEFAULT_OUT_DIR),
-            dt: 0.1,
             ..PlanArgs::default()
         }
     }
@@ -306,20 +252,29 @@ pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError
 
 fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let (origin, scenario) = load_scenario(args.scenario.as_deref())?;
-    if !(args.dt.is_finite() && args.dt > 0.0) {
-        return Err(CliError::Usage(clap::Error::raw(
-            clap::error::ErrorKind::InvalidValue,
-            format!("--dt must be a positive number of seconds, got {}", args.dt),
+    let dt = args.dt.unwrap_or(DEFAULT_DT);
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(usage(format!(
+            "--dt must be a positive number of seconds, got {dt}"
         )));
     }
     let agent_counts = match &args.agents {
-        Some(counts) => counts.clone(),
+        Some(text) => crate::sweep::parse_counts(text).map_err(usage)?,
         None => default_agent_counts(&scenario),
     };
+    let max = scenario.starts().len().min(scenario.sensors().len());
+    if let Some(k) = agent_counts.iter().find(|&&k| k > max) {
+        return Err(usage(format!(
+            "--agents {k}: {origin} has {} start nodes and {} sensor nodes, so k can be at most {max}",
+            scenario.starts().len(),
+            scenario.sensors().len(),
+        )));
+    }
     let seed = args.seed.unwrap_or(scenario.seed());
     let preset = args.preset.map_or(scenario.solver().preset, Preset::from);
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::Write {
-        path: args.out.display().to_string(),
+    let dir = args.out.join(output_folder(args.scenario.as_deref()));
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Write {
+        path: dir.display().to_string(),
         source,
     })?;
 
@@ -349,29 +304,59 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
             })
         })
         .collect();
-    let mut plans: Vec<PlanFile> = Vec::with_capacity(agent_counts.len());
-    for plan in results {
-        let plan = plan?;
-        write_outputs(&scenario, &plan, args)?;
-        plans.push(plan);
-    }
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let summary = report::summary_tables(&origin, &plans, &args.out);
+    // Nothing is written unless every k planned, so a failure leaves no half-finished folder.
+    let plans: Vec<PlanFile> = results.into_iter().collect::<Result<_, _>>()?;
+    remove_earlier_outputs(&dir)?;
+    for plan in &plans {
+        write_outputs(&scenario, plan, args, &dir, dt)?;
+    }
+    let summary = report::summary_tables(&origin, &plans, &dir);
     let summary = format!(
         "{summary}\n{}",
         datamule::lower_bound::bound_table(&scenario, &plans)
     );
-    write_file(&args.out.join("summary.txt"), &summary)?;
-    write_file(&args.out.join("metrics.csv"), &report::metrics_csv(&plans))?;
+    write_file(&dir.join("summary.txt"), &summary)?;
+    write_file(&dir.join("metrics.csv"), &report::metrics_csv(&plans))?;
     if !args.no_svg {
-        write_file(
-            &args.out.join("times.svg"),
-            &crate::chart::times_chart(&plans),
-        )?;
+        write_file(&dir.join("times.svg"), &crate::chart::times_chart(&plans))?;
     }
     out.write_all(summary.as_bytes()).map_err(CliError::Stdout)
+}
+
+/// The sampling step of `--trajectory` without `--dt`, seconds.
+pub const DEFAULT_DT: f64 = 0.1;
+
+/// The folder under `--out` a `plan` run writes into: the scenario file's stem, or `paper` for
+/// the embedded scenario.
+pub fn output_folder(scenario: Option<&Path>) -> String {
+    scenario.and_then(Path::file_stem).map_or_else(
+        || "paper".to_string(),
+        |stem| stem.to_string_lossy().into_owned(),
+    )
+}
+
+/// Removes what an earlier `plan` run wrote into `dir` (`plan-k*` files, the summary, the
+/// metrics and the chart), so old and new outputs never mix; other files stay.
+fn remove_earlier_outputs(dir: &Path) -> Result<(), CliError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| CliError::Read {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = name.starts_with("plan-k")
+            || matches!(name.as_str(), "summary.txt" | "metrics.csv" | "times.svg");
+        if ours && entry.path().is_file() {
+            std::fs::remove_file(entry.path()).map_err(|source| CliError::Write {
+                path: entry.path().display().to_string(),
+                source,
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// The default agent counts for a scenario: 2, 3, 4, 5 limited to the start nodes listed (and
@@ -390,32 +375,33 @@ pub fn default_agent_counts(scenario: &Scenario) -> Vec<usize> {
     }
 }
 
-fn write_outputs(scenario: &Scenario, plan: &PlanFile, args: &PlanArgs) -> Result<(), CliError> {
+fn write_outputs(
+    scenario: &Scenario,
+    plan: &PlanFile,
+    args: &PlanArgs,
+    dir: &Path,
+    dt: f64,
+) -> Result<(), CliError> {
     let stem = format!("plan-k{}", plan.k);
-    write_file(
-        &args.out.join(format!("{stem}.json")),
-        &plan.to_json_string(),
-    )?;
+    write_file(&dir.join(format!("{stem}.json")), &plan.to_json_string())?;
     if !args.no_svg {
         write_file(
-            &args.out.join(format!("{stem}.svg")),
+            &dir.join(format!("{stem}.svg")),
             &crate::svg::plan_svg(scenario, plan),
         )?;
     }
     if !args.no_animation {
         write_file(
-            &args.out.join(format!("{stem}.html")),
+            &dir.join(format!("{stem}.html")),
             &crate::animation::plan_html(scenario, plan),
         )?;
     }
     if args.trajectory {
         for agent in &plan.agents {
-            let path = args
-                .out
-                .join(format!("{stem}-agent{}.csv", agent.agent + 1));
+            let path = dir.join(format!("{stem}-agent{}.csv", agent.agent + 1));
             write_file(
                 &path,
-                &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, args.dt),
+                &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, dt),
             )?;
         }
     }
@@ -443,22 +429,24 @@ fn progress_bar(steps: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-fn run_validate(path: &Path, out: &mut impl Write) -> Result<(), CliError> {
-    let (origin, scenario) = load_scenario(Some(path))?;
-    writeln!(
-        out,
-        "{origin}: ok ({} start nodes, {} sensor nodes, {} end nodes, {} obstacles in {} safety hulls, Rmin = {} m)",
-        scenario.starts().len(),
-        scenario.sensors().len(),
-        scenario.end_nodes().len(),
-        scenario.obstacles().len(),
-        scenario.hulls().len(),
-        scenario.r_min(),
-    )
-    .map_err(CliError::Stdout)
-}
-
 fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliError> {
+    if args.agents == 0 || args.nodes == 0 {
+        return Err(usage(
+            "--nodes and --agents must be at least 1 (every agent needs a sensor node)",
+        ));
+    }
+    if args.nodes < args.agents {
+        return Err(usage(format!(
+            "--nodes {} is fewer than --agents {}: every agent needs a sensor node to read",
+            args.nodes, args.agents
+        )));
+    }
+    if !(args.field.is_finite() && args.field > 0.0) {
+        return Err(usage(format!(
+            "--field must be a positive number of metres, got {}",
+            args.field
+        )));
+    }
     let params = GenerateParams::new(args.nodes, args.obstacles, args.agents)
         .seed(args.seed)
         .field_size(args.field);
@@ -485,41 +473,7 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
     }
 }
 
-/// `datamule verify SCENARIO PLAN.json`: the scenario is validated by the library first (so
-/// an invalid scenario is an error naming its problems), then the plan is verified against the
-/// scenario as written.
-fn run_verify(
-    scenario_path: &Path,
-    plan_path: &Path,
-    out: &mut impl Write,
-) -> Result<(), CliError> {
-    let (_, scenario) = load_scenario(Some(scenario_path))?;
-    let plan = read_plan(plan_path)?;
-    report_verdict(
-        datamule_verify::verify_plan(scenario.model(), &plan),
-        plan_path,
-        out,
-    )
-}
-
-/// Writes `viable` or the violations and their count; violations make the command fail.
-fn report_verdict(
-    report: datamule_verify::VerifyReport,
-    plan_path: &Path,
-    out: &mut impl Write,
-) -> Result<(), CliError> {
-    writeln!(out, "{report}").map_err(CliError::Stdout)?;
-    if report.is_viable() {
-        Ok(())
-    } else {
-        writeln!(out, "{} violation(s)", report.violations.len()).map_err(CliError::Stdout)?;
-        Err(CliError::PlanRejected {
-            plan: plan_path.display().to_string(),
-        })
-    }
-}
-
-fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
+pub(crate) fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
         path: origin.clone(),
@@ -528,7 +482,7 @@ fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
     PlanFile::from_json_str(&text, &origin).map_err(CliError::PlanFile)
 }
 
-fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {
+pub(crate) fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {
     Scenario::from_file_model(plan.scenario.clone()).map_err(|error| match error {
         ScenarioError::Invalid(problems) => CliError::InvalidScenario {
             origin: format!("scenario copy in {}", path.display()),
@@ -536,16 +490,6 @@ fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError>
         },
         other => CliError::Scenario(other),
     })
-}
-
-fn run_verify_embedded(path: &Path, out: &mut impl Write) -> Result<(), CliError> {
-    let plan = read_plan(path)?;
-    let scenario = embedded_scenario(&plan, path)?;
-    report_verdict(
-        datamule_verify::verify_plan(scenario.model(), &plan),
-        path,
-        out,
-    )
 }
 
 fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(), CliError> {
@@ -569,11 +513,4 @@ fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(),
     write_file(&svg, &crate::svg::plan_svg(&scenario, &plan))?;
     write_file(&html, &crate::animation::plan_html(&scenario, &plan))?;
     writeln!(out, "wrote {} and {}", svg.display(), html.display()).map_err(CliError::Stdout)
-}
-
-/// clap renders its errors with a leading `error: `, which `main` adds itself.
-fn strip_error_prefix(error: &clap::Error) -> String {
-    let text = error.render().to_string();
-    let text = text.trim_end();
-    text.strip_prefix("error: ").unwrap_or(text).to_string()
 }

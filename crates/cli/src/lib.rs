@@ -12,8 +12,12 @@
 pub mod animation;
 /// The SVG writer of the charts, and the palette of every figure.
 pub mod chart;
+/// `validate` and `verify` over many files.
+mod check;
 /// The `datamule` command line.
 pub mod cli;
+/// Why a command failed, exit codes, and the closed-pipe-tolerant standard output.
+pub mod error;
 /// The `mtsp` command and the TSPLIB reader.
 pub mod mtsp;
 /// The tables `datamule plan` prints.

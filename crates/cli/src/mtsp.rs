@@ -53,9 +53,17 @@ impl From<MtspPresetArg> for MtspPreset {
 /// Why `datamule mtsp` failed.
 #[derive(Debug, thiserror::Error)]
 pub enum MtspCommandError {
-    /// The TSPLIB file could not be read or parsed.
+    /// The TSPLIB file could not be read.
     #[error(transparent)]
     Tsplib(TsplibError),
+    /// The TSPLIB file is not valid TSPLIB `EUC_2D` (the message names the file and line).
+    #[error("{path}: {source}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// What is wrong, and on which line.
+        source: TsplibError,
+    },
     /// The solver rejected the instance (salesman count, coordinates).
     #[error(transparent)]
     Solve(MtspError),
@@ -137,8 +145,13 @@ pub fn mtsp_command(
     args: &MtspArgs,
     out: &mut impl Write,
 ) -> Result<MtspSolution, MtspCommandError> {
-    let instance =
-        read_tsplib(&args.file.display().to_string()).map_err(MtspCommandError::Tsplib)?;
+    let instance = read_tsplib(&args.file.display().to_string()).map_err(|error| match error {
+        TsplibError::Io { .. } => MtspCommandError::Tsplib(error),
+        source => MtspCommandError::Parse {
+            path: args.file.display().to_string(),
+            source,
+        },
+    })?;
     let mut params = mtsp_params(args.preset.into()).seed(args.seed);
     if args.time_limit.is_some() {
         params = params.cycles(usize::MAX);

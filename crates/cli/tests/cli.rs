@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use datamule::{PlanError, PlanFile, Scenario, ScenarioError, ScenarioProblem};
+use datamule::{PlanFile, Scenario, ScenarioError, ScenarioProblem};
 use datamule_cli::cli::{CliError, run};
 
 fn repo(path: &str) -> String {
@@ -41,6 +41,14 @@ fn run_err(args: &[&str]) -> CliError {
     let mut out = Vec::new();
     match run(args.iter().copied(), &mut out) {
         Ok(()) => panic!("{args:?} succeeded"),
+        Err(error) => error,
+    }
+}
+
+/// The typed error of loading a scenario (what `validate` reports on the file's line).
+fn load_err(path: &str) -> CliError {
+    match datamule_cli::cli::load_scenario(Some(Path::new(path))) {
+        Ok(_) => panic!("{path} loaded"),
         Err(error) => error,
     }
 }
@@ -114,7 +122,7 @@ fn syntax_error_gives_file_line_and_column() {
         "bad.ron",
         &SMALL.replace("radius: 5.0,", "radius: 5.0 priority: 1,"),
     );
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::Scenario(ScenarioError::Parse { line, column, .. }) = &error else {
         panic!("expected a parse error, got {error:?}");
     };
@@ -134,7 +142,7 @@ fn unknown_field_is_rejected_with_its_name() {
         "bad.ron",
         &SMALL.replace("rotation: cw, priority: 1", "rotation: cw, colour: 3"),
     );
-    let message = run_err(&["validate", &path]).to_string();
+    let message = load_err(&path).to_string();
     assert!(message.contains("colour"), "{message}");
     assert!(message.contains(":6:"), "{message}");
 }
@@ -149,7 +157,7 @@ fn json_unknown_field_is_rejected_too() {
             .to_json_string()
             .replacen("\"seed\"", "\"sead\": 1,\n  \"seed\"", 1);
     let path = write(&dir, "bad.json", &json);
-    let message = run_err(&["validate", &path]).to_string();
+    let message = load_err(&path).to_string();
     assert!(message.contains("sead"), "{message}");
 }
 
@@ -161,7 +169,7 @@ fn nan_is_rejected_naming_the_node() {
         "nan.ron",
         &SMALL.replace("radius: 8.0", "radius: NaN"),
     );
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
@@ -182,7 +190,7 @@ fn validate_reports_several_problems_at_once() {
         .replace("priority: 2", "priority: 0")
         .replace("center: (10.0, 10.0)", "center: (-10.0, 10.0)");
     let path = write(&dir, "several.ron", &text);
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
@@ -270,8 +278,11 @@ fn generate_writes_json_for_a_json_file() {
 #[test]
 fn plan_writes_consistent_deterministic_files() {
     let dir = temp_dir("plan");
-    let out_a = dir.join("a").display().to_string();
-    let out_b = dir.join("b").display().to_string();
+    let root_a = dir.join("a").display().to_string();
+    let root_b = dir.join("b").display().to_string();
+    // Each run writes into the folder named after its scenario.
+    let out_a = dir.join("a/two-ends").display().to_string();
+    let out_b = dir.join("b/two-ends").display().to_string();
     let scenario_path = repo("scenarios/two-ends.ron");
     let printed = run_ok(&[
         "plan",
@@ -279,12 +290,12 @@ fn plan_writes_consistent_deterministic_files() {
         "--agents",
         "2,3",
         "--out",
-        &out_a,
+        &root_a,
         "--trajectory",
         "--dt",
         "0.5",
     ]);
-    run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_b]);
+    run_ok(&["plan", &scenario_path, "--agents", "2..3", "--out", &root_b]);
     assert!(
         printed.contains("Alg. 2 estimate") && printed.contains("zone"),
         "{printed}"
@@ -379,18 +390,12 @@ fn plan_rejects_bad_agent_counts() {
     let dir = temp_dir("counts");
     let out = dir.display().to_string();
     let fig1 = repo("scenarios/fig1.ron");
-    let error = run_err(&["plan", &fig1, "--agents", "0", "--out", &out]);
-    assert!(
-        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NoAgents),
-        "{error:?}"
-    );
-    let error = run_err(&["plan", &fig1, "--agents", "3", "--out", &out]);
-    assert!(
-        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NotEnoughStarts { k: 3, starts: 1 }),
-        "{error:?}"
-    );
-    let error = run_err(&["plan", &fig1, "--agents", "two", "--out", &out]);
-    assert!(matches!(error, CliError::Usage(_)), "{error:?}");
+    for agents in ["0", "3", "two", "1,3", "3..1"] {
+        let error = run_err(&["plan", &fig1, "--agents", agents, "--out", &out]);
+        assert!(matches!(error, CliError::Usage(_)), "{agents}: {error:?}");
+    }
+    // Nothing was written: the counts are checked before planning.
+    assert!(!dir.join("fig1").exists());
 }
 
 #[test]
@@ -441,10 +446,11 @@ fn mtsp_prints_the_longest_tour_last() {
 
 #[test]
 fn binary_plans_fig1_end_to_end() {
-    let dir = temp_dir("binary");
+    let root = temp_dir("binary");
+    let dir = root.join("fig1");
     let output = Command::new(env!("CARGO_BIN_EXE_datamule"))
         .args(["plan", &repo("scenarios/fig1.ron"), "--out"])
-        .arg(&dir)
+        .arg(&root)
         .output()
         .expect("binary runs");
     assert!(
@@ -474,7 +480,7 @@ fn binary_plans_fig1_end_to_end() {
     assert!(dir.join("plan-k1.html").exists());
 
     let verify = Command::new(env!("CARGO_BIN_EXE_datamule"))
-        .arg("verify")
+        .args(["verify", "--scenario"])
         .arg(repo("scenarios/fig1.ron"))
         .arg(dir.join("plan-k1.json"))
         .output()
@@ -519,18 +525,19 @@ fn binary_plans_fig1_end_to_end() {
         .args(["validate", "no/such/file.ron"])
         .output()
         .expect("binary runs");
-    assert_eq!(missing.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert_eq!(missing.status.code(), Some(3));
+    let stdout = String::from_utf8_lossy(&missing.stdout);
     assert!(
-        stderr.starts_with("error: cannot read no/such/file.ron"),
-        "{stderr}"
+        stdout.starts_with("no/such/file.ron: cannot read no/such/file.ron"),
+        "{stdout}"
     );
 }
 
 #[test]
 fn verify_rejects_a_tampered_plan() {
-    let dir = temp_dir("tampered");
-    let out = dir.display().to_string();
+    let root = temp_dir("tampered");
+    let dir = root.join("fig1");
+    let out = root.display().to_string();
     let fig1 = repo("scenarios/fig1.ron");
     run_ok(&["plan", &fig1, "--out", &out, "--no-svg", "--no-animation"]);
     let path = dir.join("plan-k1.json");
@@ -543,15 +550,32 @@ fn verify_rejects_a_tampered_plan() {
         .segments
         .retain(|s| s.role() != datamule::SegmentRole::Visit);
     let tampered = write(&dir, "tampered.json", &plan.to_json_string());
-    let error = run_err(&["verify", &fig1, &tampered]);
-    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
-    let error = run_err(&["verify", &tampered]);
-    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
+    let rejected = |error: CliError| {
+        assert!(
+            matches!(
+                error,
+                CliError::Checked {
+                    failed: 1,
+                    unreadable: 0,
+                    total: 1,
+                    ..
+                }
+            ),
+            "{error:?}"
+        );
+    };
+    rejected(run_err(&["verify", "--scenario", &fig1, &tampered]));
+    rejected(run_err(&["verify", &tampered]));
     // The untouched plan passes both ways.
     let path = path.display().to_string();
-    run_ok(&["verify", &fig1, &path]);
+    run_ok(&["verify", "--scenario", &fig1, &path]);
     run_ok(&["verify", &path]);
-    // Not a plan at all.
+    // A scenario where a plan belongs is a usage error naming `--scenario`.
     let error = run_err(&["verify", &fig1]);
-    assert!(matches!(error, CliError::PlanFile(_)), "{error:?}");
+    assert!(matches!(error, CliError::Usage(_)), "{error:?}");
+    assert!(
+        error.message().contains("--scenario"),
+        "{}",
+        error.message()
+    );
 }

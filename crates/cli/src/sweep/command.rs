@@ -25,14 +25,9 @@ pub struct SweepArgs {
     /// Seeds: a comma-separated list and/or ranges `A..B` (inclusive), e.g. `1..5` or `1,4,9`.
     #[arg(long, value_name = "SEEDS", default_value = "1..5")]
     pub seeds: String,
-    /// Comma-separated agent counts.
-    #[arg(
-        long,
-        value_name = "K,...",
-        value_delimiter = ',',
-        default_value = "2,3,4,5"
-    )]
-    pub agents: Vec<usize>,
+    /// Agent counts k: a comma-separated list and/or ranges `A..B`, e.g. `2..5` or `2,4`.
+    #[arg(long, value_name = "K,...", default_value = "2..5")]
+    pub agents: String,
     /// Comma-separated presets (`paper`, `improved`).
     #[arg(
         long,
@@ -85,27 +80,49 @@ pub enum SweepCommandError {
 /// # Errors
 /// [`SweepCommandError::Usage`] for anything else.
 pub fn parse_seeds(text: &str) -> Result<Vec<u64>, SweepCommandError> {
-    let bad =
-        || SweepCommandError::Usage(format!("bad seeds `{text}`: expected e.g. 1..5 or 1,4,9"));
-    let mut seeds = Vec::new();
+    parse_list(text).ok_or_else(|| {
+        SweepCommandError::Usage(format!("bad seeds `{text}`: expected e.g. 1..5 or 1,4,9"))
+    })
+}
+
+/// Parses agent counts like [`parse_seeds`]: `2..5` or `2,4` (zero is rejected).
+///
+/// # Errors
+/// [`SweepCommandError::Usage`] naming the text.
+pub fn parse_counts(text: &str) -> Result<Vec<usize>, SweepCommandError> {
+    parse_list::<usize>(text)
+        .filter(|counts| !counts.contains(&0))
+        .ok_or_else(|| {
+            SweepCommandError::Usage(format!(
+                "bad agent counts `{text}`: expected e.g. 2..5 or 2,4 (each at least 1)"
+            ))
+        })
+}
+
+/// A comma-separated list with inclusive ranges `A..B`, order kept, duplicates dropped; `None`
+/// for anything else (or an empty list).
+fn parse_list<T>(text: &str) -> Option<Vec<T>>
+where
+    T: std::str::FromStr + Copy + Ord + TryInto<u64> + TryFrom<u64>,
+{
+    let mut values = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         if let Some((a, b)) = part.split_once("..") {
-            let a: u64 = a.trim().parse().map_err(|_| bad())?;
-            let b: u64 = b.trim().parse().map_err(|_| bad())?;
+            let a: u64 = a.trim().parse::<T>().ok()?.try_into().ok()?;
+            let b: u64 = b.trim().parse::<T>().ok()?.try_into().ok()?;
             if b < a || b - a > 1_000_000 {
-                return Err(bad());
+                return None;
             }
-            seeds.extend(a..=b);
+            for value in a..=b {
+                values.push(T::try_from(value).ok()?);
+            }
         } else {
-            seeds.push(part.parse().map_err(|_| bad())?);
+            values.push(part.parse().ok()?);
         }
     }
     let mut seen = std::collections::BTreeSet::new();
-    seeds.retain(|s| seen.insert(*s));
-    if seeds.is_empty() {
-        return Err(bad());
-    }
-    Ok(seeds)
+    values.retain(|value| seen.insert(*value));
+    (!values.is_empty()).then_some(values)
 }
 
 /// Runs `datamule sweep`, writing the files and a summary table to `out`.
@@ -246,7 +263,7 @@ fn sweep_spec(args: &SweepArgs) -> Result<SweepSpec, SweepCommandError> {
     Ok(SweepSpec {
         scenarios,
         seeds: parse_seeds(&args.seeds)?,
-        agents: args.agents.clone(),
+        agents: parse_counts(&args.agents)?,
         presets,
         shard,
         timing: !args.no_timing,
