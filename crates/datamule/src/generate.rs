@@ -150,7 +150,7 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
     }
     let mut obstacles: Vec<Vec<DVec2>> = Vec::new();
     for index in 0..params.obstacles {
-        let polygon = place(&format!("obstacle {index}"), || {
+        let polygon = place(&format!("obstacle {}", index + 1), || {
             // Obstacles keep 10 m from the border (less in tiny fields).
             let border = (size / 4.0).min(10.0);
             let center = DVec2::new(

@@ -260,7 +260,11 @@ impl fmt::Display for Subject {
             Subject::Start { index, id } => write!(f, "start node `{id}` (agents[{index}])"),
             Subject::End { index, id } => write!(f, "end node `{id}` (end_nodes[{index}])"),
             Subject::Sensor { index, id } => write!(f, "sensor node `{id}` (sensors[{index}])"),
-            Subject::Obstacle { index } => write!(f, "obstacle {index} (obstacles[{index}])"),
+            // People count from 1 (the figures label obstacles o1, o2, ...); the JSON path
+            // in parentheses stays 0-based.
+            Subject::Obstacle { index } => {
+                write!(f, "obstacle {} (obstacles[{index}])", index + 1)
+            }
         }
     }
 }

@@ -381,7 +381,7 @@ mod tests {
         let problems = invalid(&text);
         assert_eq!(problems.len(), 1, "{problems:?}");
         let message = problems[0].to_string();
-        assert!(message.contains("obstacle 0"), "{message}");
+        assert!(message.contains("obstacle 1 (obstacles[0])"), "{message}");
         assert!(message.contains("outside the field"), "{message}");
         // A vertex just past the border is allowed (walls may reach beyond the field).
         assert!(problems_of(&SMALL.replace("(25.0, 80.0)", "(25.0, 120.0)")).is_empty());

@@ -31,13 +31,17 @@ pub enum GeometryError {
         value: f64,
     },
     /// An obstacle of a list has no points: give each obstacle at least one vertex.
-    #[error("obstacle {obstacle} has no points")]
+    #[error("obstacle {number} has no points", number = .obstacle + 1)]
     EmptyObstacleAt {
         /// Index of the obstacle in the input list.
         obstacle: usize,
     },
     /// A coordinate of an obstacle point is NaN or infinite: pass finite coordinates.
-    #[error("point {point} of obstacle {obstacle} has a non-finite coordinate ({value})")]
+    #[error(
+        "point {point_number} of obstacle {obstacle_number} has a non-finite coordinate ({value})",
+        point_number = .point + 1,
+        obstacle_number = .obstacle + 1
+    )]
     ObstacleNotFinite {
         /// Index of the obstacle in the input list (0 for [`crate::safety_hull`]).
         obstacle: usize,

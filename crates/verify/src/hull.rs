@@ -78,10 +78,14 @@ pub fn safety_hulls(
     let mut groups = Vec::with_capacity(obstacles.len());
     for (index, points) in obstacles.iter().enumerate() {
         if points.is_empty() {
-            return Err(format!("obstacle {index} has no vertices"));
+            return Err(format!("obstacle {} has no vertices", index + 1));
         }
         if let Some(point) = points.iter().position(|p| !p.is_finite()) {
-            return Err(format!("obstacle {index} vertex {point} is not finite"));
+            return Err(format!(
+                "obstacle {} vertex {} is not finite",
+                index + 1,
+                point + 1
+            ));
         }
         groups.push(Group::new(points, index, d_safe, r_min));
     }
@@ -340,7 +344,7 @@ mod tests {
         assert!(
             safety_hulls(&nan, 1.0, 4.0)
                 .unwrap_err()
-                .contains("obstacle 0 vertex 0")
+                .contains("obstacle 1 vertex 1")
         );
         assert!(
             safety_hulls(&[vec![]], 1.0, 4.0)

@@ -99,7 +99,8 @@ impl Diff {
 
 /// An element of a scenario list, compared field by field.
 trait Element {
-    /// How it is named in messages: its id for nodes, its 0-based index for obstacles.
+    /// How it is named in messages: its id for nodes, its number for obstacles (counted from 1,
+    /// as the figures label them).
     fn name(&self, index: usize) -> String;
     /// Records the first field where `self` (the copy's) differs from `given`.
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self);
@@ -148,7 +149,7 @@ fn compare_circle(diff: &mut Diff, name: &str, angle: &str, copy: &CircleSpec, g
 
 impl Element for ObstacleSpec {
     fn name(&self, index: usize) -> String {
-        index.to_string()
+        (index + 1).to_string()
     }
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
@@ -241,7 +242,7 @@ mod tests {
             (|s| s.sensors.swap(0, 1), "sensor N1 id"),
             (
                 |s| s.obstacles[0].vertices[2][1] = 37.0,
-                "obstacle 0 vertices",
+                "obstacle 1 vertices",
             ),
             (|s| s.obstacles.clear(), "obstacles count"),
             // Two differences: the earlier part in file order is named.

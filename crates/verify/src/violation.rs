@@ -5,11 +5,12 @@ use std::fmt;
 /// One way a plan breaks Definition 1 (or disagrees with itself), with where it happens.
 ///
 /// `agent` is the 0-based agent index, `segment` the 0-based index into that agent's segment
-/// list, `node` the scenario's node id. Lengths in metres, times in seconds, data in bytes.
+/// list, `node` the scenario's node id; the messages count agents, segments and obstacles from 1,
+/// as the figures label them (`agent 0` is "agent 1"). Lengths in metres, times in seconds, data in bytes.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Violation {
     /// Condition 1: the end of `segment - 1` and the start of `segment` are apart.
-    #[error("agent {agent} segment {segment}: position jumps by {gap:.6} m at the joint")]
+    #[error("agent {agent_number} segment {segment_number}: position jumps by {gap:.6} m at the joint", agent_number = .agent + 1, segment_number = .segment + 1)]
     PositionGap {
         /// Agent index.
         agent: usize,
@@ -19,7 +20,7 @@ pub enum Violation {
         gap: f64,
     },
     /// Condition 1 (Definition 3): the heading changes abruptly at the joint before `segment`.
-    #[error("agent {agent} segment {segment}: heading jumps by {gap:.6} rad at the joint")]
+    #[error("agent {agent_number} segment {segment_number}: heading jumps by {gap:.6} rad at the joint", agent_number = .agent + 1, segment_number = .segment + 1)]
     HeadingGap {
         /// Agent index.
         agent: usize,
@@ -29,7 +30,7 @@ pub enum Violation {
         gap: f64,
     },
     /// Condition 1: an arc is tighter than the minimum turning radius.
-    #[error("agent {agent} segment {segment}: curvature {curvature:.6} exceeds 1/Rmin = {max:.6}")]
+    #[error("agent {agent_number} segment {segment_number}: curvature {curvature:.6} exceeds 1/Rmin = {max:.6}", agent_number = .agent + 1, segment_number = .segment + 1)]
     Curvature {
         /// Agent index.
         agent: usize,
@@ -41,7 +42,7 @@ pub enum Violation {
         max: f64,
     },
     /// A segment is degenerate (non-finite numbers, negative or zero radius).
-    #[error("agent {agent} segment {segment}: malformed segment ({reason})")]
+    #[error("agent {agent_number} segment {segment_number}: malformed segment ({reason})", agent_number = .agent + 1, segment_number = .segment + 1)]
     MalformedSegment {
         /// Agent index.
         agent: usize,
@@ -52,8 +53,7 @@ pub enum Violation {
     },
     /// Condition 2: a segment enters a safety hull.
     #[error(
-        "agent {agent} segment {segment}: enters the safety hull of obstacle {hull} by {depth:.6} m"
-    )]
+        "agent {agent_number} segment {segment_number}: enters the safety hull of obstacle {hull_number} by {depth:.6} m", agent_number = .agent + 1, segment_number = .segment + 1, hull_number = .hull + 1)]
     HullPenetration {
         /// Agent index.
         agent: usize,
@@ -66,8 +66,7 @@ pub enum Violation {
     },
     /// Condition 2: a segment comes closer than `d_safe` to a raw obstacle.
     #[error(
-        "agent {agent} segment {segment}: clearance {clearance:.6} m to obstacle {obstacle} is below d_safe = {d_safe}"
-    )]
+        "agent {agent_number} segment {segment_number}: clearance {clearance:.6} m to obstacle {obstacle_number} is below d_safe = {d_safe}", agent_number = .agent + 1, segment_number = .segment + 1, obstacle_number = .obstacle + 1)]
     Clearance {
         /// Agent index.
         agent: usize,
@@ -82,7 +81,7 @@ pub enum Violation {
     },
     /// Condition 3: the robot does not stay on the node's circle long enough (or close enough)
     /// to download all its data.
-    #[error("agent {agent} node {node}: downloaded {downloaded:.1} of {required:.1} bytes")]
+    #[error("agent {agent_number} node {node}: downloaded {downloaded:.1} of {required:.1} bytes", agent_number = .agent + 1)]
     DownloadIncomplete {
         /// Agent index.
         agent: usize,
@@ -94,7 +93,7 @@ pub enum Violation {
         required: f64,
     },
     /// Condition 3: the upload at the end node does not finish.
-    #[error("agent {agent} end node {node}: uploaded {uploaded:.1} of {required:.1} bytes")]
+    #[error("agent {agent_number} end node {node}: uploaded {uploaded:.1} of {required:.1} bytes", agent_number = .agent + 1)]
     UploadIncomplete {
         /// Agent index.
         agent: usize,
@@ -108,8 +107,7 @@ pub enum Violation {
     /// A claimed visit is not driven: the robot never follows the node's circle in its
     /// rotation at the reported times.
     #[error(
-        "agent {agent} node {node}: claimed visit at t = {arrival:.3} s is not on the node's circle"
-    )]
+        "agent {agent_number} node {node}: claimed visit at t = {arrival:.3} s is not on the node's circle", agent_number = .agent + 1)]
     VisitNotDriven {
         /// Agent index.
         agent: usize,
@@ -120,7 +118,7 @@ pub enum Violation {
     },
     /// A visit record disagrees with the driven plan or with the rate model (arrival, leave,
     /// distance, zone, rate, data, download time).
-    #[error("agent {agent} node {node}: reported {field} {reported:.6}, re-derived {expected:.6}")]
+    #[error("agent {agent_number} node {node}: reported {field} {reported:.6}, re-derived {expected:.6}", agent_number = .agent + 1)]
     VisitMismatch {
         /// Agent index.
         agent: usize,
@@ -138,8 +136,7 @@ pub enum Violation {
     /// partial turn from arrival to departure; the end node: completed during the upload), and
     /// `reported` is off by at least one whole loop (see `checks::loops_agree`).
     #[error(
-        "agent {agent} node {node}: reported {reported} loops, but the stay turns {turns:.6} times on the circle"
-    )]
+        "agent {agent_number} node {node}: reported {reported} loops, but the stay turns {turns:.6} times on the circle", agent_number = .agent + 1)]
     LoopsMismatch {
         /// Agent index.
         agent: usize,
@@ -166,7 +163,7 @@ pub enum Violation {
         expected: String,
     },
     /// A record names the wrong thing (agent index, start node id, end node id, sequence).
-    #[error("agent {agent}: {field} is `{reported}`, expected `{expected}`")]
+    #[error("agent {agent_number}: {field} is `{reported}`, expected `{expected}`", agent_number = .agent + 1)]
     RecordMismatch {
         /// Agent index (position in the plan's agent list).
         agent: usize,
@@ -205,8 +202,7 @@ pub enum Violation {
     },
     /// Condition 4: the sub-path does not start at its agent's start pose.
     #[error(
-        "agent {agent}: starts {distance:.6} m / {heading_gap:.6} rad away from its start pose on node {node}"
-    )]
+        "agent {agent_number}: starts {distance:.6} m / {heading_gap:.6} rad away from its start pose on node {node}", agent_number = .agent + 1)]
     WrongStart {
         /// Agent index.
         agent: usize,
@@ -218,7 +214,7 @@ pub enum Violation {
         heading_gap: f64,
     },
     /// Condition 4: the sub-path does not end on an end node's circle.
-    #[error("agent {agent}: does not end on an end node's circle ({reason})")]
+    #[error("agent {agent_number}: does not end on an end node's circle ({reason})", agent_number = .agent + 1)]
     WrongEnd {
         /// Agent index.
         agent: usize,
@@ -226,7 +222,7 @@ pub enum Violation {
         reason: String,
     },
     /// The agent has no segments at all.
-    #[error("agent {agent}: empty sub-path")]
+    #[error("agent {agent_number}: empty sub-path", agent_number = .agent + 1)]
     EmptyPath {
         /// Agent index.
         agent: usize,
@@ -238,7 +234,7 @@ pub enum Violation {
         node: String,
     },
     /// Condition 5: more than one visit of this sensor node.
-    #[error("node {node}: visited more than once (by agents {agents:?})")]
+    #[error("node {node}: visited more than once (by agents {agent_numbers:?})", agent_numbers = .agents.iter().map(|agent| agent + 1).collect::<Vec<_>>())]
     NodeVisitedTwice {
         /// Node id.
         node: String,
@@ -246,7 +242,7 @@ pub enum Violation {
         agents: Vec<usize>,
     },
     /// The plan names a node that is not a sensor node of the scenario.
-    #[error("agent {agent}: visit of unknown or non-sensor node {node}")]
+    #[error("agent {agent_number}: visit of unknown or non-sensor node {node}", agent_number = .agent + 1)]
     UnknownNode {
         /// Agent index.
         agent: usize,
@@ -263,8 +259,7 @@ pub enum Violation {
     },
     /// Reported segment times disagree with length / v, or do not chain.
     #[error(
-        "agent {agent} segment {segment}: reported {what} {reported:.6} s, expected {expected:.6} s"
-    )]
+        "agent {agent_number} segment {segment_number}: reported {what} {reported:.6} s, expected {expected:.6} s", agent_number = .agent + 1, segment_number = .segment + 1)]
     TimeMismatch {
         /// Agent index.
         agent: usize,
@@ -327,7 +322,8 @@ mod tests {
         "N9".to_string()
     }
 
-    /// Every located violation names its agent, segment and node in the message.
+    /// Every located violation names its agent, segment and node in the message, counting
+    /// agents, segments and obstacles from 1 (issue 15: as the figures label them).
     #[test]
     fn messages_name_where_the_violation_is() {
         let located: Vec<(Violation, &[&str])> = vec![
@@ -337,7 +333,7 @@ mod tests {
                     segment: 7,
                     gap: 0.5,
                 },
-                &["agent 3", "segment 7"],
+                &["agent 4", "segment 8"],
             ),
             (
                 Violation::HeadingGap {
@@ -345,7 +341,7 @@ mod tests {
                     segment: 7,
                     gap: 0.5,
                 },
-                &["agent 3", "segment 7"],
+                &["agent 4", "segment 8"],
             ),
             (
                 Violation::Curvature {
@@ -354,7 +350,7 @@ mod tests {
                     curvature: 0.5,
                     max: 0.25,
                 },
-                &["agent 3", "segment 7"],
+                &["agent 4", "segment 8"],
             ),
             (
                 Violation::MalformedSegment {
@@ -362,7 +358,7 @@ mod tests {
                     segment: 7,
                     reason: "x".into(),
                 },
-                &["agent 3", "segment 7"],
+                &["agent 4", "segment 8"],
             ),
             (
                 Violation::HullPenetration {
@@ -371,7 +367,7 @@ mod tests {
                     hull: 2,
                     depth: 1.0,
                 },
-                &["agent 3", "segment 7", "obstacle 2"],
+                &["agent 4", "segment 8", "obstacle 3"],
             ),
             (
                 Violation::Clearance {
@@ -381,7 +377,7 @@ mod tests {
                     clearance: 0.1,
                     d_safe: 1.0,
                 },
-                &["agent 3", "segment 7", "obstacle 2"],
+                &["agent 4", "segment 8", "obstacle 3"],
             ),
             (
                 Violation::DownloadIncomplete {
@@ -390,7 +386,7 @@ mod tests {
                     downloaded: 1.0,
                     required: 2.0,
                 },
-                &["agent 3", "node N9"],
+                &["agent 4", "node N9"],
             ),
             (
                 Violation::UploadIncomplete {
@@ -399,7 +395,7 @@ mod tests {
                     uploaded: 1.0,
                     required: 2.0,
                 },
-                &["agent 3", "node N9"],
+                &["agent 4", "node N9"],
             ),
             (
                 Violation::VisitNotDriven {
@@ -407,7 +403,7 @@ mod tests {
                     node: node(),
                     arrival: 1.0,
                 },
-                &["agent 3", "node N9"],
+                &["agent 4", "node N9"],
             ),
             (
                 Violation::VisitMismatch {
@@ -417,7 +413,7 @@ mod tests {
                     reported: 1.0,
                     expected: 2.0,
                 },
-                &["agent 3", "node N9", "zone"],
+                &["agent 4", "node N9", "zone"],
             ),
             (
                 Violation::LoopsMismatch {
@@ -426,7 +422,7 @@ mod tests {
                     reported: 2,
                     turns: 1.25,
                 },
-                &["agent 3", "node N9", "2 loops", "1.250000 times"],
+                &["agent 4", "node N9", "2 loops", "1.250000 times"],
             ),
             (
                 Violation::ScenarioInvalid {
@@ -454,30 +450,30 @@ mod tests {
                     distance: 1.0,
                     heading_gap: 0.0,
                 },
-                &["agent 3", "node N9"],
+                &["agent 4", "node N9"],
             ),
             (
                 Violation::WrongEnd {
                     agent: 3,
                     reason: "r".into(),
                 },
-                &["agent 3"],
+                &["agent 4"],
             ),
-            (Violation::EmptyPath { agent: 3 }, &["agent 3"]),
+            (Violation::EmptyPath { agent: 3 }, &["agent 4"]),
             (Violation::NodeMissing { node: node() }, &["node N9"]),
             (
                 Violation::NodeVisitedTwice {
                     node: node(),
                     agents: vec![0, 3],
                 },
-                &["node N9", "[0, 3]"],
+                &["node N9", "[1, 4]"],
             ),
             (
                 Violation::UnknownNode {
                     agent: 3,
                     node: node(),
                 },
-                &["agent 3", "N9"],
+                &["agent 4", "N9"],
             ),
             (
                 Violation::TimeMismatch {
@@ -487,7 +483,7 @@ mod tests {
                     reported: 1.0,
                     expected: 2.0,
                 },
-                &["agent 3", "segment 7", "duration"],
+                &["agent 4", "segment 8", "duration"],
             ),
             (
                 Violation::MetricMismatch {
@@ -523,7 +519,7 @@ mod tests {
         assert!(!report.is_viable());
         assert_eq!(
             report.to_string(),
-            "agent 0: empty sub-path\nnode N9: not visited by any agent"
+            "agent 1: empty sub-path\nnode N9: not visited by any agent"
         );
     }
 }

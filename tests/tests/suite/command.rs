@@ -41,7 +41,7 @@ fn broken_plan_prints_each_violation_and_fails() {
     let text = String::from_utf8(out).expect("utf-8");
     assert!(text.contains("node N1: not visited by any agent"), "{text}");
     assert!(
-        text.contains("agent 0 segment 2: position jumps by 1.000000 m"),
+        text.contains("agent 1 segment 3: position jumps by 1.000000 m"),
         "{text}"
     );
     assert!(text.trim_end().ends_with("violation(s)"), "{text}");

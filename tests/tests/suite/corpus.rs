@@ -49,7 +49,7 @@ pub const CASES: &[(&str, Expect)] = &[
     ),
     (
         "nan_obstacle_vertex.ron",
-        Error(&["obstacle 0", "vertex x is not finite"]),
+        Error(&["obstacle 1", "vertex x is not finite"]),
     ),
     (
         "negative_data.ron",
@@ -72,7 +72,7 @@ pub const CASES: &[(&str, Expect)] = &[
         "zero_priority.ron",
         Error(&["sensor node `N1` (sensors[0])", "priority"]),
     ),
-    ("empty_obstacle.ron", Error(&["obstacle 0", "no vertices"])),
+    ("empty_obstacle.ron", Error(&["obstacle 1", "no vertices"])),
     ("duplicate_ids.ron", Error(&["duplicate id `S1`"])),
     (
         "too_many_agents.ron",
@@ -90,7 +90,7 @@ pub const CASES: &[(&str, Expect)] = &[
     ("overlapping_opposite.ron", Error(&["`N1`", "`N2`"])),
     (
         "start_inside_hull.ron",
-        Error(&["start node `S1` (agents[0])", "safety hull of obstacle 0"]),
+        Error(&["start node `S1` (agents[0])", "safety hull of obstacle 1"]),
     ),
     (
         "enclosed_node.ron",
@@ -112,11 +112,11 @@ pub const CASES: &[(&str, Expect)] = &[
     // lose the obstacle; validation now rejects vertices far outside the field.
     (
         "far_obstacle_vertex.json",
-        Error(&["obstacle 0 (obstacles[0])", "outside the field"]),
+        Error(&["obstacle 1 (obstacles[0])", "outside the field"]),
     ),
     (
         "obstacle_vertex_1e104.ron",
-        Error(&["obstacle 1 (obstacles[1])", "outside the field"]),
+        Error(&["obstacle 2 (obstacles[1])", "outside the field"]),
     ),
     ("valid.json", Plan),
 ];

@@ -590,7 +590,7 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
         ),
         (
             |s| s.obstacles[0].vertices[1] = [116.0, 95.0],
-            "obstacle 0 vertices",
+            "obstacle 1 vertices",
             "[[100.0, 95.0], [116.0, 95.0], [110.0, 110.0]]",
             "[[100.0, 95.0], [115.0, 95.0], [110.0, 110.0]]",
         ),

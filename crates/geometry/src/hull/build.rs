@@ -539,7 +539,7 @@ mod tests {
                 .map(|_| ())
                 .unwrap_err()
                 .to_string(),
-            "point 1 of obstacle 0 has a non-finite coordinate (NaN)"
+            "point 2 of obstacle 1 has a non-finite coordinate (NaN)"
         );
         assert!(matches!(
             safety_hull(&[DVec2::ZERO], -1.0, 1.0),

@@ -290,7 +290,7 @@ pub fn check_times(
     }
     if (agent_plan.t_full - expected_start).abs() > time_tolerance(expected_start) {
         violations.push(Violation::MetricMismatch {
-            metric: format!("agent {agent} t_full"),
+            metric: format!("agent {} t_full", agent + 1),
             reported: agent_plan.t_full,
             expected: expected_start,
         });
