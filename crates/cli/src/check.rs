@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use datamule::{PlanFile, Scenario};
 
-use crate::cli::{embedded_scenario, load_scenario, read_plan};
 use crate::error::{CliError, EXIT_IO, usage};
+use crate::input::{embedded_scenario, load_scenario, read_plan};
 
 /// `datamule validate SCENARIO...`: `FILE: ok (...)` or `FILE: N problems` and the problems.
 pub(crate) fn run_validate(paths: &[PathBuf], out: &mut impl Write) -> Result<(), CliError> {

@@ -13,11 +13,13 @@ use rayon::prelude::*;
 
 pub use crate::error::CliError;
 use crate::error::usage;
+pub use crate::input::load_scenario;
+use crate::input::{embedded_scenario, read_plan};
 use crate::report;
 use datamule::PlanFile;
 use datamule::generate::{GenerateParams, generate};
 use datamule::pipeline::{PlanOptions, Progress, plan_with_progress};
-use datamule::{Format, Preset, Scenario, ScenarioError};
+use datamule::{Format, Preset, Scenario};
 
 /// The paper's scenario (`scenarios/paper.ron`), embedded as the default of `plan`.
 pub use datamule::PAPER_SCENARIO;
@@ -224,29 +226,6 @@ impl PlanArgs {
             out: PathBuf::from(DEFAULT_OUT_DIR),
             ..PlanArgs::default()
         }
-    }
-}
-
-/// Reads and validates a scenario file, or the embedded paper scenario for `None`.
-///
-/// # Errors
-/// [`CliError::Scenario`] for IO and parse errors, [`CliError::InvalidScenario`] listing every
-/// problem.
-pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError> {
-    let (origin, result) = match path {
-        Some(path) => (path.display().to_string(), Scenario::from_path(path)),
-        None => {
-            let origin = "embedded paper scenario".to_string();
-            let result = Scenario::from_str_auto(PAPER_SCENARIO, None, &origin);
-            (origin, result)
-        }
-    };
-    match result {
-        Ok(scenario) => Ok((origin, scenario)),
-        Err(ScenarioError::Invalid(problems)) => {
-            Err(CliError::InvalidScenario { origin, problems })
-        }
-        Err(error) => Err(CliError::Scenario(error)),
     }
 }
 
@@ -471,25 +450,6 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
         }
         None => out.write_all(ron.as_bytes()).map_err(CliError::Stdout),
     }
-}
-
-pub(crate) fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
-        path: origin.clone(),
-        source,
-    })?;
-    PlanFile::from_json_str(&text, &origin).map_err(CliError::PlanFile)
-}
-
-pub(crate) fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {
-    Scenario::from_file_model(plan.scenario.clone()).map_err(|error| match error {
-        ScenarioError::Invalid(problems) => CliError::InvalidScenario {
-            origin: format!("scenario copy in {}", path.display()),
-            problems,
-        },
-        other => CliError::Scenario(other),
-    })
 }
 
 fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(), CliError> {

@@ -13,6 +13,8 @@ pub const DEFAULT_NODE_DATA: f64 = 500_000.0;
 
 /// The sense a circle is travelled in, as written in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", schemars(transform = rotation_with_aliases))]
 #[serde(rename_all = "snake_case")]
 pub enum RotationSpec {
     /// Counter-clockwise (the paper's positive direction); also written `ccw`.
@@ -21,6 +23,20 @@ pub enum RotationSpec {
     /// Clockwise (the paper's negative direction); also written `cw`.
     #[serde(alias = "cw")]
     Clockwise,
+}
+
+/// The schema of [`RotationSpec`] lists the short spellings `ccw` and `cw` too (schemars leaves
+/// serde aliases out).
+#[cfg(feature = "schema")]
+fn rotation_with_aliases(schema: &mut schemars::Schema) {
+    let description = schema.get("description").cloned();
+    *schema = schemars::json_schema!({
+        "type": "string",
+        "enum": ["counter_clockwise", "ccw", "clockwise", "cw"]
+    });
+    if let Some(description) = description {
+        schema.insert("description".into(), description);
+    }
 }
 
 /// The circle of a node, shared by start, end and sensor nodes: which node, where its circle
@@ -45,6 +61,7 @@ pub struct CircleSpec {
 
 /// A start node: the circle an agent starts on, and where on it (written `start_angle`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(from = "StartSpecRepr", into = "StartSpecRepr")]
 pub struct StartSpec {
     /// The start circle; `angle` is the robot's polar angle at time 0.
@@ -53,6 +70,7 @@ pub struct StartSpec {
 
 /// An end node: a moving node on its circle where the robots upload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(from = "EndSpecRepr", into = "EndSpecRepr")]
 pub struct EndSpec {
     /// The node's circle (written with `initial_angle`).
@@ -61,6 +79,7 @@ pub struct EndSpec {
 
 /// A sensor node moving on its data collection circle (Assumption 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(from = "SensorSpecRepr", into = "SensorSpecRepr")]
 pub struct SensorSpec {
     /// The node's data collection circle (written with `initial_angle`).
@@ -78,6 +97,7 @@ pub struct SensorSpec {
 
 /// A start node as written.
 #[derive(Clone, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(
     rename = "StartSpec",
     expecting = "struct StartSpec",
@@ -94,6 +114,7 @@ struct StartSpecRepr {
 
 /// An end node as written.
 #[derive(Clone, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename = "EndSpec", expecting = "struct EndSpec", deny_unknown_fields)]
 struct EndSpecRepr {
     id: String,
@@ -106,6 +127,7 @@ struct EndSpecRepr {
 
 /// A sensor node as written.
 #[derive(Clone, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(
     rename = "SensorSpec",
     expecting = "struct SensorSpec",

@@ -16,6 +16,7 @@ pub const PLAN_VERSION: u32 = 1;
 
 /// A complete plan for `k` agents on one scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct PlanFile {
     /// Always [`PLAN_FORMAT`] (`"datamule-plan"`).
@@ -38,6 +39,7 @@ pub struct PlanFile {
 
 /// One agent's sub-path `P_l`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct AgentPlan {
     /// The agent's index `l - 1` (0-based), also the index of its start node.
@@ -63,6 +65,7 @@ pub struct AgentPlan {
 
 /// What a segment is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SegmentRole {
     /// Driving on the start circle before leaving it.
@@ -79,6 +82,7 @@ pub enum SegmentRole {
 
 /// One timed piece of a sub-path: a `line` or an `arc`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SegmentRecord {
     /// A straight piece from `from` to `to`.
@@ -116,6 +120,7 @@ pub enum SegmentRecord {
 
 /// A stay on a node's circle: a download at a sensor node or the upload at the end node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct VisitRecord {
     /// The node's id.
@@ -143,6 +148,7 @@ pub struct VisitRecord {
 
 /// The paper's three measurements (section 4) and Algorithm 2's estimate (Fig. 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Metrics {
     /// The full collection time, `max_l t_full`, seconds (Fig. 3).

@@ -37,6 +37,7 @@ pub const RADIUS_TOLERANCE: f64 = 1e-9;
 /// Unknown fields are errors. Optional fields take the defaults stated on them. Build a
 /// validated scenario with `datamule::Scenario::from_file_model`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// A free-form name, shown in outputs (default: none).
@@ -69,6 +70,7 @@ pub struct ScenarioFile {
 
 /// The sensing field `[0, width] × [0, height]`, metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct FieldSpec {
     /// Extent along `x`, metres, positive.
@@ -79,6 +81,7 @@ pub struct FieldSpec {
 
 /// The robots (all agents are identical Dubins cars).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotSpec {
     /// Constant speed `v`, m/s (default [`DEFAULT_SPEED`], 4).
@@ -93,6 +96,7 @@ pub struct RobotSpec {
 
 /// The staircase rate model of Eqs. (4)-(5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct RateSpec {
     /// Base rate `r1` (zone 1), bytes/s (default [`DEFAULT_BASE_RATE`], 250 000).
@@ -103,6 +107,7 @@ pub struct RateSpec {
 
 /// An obstacle: the vertices of a polygon (its convex hull is used).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     /// Vertices `[x, y]`, metres, in any order; at least one.
@@ -111,6 +116,7 @@ pub struct ObstacleSpec {
 
 /// Which parameter preset the two colonies start from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Preset {
     /// The paper's values (section 5).
@@ -122,6 +128,7 @@ pub enum Preset {
 
 /// Solver parameters: a preset plus per-colony overrides.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// The preset (default [`Preset::Paper`]).
@@ -134,6 +141,7 @@ pub struct SolverSpec {
 
 /// Overrides of Algorithm 2's parameters; each `None` keeps the preset's value.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct ClusterOverrides {
     /// `N_c`, cycles (paper 2000).
@@ -154,6 +162,7 @@ pub struct ClusterOverrides {
 
 /// Overrides of Algorithm 5's parameters; each `None` keeps the preset's value.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct DynamicOverrides {
     /// `N_c`, cycles (paper 50).
@@ -187,6 +196,7 @@ pub enum Format {
 
 /// Which search picks one alternative per leg (the planner's `datamule_aco_dynamic::Solver`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SolverChoice {
     /// Exact when small enough, otherwise branch and bound within a budget, then the colony.
@@ -200,6 +210,7 @@ pub enum SolverChoice {
 /// Where the alternatives of a leg come from (the planner's
 /// `datamule_aco_dynamic::AlternativeSource`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum AlternativeChoice {
     /// The paper's tree-like graph (Algorithm 4).

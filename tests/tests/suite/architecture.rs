@@ -277,10 +277,11 @@ fn no_two_modules_of_a_crate_import_each_other() {
 }
 
 #[test]
-fn the_format_crate_needs_only_serde_ron_and_thiserror() {
+fn the_format_crate_needs_only_serde_ron_thiserror_and_optional_schemars() {
     let manifest = fs::read_to_string(root().join("crates/format/Cargo.toml")).expect("manifest");
     let deps = dependency_names(&manifest);
-    let allowed = ["serde", "serde_json", "ron", "thiserror"];
+    // schemars only behind the `schema` feature (the JSON Schemas under docs/).
+    let allowed = ["serde", "serde_json", "ron", "thiserror", "schemars"];
     for dep in &deps {
         assert!(
             allowed.contains(&dep.as_str()),

@@ -1,0 +1,50 @@
+//! Reading the inputs of the commands: a scenario file (or the embedded paper scenario), a plan
+//! file and the scenario copy inside it.
+
+use std::path::Path;
+
+use datamule::{PAPER_SCENARIO, PlanFile, Scenario, ScenarioError};
+
+use crate::error::CliError;
+
+/// Reads and validates a scenario file, or the embedded paper scenario for `None`.
+///
+/// # Errors
+/// [`CliError::Scenario`] for IO and parse errors, [`CliError::InvalidScenario`] listing every
+/// problem.
+pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError> {
+    let (origin, result) = match path {
+        Some(path) => (path.display().to_string(), Scenario::from_path(path)),
+        None => {
+            let origin = "embedded paper scenario".to_string();
+            let result = Scenario::from_str_auto(PAPER_SCENARIO, None, &origin);
+            (origin, result)
+        }
+    };
+    match result {
+        Ok(scenario) => Ok((origin, scenario)),
+        Err(ScenarioError::Invalid(problems)) => {
+            Err(CliError::InvalidScenario { origin, problems })
+        }
+        Err(error) => Err(CliError::Scenario(error)),
+    }
+}
+
+pub(crate) fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: origin.clone(),
+        source,
+    })?;
+    PlanFile::from_json_str(&text, &origin).map_err(CliError::PlanFile)
+}
+
+pub(crate) fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {
+    Scenario::from_file_model(plan.scenario.clone()).map_err(|error| match error {
+        ScenarioError::Invalid(problems) => CliError::InvalidScenario {
+            origin: format!("scenario copy in {}", path.display()),
+            problems,
+        },
+        other => CliError::Scenario(other),
+    })
+}
