@@ -63,3 +63,8 @@ pub use error::{ClusterError, MtspError};
 pub use local_search::{improve, improve_routes, neighbour_lists};
 pub use params::{BestDeposit, ChoiceRule, ClusterParams, LocalSearchMode};
 pub use problem::{ClusterProblem, DistanceMatrix, SensorNode};
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -98,3 +98,8 @@ pub use shared::{HullSet, SLICE_TREE_MIN_HULLS, SharedHulls};
 pub use team::{TeamProblem, TeamSensor};
 pub use timer::{PRIORITY_CAP_PENALTY, RouteTime, RouteTimer};
 pub use waiting::{MAX_WAIT_REPAIRS, MAX_WAITS_PER_CIRCLE};
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -30,3 +30,8 @@ pub mod svg;
 pub mod sweep;
 /// Sampled trajectories (CSV) for controllers and simulators.
 pub mod trajectory;
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

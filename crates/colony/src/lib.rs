@@ -169,3 +169,8 @@ mod tests {
         assert_eq!(paper_rule(&mut rng, 0.5, 0.5, 3, |_| 1), 1);
     }
 }
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -81,3 +81,8 @@ pub use scenario::{EndNode, Field, Obstacle, Robot, Scenario, SensorNode, StartN
 /// The embedded paper scenario (`scenarios/paper.ron`, the generator's seed-2 field: 40 sensor
 /// nodes, 15 obstacles, 5 start nodes).
 pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.ron");
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

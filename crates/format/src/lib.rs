@@ -54,3 +54,8 @@ pub use scenario::{
     DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format, ObstacleSpec, Preset,
     RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
 };
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -102,3 +102,8 @@ pub use tangents::{
     CONCENTRIC_TOLERANCE, Tangent, common_tangents, inner_tangents_circle_circle,
     outer_tangents_circle_circle, tangent_directed,
 };
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

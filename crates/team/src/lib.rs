@@ -22,3 +22,8 @@ pub mod trajectory;
 pub use approach::{Approach, DISTANCE_TOLERANCE, closest_approach, first_conflict};
 pub use resolve::{Separated, SeparationError, Timed, horizon, separate};
 pub use trajectory::{TimedPiece, Trajectory};
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

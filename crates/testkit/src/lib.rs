@@ -58,3 +58,8 @@ mod tests {
         assert_eq!(cases_from(Some("many"), 256), 256);
     }
 }
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

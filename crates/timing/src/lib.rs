@@ -73,3 +73,8 @@ pub mod visit;
 pub use error::TimingError;
 pub use motion::NodeMotion;
 pub use visit::{ANGLE_TOLERANCE, LOOP_TOLERANCE, Visit, VisitKind};
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -71,3 +71,8 @@ pub use model::{
     KILOBYTE, MEGABYTE, PAPER_BASE_RATE, PAPER_NODE_DATA, PAPER_ZONES, RateModel,
     TABLE_1_BASE_RATE, Zone,
 };
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -78,3 +78,8 @@ pub use tolerance::{
     TIME_RELATIVE_TOLERANCE, heading_slack, rounding_slack, time_tolerance,
 };
 pub use violation::{VerifyReport, Violation};
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
