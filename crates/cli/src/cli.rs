@@ -298,7 +298,10 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         datamule::lower_bound::bound_table(&scenario, &plans)
     );
     write_file(&dir.join("summary.txt"), &summary)?;
-    write_file(&dir.join("metrics.csv"), &report::metrics_csv(&plans))?;
+    write_file(
+        &dir.join("metrics.csv"),
+        &report::metrics_csv(&output_folder(args.scenario.as_deref()), &plans),
+    )?;
     if !args.no_svg {
         write_file(&dir.join("times.svg"), &crate::chart::times_chart(&plans))?;
     }

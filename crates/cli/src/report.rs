@@ -48,15 +48,22 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
     text
 }
 
-/// The metrics as CSV, one row per plan: `k,estimated_time,full_time,priority_time,zone_1,...`
-/// (seconds; zone counts), for plotting the paper's Fig. 2, Fig. 3 and Table 2.
-pub fn metrics_csv(plans: &[PlanFile]) -> String {
+/// The metrics as CSV, one row per plan:
+/// `scenario,preset,seed,k,estimated_time,full_time,priority_time,zone_1,...` (the scenario's
+/// name as `plan` names its folder; seconds; zone counts), for plotting the paper's Fig. 2,
+/// Fig. 3 and Table 2.
+pub fn metrics_csv(scenario: &str, plans: &[PlanFile]) -> String {
+    let scenario = if scenario.contains([',', '"', '\n']) {
+        format!("\"{}\"", scenario.replace('"', "\"\""))
+    } else {
+        scenario.to_string()
+    };
     let zones = plans
         .iter()
         .map(|plan| plan.metrics.zone_counts.len())
         .max()
         .unwrap_or(0);
-    let mut text = String::from("k,estimated_time,full_time,priority_time");
+    let mut text = String::from("scenario,preset,seed,k,estimated_time,full_time,priority_time");
     for zone in 1..=zones {
         let _ = write!(text, ",zone_{zone}");
     }
@@ -65,8 +72,8 @@ pub fn metrics_csv(plans: &[PlanFile]) -> String {
         let m = &plan.metrics;
         let _ = write!(
             text,
-            "{},{},{},{}",
-            plan.k, m.estimated_time, m.full_time, m.priority_time
+            "{scenario},{},{},{},{},{},{}",
+            plan.preset, plan.seed, plan.k, m.estimated_time, m.full_time, m.priority_time
         );
         for zone in 0..zones {
             let _ = write!(text, ",{}", m.zone_counts.get(zone).copied().unwrap_or(0));

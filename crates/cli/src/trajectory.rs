@@ -1,10 +1,14 @@
-//! Sampled trajectories for robot controllers and simulators: `t, x, y, heading, turn_rate`.
+//! Sampled trajectories for robot controllers and simulators:
+//! `agent, t, x, y, heading, turn_rate, node`.
 
 use std::fmt::Write as _;
 
 use datamule_geometry::{Pose, Segment, angle_difference};
 
 use datamule::{AgentPlan, SegmentRecord};
+
+/// The header line of [`trajectory_csv`].
+pub const TRAJECTORY_HEADER: &str = "agent,t,x,y,heading,turn_rate,node";
 
 /// One sample of a trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,8 +55,10 @@ pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
     samples
 }
 
-/// The trajectory as CSV with the header `t,x,y,heading,turn_rate` (seconds, metres, radians,
-/// rad/s).
+/// The trajectory as CSV with the header `agent,t,x,y,heading,turn_rate,node`: the agent's number
+/// (counted from 1, as the figures label it), seconds, metres, radians, rad/s, and the node the
+/// robot is reading (or uploading to) at `t`, empty while it travels. Times are rounded to the
+/// nanosecond, so a step of 0.1 s prints `0.3`, not `0.30000000000000004`.
 ///
 /// # Examples
 /// ```
@@ -66,15 +72,28 @@ pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
 ///     visits: vec![], end_visit: visit, t_full: 2.0,
 /// };
 /// let csv = datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1.0);
-/// assert_eq!(csv.lines().nth(2), Some("1,4,0,0,0"));
+/// assert_eq!(csv.lines().nth(2), Some("1,1,4,0,0,0,"));
+/// assert_eq!(csv.lines().last(), Some("1,2,8,0,0,0,E1"));
 /// ```
 pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
-    let mut text = String::from("t,x,y,heading,turn_rate\n");
+    let mut text = String::from(TRAJECTORY_HEADER);
+    text.push('\n');
     for s in sample(agent, speed, dt) {
+        let t = (s.t * 1e9).round() / 1e9;
+        let node = agent
+            .visits
+            .iter()
+            .chain(std::iter::once(&agent.end_visit))
+            .find(|visit| visit.arrival <= s.t && s.t <= visit.leave)
+            .map_or("", |visit| visit.node.as_str());
         let _ = writeln!(
             text,
-            "{},{},{},{},{}",
-            s.t, s.pose.position.x, s.pose.position.y, s.pose.heading, s.turn_rate
+            "{},{t},{},{},{},{},{node}",
+            agent.agent + 1,
+            s.pose.position.x,
+            s.pose.position.y,
+            s.pose.heading,
+            s.turn_rate
         );
     }
     text
@@ -160,7 +179,7 @@ mod tests {
         assert!(sample(&agent, 4.0, 0.1).is_empty());
         assert_eq!(
             trajectory_csv(&agent, 4.0, 0.1),
-            "t,x,y,heading,turn_rate\n"
+            "agent,t,x,y,heading,turn_rate,node\n"
         );
     }
 }

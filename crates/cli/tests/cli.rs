@@ -364,14 +364,22 @@ fn plan_writes_consistent_deterministic_files() {
             )
             .expect("trajectory");
             let mut lines = csv.lines();
-            assert_eq!(lines.next(), Some("t,x,y,heading,turn_rate"));
-            let last = lines.last().expect("samples");
-            let t: f64 = last
-                .split(',')
-                .next()
-                .and_then(|t| t.parse().ok())
-                .expect("time");
-            assert_eq!(t, agent.t_full);
+            assert_eq!(lines.next(), Some("agent,t,x,y,heading,turn_rate,node"));
+            let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+            let last = rows.last().expect("samples");
+            // The agent's number as the figures label it, the time rounded to the nanosecond,
+            // and the end node being uploaded to at t_full.
+            assert_eq!(last[0], (agent.agent + 1).to_string());
+            let t: f64 = last[1].parse().expect("time");
+            assert!((t - agent.t_full).abs() < 1e-9, "{t} vs {}", agent.t_full);
+            assert_eq!(last[6], agent.end);
+            assert!(rows.iter().all(|row| row[1].len() < 16), "short times");
+            let first_visit = &agent.visits[0];
+            assert!(
+                rows.iter().any(|row| row[6] == first_visit.node),
+                "{} is read in some sample",
+                first_visit.node
+            );
         }
     }
     assert!(!Path::new(&out_b).join("plan-k2-agent1.csv").exists());
@@ -380,7 +388,15 @@ fn plan_writes_consistent_deterministic_files() {
     assert_eq!(chart.matches("class=\"bar\"").count(), 3 * 2);
     let csv = std::fs::read_to_string(Path::new(&out_a).join("metrics.csv")).expect("metrics");
     assert_eq!(csv.lines().count(), 1 + 2);
-    assert!(csv.starts_with("k,estimated_time,full_time,priority_time,zone_1,"));
+    assert!(
+        csv.starts_with("scenario,preset,seed,k,estimated_time,full_time,priority_time,zone_1,")
+    );
+    assert!(
+        csv.lines()
+            .nth(1)
+            .is_some_and(|row| row.starts_with("two-ends,improved,11,2,")),
+        "{csv}"
+    );
     let summary = std::fs::read_to_string(Path::new(&out_a).join("summary.txt")).expect("summary");
     assert_eq!(summary, printed);
 }
