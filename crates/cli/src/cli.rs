@@ -5,7 +5,7 @@
 //! defaults: the embedded paper scenario for k = 2, 3, 4, 5.
 
 use std::ffi::OsString;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -257,7 +257,8 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         source,
     })?;
 
-    let bar = progress_bar(agent_counts.iter().sum::<usize>() + agent_counts.len());
+    let bar =
+        crate::progress::progress_bar(agent_counts.iter().sum::<usize>() + agent_counts.len());
     // The agent counts are independent runs: plan them in parallel, collect in order (so the
     // first failing k is reported, whatever the threads).
     let results: Vec<Result<PlanFile, CliError>> = agent_counts
@@ -395,20 +396,6 @@ fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
         path: path.display().to_string(),
         source,
     })
-}
-
-fn progress_bar(steps: usize) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(steps as u64);
-    let style = indicatif::ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-    bar.set_style(style);
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    Some(bar)
 }
 
 fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliError> {

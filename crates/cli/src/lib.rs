@@ -22,6 +22,8 @@ pub mod error;
 mod input;
 /// The `mtsp` command and the TSPLIB reader.
 pub mod mtsp;
+/// Progress bars on standard error.
+mod progress;
 /// The tables `datamule plan` prints.
 pub mod report;
 /// SVG figures of plans (the paper's Fig. 4).

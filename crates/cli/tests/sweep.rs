@@ -43,7 +43,7 @@ fn shards_concatenate_to_the_whole_sweep_and_chart_alike() {
         "1..2",
         "--agents",
         "1,2",
-        "--presets",
+        "--preset",
         "paper,improved",
         "--no-timing",
     ];

@@ -7,7 +7,7 @@ use datamule::{Preset, Scenario};
 use super::charts::{preset_label, presets_of};
 use super::{
     ScenarioSource, Shard, SweepError, SweepRecord, SweepSpec, comparison_table, fig2_svg,
-    fig3_svg, read_records, run_sweep, spread,
+    fig3_svg, read_records, run_sweep_with_progress, spread,
 };
 
 /// `datamule sweep`: the arguments.
@@ -28,9 +28,11 @@ pub struct SweepArgs {
     /// Agent counts k: a comma-separated list and/or ranges `A..B`, e.g. `2..5` or `2,4`.
     #[arg(long, value_name = "K,...", default_value = "2..5")]
     pub agents: String,
-    /// Comma-separated presets (`paper`, `improved`).
+    /// Comma-separated presets (`paper`, `improved`); a sweep compares them, so both by default
+    /// (`--presets` is also accepted).
     #[arg(
-        long,
+        long = "preset",
+        alias = "presets",
         value_name = "PRESET,...",
         value_delimiter = ',',
         default_value = "paper,improved"
@@ -144,7 +146,28 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         };
         let path = args.out.join(name);
         let mut file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
-        let records = run_sweep(&spec, &mut file)?;
+        // A sweep takes minutes: a bar of runs done on a terminal, nothing otherwise.
+        let bar = crate::progress::progress_bar(0);
+        if let Some(bar) = &bar {
+            bar.set_message("runs planned");
+        }
+        let records = run_sweep_with_progress(
+            &spec,
+            &mut file,
+            &|total| {
+                if let Some(bar) = &bar {
+                    bar.set_length(total as u64);
+                }
+            },
+            &|| {
+                if let Some(bar) = &bar {
+                    bar.inc(1);
+                }
+            },
+        )?;
+        if let Some(bar) = bar {
+            bar.finish_and_clear();
+        }
         file.flush().map_err(io(&path))?;
         writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io(&path))?;
         if spec.shard != Shard::WHOLE {

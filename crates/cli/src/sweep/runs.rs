@@ -96,6 +96,19 @@ pub fn runs(spec: &SweepSpec) -> Vec<RunSpec> {
 /// [`SweepError::Empty`], [`SweepError::Generate`], [`SweepError::Scenario`],
 /// [`SweepError::Write`].
 pub fn run_sweep(spec: &SweepSpec, out: &mut impl Write) -> Result<Vec<SweepRecord>, SweepError> {
+    run_sweep_with_progress(spec, out, &|_| {}, &|| {})
+}
+
+/// [`run_sweep`], telling `start` how many runs this shard has and calling `done` after each.
+///
+/// # Errors
+/// As [`run_sweep`].
+pub fn run_sweep_with_progress(
+    spec: &SweepSpec,
+    out: &mut impl Write,
+    start: &dyn Fn(usize),
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRecord>, SweepError> {
     if spec.seeds.is_empty() || spec.agents.is_empty() || spec.presets.is_empty() {
         return Err(SweepError::Empty);
     }
@@ -106,6 +119,7 @@ pub fn run_sweep(spec: &SweepSpec, out: &mut impl Write) -> Result<Vec<SweepReco
         .filter(|(position, _)| spec.shard.keeps(*position))
         .map(|(_, run)| run)
         .collect();
+    start(mine.len());
     // Generated scenarios first (one per seed this shard needs), in seed order.
     let mut generated: BTreeMap<u64, (String, Scenario)> = BTreeMap::new();
     if let ScenarioSource::Generated {
@@ -144,7 +158,10 @@ pub fn run_sweep(spec: &SweepSpec, out: &mut impl Write) -> Result<Vec<SweepReco
     let records: Vec<SweepRecord> = mine
         .par_iter()
         .filter_map(|run| {
-            scenario_of(run).map(|(label, scenario)| run_one(label, scenario, *run, spec.timing))
+            let record = scenario_of(run)
+                .map(|(label, scenario)| run_one(label, scenario, *run, spec.timing));
+            done();
+            record
         })
         .collect();
     for record in &records {
