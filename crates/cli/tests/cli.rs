@@ -355,6 +355,18 @@ fn plan_writes_consistent_deterministic_files() {
         let svg =
             std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.svg"))).expect("svg");
         assert_eq!(svg.matches("class=\"agent-path\"").count(), k);
+        // Issue 15: sensor outlines take their reader's colour; obstacle labels have a dark halo
+        // (readable on the light hull grey of a thin obstacle).
+        let top = scenario.top_priority();
+        let others = scenario
+            .sensors()
+            .iter()
+            .filter(|s| Some(s.priority) != top)
+            .count();
+        assert_eq!(svg.matches("class=\"reader\"").count(), others);
+        assert!(
+            svg.contains(r##"fill="#fff" stroke="#333" stroke-width="2" paint-order="stroke""##)
+        );
         let html = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.html")))
             .expect("html");
         assert!(html.contains("plan-data"));

@@ -43,6 +43,7 @@ pub fn plan_svg(scenario: &Scenario, plan: &PlanFile) -> String {
     };
     let _ = writeln!(svg, "<title>{}</title>", xml_escape(&title));
     svg.push_str(&field_layer(scenario, &frame));
+    svg.push_str(&readers_layer(scenario, plan, &frame));
     svg.push_str(&paths_layer(plan, &frame));
     svg.push_str(&legend(scenario, plan, &frame, field.width));
     svg.push_str("</svg>\n");
@@ -89,7 +90,7 @@ pub fn field_layer(scenario: &Scenario, frame: &Frame) -> String {
         let label = frame.point(centroid);
         let _ = writeln!(
             svg,
-            r##"<path class="obstacle" d="{d}" fill="#6b6b6b" stroke="#333" stroke-width="1"/><text x="{:.2}" y="{:.2}" font-size="9" fill="#fff" text-anchor="middle" dominant-baseline="middle">o{}</text>"##,
+            r##"<path class="obstacle" d="{d}" fill="#6b6b6b" stroke="#333" stroke-width="1"/><text x="{:.2}" y="{:.2}" font-size="9" fill="#fff" stroke="#333" stroke-width="2" paint-order="stroke" text-anchor="middle" dominant-baseline="middle">o{}</text>"##,
             label.x,
             label.y,
             index + 1
@@ -141,6 +142,35 @@ pub fn field_layer(scenario: &Scenario, frame: &Frame) -> String {
             1.0,
             frame,
         ));
+    }
+    svg.push_str("</g>\n");
+    svg
+}
+
+/// Each sensor node's circle outlined in the colour of the agent that reads it (top-priority
+/// nodes keep their highlight), so the figure shows who reads what.
+fn readers_layer(scenario: &Scenario, plan: &PlanFile, frame: &Frame) -> String {
+    let mut svg = String::from("<g id=\"readers\">\n");
+    let top = scenario.top_priority();
+    for sensor in scenario.sensors() {
+        let reader = plan
+            .agents
+            .iter()
+            .find(|agent| agent.sequence.contains(&sensor.id));
+        let Some(reader) = reader else { continue };
+        if Some(sensor.priority) == top {
+            continue;
+        }
+        let circle = sensor.motion.circle();
+        let c = frame.point(circle.center);
+        let _ = writeln!(
+            svg,
+            r#"<circle class="reader" cx="{:.2}" cy="{:.2}" r="{:.2}" fill="none" stroke="{}" stroke-width="1.5"/>"#,
+            c.x,
+            c.y,
+            frame.length(circle.radius),
+            palette_colour(reader.agent)
+        );
     }
     svg.push_str("</g>\n");
     svg
