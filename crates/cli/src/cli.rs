@@ -157,7 +157,8 @@ struct GenerateArgs {
 enum PresetArg {
     /// The paper's values (section 5).
     Paper,
-    /// Tuned values beyond the paper.
+    /// Tuned values beyond the paper: shorter plans, but planning takes far longer (about 40
+    /// times the paper preset on the paper scenario).
     Improved,
 }
 

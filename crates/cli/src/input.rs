@@ -36,7 +36,18 @@ pub(crate) fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
         path: origin.clone(),
         source,
     })?;
-    PlanFile::from_json_str(&text, &origin).map_err(CliError::PlanFile)
+    PlanFile::from_json_str(&text, &origin).map_err(|error| {
+        // A scenario where a plan belongs gets a message saying so, not a parse error.
+        let model = datamule_format::ScenarioFile::from_json_str(&text, &origin)
+            .or_else(|_| datamule_format::ScenarioFile::from_ron_str(&text, &origin));
+        match model {
+            Ok(_) => crate::error::usage(format!(
+                "{origin} is a scenario, not a plan: give a plan-k*.json that `datamule plan` \
+                 wrote (`verify` takes a scenario as --scenario)"
+            )),
+            Err(_) => CliError::PlanFile(error),
+        }
+    })
 }
 
 pub(crate) fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario, CliError> {

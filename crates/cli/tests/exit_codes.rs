@@ -98,6 +98,7 @@ fn usage_errors_print_once_and_exit_2() {
     check(&["verify"], 2, "PLAN");
     check(&["verify", &fig1], 2, "--scenario");
     check(&["validate"], 2, "SCENARIO");
+    check(&["draw", &fig1], 2, "is a scenario, not a plan");
     check(&["frobnicate"], 2, "frobnicate");
 }
 
@@ -122,6 +123,13 @@ fn invalid_inputs_exit_1_naming_the_file() {
     std::fs::write(&bad, "(field: (width: 1.0, height: 1.0), robot: 3)").expect("write");
     let bad = bad.display().to_string();
     check(&["plan", &bad], 1, &bad);
+    let not_a_plan = dir.join("not-a-plan.json");
+    std::fs::write(&not_a_plan, "{\"k\": 1}").expect("write");
+    check(
+        &["draw", &not_a_plan.display().to_string()],
+        1,
+        "not-a-plan.json",
+    );
     let stdout = check(
         &["validate", &repo("scenarios/fig1.ron"), &bad],
         1,
