@@ -1,4 +1,5 @@
-//! Why a command failed ([`CliError`]), its exit code, and the one message `main` prints.
+//! Why a command failed ([`CliError`](crate::error::CliError)), its exit code, and the one
+//! message `main` prints.
 
 use datamule::generate::GenerateError;
 use datamule::pipeline::PlanError;
