@@ -12,10 +12,18 @@
 pub mod animation;
 /// The SVG writer of the charts, and the palette of every figure.
 pub mod chart;
+/// `validate` and `verify` over many files.
+mod check;
 /// The `datamule` command line.
 pub mod cli;
+/// Why a command failed, exit codes, and the closed-pipe-tolerant standard output.
+pub mod error;
+/// Reading scenario and plan files.
+mod input;
 /// The `mtsp` command and the TSPLIB reader.
 pub mod mtsp;
+/// Progress bars on standard error.
+mod progress;
 /// The tables `datamule plan` prints.
 pub mod report;
 /// SVG figures of plans (the paper's Fig. 4).
@@ -24,3 +32,8 @@ pub mod svg;
 pub mod sweep;
 /// Sampled trajectories (CSV) for controllers and simulators.
 pub mod trajectory;
+
+/// The example in the crate's README, run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

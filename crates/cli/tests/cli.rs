@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use datamule::{PlanError, PlanFile, Scenario, ScenarioError, ScenarioProblem};
+use datamule::{PlanFile, Scenario, ScenarioError, ScenarioProblem};
 use datamule_cli::cli::{CliError, run};
 
 fn repo(path: &str) -> String {
@@ -41,6 +41,14 @@ fn run_err(args: &[&str]) -> CliError {
     let mut out = Vec::new();
     match run(args.iter().copied(), &mut out) {
         Ok(()) => panic!("{args:?} succeeded"),
+        Err(error) => error,
+    }
+}
+
+/// The typed error of loading a scenario (what `validate` reports on the file's line).
+fn load_err(path: &str) -> CliError {
+    match datamule_cli::cli::load_scenario(Some(Path::new(path))) {
+        Ok(_) => panic!("{path} loaded"),
         Err(error) => error,
     }
 }
@@ -114,7 +122,7 @@ fn syntax_error_gives_file_line_and_column() {
         "bad.ron",
         &SMALL.replace("radius: 5.0,", "radius: 5.0 priority: 1,"),
     );
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::Scenario(ScenarioError::Parse { line, column, .. }) = &error else {
         panic!("expected a parse error, got {error:?}");
     };
@@ -134,7 +142,7 @@ fn unknown_field_is_rejected_with_its_name() {
         "bad.ron",
         &SMALL.replace("rotation: cw, priority: 1", "rotation: cw, colour: 3"),
     );
-    let message = run_err(&["validate", &path]).to_string();
+    let message = load_err(&path).to_string();
     assert!(message.contains("colour"), "{message}");
     assert!(message.contains(":6:"), "{message}");
 }
@@ -149,7 +157,7 @@ fn json_unknown_field_is_rejected_too() {
             .to_json_string()
             .replacen("\"seed\"", "\"sead\": 1,\n  \"seed\"", 1);
     let path = write(&dir, "bad.json", &json);
-    let message = run_err(&["validate", &path]).to_string();
+    let message = load_err(&path).to_string();
     assert!(message.contains("sead"), "{message}");
 }
 
@@ -161,7 +169,7 @@ fn nan_is_rejected_naming_the_node() {
         "nan.ron",
         &SMALL.replace("radius: 8.0", "radius: NaN"),
     );
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
@@ -182,7 +190,7 @@ fn validate_reports_several_problems_at_once() {
         .replace("priority: 2", "priority: 0")
         .replace("center: (10.0, 10.0)", "center: (-10.0, 10.0)");
     let path = write(&dir, "several.ron", &text);
-    let error = run_err(&["validate", &path]);
+    let error = load_err(&path);
     let CliError::InvalidScenario { problems, .. } = &error else {
         panic!("expected problems, got {error:?}");
     };
@@ -270,8 +278,11 @@ fn generate_writes_json_for_a_json_file() {
 #[test]
 fn plan_writes_consistent_deterministic_files() {
     let dir = temp_dir("plan");
-    let out_a = dir.join("a").display().to_string();
-    let out_b = dir.join("b").display().to_string();
+    let root_a = dir.join("a").display().to_string();
+    let root_b = dir.join("b").display().to_string();
+    // Each run writes into the folder named after its scenario.
+    let out_a = dir.join("a/two-ends").display().to_string();
+    let out_b = dir.join("b/two-ends").display().to_string();
     let scenario_path = repo("scenarios/two-ends.ron");
     let printed = run_ok(&[
         "plan",
@@ -279,12 +290,12 @@ fn plan_writes_consistent_deterministic_files() {
         "--agents",
         "2,3",
         "--out",
-        &out_a,
+        &root_a,
         "--trajectory",
         "--dt",
         "0.5",
     ]);
-    run_ok(&["plan", &scenario_path, "--agents", "2,3", "--out", &out_b]);
+    run_ok(&["plan", &scenario_path, "--agents", "2..3", "--out", &root_b]);
     assert!(
         printed.contains("Alg. 2 estimate") && printed.contains("zone"),
         "{printed}"
@@ -344,6 +355,18 @@ fn plan_writes_consistent_deterministic_files() {
         let svg =
             std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.svg"))).expect("svg");
         assert_eq!(svg.matches("class=\"agent-path\"").count(), k);
+        // Issue 15: sensor outlines take their reader's colour; obstacle labels have a dark halo
+        // (readable on the light hull grey of a thin obstacle).
+        let top = scenario.top_priority();
+        let others = scenario
+            .sensors()
+            .iter()
+            .filter(|s| Some(s.priority) != top)
+            .count();
+        assert_eq!(svg.matches("class=\"reader\"").count(), others);
+        assert!(
+            svg.contains(r##"fill="#fff" stroke="#333" stroke-width="2" paint-order="stroke""##)
+        );
         let html = std::fs::read_to_string(Path::new(&out_a).join(format!("plan-k{k}.html")))
             .expect("html");
         assert!(html.contains("plan-data"));
@@ -353,14 +376,22 @@ fn plan_writes_consistent_deterministic_files() {
             )
             .expect("trajectory");
             let mut lines = csv.lines();
-            assert_eq!(lines.next(), Some("t,x,y,heading,turn_rate"));
-            let last = lines.last().expect("samples");
-            let t: f64 = last
-                .split(',')
-                .next()
-                .and_then(|t| t.parse().ok())
-                .expect("time");
-            assert_eq!(t, agent.t_full);
+            assert_eq!(lines.next(), Some("agent,t,x,y,heading,turn_rate,node"));
+            let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+            let last = rows.last().expect("samples");
+            // The agent's number as the figures label it, the time rounded to the nanosecond,
+            // and the end node being uploaded to at t_full.
+            assert_eq!(last[0], (agent.agent + 1).to_string());
+            let t: f64 = last[1].parse().expect("time");
+            assert!((t - agent.t_full).abs() < 1e-9, "{t} vs {}", agent.t_full);
+            assert_eq!(last[6], agent.end);
+            assert!(rows.iter().all(|row| row[1].len() < 16), "short times");
+            let first_visit = &agent.visits[0];
+            assert!(
+                rows.iter().any(|row| row[6] == first_visit.node),
+                "{} is read in some sample",
+                first_visit.node
+            );
         }
     }
     assert!(!Path::new(&out_b).join("plan-k2-agent1.csv").exists());
@@ -369,7 +400,15 @@ fn plan_writes_consistent_deterministic_files() {
     assert_eq!(chart.matches("class=\"bar\"").count(), 3 * 2);
     let csv = std::fs::read_to_string(Path::new(&out_a).join("metrics.csv")).expect("metrics");
     assert_eq!(csv.lines().count(), 1 + 2);
-    assert!(csv.starts_with("k,estimated_time,full_time,priority_time,zone_1,"));
+    assert!(
+        csv.starts_with("scenario,preset,seed,k,estimated_time,full_time,priority_time,zone_1,")
+    );
+    assert!(
+        csv.lines()
+            .nth(1)
+            .is_some_and(|row| row.starts_with("two-ends,improved,11,2,")),
+        "{csv}"
+    );
     let summary = std::fs::read_to_string(Path::new(&out_a).join("summary.txt")).expect("summary");
     assert_eq!(summary, printed);
 }
@@ -379,18 +418,12 @@ fn plan_rejects_bad_agent_counts() {
     let dir = temp_dir("counts");
     let out = dir.display().to_string();
     let fig1 = repo("scenarios/fig1.ron");
-    let error = run_err(&["plan", &fig1, "--agents", "0", "--out", &out]);
-    assert!(
-        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NoAgents),
-        "{error:?}"
-    );
-    let error = run_err(&["plan", &fig1, "--agents", "3", "--out", &out]);
-    assert!(
-        matches!(&error, CliError::Plan { source, .. } if **source == PlanError::NotEnoughStarts { k: 3, starts: 1 }),
-        "{error:?}"
-    );
-    let error = run_err(&["plan", &fig1, "--agents", "two", "--out", &out]);
-    assert!(matches!(error, CliError::Usage(_)), "{error:?}");
+    for agents in ["0", "3", "two", "1,3", "3..1"] {
+        let error = run_err(&["plan", &fig1, "--agents", agents, "--out", &out]);
+        assert!(matches!(error, CliError::Usage(_)), "{agents}: {error:?}");
+    }
+    // Nothing was written: the counts are checked before planning.
+    assert!(!dir.join("fig1").exists());
 }
 
 #[test]
@@ -441,10 +474,11 @@ fn mtsp_prints_the_longest_tour_last() {
 
 #[test]
 fn binary_plans_fig1_end_to_end() {
-    let dir = temp_dir("binary");
+    let root = temp_dir("binary");
+    let dir = root.join("fig1");
     let output = Command::new(env!("CARGO_BIN_EXE_datamule"))
         .args(["plan", &repo("scenarios/fig1.ron"), "--out"])
-        .arg(&dir)
+        .arg(&root)
         .output()
         .expect("binary runs");
     assert!(
@@ -474,7 +508,7 @@ fn binary_plans_fig1_end_to_end() {
     assert!(dir.join("plan-k1.html").exists());
 
     let verify = Command::new(env!("CARGO_BIN_EXE_datamule"))
-        .arg("verify")
+        .args(["verify", "--scenario"])
         .arg(repo("scenarios/fig1.ron"))
         .arg(dir.join("plan-k1.json"))
         .output()
@@ -519,18 +553,19 @@ fn binary_plans_fig1_end_to_end() {
         .args(["validate", "no/such/file.ron"])
         .output()
         .expect("binary runs");
-    assert_eq!(missing.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert_eq!(missing.status.code(), Some(3));
+    let stdout = String::from_utf8_lossy(&missing.stdout);
     assert!(
-        stderr.starts_with("error: cannot read no/such/file.ron"),
-        "{stderr}"
+        stdout.starts_with("no/such/file.ron: cannot read no/such/file.ron"),
+        "{stdout}"
     );
 }
 
 #[test]
 fn verify_rejects_a_tampered_plan() {
-    let dir = temp_dir("tampered");
-    let out = dir.display().to_string();
+    let root = temp_dir("tampered");
+    let dir = root.join("fig1");
+    let out = root.display().to_string();
     let fig1 = repo("scenarios/fig1.ron");
     run_ok(&["plan", &fig1, "--out", &out, "--no-svg", "--no-animation"]);
     let path = dir.join("plan-k1.json");
@@ -543,15 +578,32 @@ fn verify_rejects_a_tampered_plan() {
         .segments
         .retain(|s| s.role() != datamule::SegmentRole::Visit);
     let tampered = write(&dir, "tampered.json", &plan.to_json_string());
-    let error = run_err(&["verify", &fig1, &tampered]);
-    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
-    let error = run_err(&["verify", &tampered]);
-    assert!(matches!(error, CliError::PlanRejected { .. }), "{error:?}");
+    let rejected = |error: CliError| {
+        assert!(
+            matches!(
+                error,
+                CliError::Checked {
+                    failed: 1,
+                    unreadable: 0,
+                    total: 1,
+                    ..
+                }
+            ),
+            "{error:?}"
+        );
+    };
+    rejected(run_err(&["verify", "--scenario", &fig1, &tampered]));
+    rejected(run_err(&["verify", &tampered]));
     // The untouched plan passes both ways.
     let path = path.display().to_string();
-    run_ok(&["verify", &fig1, &path]);
+    run_ok(&["verify", "--scenario", &fig1, &path]);
     run_ok(&["verify", &path]);
-    // Not a plan at all.
+    // A scenario where a plan belongs is a usage error naming `--scenario`.
     let error = run_err(&["verify", &fig1]);
-    assert!(matches!(error, CliError::PlanFile(_)), "{error:?}");
+    assert!(matches!(error, CliError::Usage(_)), "{error:?}");
+    assert!(
+        error.message().contains("--scenario"),
+        "{}",
+        error.message()
+    );
 }

@@ -39,6 +39,7 @@ pub const RADIUS_TOLERANCE: f64 = 1e-9;
 /// Unknown fields are errors. Optional fields take the defaults stated on them. Build a
 /// validated scenario with `datamule::Scenario::from_file_model`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// A free-form name, shown in outputs (default: none).
@@ -71,6 +72,7 @@ pub struct ScenarioFile {
 
 /// The sensing field `[0, width] × [0, height]`, metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct FieldSpec {
     /// Extent along `x`, metres, positive.
@@ -85,6 +87,7 @@ pub struct FieldSpec {
 
 /// The robots (all agents are identical Dubins cars).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotSpec {
     /// Constant speed `v`, m/s (default [`DEFAULT_SPEED`], 4).
@@ -105,6 +108,7 @@ pub struct RobotSpec {
 }
 
 /// What a robot does once its upload at the end node is complete.
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AfterUpload {
@@ -118,6 +122,7 @@ pub enum AfterUpload {
 
 /// The staircase rate model of Eqs. (4)-(5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct RateSpec {
     /// Base rate `r1` (zone 1), bytes/s (default [`DEFAULT_BASE_RATE`], 250 000).
@@ -128,6 +133,7 @@ pub struct RateSpec {
 
 /// An obstacle: the vertices of a polygon (its convex hull is used).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     /// Vertices `[x, y]`, metres, in any order; at least one.
@@ -136,6 +142,7 @@ pub struct ObstacleSpec {
 
 /// Which parameter preset the two colonies start from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Preset {
     /// The paper's values (section 5).
@@ -147,6 +154,7 @@ pub enum Preset {
 
 /// Solver parameters: a preset plus per-colony overrides.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// The preset (default [`Preset::Paper`]).
@@ -159,6 +167,7 @@ pub struct SolverSpec {
 
 /// Overrides of Algorithm 2's parameters; each `None` keeps the preset's value.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct ClusterOverrides {
     /// `N_c`, cycles (paper 2000).
@@ -179,6 +188,7 @@ pub struct ClusterOverrides {
 
 /// Overrides of Algorithm 5's parameters; each `None` keeps the preset's value.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct DynamicOverrides {
     /// `N_c`, cycles (paper 50).
@@ -212,6 +222,7 @@ pub enum Format {
 
 /// Which search picks one alternative per leg (the planner's `datamule_aco_dynamic::Solver`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SolverChoice {
     /// Exact when small enough, otherwise branch and bound within a budget, then the colony.
@@ -225,6 +236,7 @@ pub enum SolverChoice {
 /// Where the alternatives of a leg come from (the planner's
 /// `datamule_aco_dynamic::AlternativeSource`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum AlternativeChoice {
     /// The paper's tree-like graph (Algorithm 4).
