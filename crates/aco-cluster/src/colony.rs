@@ -7,15 +7,17 @@ use rand_chacha::ChaCha8Rng;
 use crate::cost::{Clustering, clustering_from_routes, route_cost, sensor_filter};
 use crate::error::ClusterError;
 use crate::local_search::{DEFAULT_NEIGHBOURS, improve_with_neighbours, neighbour_lists};
-use crate::params::{BestDeposit, ChoiceRule, ClusterParams, LocalSearchMode};
+use crate::params::{BestDeposit, ChoiceRule, ClusterParams, LocalSearchMode, PriorityModel};
 use crate::problem::ClusterProblem;
 
 /// Distances below this fraction of the largest distance count as this fraction for η = 1/d, so
 /// coincident nodes do not give infinite attractiveness.
 pub const RELATIVE_DISTANCE_FLOOR: f64 = 1e-6;
 
-/// Smallest D_s(j) used in the deposit Q2/D_s(j) of Eq. (8) (D_s(j) ∈ [0, 1]; a node reached at
-/// length-time 0 would otherwise deposit an infinite amount).
+/// Smallest D_s(j) used in the deposit Q2/D_s(j) of Eq. (8), relative to its largest value
+/// (`PriorityModel::Literal`: D_s(j) ∈ [0, 1]; `PriorityModel::Weighted`: D_s(j) ≤ L_s/P^F_j, floored
+/// at this fraction of L_s), so a node reached at length-time 0 does not deposit an infinite
+/// amount.
 pub const MIN_PRIORITY_COST: f64 = 1e-6;
 
 /// When the lazy evaporation factor falls below this, the pheromone matrix is rescaled.
@@ -43,7 +45,7 @@ const SCALE_FLOOR: f64 = 1e-150;
 ///    and sensor nodes remain. The next node follows `params.rule` (Eq. 13 with P^F).
 /// 3. Cost each team by Eqs. (10)–(11), optionally improve by local search, keep the best.
 /// 4. Evaporate and deposit (Eqs. 6–9): every team Q1/J^h + Q2/D_s^h(j) on its edges, the best
-///    Q_best/J_best.
+///    Q_best/J_best. D_s and D_s(j) follow `params.priority_model`, which replaces the problem's.
 /// 5. After N_c cycles (or the time limit) return the best solution found.
 ///
 /// # Examples
@@ -83,6 +85,7 @@ pub fn cluster_nodes_until(
     stop: &dyn Fn() -> bool,
 ) -> Result<Clustering, ClusterError> {
     params.validate()?;
+    let problem = &problem.clone().with_priority_model(params.priority_model);
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut colony = Colony::new(problem, params);
     let routes = colony.run(&mut rng, stop);
@@ -100,6 +103,7 @@ pub fn cluster_nodes_with_rng(
     params: &ClusterParams,
 ) -> Result<Clustering, ClusterError> {
     params.validate()?;
+    let problem = &problem.clone().with_priority_model(params.priority_model);
     let mut colony = Colony::new(problem, params);
     let routes = colony.run(rng, &|| false);
     Ok(clustering_from_routes(problem, &colony.filter, &routes))
@@ -470,8 +474,15 @@ impl<'p> Colony<'p> {
                 length += problem.distances().get(from, to);
                 let mut amount = base;
                 if with_priority && problem.is_sensor(to) && total > 0.0 {
-                    let priority_cost = length * self.filter[to] / total;
-                    amount += params.q2 / priority_cost.max(MIN_PRIORITY_COST);
+                    let priority_cost = match problem.priority_model() {
+                        PriorityModel::Literal => {
+                            (length * self.filter[to] / total).max(MIN_PRIORITY_COST)
+                        }
+                        PriorityModel::Weighted => {
+                            length.max(MIN_PRIORITY_COST * total) / self.filter[to]
+                        }
+                    };
+                    amount += params.q2 / priority_cost;
                 }
                 if problem.is_sensor(to) {
                     length += problem.collection_length(to);

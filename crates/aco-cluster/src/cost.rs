@@ -7,13 +7,17 @@
 //! collection term `v·g_i/r1` of every sensor node on it: `L_s = Σ d(σ_t, σ_{t+1}) + Σ v·g_i/r1`.
 //! `L_s(i)` is the length-time accumulated from the start up to the *arrival* at sensor node `i`
 //! (the collection terms of the sensor nodes before `i`, not that of `i` itself).
-//! `D_s(i) = L_s(i)·P^F_i / L_s`, `D_s = Σ_i D_s(i)` and `J_s = L_s + D_s`. When the problem drops
-//! the priority term (`ClusterProblem::with_priority_term(false)`), `D_s = 0` and `J_s = L_s`.
-//! When `L_s = 0` (all nodes at one place, no data) `D_s` is 0.
+//! With [`PriorityModel::Literal`] (the formula as printed) `D_s(i) = L_s(i)·P^F_i / L_s` and
+//! `D_s = Σ_i D_s(i)`, a number without unit; with [`PriorityModel::Weighted`] (the default)
+//! `D_s = Σ_i P^F_i·L_s(i)`, the priority-weighted sum of arrival length-times, in metres. In both
+//! `J_s = L_s + D_s`. When the problem drops the priority term
+//! (`ClusterProblem::with_priority_term(false)`), `D_s = 0` and `J_s = L_s`. When `L_s = 0` (all
+//! nodes at one place, no data) or the route holds no sensor node, `D_s` is 0.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::ClusterError;
+use crate::params::PriorityModel;
 use crate::problem::ClusterProblem;
 
 /// One agent's visiting sequence and its cost parts.
@@ -25,7 +29,8 @@ pub struct Route {
     pub nodes: Vec<usize>,
     /// L_s: path length plus collection lengths `v·g_i/r1`.
     pub length: f64,
-    /// D_s: the priority cost (0 when the problem drops the priority term).
+    /// D_s: the priority cost (0 when the problem drops the priority term); metres under
+    /// [`PriorityModel::Weighted`], without unit under [`PriorityModel::Literal`].
     pub priority_cost: f64,
     /// J_s = L_s + D_s.
     pub cost: f64,
@@ -75,7 +80,11 @@ pub fn priority_filter(priorities: &[u32]) -> Vec<f64> {
 /// let sensor = SensorNode { data: 2.0, priority: 1 };
 /// let problem = ClusterProblem::new(1, vec![sensor], 1, d, 1.0, 1.0)?;
 /// let clustering = evaluate_routes(&problem, &[vec![0, 1, 2]])?;
-/// // L = 3 + 4 + 2 = 9, D = L(1)·P^F/L = 3·1/9.
+/// // L = 3 + 4 + 2 = 9; weighted (default) D = L(1)·P^F = 3 m.
+/// assert!((clustering.cost - (9.0 + 3.0)).abs() < 1e-12);
+/// // Literal Eq. (10): D = L(1)·P^F/L = 3·1/9.
+/// let literal = problem.with_priority_model(datamule_aco_cluster::PriorityModel::Literal);
+/// let clustering = evaluate_routes(&literal, &[vec![0, 1, 2]])?;
 /// assert!((clustering.cost - (9.0 + 3.0 / 9.0)).abs() < 1e-12);
 /// # Ok::<(), datamule_aco_cluster::ClusterError>(())
 /// ```
@@ -109,6 +118,7 @@ pub(crate) struct RouteCoster<'p> {
     /// P^F for sensors, 0 otherwise.
     weight: Vec<f64>,
     priority_term: bool,
+    model: PriorityModel,
 }
 
 impl<'p> RouteCoster<'p> {
@@ -124,6 +134,7 @@ impl<'p> RouteCoster<'p> {
             collection,
             weight,
             priority_term: problem.priority_term(),
+            model: problem.priority_model(),
         }
     }
 
@@ -138,11 +149,7 @@ impl<'p> RouteCoster<'p> {
                 weighted += length * self.weight[pair[1]];
                 length += self.collection[pair[1]];
             }
-            if length > 0.0 {
-                length + weighted / length
-            } else {
-                length
-            }
+            length + priority_cost(self.model, length, weighted)
         } else {
             for pair in route.windows(2) {
                 length += self.distances[pair[0] * self.size + pair[1]] + self.collection[pair[1]];
@@ -165,12 +172,22 @@ pub(crate) fn route_parts(problem: &ClusterProblem, filter: &[f64], route: &[usi
             length += problem.collection_length(node);
         }
     }
-    let priority_cost = if problem.priority_term() && length > 0.0 {
-        weighted / length
+    let priority_cost = if problem.priority_term() {
+        priority_cost(problem.priority_model(), length, weighted)
     } else {
         0.0
     };
     (length, priority_cost)
+}
+
+/// D_s from the route's length-time `L_s` and `Σ_i P^F_i·L_s(i)`.
+#[inline]
+fn priority_cost(model: PriorityModel, length: f64, weighted: f64) -> f64 {
+    match model {
+        PriorityModel::Literal if length > 0.0 => weighted / length,
+        PriorityModel::Weighted => weighted,
+        _ => 0.0,
+    }
 }
 
 /// J_s of one route, unchecked.

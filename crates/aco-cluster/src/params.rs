@@ -35,6 +35,26 @@ pub enum LocalSearchMode {
     EveryTeam,
 }
 
+/// How the priority filter P^F enters the cost (Eq. 10) and the priority deposit (Eq. 8).
+///
+/// The literal formulas make priorities inert (issue 12): Eq. (10)'s `D_s = Σ L_s(i)·P^F_i / L_s`
+/// has no unit and is at most n while `L_s` is in metres, and Eq. (8)'s `Q2/D_s(j)` deposit is
+/// proportional to `1/P^F_j`, so edges into low-priority nodes receive more pheromone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PriorityModel {
+    /// The formulas as printed: `D_s = Σ_i L_s(i)·P^F_i / L_s` (no unit) and the deposit
+    /// `Q2 / D_s(j)` with `D_s(j) = L_s(j)·P^F_j / L_s`.
+    Literal,
+    /// Consistent in units (metres), priorities steer (the paper preset's default):
+    /// `D_s = Σ_i P^F_i·L_s(i)`, the priority-weighted sum of the arrival length-times of the
+    /// route's sensor nodes (Eq. 10 without the division by `L_s`), so `J_s = L_s + D_s` adds
+    /// metres to metres; the deposit on the edge into sensor node j is `Q2 / D_s(j)` with
+    /// `D_s(j) = L_s(j) / P^F_j`, the sub-path length up to j stretched by its priority (metres,
+    /// like `J` in `Q1/J`), which grows with the priority and the earliness of the visit.
+    Weighted,
+}
+
 /// Parameters of the clustering colony (Algorithm 2) and its extensions.
 ///
 /// Build from [`ClusterParams::paper`] or [`ClusterParams::improved`] and adjust with the chained
@@ -93,6 +113,9 @@ pub struct ClusterParams {
     pub local_search: LocalSearchMode,
     /// Reset the pheromone to τ0 after this many cycles without a new best (paper: never).
     pub restart_after: Option<usize>,
+    /// How P^F enters Eqs. (8) and (10) (paper preset: [`PriorityModel::Weighted`]; the
+    /// formulas as printed are [`PriorityModel::Literal`]).
+    pub priority_model: PriorityModel,
     /// Seed of the `ChaCha8Rng` created by [`crate::cluster_nodes`].
     pub seed: u64,
 }
@@ -100,7 +123,8 @@ pub struct ClusterParams {
 impl ClusterParams {
     /// The paper's values (section 5): N_c = 2000, m = n'/2, α = 1, β = 2, ρ = 0.1, q0 = 0.9,
     /// Q1 = Q_best = 1, Q2 = Q1/5, candidate lists of 20 % of n, the paper's choice rule, every team
-    /// deposits, cycle-best deposit, no local search, seed 0.
+    /// deposits, cycle-best deposit, no local search, seed 0; priorities by
+    /// [`PriorityModel::Weighted`] (our reading of Eqs. 8 and 10, see there).
     pub fn paper() -> Self {
         Self {
             cycles: 2000,
@@ -125,6 +149,7 @@ impl ClusterParams {
             symmetric_pheromone: false,
             local_search: LocalSearchMode::Off,
             restart_after: None,
+            priority_model: PriorityModel::Weighted,
             seed: 0,
         }
     }
@@ -324,6 +349,11 @@ impl ClusterParams {
     /// Sets [`Self::restart_after`].
     pub fn restart_after(mut self, cycles: Option<usize>) -> Self {
         self.restart_after = cycles;
+        self
+    }
+    /// Sets [`Self::priority_model`].
+    pub fn priority_model(mut self, model: PriorityModel) -> Self {
+        self.priority_model = model;
         self
     }
     /// Sets [`Self::seed`].

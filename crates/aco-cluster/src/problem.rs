@@ -13,6 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ClusterError;
+use crate::params::PriorityModel;
 
 /// A dense `n × n` matrix of travel distances (any units, finite, non-negative; need not be symmetric
 /// nor satisfy the triangle inequality).
@@ -41,6 +42,7 @@ pub struct ClusterProblem {
     speed: f64,
     base_rate: f64,
     priority_term: bool,
+    priority_model: PriorityModel,
 }
 
 impl DistanceMatrix {
@@ -180,6 +182,7 @@ impl ClusterProblem {
             speed,
             base_rate,
             priority_term: true,
+            priority_model: PriorityModel::Weighted,
         })
     }
 
@@ -189,6 +192,18 @@ impl ClusterProblem {
     pub fn with_priority_term(mut self, on: bool) -> Self {
         self.priority_term = on;
         self
+    }
+
+    /// How P^F enters the cost D_s (default [`PriorityModel::Weighted`]). The colony sets it
+    /// from [`crate::ClusterParams::priority_model`].
+    pub fn with_priority_model(mut self, model: PriorityModel) -> Self {
+        self.priority_model = model;
+        self
+    }
+
+    /// How P^F enters the cost D_s.
+    pub fn priority_model(&self) -> PriorityModel {
+        self.priority_model
     }
 
     /// k, the number of agents.

@@ -52,5 +52,6 @@ pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
     AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE, DEFAULT_MAX_TURN_RATE,
     DEFAULT_SPEED, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format, ObstacleSpec, Preset,
-    RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
+    PriorityModelChoice, RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice,
+    SolverSpec,
 };

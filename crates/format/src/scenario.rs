@@ -150,6 +150,19 @@ pub struct ClusterOverrides {
     pub q0: Option<f64>,
     /// Candidate list size as a fraction of `n` (paper 0.2).
     pub candidate_fraction: Option<f64>,
+    /// How priorities enter Eqs. (8) and (10): `weighted` (default, priorities steer) or
+    /// `literal` (the formulas as printed); see `docs/model.md`.
+    pub priority_model: Option<PriorityModelChoice>,
+}
+
+/// How priorities enter Algorithm 2's cost and deposit (`datamule_aco_cluster::PriorityModel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PriorityModelChoice {
+    /// Eqs. (8) and (10) as printed: `D_s = Σ L_s(i)·P^F_i / L_s`, deposit `Q2/D_s(j)`.
+    Literal,
+    /// `D_s = Σ P^F_i·L_s(i)` in metres, deposit `Q2·P^F_j / L_s(j)` (default).
+    Weighted,
 }
 
 /// Overrides of Algorithm 5's parameters; each `None` keeps the preset's value.

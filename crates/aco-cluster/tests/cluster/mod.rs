@@ -1,8 +1,8 @@
 //! Algorithm 2 end to end: invariants, optimality on small instances, determinism.
 
 use datamule_aco_cluster::{
-    ChoiceRule, ClusterParams, ClusterProblem, DistanceMatrix, LocalSearchMode, SensorNode,
-    cluster_nodes, cluster_nodes_with_rng,
+    ChoiceRule, ClusterParams, ClusterProblem, DistanceMatrix, LocalSearchMode, PriorityModel,
+    SensorNode, cluster_nodes, cluster_nodes_with_rng,
 };
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -72,7 +72,7 @@ fn improved_preset_finds_brute_force_optimum_on_7_nodes() {
     for seed in 0..4 {
         let problem = small_problem(seed);
         let optimum = brute_force_optimum(&problem);
-        let found = cluster_nodes(&problem, &ClusterParams::improved().cycles(100)).unwrap();
+        let found = cluster_nodes(&problem, &ClusterParams::improved()).unwrap();
         assert_valid(&problem, &found);
         assert!(
             (found.cost - optimum).abs() <= OPTIMUM_TOLERANCE * optimum,
@@ -156,9 +156,9 @@ fn same_seed_gives_same_result() {
 #[test]
 fn urgent_nodes_come_early_when_detour_is_cheap() {
     // One agent on a line: start at 0, sensors at 1 (priority 2) and 1.1 (priority 1), end at 10.
-    // Visiting 1.1 first costs 0.2 more length but lowers D: J(0,1.1,1) = 10.2 + (1.1·1 + 1.2·0.5)/10.2
-    // vs J(0,1,1.1) = 10 + (1·0.5 + 1.1·1)/10; the plain order is still cheaper, which the colony
-    // must find.
+    // Visiting 1.1 first costs 0.2 more length but lowers D. Literal: J(0,1.1,1) = 10.2 +
+    // (1.1·1 + 1.2·0.5)/10.2 vs J(0,1,1.1) = 10 + (1·0.5 + 1.1·1)/10. Weighted: 10.2 + 1.7 vs
+    // 10 + 1.6. The plain order is cheaper in both, which the colony must find.
     let points = [[0.0, 0.0], [1.0, 0.0], [1.1, 0.0], [10.0, 0.0]];
     let sensors = vec![
         SensorNode {
@@ -180,6 +180,12 @@ fn urgent_nodes_come_early_when_detour_is_cheap() {
     )
     .unwrap();
     let found = cluster_nodes(&problem, &ClusterParams::paper().cycles(30)).unwrap();
+    assert_eq!(found.routes[0].nodes, vec![0, 1, 2, 3]);
+    assert!((found.cost - (10.0 + 1.6)).abs() < 1e-12);
+    let literal = ClusterParams::paper()
+        .cycles(30)
+        .priority_model(PriorityModel::Literal);
+    let found = cluster_nodes(&problem, &literal).unwrap();
     assert_eq!(found.routes[0].nodes, vec![0, 1, 2, 3]);
     assert!((found.cost - (10.0 + 1.6 / 10.0)).abs() < 1e-12);
 }

@@ -1,7 +1,7 @@
 //! Eqs. (10)–(12) on hand-computed cases.
 
 use datamule_aco_cluster::{
-    ClusterProblem, DistanceMatrix, SensorNode, evaluate_routes, priority_filter,
+    ClusterProblem, DistanceMatrix, PriorityModel, SensorNode, evaluate_routes, priority_filter,
 };
 
 const TOLERANCE: f64 = 1e-12;
@@ -63,7 +63,7 @@ fn hand_problem() -> ClusterProblem {
 
 #[test]
 fn cost_of_hand_built_tour_matches_eqs_10_11() {
-    let problem = hand_problem();
+    let problem = hand_problem().with_priority_model(PriorityModel::Literal);
     let clustering = evaluate_routes(&problem, &[vec![0, 2, 3, 5], vec![1, 4, 5]]).unwrap();
     // Route 0: S0 -3-> A (collect 2) -4-> B -√34-> E. L(A) = 3, L(B) = 9, L = 9 + √34.
     // P^F(A) = 1, P^F(B) = 0.5: D = (3·1 + 9·0.5) / L.
@@ -95,7 +95,7 @@ fn dropping_the_priority_term_leaves_length_only() {
 
 #[test]
 fn visiting_the_urgent_node_first_lowers_the_priority_cost() {
-    let problem = hand_problem();
+    let problem = hand_problem().with_priority_model(PriorityModel::Literal);
     // B (P = 2) before A (P = 1) on the same route: same nodes, different order.
     let urgent_first = evaluate_routes(&problem, &[vec![0, 2, 3, 5], vec![1, 4, 5]]).unwrap();
     let urgent_last = evaluate_routes(&problem, &[vec![0, 3, 2, 5], vec![1, 4, 5]]).unwrap();
@@ -106,4 +106,21 @@ fn visiting_the_urgent_node_first_lowers_the_priority_cost() {
         (7.0 * 0.5 + 11.0) / length,
     );
     assert!(urgent_last.routes[0].priority_cost > urgent_first.routes[0].priority_cost);
+}
+
+/// Issue 12: the weighted reading `D_s = Σ P^F_i·L_s(i)` is in metres, like `L_s`.
+#[test]
+fn weighted_priority_cost_is_the_weighted_sum_of_arrivals_in_metres() {
+    let problem = hand_problem();
+    assert_eq!(problem.priority_model(), PriorityModel::Weighted);
+    let clustering = evaluate_routes(&problem, &[vec![0, 2, 3, 5], vec![1, 4, 5]]).unwrap();
+    // Route 0: L(A) = 3 (P^F 1), L(B) = 9 (P^F 0.5): D = 3 + 4.5. Route 1: L(C) = 4, D = 2.
+    let r = &clustering.routes;
+    check(r[0].priority_cost, 7.5);
+    check(r[0].cost, 9.0 + 34f64.sqrt() + 7.5);
+    check(r[1].priority_cost, 2.0);
+    check(r[1].cost, 5.0 + 61f64.sqrt() + 2.0);
+    // Urgent node last: L(B) = 7, L(A) = 11: D = 3.5 + 11, more than urgent first.
+    let urgent_last = evaluate_routes(&problem, &[vec![0, 3, 2, 5], vec![1, 4, 5]]).unwrap();
+    check(urgent_last.routes[0].priority_cost, 14.5);
 }

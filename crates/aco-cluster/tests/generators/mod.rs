@@ -1,6 +1,8 @@
 //! Proptest generators: random clustering problems and brute-force oracles.
 
-use datamule_aco_cluster::{ClusterProblem, DistanceMatrix, SensorNode, evaluate_routes};
+use datamule_aco_cluster::{
+    ClusterProblem, DistanceMatrix, PriorityModel, SensorNode, evaluate_routes,
+};
 use proptest::prelude::*;
 
 /// A random problem description: points, sensors, agent and end counts.
@@ -116,7 +118,8 @@ fn split(
 }
 
 /// Cost of one route computed from the definition in the docs (independent of the crate's code):
-/// L_s(i) is the length-time on arrival at i, D_s = Σ L_s(i) P^F_i / L_s.
+/// L_s(i) is the length-time on arrival at i, D_s = Σ L_s(i) P^F_i / L_s (literal) or
+/// Σ L_s(i) P^F_i (weighted, issue 12).
 pub fn route_cost_via_public(problem: &ClusterProblem, _agent: usize, route: &[usize]) -> f64 {
     let max_priority = problem
         .sensors()
@@ -134,10 +137,11 @@ pub fn route_cost_via_public(problem: &ClusterProblem, _agent: usize, route: &[u
             length += problem.speed() * sensor.data / problem.base_rate();
         }
     }
-    let priority = if problem.priority_term() && length > 0.0 {
-        weighted / length
-    } else {
-        0.0
+    let priority = match problem.priority_model() {
+        _ if !problem.priority_term() => 0.0,
+        PriorityModel::Literal if length > 0.0 => weighted / length,
+        PriorityModel::Literal => 0.0,
+        PriorityModel::Weighted => weighted,
     };
     length + priority
 }

@@ -98,8 +98,9 @@ fn to_value<T: Serialize>(value: &T) -> Value {
 mod tests {
     use super::super::build::{alternative_source, solver};
     use super::*;
+    use datamule_aco_cluster::PriorityModel;
     use datamule_aco_dynamic::AlternativeSource;
-    use datamule_format::{AlternativeChoice, SolverChoice};
+    use datamule_format::{AlternativeChoice, PriorityModelChoice, SolverChoice};
 
     /// The hand-written application this module replaced (pipeline.rs before issue 13).
     fn cluster_by_hand(mut params: ClusterParams, o: &ClusterOverrides) -> ClusterParams {
@@ -123,6 +124,12 @@ mod tests {
         }
         if let Some(v) = o.candidate_fraction {
             params = params.candidate_fraction(v);
+        }
+        if let Some(v) = o.priority_model {
+            params = params.priority_model(match v {
+                PriorityModelChoice::Literal => PriorityModel::Literal,
+                PriorityModelChoice::Weighted => PriorityModel::Weighted,
+            });
         }
         params
     }
@@ -201,6 +208,11 @@ mod tests {
                 candidate_fraction: Some(0.123),
                 ..none
             },
+            // The paper preset's default is `weighted`, so only `literal` moves it.
+            ClusterOverrides {
+                priority_model: Some(PriorityModelChoice::Literal),
+                ..none
+            },
         ]
     }
 
@@ -265,6 +277,7 @@ mod tests {
                     rho: o.rho.or(acc.rho),
                     q0: o.q0.or(acc.q0),
                     candidate_fraction: o.candidate_fraction.or(acc.candidate_fraction),
+                    priority_model: o.priority_model.or(acc.priority_model),
                 }),
         );
         for preset in cluster_presets() {
