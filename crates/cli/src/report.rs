@@ -34,7 +34,9 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
     text.push_str("Collection times in seconds (paper Fig. 2 and Fig. 3)\n");
     text.push_str(&times_table(plans));
     text.push('\n');
-    text.push_str("Sensor-node visits per transmission zone (paper Table 2)\n");
+    text.push_str(
+        "Visits per transmission zone, counted as the paper's Table 2 (sensor nodes, starts, end uploads)\n",
+    );
     text.push_str(&zone_table(plans));
     text.push('\n');
     for plan in plans {
@@ -98,7 +100,11 @@ pub fn times_table(plans: &[PlanFile]) -> String {
     aligned(&headers.map(String::from), &rows)
 }
 
-/// The zone histogram: one row per zone, one column per plan, and a total row.
+/// The zone histogram as the paper's Table 2 counts it: one row per zone with the sensor
+/// visits, the `k` start visits and the `k` end-node uploads together (so the total is
+/// `n + 2k`), one column per plan; then the rows `sensors` (the sensor visits alone), `start`
+/// and `end` (the start visits and uploads, whatever their zone), and `total`. Plans written
+/// before issue 12 have no start and end counts, so their zone rows hold the sensor visits only.
 pub fn zone_table(plans: &[PlanFile]) -> String {
     let mut headers = vec!["zone".to_string()];
     headers.extend(plans.iter().map(|plan| format!("k={}", plan.k)));
@@ -107,29 +113,41 @@ pub fn zone_table(plans: &[PlanFile]) -> String {
         .map(|plan| plan.metrics.zone_counts.len())
         .max()
         .unwrap_or(0);
+    let at = |counts: &[u32], zone: usize| counts.get(zone).copied().unwrap_or(0);
+    let all = |plan: &PlanFile, zone: usize| {
+        let m = &plan.metrics;
+        at(&m.zone_counts, zone) + at(&m.start_zone_counts, zone) + at(&m.end_zone_counts, zone)
+    };
     let mut rows: Vec<Vec<String>> = (0..zones)
         .map(|zone| {
             let mut row = vec![(zone + 1).to_string()];
-            row.extend(plans.iter().map(|plan| {
-                plan.metrics
-                    .zone_counts
-                    .get(zone)
-                    .copied()
-                    .unwrap_or(0)
-                    .to_string()
-            }));
+            row.extend(plans.iter().map(|plan| all(plan, zone).to_string()));
             row
         })
         .collect();
-    let mut total = vec!["total".to_string()];
-    total.extend(
-        plans
-            .iter()
-            .map(|plan| plan.metrics.zone_counts.iter().sum::<u32>().to_string()),
-    );
-    rows.push(total);
+    let summary: [(&str, PlanCount); 4] = [
+        ("sensors", |plan| plan.metrics.zone_counts.iter().sum()),
+        ("start", |plan| plan.metrics.start_zone_counts.iter().sum()),
+        ("end", |plan| plan.metrics.end_zone_counts.iter().sum()),
+        ("total", |plan| {
+            let m = &plan.metrics;
+            m.zone_counts
+                .iter()
+                .chain(&m.start_zone_counts)
+                .chain(&m.end_zone_counts)
+                .sum()
+        }),
+    ];
+    for (name, value) in summary {
+        let mut row = vec![name.to_string()];
+        row.extend(plans.iter().map(|plan| value(plan).to_string()));
+        rows.push(row);
+    }
     aligned(&headers, &rows)
 }
+
+/// A number read off a plan, for a summary row.
+type PlanCount = fn(&PlanFile) -> u32;
 
 /// Right-aligned columns separated by two spaces, with a rule under the header.
 fn aligned(headers: &[String], rows: &[Vec<String>]) -> String {

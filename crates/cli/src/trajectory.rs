@@ -63,7 +63,7 @@ pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
 ///     agent: 0, start: "S1".into(), end: "E1".into(), sequence: vec![], estimated_time: 2.0,
 ///     segments: vec![SegmentRecord::Line { role: SegmentRole::Travel, from: [0.0, 0.0],
 ///         to: [8.0, 0.0], start_time: 0.0, end_time: 2.0 }],
-///     visits: vec![], end_visit: visit, t_full: 2.0,
+///     start_visit: None, visits: vec![], end_visit: visit, t_full: 2.0,
 /// };
 /// let csv = datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1.0);
 /// assert_eq!(csv.lines().nth(2), Some("1,4,0,0,0"));

@@ -555,3 +555,53 @@ fn verify_rejects_a_tampered_plan() {
     let error = run_err(&["verify", &fig1]);
     assert!(matches!(error, CliError::PlanFile(_)), "{error:?}");
 }
+
+/// Issue 12: on the embedded scenario the zone table counts as the paper's Table 2 does, the
+/// sensor visits, the k start visits and the k uploads: 40 + 2k.
+#[test]
+fn plan_zone_table_sums_to_forty_plus_two_k_on_the_paper_scenario_issue_12() {
+    let dir = temp_dir("table2");
+    let out = dir.display().to_string();
+    let printed = run_ok(&[
+        "plan",
+        "--agents",
+        "2,5",
+        "--out",
+        &out,
+        "--no-svg",
+        "--no-animation",
+    ]);
+    let row = |name: &str| {
+        printed
+            .lines()
+            .find(|line| line.trim_start().starts_with(name))
+            .map(|line| {
+                line.split_whitespace()
+                    .skip(1)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+    };
+    assert_eq!(row("sensors ").as_deref(), Some("40 40"), "{printed}");
+    assert_eq!(row("start ").as_deref(), Some("2 5"), "{printed}");
+    assert_eq!(row("end ").as_deref(), Some("2 5"), "{printed}");
+    assert_eq!(row("total ").as_deref(), Some("44 50"), "{printed}");
+    for k in [2u32, 5] {
+        let path = dir.join(format!("plan-k{k}.json"));
+        let plan = PlanFile::from_json_str(&std::fs::read_to_string(&path).expect("plan"), "plan")
+            .expect("plan parses");
+        let m = &plan.metrics;
+        let all: u32 = m
+            .zone_counts
+            .iter()
+            .chain(&m.start_zone_counts)
+            .chain(&m.end_zone_counts)
+            .sum();
+        assert_eq!(all, 40 + 2 * k);
+        assert!(
+            plan.agents
+                .iter()
+                .all(|a| a.start_visit.as_ref().is_some_and(|v| v.zone >= 1))
+        );
+    }
+}

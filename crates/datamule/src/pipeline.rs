@@ -332,6 +332,7 @@ fn agent_plan(
         sequence: problem.stops.iter().map(|s| s.id.clone()).collect(),
         estimated_time,
         segments,
+        start_visit: Some(start_visit_record(problem, &sub_path.start_visit)),
         visits,
         end_visit: visit_record(&sub_path.end_visit, problem.total_data()),
         t_full: sub_path.t_full,
@@ -349,6 +350,16 @@ fn segment_record(timed: &TimedSegment, last_circle: usize) -> SegmentRecord {
         },
     };
     crate::record::segment_record(&timed.segment, role, timed.start_time, timed.end_time)
+}
+
+/// The start stay as a visit record: nothing is transferred, but the robot-node distance (0:
+/// the robot starts at its start node) has a zone, which Table 2 counts.
+fn start_visit_record(problem: &SubPathProblem, report: &VisitReport) -> VisitRecord {
+    let mut record = visit_record(report, 0.0);
+    let zone = problem.rates.zone(report.distance).ok().flatten();
+    record.zone = zone.map_or(0, |zone| zone.index);
+    record.rate = zone.map_or(0.0, |zone| zone.rate);
+    record
 }
 
 fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
@@ -387,14 +398,11 @@ fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -
     let full_time = full_time(agents);
     let top_priority = scenario.top_priority().unwrap_or(1);
     let priority_time = priority_time(scenario, agents);
-    let mut zone_counts = vec![0u32; usize::from(scenario.rate().zones())];
-    for visit in agents.iter().flat_map(|a| &a.visits) {
-        if visit.zone >= 1
-            && let Some(count) = zone_counts.get_mut(usize::from(visit.zone) - 1)
-        {
-            *count += 1;
-        }
-    }
+    let zones = usize::from(scenario.rate().zones());
+    let zone_counts = count_zones(zones, agents.iter().flat_map(|a| &a.visits));
+    let start_zone_counts =
+        count_zones(zones, agents.iter().filter_map(|a| a.start_visit.as_ref()));
+    let end_zone_counts = count_zones(zones, agents.iter().map(|a| &a.end_visit));
     let estimated_time = clustering
         .routes
         .iter()
@@ -405,9 +413,24 @@ fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -
         top_priority,
         priority_time,
         zone_counts,
+        start_zone_counts,
+        end_zone_counts,
         estimated_time,
         cluster_cost: clustering.cost,
     }
+}
+
+/// Visits per zone: entry `z - 1` counts zone `z`; visits without a zone are not counted.
+fn count_zones<'a>(zones: usize, visits: impl IntoIterator<Item = &'a VisitRecord>) -> Vec<u32> {
+    let mut counts = vec![0u32; zones];
+    for visit in visits {
+        if visit.zone >= 1
+            && let Some(count) = counts.get_mut(usize::from(visit.zone) - 1)
+        {
+            *count += 1;
+        }
+    }
+    counts
 }
 
 #[cfg(test)]

@@ -53,6 +53,11 @@ pub struct AgentPlan {
     /// Everything the robot drives, in order, each with its times; consecutive segments join
     /// (position and heading) and `end_time` of one is `start_time` of the next.
     pub segments: Vec<SegmentRecord>,
+    /// The stay on the start node's circle, from `t = 0` to the departure: its distance and
+    /// zone are counted in Table 2 as the paper counts them (absent in plans written before
+    /// issue 12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_visit: Option<VisitRecord>,
     /// One visit per sensor node of `sequence`, in the same order.
     pub visits: Vec<VisitRecord>,
     /// The upload at the end node.
@@ -155,6 +160,14 @@ pub struct Metrics {
     /// Visits per transmission zone over all sensor-node visits: entry `z - 1` counts zone `z`
     /// (Table 2); the length is the scenario's number of zones.
     pub zone_counts: Vec<u32>,
+    /// Start visits per zone, as `zone_counts` (the paper's Table 2 counts them with the sensor
+    /// visits; empty in plans written before issue 12).
+    #[serde(default)]
+    pub start_zone_counts: Vec<u32>,
+    /// End-node uploads per zone, as `zone_counts` (counted in Table 2 too; empty in plans
+    /// written before issue 12).
+    #[serde(default)]
+    pub end_zone_counts: Vec<u32>,
     /// Algorithm 2's estimate `max_l L_l / v`, seconds (Fig. 2).
     pub estimated_time: f64,
     /// Algorithm 2's team cost `J = max_s J_s` (Eq. 11), metres.

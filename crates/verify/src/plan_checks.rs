@@ -261,6 +261,8 @@ fn check_records(
     violations: &mut Vec<Violation>,
 ) {
     let mut zone_counts = vec![0_u32; usize::from(model.rates.zones)];
+    let mut start_zone_counts = zone_counts.clone();
+    let mut end_zone_counts = zone_counts.clone();
     let top_priority = scenario.sensors.iter().map(|s| s.priority).min();
     let mut priority_time: f64 = 0.0;
     for (agent, (agent_plan, outcome)) in plan.agents.iter().zip(outcomes).enumerate() {
@@ -281,6 +283,12 @@ fn check_records(
                 reported: agent_plan.start.clone(),
                 expected: start.circle.id.clone(),
             });
+        }
+        if let (Some(record), Some(start)) = (&agent_plan.start_visit, scenario.agents.get(agent))
+            && let Some(zone) =
+                check_start_record(agent, record, start, agent_plan, model, violations)
+        {
+            start_zone_counts[usize::from(zone) - 1] += 1;
         }
         let visited: Vec<&str> = agent_plan.visits.iter().map(|v| v.node.as_str()).collect();
         let sequence: Vec<&str> = agent_plan.sequence.iter().map(String::as_str).collect();
@@ -327,8 +335,11 @@ fn check_records(
                     expected: agent_plan.end.clone(),
                 });
             }
-            let _ =
+            let zone =
                 check_visit_record(agent, record, collected, upload, model, options, violations);
+            if let Some(zone) = zone {
+                end_zone_counts[usize::from(zone) - 1] += 1;
+            }
         }
     }
     let t_full_max = plan.agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
@@ -395,6 +406,98 @@ fn check_records(
             expected: format!("{zone_counts:?} ({expected} visits)"),
         });
     }
+    // Plans written before issue 12 have neither start records nor start and end counts.
+    let has_start_records = plan.agents.iter().any(|a| a.start_visit.is_some());
+    for (field, reported, expected, present) in [
+        (
+            "metrics.start_zone_counts",
+            &metrics.start_zone_counts,
+            &start_zone_counts,
+            has_start_records || !metrics.start_zone_counts.is_empty(),
+        ),
+        (
+            "metrics.end_zone_counts",
+            &metrics.end_zone_counts,
+            &end_zone_counts,
+            !metrics.end_zone_counts.is_empty(),
+        ),
+    ] {
+        if present && reported != expected {
+            violations.push(Violation::PlanMismatch {
+                field,
+                reported: format!("{reported:?}"),
+                expected: format!("{expected:?}"),
+            });
+        }
+    }
+}
+
+/// The start stay's record against the scenario: the start node, arrival at `t = 0`, nothing
+/// transferred, and the robot-node distance at `t = 0` (the robot at the start of its first
+/// segment, the start node at its start angle; both drive the circle, so it stays constant)
+/// with its zone. Returns the zone when the record names the agent's start node.
+fn check_start_record(
+    agent: usize,
+    record: &VisitRecord,
+    start: &datamule_format::StartSpec,
+    agent_plan: &datamule_format::AgentPlan,
+    model: &ScenarioModel,
+    violations: &mut Vec<Violation>,
+) -> Option<u8> {
+    let circle = &start.circle;
+    if record.node != circle.id {
+        violations.push(Violation::RecordMismatch {
+            agent,
+            field: "start_visit.node",
+            reported: record.node.clone(),
+            expected: circle.id.clone(),
+        });
+        return None;
+    }
+    let robot = match agent_plan.segments.first()? {
+        datamule_format::SegmentRecord::Line { from, .. } => DVec2::from(*from),
+        datamule_format::SegmentRecord::Arc {
+            center,
+            radius,
+            start_angle,
+            ..
+        } => DVec2::from(*center) + *radius * DVec2::from_angle(*start_angle),
+    };
+    let node = DVec2::from(circle.center) + circle.radius * DVec2::from_angle(circle.angle);
+    let distance = robot.distance(node);
+    let mut compare = |field: &'static str, reported: f64, expected: f64, tolerance: f64| {
+        if !within(reported, expected, tolerance) {
+            violations.push(Violation::VisitMismatch {
+                agent,
+                node: circle.id.clone(),
+                field,
+                reported,
+                expected,
+            });
+        }
+    };
+    compare("arrival", record.arrival, 0.0, 0.0);
+    compare("data", record.data, 0.0, 0.0);
+    compare(
+        "distance",
+        record.distance,
+        distance,
+        POSITION_TOLERANCE * (1.0 + circle.radius),
+    );
+    let below = model.rates.zone_with_slack(record.distance);
+    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
+    let zone = if Some(record.zone) == above {
+        above
+    } else {
+        below
+    };
+    compare(
+        "zone",
+        f64::from(record.zone),
+        zone.map_or(0.0, f64::from),
+        0.0,
+    );
+    zone
 }
 
 /// The fields of one visit record against what was re-derived.

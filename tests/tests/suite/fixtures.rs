@@ -172,6 +172,8 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             sequence: sequence.iter().map(|s| s.to_string()).collect(),
             estimated_time: 0.0,
             segments,
+            // Written as before issue 12: no start record, no start and end zone counts.
+            start_visit: None,
             visits,
             end_visit,
             t_full: t,
@@ -191,6 +193,8 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             top_priority: top,
             priority_time,
             zone_counts,
+            start_zone_counts: Vec::new(),
+            end_zone_counts: Vec::new(),
             estimated_time: 0.0,
             cluster_cost: 0.0,
         },
