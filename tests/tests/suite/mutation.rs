@@ -652,3 +652,66 @@ fn a_scenario_copy_that_differs_is_a_scenario_mismatch() {
     plan.scenario.solver.preset = datamule::Preset::Improved;
     check(&scenario, &plan, None);
 }
+
+/// Issue 12: the start record's zone and distance, and the start and end zone counts, are
+/// re-derived like a sensor visit's.
+#[test]
+fn wrong_start_and_end_zones_of_a_planner_plan_are_caught_issue_12() {
+    let scenario = Scenario::from_ron_str(TWO_AGENTS).expect("valid");
+    let original = datamule::plan(&scenario, &datamule::PlanOptions::new(2)).expect("plans");
+    check(&scenario, &original, None);
+    assert!(original.agents.iter().all(|a| a.start_visit.is_some()));
+    let mut plan = original.clone();
+    if let Some(start) = plan.agents[0].start_visit.as_mut() {
+        start.zone += 1;
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("start zone", |v| {
+            matches!(
+                v,
+                Violation::VisitMismatch {
+                    agent: 0,
+                    field: "zone",
+                    ..
+                }
+            )
+        })),
+    );
+    let mut plan = original.clone();
+    if let Some(start) = plan.agents[1].start_visit.as_mut() {
+        start.distance += 2.0;
+    }
+    check(
+        &scenario,
+        &plan,
+        Some(("start distance", |v| {
+            matches!(
+                v,
+                Violation::VisitMismatch {
+                    agent: 1,
+                    field: "distance",
+                    ..
+                }
+            )
+        })),
+    );
+    for field in ["metrics.start_zone_counts", "metrics.end_zone_counts"] {
+        let mut plan = original.clone();
+        let counts = if field == "metrics.start_zone_counts" {
+            &mut plan.metrics.start_zone_counts
+        } else {
+            &mut plan.metrics.end_zone_counts
+        };
+        counts[6] += 1;
+        let report = verify_plan(scenario.model(), &plan);
+        assert!(
+            report
+                .violations
+                .iter()
+                .any(|v| matches!(v, Violation::PlanMismatch { field: f, .. } if *f == field)),
+            "{field}: {report}"
+        );
+    }
+}
