@@ -360,7 +360,13 @@ fn plan_writes_consistent_deterministic_files() {
                 .next()
                 .and_then(|t| t.parse().ok())
                 .expect("time");
-            assert_eq!(t, agent.t_full);
+            // The last sample is at the last segment's end, which may differ from `t_full` in
+            // the last bit (the two sums round differently).
+            assert!(
+                (t - agent.t_full).abs() <= 1e-12 * agent.t_full.max(1.0),
+                "{t} vs {}",
+                agent.t_full
+            );
         }
     }
     assert!(!Path::new(&out_b).join("plan-k2-agent1.csv").exists());
