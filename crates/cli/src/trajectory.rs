@@ -84,7 +84,12 @@ pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
             .visits
             .iter()
             .chain(std::iter::once(&agent.end_visit))
-            .find(|visit| visit.arrival <= s.t && s.t <= visit.leave)
+            // Within rounding: the last sample is at the last segment's end, which may differ
+            // from `t_full` in the last bit.
+            .find(|visit| {
+                let slack = 1e-9 * visit.leave.abs().max(1.0);
+                visit.arrival - slack <= s.t && s.t <= visit.leave + slack
+            })
             .map_or("", |visit| visit.node.as_str());
         let _ = writeln!(
             text,

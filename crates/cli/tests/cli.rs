@@ -639,7 +639,7 @@ fn plan_zone_table_sums_to_forty_plus_two_k_on_the_paper_scenario_issue_12() {
     assert_eq!(row("end ").as_deref(), Some("2 5"), "{printed}");
     assert_eq!(row("total ").as_deref(), Some("44 50"), "{printed}");
     for k in [2u32, 5] {
-        let path = dir.join(format!("plan-k{k}.json"));
+        let path = dir.join("paper").join(format!("plan-k{k}.json"));
         let plan = PlanFile::from_json_str(&std::fs::read_to_string(&path).expect("plan"), "plan")
             .expect("plan parses");
         let m = &plan.metrics;
