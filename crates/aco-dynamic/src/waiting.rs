@@ -29,9 +29,8 @@ pub(crate) fn add_wait_before(problem: &mut SubPathProblem, node: &str) -> bool 
     let circles = problem.circles();
     let radius = circles[target].radius;
     let candidate = (0..target).rev().find(|&circle| {
-        let turns = (circles[circle].radius / radius).fract();
-        let moves_phase = turns > 1e-6 && turns < 1.0 - 1e-6;
-        moves_phase && problem.waits_at(circle) < MAX_WAITS_PER_CIRCLE
+        moves_phase(circles[circle].radius, radius)
+            && problem.waits_at(circle) < MAX_WAITS_PER_CIRCLE
     });
     let Some(circle) = candidate else {
         return false;
@@ -41,4 +40,11 @@ pub(crate) fn add_wait_before(problem: &mut SubPathProblem, node: &str) -> bool 
     }
     problem.waits[circle] += 1;
     true
+}
+
+/// Whether a waiting loop on a circle of radius `loop_radius` shifts the phase at a node of
+/// radius `node_radius`: by `loop_radius / node_radius` turns, nothing when that is whole.
+pub(crate) fn moves_phase(loop_radius: f64, node_radius: f64) -> bool {
+    let turns = (loop_radius / node_radius).fract();
+    turns > 1e-6 && turns < 1.0 - 1e-6
 }

@@ -10,6 +10,7 @@ use datamule_geometry::DirectedCircle;
 use datamule_timing::{NodeMotion, TimingError, Visit};
 use datamule_transmission::{RateModel, TransmissionError};
 
+use crate::waiting::moves_phase;
 use crate::{Alternative, DynamicError, SubPathProblem};
 
 /// One stay on a circle of the sequence, with the radio numbers that decided it.
@@ -127,10 +128,7 @@ impl<'a> Walker<'a> {
         let radius = self.circle_radius(failed);
         let useful = (0..failed)
             .rev()
-            .filter(|&c| {
-                let turns = (self.circle_radius(c) / radius).fract();
-                turns > 1e-6 && turns < 1.0 - 1e-6
-            })
+            .filter(|&c| moves_phase(self.circle_radius(c), radius))
             .take(REPAIR_CIRCLES);
         for circle in useful {
             for extra in 1..=crate::MAX_WAITS_PER_CIRCLE {

@@ -7,20 +7,13 @@ use std::process::Command;
 use datamule::{PlanFile, Scenario, ScenarioError, ScenarioProblem};
 use datamule_cli::cli::{CliError, run};
 
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
+mod common;
+
+use common::repo;
 
 /// A fresh directory under the system temp dir.
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("datamule-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    common::temp_dir("cli", name)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {

@@ -171,7 +171,7 @@ fn separate_in_order<E>(
     for &robot in order {
         let mut rounds = 0;
         while let Some((other, conflict)) =
-            earliest_conflict(&current, robot, &fixed, separation, after)
+            earliest_conflict(&current[robot], &current, &fixed, separation, after)
         {
             let unresolved = || SeparationError::Unresolved {
                 first: robot,
@@ -199,9 +199,7 @@ fn separate_in_order<E>(
                 let Ok(timed) = retime(robot, &trial) else {
                     continue;
                 };
-                let mut scratch = current.clone();
-                scratch[robot] = timed.clone();
-                let found = earliest_conflict(&scratch, robot, &fixed, separation, after);
+                let found = earliest_conflict(&timed, &current, &fixed, separation, after);
                 let progress = progress_of(&timed, found);
                 let end = timed.trajectory.end_time();
                 let better = best
@@ -238,15 +236,16 @@ fn delay(original: &Timed, timed: &Timed) -> f64 {
     timed.trajectory.end_time() - original.trajectory.end_time()
 }
 
-/// The earliest conflict of `robot` with any of `fixed`, and with whom.
+/// The earliest conflict of `timed` with any of the robots `fixed` (indices into `robots`),
+/// and with whom.
 fn earliest_conflict(
+    timed: &Timed,
     robots: &[Timed],
-    robot: usize,
     fixed: &[usize],
     separation: f64,
     after: AfterUpload,
 ) -> Option<(usize, Approach)> {
-    let own = &robots[robot].trajectory;
+    let own = &timed.trajectory;
     fixed
         .iter()
         .filter_map(|&other| {

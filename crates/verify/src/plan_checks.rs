@@ -490,13 +490,7 @@ fn check_start_record(
         distance,
         POSITION_TOLERANCE * (1.0 + circle.radius),
     );
-    let below = model.rates.zone_with_slack(record.distance);
-    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
-    let zone = if Some(record.zone) == above {
-        above
-    } else {
-        below
-    };
+    let zone = reported_zone(model, record);
     compare(
         "zone",
         f64::from(record.zone),
@@ -557,13 +551,7 @@ fn check_visit_record(
     compare("data", record.data, data, relative(data));
     // At a zone bound (up to DISTANCE_TOLERANCE) either neighbouring zone is accepted; the
     // rate and transfer time must then be those of the reported zone.
-    let below = model.rates.zone_with_slack(record.distance);
-    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
-    let zone = if Some(record.zone) == above {
-        above
-    } else {
-        below
-    };
+    let zone = reported_zone(model, record);
     compare(
         "zone",
         f64::from(record.zone),
@@ -598,4 +586,16 @@ fn check_visit_record(
         });
     }
     zone
+}
+
+/// The zone of `record.distance`: at a zone bound (up to [`DISTANCE_TOLERANCE`]) either
+/// neighbouring zone is accepted, the reported one when it is one of them.
+fn reported_zone(model: &ScenarioModel, record: &VisitRecord) -> Option<u8> {
+    let below = model.rates.zone_with_slack(record.distance);
+    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
+    if Some(record.zone) == above {
+        above
+    } else {
+        below
+    }
 }

@@ -4,12 +4,9 @@
 
 use std::collections::BTreeSet;
 
-use datamule_format::ScenarioFile;
+use datamule_format::{ScenarioFile, Subject};
 
 use crate::violation::Violation;
-
-/// One node of any kind as the checks see it: (kind, id, centre, radius, angle).
-type NodeFacts<'a> = (&'static str, &'a str, [f64; 2], f64, f64);
 
 /// Every fact the verifier relies on that `scenario` breaks, as
 /// [`Violation::ScenarioInvalid`]s (empty: the scenario can be verified against).
@@ -42,36 +39,19 @@ pub fn scenario_problems(scenario: &ScenarioFile) -> Vec<Violation> {
     if scenario.rate.zones == 0 {
         problem("rate zones".into(), "must be at least 1, got 0".into());
     }
-    let starts = scenario.agents.iter().map(|s| {
-        (
-            "start",
-            s.circle.id.as_str(),
-            s.circle.center,
-            s.circle.radius,
-            s.circle.angle,
-        )
-    });
-    let ends = scenario.end_nodes.iter().map(|e| {
-        (
-            "end",
-            e.circle.id.as_str(),
-            e.circle.center,
-            e.circle.radius,
-            e.circle.angle,
-        )
-    });
-    let sensors = scenario.sensors.iter().map(|s| {
-        (
-            "sensor",
-            s.circle.id.as_str(),
-            s.circle.center,
-            s.circle.radius,
-            s.circle.angle,
-        )
-    });
-    let nodes: Vec<NodeFacts<'_>> = starts.chain(ends).chain(sensors).collect();
     let mut ids = BTreeSet::new();
-    for (kind, id, center, radius, angle) in nodes {
+    for (subject, circle) in scenario.circles() {
+        let kind = match subject {
+            Subject::Start { .. } => "start",
+            Subject::End { .. } => "end",
+            _ => "sensor",
+        };
+        let (id, center, radius, angle) = (
+            circle.id.as_str(),
+            circle.center,
+            circle.radius,
+            circle.angle,
+        );
         if !center.iter().all(|c| c.is_finite()) {
             problem(
                 format!("{kind} {id} center"),
