@@ -75,8 +75,10 @@ proptest! {
         shift in 0.01..5.0_f64,
         pick in any::<prop::sample::Index>(),
     ) {
-        // The hand-built plans drive straight tangents, so drop the obstacles.
+        // The hand-built plans drive straight tangents, so drop the obstacles; they are not
+        // separated either (the planner's job), so switch the separation check off.
         file.obstacles.clear();
+        file.robot.min_separation = 0.0;
         let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
         let sequences = round_robin(&scenario);
         let borrowed: Vec<Vec<&str>> = sequences.iter().map(|s| s.iter().map(String::as_str).collect()).collect();
