@@ -27,6 +27,9 @@ pub use datamule::PAPER_SCENARIO;
 /// The default output directory of `plan`.
 pub const DEFAULT_OUT_DIR: &str = "plans";
 
+/// The default seed of every command (`plan` takes the scenario's, whose own default is this).
+pub const DEFAULT_SEED: u64 = 0;
+
 /// The default agent counts of `plan`: the paper's k = 2..5.
 pub const DEFAULT_AGENTS: [usize; 4] = [2, 3, 4, 5];
 
@@ -106,7 +109,8 @@ struct PlanArgs {
     /// listed].
     #[arg(long, value_name = "K,...")]
     agents: Option<String>,
-    /// Seed of both colonies [default: the scenario's seed].
+    /// Seed of both colonies [default: the scenario's `seed`, which is 0, the default seed of
+    /// every command, unless the file sets it; the embedded scenario sets 2].
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
     /// Output directory (created if missing); each run writes into its own folder `DIR/NAME`,
@@ -114,7 +118,8 @@ struct PlanArgs {
     /// of an earlier run there.
     #[arg(long, value_name = "DIR", default_value = DEFAULT_OUT_DIR)]
     out: PathBuf,
-    /// Parameter preset [default: the scenario's, `paper` unless it says otherwise].
+    /// Parameter preset [default: the scenario's `solver.preset`, which is `paper`, the default
+    /// preset of every command, unless the file says otherwise].
     #[arg(long, value_enum)]
     preset: Option<PresetArg>,
     /// Also write a trajectory CSV per agent (t, x, y, heading, turn rate) sampled every --dt.
@@ -139,11 +144,12 @@ struct GenerateArgs {
     /// Number of obstacles.
     #[arg(long, value_name = "M", default_value_t = 15)]
     obstacles: usize,
-    /// Number of start nodes (agents) listed.
-    #[arg(long, value_name = "K", default_value_t = 5)]
-    agents: usize,
-    /// Seed of the generator; also written as the scenario's seed.
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    /// Number of start nodes listed (so `plan` can use k = 1 up to this many agents).
+    #[arg(long, value_name = "COUNT", default_value_t = 5)]
+    start_nodes: usize,
+    /// Seed of the generator, also written as the scenario's seed [default: 0, the default
+    /// seed of every command].
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_SEED, hide_default_value = true)]
     seed: u64,
     /// Side of the square field, metres.
     #[arg(long, value_name = "METRES", default_value_t = 200.0)]
@@ -400,15 +406,15 @@ fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
 }
 
 fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliError> {
-    if args.agents == 0 || args.nodes == 0 {
+    if args.start_nodes == 0 || args.nodes == 0 {
         return Err(usage(
-            "--nodes and --agents must be at least 1 (every agent needs a sensor node)",
+            "--nodes and --start-nodes must be at least 1 (every agent needs a sensor node)",
         ));
     }
-    if args.nodes < args.agents {
+    if args.nodes < args.start_nodes {
         return Err(usage(format!(
-            "--nodes {} is fewer than --agents {}: every agent needs a sensor node to read",
-            args.nodes, args.agents
+            "--nodes {} is fewer than --start-nodes {}: every agent needs a sensor node to read",
+            args.nodes, args.start_nodes
         )));
     }
     if !(args.field.is_finite() && args.field > 0.0) {
@@ -417,15 +423,15 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
             args.field
         )));
     }
-    let params = GenerateParams::new(args.nodes, args.obstacles, args.agents)
+    let params = GenerateParams::new(args.nodes, args.obstacles, args.start_nodes)
         .seed(args.seed)
         .field_size(args.field);
     let model = generate(&params).map_err(CliError::Generate)?;
     let ron = format!(
-        "// Made by `datamule generate --nodes {} --obstacles {} --agents {} --seed {} --field {}`.\n{}",
+        "// Made by `datamule generate --nodes {} --obstacles {} --start-nodes {} --seed {} --field {}`.\n{}",
         args.nodes,
         args.obstacles,
-        args.agents,
+        args.start_nodes,
         args.seed,
         args.field,
         model.to_ron_string()

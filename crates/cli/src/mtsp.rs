@@ -17,8 +17,8 @@ pub struct MtspArgs {
     /// Number of salesmen.
     #[arg(long, short = 'm', value_name = "M")]
     pub salesmen: usize,
-    /// Seed.
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    /// Seed of the colony [default: 0, the default seed of every command].
+    #[arg(long, value_name = "S", default_value_t = crate::cli::DEFAULT_SEED, hide_default_value = true)]
     pub seed: u64,
     /// Wall-clock budget; lifts the cycle bound (unless --cycles is given) and makes the result
     /// machine-dependent.
@@ -27,8 +27,8 @@ pub struct MtspArgs {
     /// Number of cycles (overrides the preset).
     #[arg(long, value_name = "N")]
     pub cycles: Option<usize>,
-    /// Parameter preset.
-    #[arg(long, value_enum, default_value_t = MtspPresetArg::Improved)]
+    /// Parameter preset [default: paper, the default preset of every command].
+    #[arg(long, value_enum, default_value_t = MtspPresetArg::Paper, hide_default_value = true)]
     pub preset: MtspPresetArg,
 }
 

@@ -18,12 +18,13 @@ use datamule::PlanFile;
 pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> String {
     let mut text = String::new();
     if let Some(first) = plans.first() {
-        if let Some(name) = &first.scenario.name {
-            let _ = writeln!(text, "{name}");
-        }
+        let _ = match &first.scenario.name {
+            Some(name) => writeln!(text, "Scenario \"{name}\" ({origin})"),
+            None => writeln!(text, "Scenario {origin}"),
+        };
         let _ = writeln!(
             text,
-            "{origin}: {} sensor nodes, {} obstacles; preset {}, seed {}",
+            "{} sensor nodes, {} obstacles; preset {}, seed {}",
             first.scenario.sensors.len(),
             first.scenario.obstacles.len(),
             first.preset,

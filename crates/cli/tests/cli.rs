@@ -221,7 +221,7 @@ fn generate_is_valid_and_deterministic_for_a_seed() {
         "12",
         "--obstacles",
         "4",
-        "--agents",
+        "--start-nodes",
         "3",
         "--seed",
         "8",
@@ -240,7 +240,7 @@ fn generate_is_valid_and_deterministic_for_a_seed() {
         "12",
         "--obstacles",
         "4",
-        "--agents",
+        "--start-nodes",
         "3",
         "--seed",
         "9",
@@ -258,7 +258,7 @@ fn generate_writes_json_for_a_json_file() {
         "6",
         "--obstacles",
         "1",
-        "--agents",
+        "--start-nodes",
         "2",
         "--out",
         &path,
@@ -442,7 +442,7 @@ fn help_documents_every_flag() {
     for flag in [
         "--nodes",
         "--obstacles",
-        "--agents",
+        "--start-nodes",
         "--seed",
         "--field",
         "--out",
@@ -649,4 +649,69 @@ fn plan_zone_table_sums_to_forty_plus_two_k_on_the_paper_scenario_issue_12() {
                 .all(|a| a.start_visit.as_ref().is_some_and(|v| v.zone >= 1))
         );
     }
+}
+
+/// One default seed (0) and one default preset (`paper`) for every command; `plan` takes the
+/// scenario's own, which default to the same.
+#[test]
+fn every_command_defaults_to_the_paper_preset_and_seed_0() {
+    let dir = temp_dir("defaults");
+    // generate: seed 0, written into the scenario.
+    let generated = run_ok(&[
+        "generate",
+        "--nodes",
+        "4",
+        "--obstacles",
+        "1",
+        "--start-nodes",
+        "1",
+    ]);
+    let model = datamule::ScenarioFile::from_ron_str(&generated, "generated").expect("parses");
+    assert_eq!(model.seed, 0);
+    assert!(
+        model.name.as_deref().is_some_and(|n| n.contains("seed 0")),
+        "{:?}",
+        model.name
+    );
+    // sweep: seeds 0..4, the paper preset.
+    let out = dir.join("sweep");
+    run_ok(&[
+        "sweep",
+        &repo("scenarios/fig1.ron"),
+        "--agents",
+        "1",
+        "--no-timing",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(out.join("sweep.jsonl")).expect("sweep.jsonl");
+    let records = datamule_cli::sweep::read_records(&text).expect("records");
+    let seeds: Vec<u64> = records.iter().map(|r| r.seed).collect();
+    assert_eq!(seeds, [0, 1, 2, 3, 4]);
+    assert!(records.iter().all(|r| r.preset == datamule::Preset::Paper));
+    // mtsp: seed 0, the paper preset.
+    let tsp = write(
+        &dir,
+        "t.tsp",
+        "NAME : t\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 10 0\n3 10 10\n4 0 10\nEOF\n",
+    );
+    let printed = run_ok(&["mtsp", &tsp, "--salesmen", "2", "--cycles", "2"]);
+    assert!(printed.contains("preset paper, seed 0"), "{printed}");
+    // plan: the scenario's seed and preset (SMALL sets neither: 0, paper).
+    let small = write(&dir, "small.ron", SMALL);
+    let plans = dir.join("plans");
+    run_ok(&[
+        "plan",
+        &small,
+        "--no-svg",
+        "--no-animation",
+        "--out",
+        plans.to_str().unwrap(),
+    ]);
+    let plan = datamule::PlanFile::from_json_str(
+        &std::fs::read_to_string(plans.join("small").join("plan-k1.json")).expect("plan"),
+        "plan",
+    )
+    .expect("parses");
+    assert_eq!((plan.seed, plan.preset), (0, datamule::Preset::Paper));
 }

@@ -83,7 +83,7 @@ fn usage_errors_print_once_and_exit_2() {
     check(&["plan", &fig1, "--dt", "0.5"], 2, "--trajectory");
     check(&["plan", &fig1, "--trajectory", "--dt", "0"], 2, "--dt");
     check(
-        &["generate", "--nodes", "3", "--agents", "5"],
+        &["generate", "--nodes", "3", "--start-nodes", "5"],
         2,
         "--nodes 3",
     );

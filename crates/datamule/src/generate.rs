@@ -229,8 +229,8 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
 
     let model = ScenarioFile {
         name: Some(format!(
-            "generated: {} nodes, {} obstacles, {} agents, seed {}",
-            params.nodes, params.obstacles, params.agents, params.seed
+            "generated field, seed {} ({} sensors, {} obstacles, {} start nodes)",
+            params.seed, params.nodes, params.obstacles, params.agents
         )),
         field: FieldSpec {
             boundary: true,

@@ -7,7 +7,7 @@
 //! 3. The paper's measurements (§4) are taken: the full collection time, the time by which every
 //!    top-priority node has been read, and the visits per transmission zone.
 
-use datamule_aco_cluster::{ClusterParams, Clustering, cluster_nodes};
+use datamule_aco_cluster::{ClusterParams, Clustering, cluster_nodes, evaluate_routes};
 use datamule_aco_dynamic::{
     DynamicError, PathPart, SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
 };
@@ -217,11 +217,35 @@ fn improved_plan(
             .map(|choice| (&found.alternatives, choice));
         crate::improve::plan_route(scenario, &team, route, &params, timed, use_visibility, cap)
     });
-    better_of(
-        scenario,
-        agents.map(|agents| (found.clustering, agents)),
-        paper,
-    )
+    // The improved routes carry the route timer's estimate (`t_full · v`) and cost in seconds;
+    // the plan records Algorithm 2's Euclidean estimate and `J` for them, as the paper preset
+    // does, so `estimated_time` and `cluster_cost` mean the same under both presets.
+    let improved = agents.and_then(|agents| {
+        let routes: Vec<Vec<usize>> = found
+            .clustering
+            .routes
+            .iter()
+            .map(|r| r.nodes.clone())
+            .collect();
+        let problem = cluster_problem(scenario, k)?;
+        let clustering = evaluate_routes(&problem, &routes).map_err(PlanError::Cluster)?;
+        let agents = rewrite_estimates(agents, &clustering, scenario);
+        Ok((clustering, agents))
+    });
+    better_of(scenario, improved, paper)
+}
+
+/// The agents' `estimated_time` from `clustering`'s route lengths (`L_s / v`).
+fn rewrite_estimates(
+    mut agents: Vec<AgentPlan>,
+    clustering: &Clustering,
+    scenario: &Scenario,
+) -> Vec<AgentPlan> {
+    let speed = scenario.robot().speed;
+    for (agent, route) in agents.iter_mut().zip(&clustering.routes) {
+        agent.estimated_time = route.length / speed;
+    }
+    agents
 }
 
 /// The improved plan if it [`dominates`] the paper preset's (or there is none), else the

@@ -223,12 +223,15 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
     );
     y += 20.0;
     if let Some(name) = &plan.scenario.name {
-        let _ = writeln!(
-            svg,
-            r#"<text x="{x:.1}" y="{y:.1}" font-style="italic">{}</text>"#,
-            xml_escape(name)
-        );
-        y += 18.0;
+        for line in wrap_words(name, LEGEND_LINE_CHARS, LEGEND_NAME_LINES) {
+            let _ = writeln!(
+                svg,
+                r#"<text x="{x:.1}" y="{y:.1}" font-style="italic">{}</text>"#,
+                xml_escape(&line)
+            );
+            y += 15.0;
+        }
+        y += 3.0;
     }
     let lines = [
         format!("full collection time: {:.1} s", plan.metrics.full_time),
@@ -372,4 +375,59 @@ fn node_circle(
         xml_escape(id)
     );
     svg
+}
+
+/// Characters of 12 px sans-serif text that fit in the legend's width (about 6.6 px each).
+const LEGEND_LINE_CHARS: usize = 40;
+
+/// Lines the scenario's name may take in the legend; a longer name ends with `…`.
+const LEGEND_NAME_LINES: usize = 3;
+
+/// `text` broken at spaces into at most `max_lines` lines of at most `width` characters (a word
+/// longer than `width` is cut); what does not fit ends the last line with `…`.
+fn wrap_words(text: &str, width: usize, max_lines: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut current = String::new();
+    for word in text.split_whitespace() {
+        let fits =
+            current.is_empty() || current.chars().count() + 1 + word.chars().count() <= width;
+        if !fits {
+            lines.push(std::mem::take(&mut current));
+        }
+        if !current.is_empty() {
+            current.push(' ');
+        }
+        current.push_str(word);
+        while current.chars().count() > width {
+            let head: String = current.chars().take(width).collect();
+            current = current.chars().skip(width).collect();
+            lines.push(head);
+        }
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    if lines.len() > max_lines {
+        lines.truncate(max_lines);
+        let last = &mut lines[max_lines - 1];
+        let kept: String = last.chars().take(width.saturating_sub(1)).collect();
+        *last = format!("{kept}…");
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_words;
+
+    #[test]
+    fn wraps_names_at_spaces_within_the_width() {
+        assert_eq!(wrap_words("a bb ccc", 4, 3), ["a bb", "ccc"]);
+        assert_eq!(wrap_words("abcdefgh", 3, 5), ["abc", "def", "gh"]);
+        assert_eq!(wrap_words("a bb ccc dddd", 4, 2), ["a bb", "ccc…"]);
+        let name = "paper-style field (the generator's seed 2), a long name for the legend";
+        let lines = wrap_words(name, 40, 3);
+        assert!(lines.iter().all(|l| l.chars().count() <= 40), "{lines:?}");
+        assert_eq!(lines.join(" "), name);
+    }
 }

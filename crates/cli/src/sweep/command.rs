@@ -22,20 +22,27 @@ pub struct SweepArgs {
     /// Field side of generated scenarios, metres.
     #[arg(long, value_name = "METRES", default_value_t = 200.0)]
     pub field: f64,
-    /// Seeds: a comma-separated list and/or ranges `A..B` (inclusive), e.g. `1..5` or `1,4,9`.
-    #[arg(long, value_name = "SEEDS", default_value = "1..5")]
+    /// Seeds: a comma-separated list and/or ranges `A..B` (inclusive), e.g. `1..5` or `1,4,9`
+    /// [default: 0..4, five seeds from 0, the default seed of every command].
+    #[arg(
+        long,
+        value_name = "SEEDS",
+        default_value = "0..4",
+        hide_default_value = true
+    )]
     pub seeds: String,
     /// Agent counts k: a comma-separated list and/or ranges `A..B`, e.g. `2..5` or `2,4`.
     #[arg(long, value_name = "K,...", default_value = "2..5")]
     pub agents: String,
-    /// Comma-separated presets (`paper`, `improved`); a sweep compares them, so both by default
-    /// (`--presets` is also accepted).
+    /// Comma-separated presets (`paper`, `improved`), e.g. `paper,improved` to compare them
+    /// (`--presets` is also accepted) [default: paper, the default preset of every command].
     #[arg(
         long = "preset",
         alias = "presets",
         value_name = "PRESET,...",
         value_delimiter = ',',
-        default_value = "paper,improved"
+        default_value = "paper",
+        hide_default_value = true
     )]
     pub presets: Vec<String>,
     /// Run only piece I of N (0 <= I < N): runs whose position in the sweep is I modulo N.
