@@ -41,10 +41,11 @@ pub enum DynamicError {
     /// A safety hull's corners are tighter than the robot can turn: build hulls with
     /// `corner_radius >= Rmin` (Definition 2).
     #[error(
-        "safety hull {hull} has corner radius {corner_radius} m, below the minimum turning radius {r_min} m"
+        "safety hull {} has corner radius {corner_radius} m, below the minimum turning radius {r_min} m",
+        hull + 1
     )]
     HullTooSharp {
-        /// Index of the hull.
+        /// Index of the hull (0-based; messages count from 1).
         hull: usize,
         /// Its corner radius.
         corner_radius: f64,
@@ -52,18 +53,18 @@ pub enum DynamicError {
         r_min: f64,
     },
     /// A safety hull has no corner: build hulls with `datamule_geometry::safety_hulls`.
-    #[error("safety hull {hull} has no corners")]
+    #[error("safety hull {} has no corners", hull + 1)]
     EmptyHull {
-        /// Index of the hull.
+        /// Index of the hull (0-based; messages count from 1).
         hull: usize,
     },
     /// A node's data collection circle runs into a safety hull, so the robot cannot drive on it
     /// without collision: move the node or the obstacle.
-    #[error("circle of node {node} enters safety hull {hull}")]
+    #[error("circle of node {node} enters safety hull {}", hull + 1)]
     CircleBlocked {
         /// The node id.
         node: String,
-        /// Index of the hull it enters.
+        /// Index of the hull it enters (0-based; messages count from 1).
         hull: usize,
     },
     /// An input number is NaN, infinite or out of range: pass a finite value in range.
@@ -106,7 +107,7 @@ pub enum DynamicError {
     },
     /// Every choice of alternatives reaches some node at a distance beyond the last
     /// transmission zone, so its transfer never completes: use more zones or smaller circles.
-    #[error("node {node} is reached at {distance} m, beyond the last zone (max {max} m)")]
+    #[error("node {node} is reached at {distance:.3} m, beyond the last zone (max {max} m)")]
     OutOfRange {
         /// The node id.
         node: String,

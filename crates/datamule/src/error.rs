@@ -47,7 +47,7 @@ pub enum PlanError {
     Cluster(#[source] ClusterError),
     /// Algorithms 3-5 failed for one agent's sequence (a leg that cannot be driven, a node out
     /// of range): change the scenario near the nodes named.
-    #[error("planning the sub-path of agent {agent} (start `{start}`) failed")]
+    #[error("planning the sub-path of agent {} (start `{start}`) failed", agent + 1)]
     SubPath {
         /// The agent index (0-based).
         agent: usize,

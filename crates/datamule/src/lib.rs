@@ -60,9 +60,10 @@ pub mod pipeline;
 pub mod problem;
 /// Between plan-file segment records and geometry segments.
 pub mod record;
+/// Robots kept apart by waiting loops.
+mod resequence;
 /// Scenario files and their validation.
 pub mod scenario;
-/// Robots kept apart by waiting loops.
 mod separation;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};

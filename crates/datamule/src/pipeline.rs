@@ -163,7 +163,7 @@ fn paper_plan(
     let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
     let n_prime = problem.n_nodes();
     let team = team_problem(scenario, k);
-    let agents = plan_agents(scenario, &clustering, progress, |agent, route| {
+    plan_agents(scenario, clustering, progress, |agent, route| {
         let params = dynamic_params(
             scenario,
             Preset::Paper,
@@ -171,8 +171,7 @@ fn paper_plan(
             n_prime,
         );
         plan_sub_path(&team.sub_path(route), team.hulls, &params)
-    })?;
-    Ok((clustering, agents))
+    })
 }
 
 /// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`].
@@ -205,47 +204,42 @@ fn improved_plan(
     let cap = reference.as_ref().map(|r| r.priority_time);
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let team = team_problem(scenario, k);
-    let agents = plan_agents(scenario, &found.clustering, progress, |agent, route| {
-        let params = dynamic_params(
-            scenario,
-            Preset::Improved,
-            seed.wrapping_add(1 + agent as u64),
-            n_prime,
-        );
-        let timed = found.choices[agent]
-            .as_deref()
-            .map(|choice| (&found.alternatives, choice));
-        crate::improve::plan_route(scenario, &team, route, &params, timed, use_visibility, cap)
-    });
     // The improved routes carry the route timer's estimate (`t_full · v`) and cost in seconds;
     // the plan records Algorithm 2's Euclidean estimate and `J` for them, as the paper preset
     // does, so `estimated_time` and `cluster_cost` mean the same under both presets.
-    let improved = agents.and_then(|agents| {
-        let routes: Vec<Vec<usize>> = found
-            .clustering
-            .routes
-            .iter()
-            .map(|r| r.nodes.clone())
-            .collect();
-        let problem = cluster_problem(scenario, k)?;
-        let clustering = evaluate_routes(&problem, &routes).map_err(PlanError::Cluster)?;
-        let agents = rewrite_estimates(agents, &clustering, scenario);
-        Ok((clustering, agents))
+    let routes: Vec<Vec<usize>> = found
+        .clustering
+        .routes
+        .iter()
+        .map(|r| r.nodes.clone())
+        .collect();
+    let improved = euclidean_clustering(scenario, k, &routes).and_then(|clustering| {
+        plan_agents(scenario, clustering, progress, |agent, route| {
+            let params = dynamic_params(
+                scenario,
+                Preset::Improved,
+                seed.wrapping_add(1 + agent as u64),
+                n_prime,
+            );
+            // The route timer's choice of alternatives fits only the route it timed.
+            let timed = found.choices[agent]
+                .as_deref()
+                .filter(|_| route == routes[agent].as_slice())
+                .map(|choice| (&found.alternatives, choice));
+            crate::improve::plan_route(scenario, &team, route, &params, timed, use_visibility, cap)
+        })
     });
     better_of(scenario, improved, paper)
 }
 
-/// The agents' `estimated_time` from `clustering`'s route lengths (`L_s / v`).
-fn rewrite_estimates(
-    mut agents: Vec<AgentPlan>,
-    clustering: &Clustering,
+/// Algorithm 2's Euclidean lengths `L_s`, priority terms and `J` (Eqs. 10-11) of `routes`.
+fn euclidean_clustering(
     scenario: &Scenario,
-) -> Vec<AgentPlan> {
-    let speed = scenario.robot().speed;
-    for (agent, route) in agents.iter_mut().zip(&clustering.routes) {
-        agent.estimated_time = route.length / speed;
-    }
-    agents
+    k: usize,
+    routes: &[Vec<usize>],
+) -> Result<Clustering, PlanError> {
+    let problem = cluster_problem(scenario, k)?;
+    evaluate_routes(&problem, routes).map_err(PlanError::Cluster)
 }
 
 /// The improved plan if it [`dominates`] the paper preset's (or there is none), else the
@@ -274,30 +268,44 @@ fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> b
 }
 
 /// Plans every route of `clustering` with `plan_route(agent, route)`, in parallel, collected in
-/// agent order.
+/// agent order; a route with a node no waiting loop makes readable is re-sequenced
+/// ([`crate::resequence`]), and then the clustering's lengths and cost are those of the routes
+/// driven.
 fn plan_agents(
     scenario: &Scenario,
-    clustering: &Clustering,
+    mut clustering: Clustering,
     progress: &(dyn Fn(Progress) + Sync),
     plan_route: impl Fn(usize, &[usize]) -> Result<SubPath, DynamicError> + Sync,
-) -> Result<Vec<AgentPlan>, PlanError> {
+) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     use rayon::prelude::*;
     let k = clustering.routes.len();
     let speed = scenario.robot().speed;
     let team = team_problem(scenario, k);
-    let planned: Vec<SubPath> = clustering
+    let driven: Vec<(Vec<usize>, SubPath)> = clustering
         .routes
         .par_iter()
         .enumerate()
         .map(|(agent, route)| {
             progress(Progress::SubPath { agent, agents: k });
-            plan_route(agent, &route.nodes).map_err(|source| PlanError::SubPath {
+            crate::resequence::plan_resequencing(scenario, k, &route.nodes, |nodes| {
+                plan_route(agent, nodes)
+            })
+            .map_err(|source| PlanError::SubPath {
                 agent,
                 start: scenario.starts()[agent].id.clone(),
                 source,
             })
         })
         .collect::<Result<_, _>>()?;
+    let routes: Vec<Vec<usize>> = driven.iter().map(|(route, _)| route.clone()).collect();
+    if routes
+        .iter()
+        .zip(&clustering.routes)
+        .any(|(a, b)| *a != b.nodes)
+    {
+        clustering = euclidean_clustering(scenario, k, &routes)?;
+    }
+    let planned: Vec<SubPath> = driven.into_iter().map(|(_, sub_path)| sub_path).collect();
     let problems: Vec<SubPathProblem> = clustering
         .routes
         .iter()
@@ -310,7 +318,7 @@ fn plan_agents(
         robot.min_separation,
         robot.after_upload,
     )?;
-    Ok(separated
+    let agents = separated
         .iter()
         .zip(&problems)
         .zip(&clustering.routes)
@@ -318,7 +326,8 @@ fn plan_agents(
         .map(|(agent, ((sub_path, problem), route))| {
             agent_plan(agent, problem, sub_path, route.length / speed)
         })
-        .collect())
+        .collect();
+    Ok((clustering, agents))
 }
 
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`], so that `plan`
