@@ -121,8 +121,8 @@ pub fn plan_html(scenario: &Scenario, plan: &PlanFile) -> String {
         agents,
     };
     let json = serde_json::to_string(&data).unwrap_or_else(|_| "null".to_string());
-    // `</` must not appear inside the script element.
-    let json = json.replace("</", "<\\/");
+    // Neither `</script` nor `<!--` may appear inside the script element.
+    let json = crate::escape::script_json(&json);
     let title = xml_escape(&format!("datamule plan, k = {}", plan.k));
     let mut html = String::new();
     let _ = write!(

@@ -33,13 +33,7 @@ pub fn palette_colour(index: usize) -> &'static str {
     PALETTE[index % PALETTE.len()]
 }
 
-/// Escapes `&`, `<`, `>` and `"` for XML text and attributes.
-pub fn xml_escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+pub use crate::escape::xml_escape;
 
 /// 1, 2 or 5 times a power of ten, the largest not above `length` (at least 1e-3).
 pub fn nice_length(length: f64) -> f64 {

@@ -290,6 +290,11 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     }
     // Nothing is written unless every k planned, so a failure leaves no half-finished folder.
     let plans: Vec<PlanFile> = results.into_iter().collect::<Result<_, _>>()?;
+    if args.trajectory {
+        for agent in plans.iter().flat_map(|plan| &plan.agents) {
+            crate::trajectory::check_sample_count(agent, dt).map_err(CliError::Trajectory)?;
+        }
+    }
     remove_earlier_outputs(&dir)?;
     for plan in &plans {
         write_outputs(&scenario, plan, args, &dir, dt)?;
@@ -385,7 +390,8 @@ fn write_outputs(
             let path = dir.join(format!("{stem}-agent{}.csv", agent.agent + 1));
             write_file(
                 &path,
-                &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, dt),
+                &crate::trajectory::trajectory_csv(agent, scenario.robot().speed, dt)
+                    .map_err(CliError::Trajectory)?,
             )?;
         }
     }

@@ -48,6 +48,11 @@ pub enum CliError {
         #[source]
         source: Box<PlanError>,
     },
+    /// `--trajectory` would write more than
+    /// [`MAX_TRAJECTORY_SAMPLES`](crate::trajectory::MAX_TRAJECTORY_SAMPLES) samples for an
+    /// agent: use a larger `--dt`.
+    #[error("--dt: {0}")]
+    Trajectory(crate::trajectory::TooManySamples),
     /// A file could not be written: check the output directory.
     #[error("cannot write {path}")]
     Write {
@@ -102,7 +107,9 @@ impl CliError {
         use crate::mtsp::{MtspCommandError, TsplibError};
         use crate::sweep::SweepCommandError;
         match self {
-            CliError::Usage(_) | CliError::Sweep(SweepCommandError::Usage(_)) => EXIT_USAGE,
+            CliError::Usage(_)
+            | CliError::Sweep(SweepCommandError::Usage(_))
+            | CliError::Trajectory(_) => EXIT_USAGE,
             CliError::Write { .. }
             | CliError::Read { .. }
             | CliError::Stdout(_)

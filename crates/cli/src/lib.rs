@@ -18,6 +18,8 @@ mod check;
 pub mod cli;
 /// Why a command failed, exit codes, and the closed-pipe-tolerant standard output.
 pub mod error;
+/// Escaping of ids and names for XML, HTML script blocks and CSV.
+pub mod escape;
 /// Reading scenario and plan files.
 mod input;
 /// The `mtsp` command and the TSPLIB reader.

@@ -62,11 +62,7 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
 /// name as `plan` names its folder; seconds; zone counts), for plotting the paper's Fig. 2,
 /// Fig. 3 and Table 2.
 pub fn metrics_csv(scenario: &str, plans: &[PlanFile]) -> String {
-    let scenario = if scenario.contains([',', '"', '\n']) {
-        format!("\"{}\"", scenario.replace('"', "\"\""))
-    } else {
-        scenario.to_string()
-    };
+    let scenario = crate::escape::csv_field(scenario);
     let zones = plans
         .iter()
         .map(|plan| plan.metrics.zone_counts.len())

@@ -36,29 +36,104 @@ pub fn sample_at(agent: &AgentPlan, speed: f64, t: f64) -> Option<Sample> {
     Some(sample_segment(record, speed, t))
 }
 
-/// Samples every `dt` seconds from 0 to `t_full`, the last sample at `t_full` exactly.
-pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
-    let Some(last) = agent.segments.last() else {
-        return Vec::new();
+/// The most samples [`sample`] and [`trajectory_csv`] write for one agent (about 60 MB of
+/// CSV): a plan lasting days at the default step of 0.1 s, or a tiny `--dt`, is refused with a
+/// [`TooManySamples`] naming the agent rather than filling the memory.
+pub const MAX_TRAJECTORY_SAMPLES: u64 = 1_000_000;
+
+/// A trajectory would have more than [`MAX_TRAJECTORY_SAMPLES`] samples: sample less often
+/// (a larger `--dt`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "agent {agent}: a trajectory sampled every {dt} s over {duration} s would have {samples:.3e} \
+     samples, more than the cap of {cap}; use --dt {suggested} or more"
+)]
+pub struct TooManySamples {
+    /// The agent, counted from 1.
+    pub agent: usize,
+    /// The samples asked for.
+    pub samples: f64,
+    /// [`MAX_TRAJECTORY_SAMPLES`].
+    pub cap: u64,
+    /// The sampling step, seconds.
+    pub dt: f64,
+    /// The agent's plan duration, seconds.
+    pub duration: f64,
+    /// A step that fits: the power of ten at or above the smallest one, seconds.
+    pub suggested: f64,
+}
+
+/// How many samples [`sample`] takes for `agent` at step `dt` (0 without segments or with a
+/// step that is not a positive number); a float, since it may exceed every integer type.
+pub fn sample_count(agent: &AgentPlan, dt: f64) -> f64 {
+    match agent.segments.last() {
+        Some(last) if dt.is_finite() && dt > 0.0 => (last.end_time() / dt).floor().max(0.0) + 2.0,
+        _ => 0.0,
+    }
+}
+
+/// Refuses `dt` when `agent`'s trajectory would have more than [`MAX_TRAJECTORY_SAMPLES`].
+///
+/// # Errors
+/// [`TooManySamples`] naming the agent (counted from 1), the count and the cap.
+pub fn check_sample_count(agent: &AgentPlan, dt: f64) -> Result<(), TooManySamples> {
+    let samples = sample_count(agent, dt);
+    if samples <= MAX_TRAJECTORY_SAMPLES as f64 {
+        return Ok(());
+    }
+    let duration = agent.segments.last().map_or(0.0, SegmentRecord::end_time);
+    let needed = duration / (MAX_TRAJECTORY_SAMPLES - 2) as f64;
+    Err(TooManySamples {
+        agent: agent.agent + 1,
+        samples,
+        cap: MAX_TRAJECTORY_SAMPLES,
+        dt,
+        duration,
+        suggested: 10f64.powf(needed.log10().ceil()),
+    })
+}
+
+/// Samples every `dt` seconds from 0 to `t_full`, the last sample at `t_full` exactly, in one
+/// pass over the segments.
+///
+/// # Errors
+/// [`TooManySamples`] when there would be more than [`MAX_TRAJECTORY_SAMPLES`].
+pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Result<Vec<Sample>, TooManySamples> {
+    let (Some(first), Some(last)) = (agent.segments.first(), agent.segments.last()) else {
+        return Ok(Vec::new());
     };
-    let end = last.end_time();
     if !(dt.is_finite() && dt > 0.0) {
-        return Vec::new();
+        return Ok(Vec::new());
     }
-    let steps = (end / dt).floor() as u64;
-    let mut samples: Vec<Sample> = (0..=steps)
-        .filter_map(|i| sample_at(agent, speed, i as f64 * dt))
-        .collect();
+    check_sample_count(agent, dt)?;
+    let end = last.end_time();
+    let steps = (end / dt).floor().max(0.0) as u64;
+    let mut samples = Vec::with_capacity(steps as usize + 2);
+    let mut cursor = 0;
+    let mut at = |t: f64| {
+        let t = t.clamp(first.start_time(), end);
+        while cursor + 1 < agent.segments.len() && t > agent.segments[cursor].end_time() {
+            cursor += 1;
+        }
+        sample_segment(&agent.segments[cursor], speed, t)
+    };
+    for i in 0..=steps {
+        samples.push(at(i as f64 * dt));
+    }
     if samples.last().is_none_or(|s| s.t < end) {
-        samples.extend(sample_at(agent, speed, end));
+        samples.push(at(end));
     }
-    samples
+    Ok(samples)
 }
 
 /// The trajectory as CSV with the header `agent,t,x,y,heading,turn_rate,node`: the agent's number
 /// (counted from 1, as the figures label it), seconds, metres, radians, rad/s, and the node the
-/// robot is reading (or uploading to) at `t`, empty while it travels. Times are rounded to the
-/// nanosecond, so a step of 0.1 s prints `0.3`, not `0.30000000000000004`.
+/// robot is reading (or uploading to) at `t`, empty while it travels (quoted as a CSV field
+/// when the id holds a comma, a quote or a line break). Times are rounded to the nanosecond, so
+/// a step of 0.1 s prints `0.3`, not `0.30000000000000004`.
+///
+/// # Errors
+/// [`TooManySamples`] when there would be more than [`MAX_TRAJECTORY_SAMPLES`].
 ///
 /// # Examples
 /// ```
@@ -71,26 +146,33 @@ pub fn sample(agent: &AgentPlan, speed: f64, dt: f64) -> Vec<Sample> {
 ///         to: [8.0, 0.0], start_time: 0.0, end_time: 2.0 }],
 ///     start_visit: None, visits: vec![], end_visit: visit, t_full: 2.0,
 /// };
-/// let csv = datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1.0);
+/// let csv = datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1.0)?;
 /// assert_eq!(csv.lines().nth(2), Some("1,1,4,0,0,0,"));
 /// assert_eq!(csv.lines().last(), Some("1,2,8,0,0,0,E1"));
+/// assert!(datamule_cli::trajectory::trajectory_csv(&agent, 4.0, 1e-12).is_err());
+/// # Ok::<(), datamule_cli::trajectory::TooManySamples>(())
 /// ```
-pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
+pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> Result<String, TooManySamples> {
     let mut text = String::from(TRAJECTORY_HEADER);
     text.push('\n');
-    for s in sample(agent, speed, dt) {
+    let stays: Vec<&datamule::VisitRecord> = agent
+        .visits
+        .iter()
+        .chain(std::iter::once(&agent.end_visit))
+        .collect();
+    let mut stay = 0;
+    for s in sample(agent, speed, dt)? {
         let t = (s.t * 1e9).round() / 1e9;
-        let node = agent
-            .visits
-            .iter()
-            .chain(std::iter::once(&agent.end_visit))
-            // Within rounding: the last sample is at the last segment's end, which may differ
-            // from `t_full` in the last bit.
-            .find(|visit| {
-                let slack = 1e-9 * visit.leave.abs().max(1.0);
-                visit.arrival - slack <= s.t && s.t <= visit.leave + slack
-            })
-            .map_or("", |visit| visit.node.as_str());
+        // Within rounding: the last sample is at the last segment's end, which may differ
+        // from `t_full` in the last bit.
+        let slack = |visit: &datamule::VisitRecord| 1e-9 * visit.leave.abs().max(1.0);
+        while stay < stays.len() && s.t > stays[stay].leave + slack(stays[stay]) {
+            stay += 1;
+        }
+        let node = stays
+            .get(stay)
+            .filter(|visit| visit.arrival - slack(visit) <= s.t)
+            .map_or(String::new(), |visit| crate::escape::csv_field(&visit.node));
         let _ = writeln!(
             text,
             "{},{t},{},{},{},{},{node}",
@@ -101,7 +183,7 @@ pub fn trajectory_csv(agent: &AgentPlan, speed: f64, dt: f64) -> String {
             s.turn_rate
         );
     }
-    text
+    Ok(text)
 }
 
 fn sample_segment(record: &SegmentRecord, speed: f64, t: f64) -> Sample {
@@ -144,7 +226,7 @@ mod tests {
         let plan = plan(&scenario, &PlanOptions::new(1)).expect("plans");
         let agent = &plan.agents[0];
         let (speed, dt) = (scenario.robot().speed, 0.05);
-        let samples = sample(agent, speed, dt);
+        let samples = sample(agent, speed, dt).expect("few samples");
         assert_eq!(samples.first().map(|s| s.t), Some(0.0));
         assert_eq!(samples.last().map(|s| s.t), Some(agent.t_full));
         for pair in samples.windows(2) {
@@ -181,9 +263,9 @@ mod tests {
             .agents
             .remove(0);
         agent.segments.clear();
-        assert!(sample(&agent, 4.0, 0.1).is_empty());
+        assert!(sample(&agent, 4.0, 0.1).expect("no samples").is_empty());
         assert_eq!(
-            trajectory_csv(&agent, 4.0, 0.1),
+            trajectory_csv(&agent, 4.0, 0.1).expect("no samples"),
             "agent,t,x,y,heading,turn_rate,node\n"
         );
     }

@@ -28,11 +28,12 @@ pub enum PlanError {
     },
     /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
     /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
-    /// `solver.cluster.max_teams` / `max_candidates`.
+    /// `solver.cluster.teams` / `solver.cluster.candidate_fraction` (fields of the scenario
+    /// format).
     #[error(
         "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
-         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams \
-         or max_candidates"
+         (limit {limit:.0e}); lower solver.cluster.cycles, or set solver.cluster.teams \
+         or solver.cluster.candidate_fraction smaller"
     )]
     TooLarge {
         /// Sensor nodes in the scenario.

@@ -479,6 +479,48 @@ mod tests {
     }
 
     #[test]
+    fn the_work_advice_names_fields_the_scenario_format_accepts_and_they_help() {
+        let mut scenario = scenario_with(1000);
+        let params = cluster_params(scenario.solver(), Preset::Paper, 0);
+        let n_prime = 2 + 1000 + scenario.end_nodes().len();
+        let message = check_cluster_work(&params, n_prime, 1000)
+            .unwrap_err()
+            .to_string();
+        let advised: Vec<&str> = message
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter_map(|word| word.strip_prefix("solver.cluster."))
+            .collect();
+        assert!(advised.len() >= 2, "{message}");
+        let mut model = scenario.model().clone();
+        for field in &advised {
+            let value = if *field == "candidate_fraction" {
+                "0.02"
+            } else {
+                "20"
+            };
+            let text = format!(
+                "(field: (width: 10.0, height: 10.0), agents: [], end_nodes: [], sensors: [], \
+                 solver: (cluster: ({field}: {value})))"
+            );
+            let parsed = datamule_format::ScenarioFile::from_ron_str(&text, "advice.ron");
+            assert!(parsed.is_ok(), "`{field}` from the advice: {parsed:?}");
+            let cluster = parsed.expect("parsed").solver.cluster;
+            model.solver.cluster.cycles = model.solver.cluster.cycles.or(cluster.cycles);
+            model.solver.cluster.teams = model.solver.cluster.teams.or(cluster.teams);
+            model.solver.cluster.candidate_fraction = model
+                .solver
+                .cluster
+                .candidate_fraction
+                .or(cluster.candidate_fraction);
+        }
+        // Following the advice (all but the cycles) brings the run within the limit.
+        model.solver.cluster.cycles = None;
+        scenario = Scenario::from_file_model(model).expect("valid");
+        let params = cluster_params(scenario.solver(), Preset::Paper, 0);
+        assert!(check_cluster_work(&params, n_prime, 1000).is_ok());
+    }
+
+    #[test]
     fn lets_the_paper_scenario_run() {
         let scenario =
             Scenario::from_ron_str(include_str!("../../../scenarios/paper.ron")).expect("valid");

@@ -218,12 +218,14 @@ pub enum PlanFileError {
 }
 
 impl PlanFile {
-    /// Parses plan JSON and checks `format` and `version`. `origin` names the text in errors.
+    /// Parses plan JSON (a leading UTF-8 byte-order mark is skipped) and checks `format` and
+    /// `version`. `origin` names the text in errors.
     ///
     /// # Errors
     /// [`PlanFileError::Parse`] (with line and column), [`PlanFileError::WrongFormat`],
     /// [`PlanFileError::UnsupportedVersion`].
     pub fn from_json_str(text: &str, origin: &str) -> Result<PlanFile, PlanFileError> {
+        let text = crate::scenario::strip_bom(text);
         let plan: PlanFile = serde_json::from_str(text).map_err(|error| {
             let message = error.to_string();
             let message = match message.rfind(" at line ") {

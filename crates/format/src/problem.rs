@@ -118,6 +118,21 @@ pub enum ScenarioProblem {
         /// Where.
         subject: Subject,
     },
+    /// An id or the scenario's name holds a control character (a line break, an escape, ...),
+    /// which no output can show and XML cannot hold at all: use printable characters.
+    #[error(
+        "{subject}: {field} holds the control character U+{code:04X}; use printable characters",
+        code = u32::from(*character)
+    )]
+    ControlCharacter {
+        /// The node ([`Subject::Start`], [`Subject::End`], [`Subject::Sensor`]) or
+        /// [`Subject::Scenario`] for `name`.
+        subject: Subject,
+        /// `id` or `name`.
+        field: &'static str,
+        /// The first control character.
+        character: char,
+    },
     /// Two nodes share an id: ids are unique across start, end and sensor nodes.
     #[error("duplicate id `{id}`: {first} and {second}")]
     DuplicateId {
@@ -249,6 +264,23 @@ pub fn list_problems(problems: &[ScenarioProblem]) -> String {
     text
 }
 
+/// An id as messages show it: control characters as `\u{..}` escapes, so a message never
+/// carries a raw line break or terminal escape.
+struct Printable<'a>(&'a str);
+
+impl fmt::Display for Printable<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for c in self.0.chars() {
+            if c.is_control() {
+                write!(f, "\\u{{{:x}}}", u32::from(c))?;
+            } else {
+                fmt::Write::write_char(f, c)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 impl fmt::Display for Subject {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -257,9 +289,15 @@ impl fmt::Display for Subject {
             Subject::Rate => f.write_str("rate"),
             Subject::Solver => f.write_str("solver"),
             Subject::Scenario => f.write_str("scenario"),
-            Subject::Start { index, id } => write!(f, "start node `{id}` (agents[{index}])"),
-            Subject::End { index, id } => write!(f, "end node `{id}` (end_nodes[{index}])"),
-            Subject::Sensor { index, id } => write!(f, "sensor node `{id}` (sensors[{index}])"),
+            Subject::Start { index, id } => {
+                write!(f, "start node `{}` (agents[{index}])", Printable(id))
+            }
+            Subject::End { index, id } => {
+                write!(f, "end node `{}` (end_nodes[{index}])", Printable(id))
+            }
+            Subject::Sensor { index, id } => {
+                write!(f, "sensor node `{}` (sensors[{index}])", Printable(id))
+            }
             // People count from 1 (the figures label obstacles o1, o2, ...); the JSON path
             // in parentheses stays 0-based.
             Subject::Obstacle { index } => {

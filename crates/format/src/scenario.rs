@@ -309,7 +309,7 @@ impl Format {
         match extension.as_deref() {
             Some("json") => Format::Json,
             Some("ron") => Format::Ron,
-            _ if text.trim_start().starts_with('{') => Format::Json,
+            _ if strip_bom(text).trim_start().starts_with('{') => Format::Json,
             _ => Format::Ron,
         }
     }
@@ -317,32 +317,73 @@ impl Format {
 
 impl ScenarioFile {
     /// Parses RON text (the `implicit_some` extension is on, so `cycles: 200` may stand for
-    /// `cycles: Some(200)`). `origin` names the text in errors (a file name).
+    /// `cycles: Some(200)`). `origin` names the text in errors (a file name). A leading UTF-8
+    /// byte-order mark is skipped; every angle is reduced to `[0, 2π)`
+    /// ([`ScenarioFile::reduce_angles`]).
     ///
     /// # Errors
     /// [`ScenarioError::Parse`] with line and column.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
-        ron_options()
-            .from_str(text)
-            .map_err(|error| ScenarioError::Parse {
-                origin: origin.to_string(),
-                line: error.position.line,
-                column: error.position.col,
-                message: error.code.to_string(),
-            })
+        let mut model: ScenarioFile =
+            ron_options()
+                .from_str(strip_bom(text))
+                .map_err(|error| ScenarioError::Parse {
+                    origin: origin.to_string(),
+                    line: error.position.line,
+                    column: error.position.col,
+                    message: error.code.to_string(),
+                })?;
+        model.reduce_angles();
+        Ok(model)
     }
 
-    /// Parses JSON text. `origin` names the text in errors (a file name).
+    /// Parses JSON text. `origin` names the text in errors (a file name). A leading UTF-8
+    /// byte-order mark is skipped; every angle is reduced to `[0, 2π)`
+    /// ([`ScenarioFile::reduce_angles`]).
     ///
     /// # Errors
     /// [`ScenarioError::Parse`] with line and column.
     pub fn from_json_str(text: &str, origin: &str) -> Result<ScenarioFile, ScenarioError> {
-        serde_json::from_str(text).map_err(|error| ScenarioError::Parse {
-            origin: origin.to_string(),
-            line: error.line(),
-            column: error.column(),
-            message: strip_json_position(&error.to_string()),
-        })
+        let mut model: ScenarioFile =
+            serde_json::from_str(strip_bom(text)).map_err(|error| ScenarioError::Parse {
+                origin: origin.to_string(),
+                line: error.line(),
+                column: error.column(),
+                message: strip_json_position(&error.to_string()),
+            })?;
+        model.reduce_angles();
+        Ok(model)
+    }
+
+    /// Reduces every node's angle (`start_angle`, `initial_angle`) to `[0, 2π)` with
+    /// [`reduce_angle`], once, so that everything reading the model (the planner, the
+    /// verifier, the plan's copy of the scenario) sees the same value. Parsing does it; call it
+    /// on a model built in code. Reducing twice changes nothing.
+    ///
+    /// # Examples
+    /// ```
+    /// use datamule_format::{Format, ScenarioFile};
+    /// let text = r#"(
+    ///     field: (width: 100.0, height: 100.0),
+    ///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw, start_angle: -1.0)],
+    ///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw, initial_angle: 1e300)],
+    ///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
+    /// )"#;
+    /// let model = ScenarioFile::parse(text, Format::Ron, "example.ron")?;
+    /// assert_eq!(model.agents[0].circle.angle, std::f64::consts::TAU - 1.0);
+    /// assert!((0.0..std::f64::consts::TAU).contains(&model.end_nodes[0].circle.angle));
+    /// # Ok::<(), datamule_format::ScenarioError>(())
+    /// ```
+    pub fn reduce_angles(&mut self) {
+        let circles = self
+            .agents
+            .iter_mut()
+            .map(|node| &mut node.circle)
+            .chain(self.end_nodes.iter_mut().map(|node| &mut node.circle))
+            .chain(self.sensors.iter_mut().map(|node| &mut node.circle));
+        for circle in circles {
+            circle.angle = reduce_angle(circle.angle);
+        }
     }
 
     /// Parses text in the given format.
@@ -395,6 +436,44 @@ impl ScenarioFile {
         text.push('\n');
         text
     }
+}
+
+/// `angle` reduced to `[0, 2π)` (`rem_euclid`, with the `2π` it returns for tiny negative
+/// angles mapped to 0), so a second reduction changes nothing; NaN and infinities are kept (and
+/// reported by validation). Far from zero the result is exact arithmetic on the `f64` given, not
+/// the angle meant: at 1e15 rad one ulp is already 0.125 rad.
+///
+/// # Examples
+/// ```
+/// use datamule_format::scenario::reduce_angle;
+/// use std::f64::consts::TAU;
+/// assert_eq!(reduce_angle(-1e-20), 0.0);
+/// assert_eq!(reduce_angle(TAU + 1.0), (TAU + 1.0) - TAU);
+/// let once = reduce_angle(-7e22);
+/// assert!((0.0..TAU).contains(&once) && reduce_angle(once) == once);
+/// assert!(reduce_angle(f64::NAN).is_nan());
+/// ```
+pub fn reduce_angle(angle: f64) -> f64 {
+    if !angle.is_finite() {
+        return angle;
+    }
+    let reduced = angle.rem_euclid(std::f64::consts::TAU);
+    if reduced >= std::f64::consts::TAU {
+        0.0
+    } else {
+        reduced
+    }
+}
+
+/// `text` without a leading UTF-8 byte-order mark (U+FEFF), which some editors write.
+///
+/// # Examples
+/// ```
+/// assert_eq!(datamule_format::scenario::strip_bom("\u{feff}(x: 1)"), "(x: 1)");
+/// assert_eq!(datamule_format::scenario::strip_bom("(x: 1)"), "(x: 1)");
+/// ```
+pub fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 fn ron_options() -> ron::Options {

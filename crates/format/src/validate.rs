@@ -39,6 +39,7 @@ impl ScenarioFile {
         checks.sections(self);
         checks.counts(self);
         checks.ids(self);
+        checks.printable(self);
         checks.nodes(self);
         checks.obstacles(self);
         checks.solver(&self.solver);
@@ -167,6 +168,27 @@ impl Checks<'_> {
                     id: circle.id.clone(),
                     first: first.clone(),
                     second: subject.clone(),
+                });
+            }
+        }
+    }
+
+    /// Ids and the name: no control characters (outputs are XML, HTML, CSV and terminal text).
+    fn printable(&mut self, model: &ScenarioFile) {
+        let first_control = |text: &str| text.chars().find(|c| c.is_control());
+        if let Some(character) = model.name.as_deref().and_then(first_control) {
+            self.problems.push(ScenarioProblem::ControlCharacter {
+                subject: Subject::Scenario,
+                field: "name",
+                character,
+            });
+        }
+        for (subject, circle) in model.circles() {
+            if let Some(character) = first_control(&circle.id) {
+                self.problems.push(ScenarioProblem::ControlCharacter {
+                    subject,
+                    field: "id",
+                    character,
                 });
             }
         }

@@ -87,22 +87,41 @@ pub fn segments_path_data(segments: &[Segment], frame: &Frame) -> String {
     d.trim_end().to_string()
 }
 
-/// SVG `A` commands for an arc from its start point (the current point). An arc of more than a
-/// full turn is drawn as its full loops (two half-circle commands each, since one `A` cannot draw
-/// a full circle) plus the remainder with the right large-arc flag.
+/// The full turns of an arc (a sweep within [`FULL_TURN_TOLERANCE`] of a whole number of turns
+/// counts as that many), and the remaining sweep magnitude, radians.
+///
+/// # Examples
+/// ```
+/// use datamule_cli::svg::full_turns;
+/// use datamule_geometry::Arc;
+/// let arc = Arc { center: glam::DVec2::ZERO, radius: 1.0, start_angle: 0.0, sweep: -7.0 };
+/// let (turns, rest) = full_turns(&arc);
+/// assert_eq!(turns, 1.0);
+/// assert!((rest - (7.0 - std::f64::consts::TAU)).abs() < 1e-12);
+/// ```
+pub fn full_turns(arc: &Arc) -> (f64, f64) {
+    let magnitude = arc.sweep.abs();
+    let full_loops = (magnitude / TAU).floor();
+    let remainder = magnitude - full_loops * TAU;
+    if remainder > TAU - FULL_TURN_TOLERANCE {
+        (full_loops + 1.0, 0.0)
+    } else {
+        (full_loops, remainder)
+    }
+}
+
+/// SVG `A` commands for an arc from its start point (the current point). An arc of one or more
+/// full turns is drawn as one full circle (two half-circle commands, since one `A` cannot draw a
+/// full circle), whatever the number of turns — more would only retrace it and make the output
+/// grow with the download time — plus the remainder with the right large-arc flag. The figure
+/// labels the number of turns ([`crate::svg::plan_svg`]).
 pub fn arc_commands(arc: &Arc, frame: &Frame) -> String {
     let mut d = String::new();
     let radius = frame.length(arc.radius);
     // World counter-clockwise stays counter-clockwise on screen, which is SVG sweep flag 0.
     let sweep_flag = u8::from(arc.sweep < 0.0);
-    let magnitude = arc.sweep.abs();
     let sign = arc.sweep.signum();
-    let mut full_loops = (magnitude / TAU).floor();
-    let mut remainder = magnitude - full_loops * TAU;
-    if remainder > TAU - FULL_TURN_TOLERANCE {
-        full_loops += 1.0;
-        remainder = 0.0;
-    }
+    let (full_loops, remainder) = full_turns(arc);
     let mut angle = arc.start_angle;
     let command = |angle_to: f64, large: u8, d: &mut String| {
         let p = frame.point(arc.center + arc.radius * DVec2::from_angle(angle_to));
@@ -112,10 +131,11 @@ pub fn arc_commands(arc: &Arc, frame: &Frame) -> String {
             p.x, p.y
         );
     };
-    for _ in 0..full_loops as u64 {
+    if full_loops >= 1.0 {
         command(angle + sign * PI, 0, &mut d);
         command(angle + sign * TAU, 0, &mut d);
-        angle += sign * TAU;
+        // The remainder starts where the last turn ends (the same point, up to rounding).
+        angle += sign * TAU * full_loops;
     }
     if remainder > 0.0 {
         command(angle + sign * remainder, u8::from(remainder > PI), &mut d);
@@ -212,7 +232,7 @@ mod tests {
     }
 
     #[test]
-    fn multi_loop_arc_is_full_loops_plus_remainder() {
+    fn multi_loop_arc_is_one_circle_plus_remainder() {
         let arc = Arc {
             center: DVec2::new(50.0, 50.0),
             radius: 10.0,
@@ -220,9 +240,22 @@ mod tests {
             sweep: 2.0 * TAU + FRAC_PI_2,
         };
         let d = arc_commands(&arc, &frame());
-        // Two loops of two half circles each, then the quarter.
-        assert_eq!(d.matches('A').count(), 5);
+        // One circle of two half circles, then the quarter.
+        assert_eq!(d.matches('A').count(), 3);
         assert!(d.ends_with("A 20.00 20.00 0 0 0 110.00 90.00 "));
+    }
+
+    #[test]
+    fn millions_of_loops_are_still_one_circle() {
+        let arc = Arc {
+            center: DVec2::new(50.0, 50.0),
+            radius: 10.0,
+            start_angle: 0.3,
+            sweep: -3e6 * TAU - 1.0,
+        };
+        let d = arc_commands(&arc, &frame());
+        assert_eq!(d.matches('A').count(), 3, "{d}");
+        assert_eq!(full_turns(&arc).0, 3e6);
     }
 
     #[test]
@@ -241,8 +274,8 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(datamule_testkit::proptest_config(256))]
 
-        /// Whatever the sweep, the commands end at the arc's end point, with one `A` per half
-        /// loop plus one for the remainder, the flags of the remainder matching its size and
+        /// Whatever the sweep, the commands end at the arc's end point, with two `A` for the
+        /// full turns (if any) plus one for the remainder, the flags of the remainder matching its size and
         /// direction.
         #[test]
         fn arc_commands_end_at_the_arc_end(
@@ -263,7 +296,7 @@ mod tests {
                 .collect();
             let loops = (sweep.abs() / TAU).floor();
             let remainder = sweep.abs() - loops * TAU;
-            let expected = 2 * loops as usize + usize::from(remainder > FULL_TURN_TOLERANCE);
+            let expected = 2 * usize::from(loops >= 1.0) + usize::from(remainder > FULL_TURN_TOLERANCE);
             // A remainder within the tolerance of a full turn counts as a loop.
             proptest::prop_assume!((TAU - remainder).abs() > 1e-6 && remainder > 1e-6);
             proptest::prop_assert_eq!(commands.len(), expected);

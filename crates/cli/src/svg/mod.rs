@@ -8,6 +8,6 @@ pub mod plan;
 
 pub use frame::{
     DRAWING_SIZE, FULL_TURN_TOLERANCE, Frame, LEGEND_WIDTH, MARGIN, arc_commands, canvas_size,
-    hull_path, segments_path_data,
+    full_turns, hull_path, segments_path_data,
 };
 pub use plan::{field_layer, plan_svg};

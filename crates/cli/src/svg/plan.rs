@@ -191,6 +191,7 @@ fn paths_layer(plan: &PlanFile, frame: &Frame) -> String {
             r#"<path class="agent-path" data-agent="{}" d="{d}" fill="none" stroke="{colour}" stroke-width="2" stroke-linejoin="round" opacity="0.9"/>"#,
             agent.agent + 1
         );
+        svg.push_str(&loop_labels(agent.agent, &segments, frame));
         if let (Some(first), Some(last)) = (segments.first(), segments.last()) {
             let start = frame.point(first.start_pose().position);
             let end = frame.point(last.end_pose().position);
@@ -208,6 +209,30 @@ fn paths_layer(plan: &PlanFile, frame: &Frame) -> String {
         }
     }
     svg.push_str("</g>\n");
+    svg
+}
+
+/// A label `×N` (with a tooltip) above every arc of one or more full turns: the path draws
+/// such an arc's turns as one circle ([`super::arc_commands`]), so the count is written instead.
+fn loop_labels(agent: usize, segments: &[Segment], frame: &Frame) -> String {
+    let mut svg = String::new();
+    for segment in segments {
+        let Segment::Arc(arc) = segment else { continue };
+        let (turns, _) = super::full_turns(arc);
+        if turns < 1.0 {
+            continue;
+        }
+        let at = frame.point(arc.center + DVec2::new(0.0, arc.radius));
+        let _ = writeln!(
+            svg,
+            r#"<text class="loops" data-agent="{}" x="{:.2}" y="{:.2}" font-size="9" text-anchor="middle" fill="{}">×{turns:.0}<title>agent {}: {turns:.0} full turns on this circle</title></text>"#,
+            agent + 1,
+            at.x,
+            at.y - 3.0,
+            palette_colour(agent),
+            agent + 1,
+        );
+    }
     svg
 }
 

@@ -66,6 +66,9 @@ pub enum SweepCommandError {
     /// The sweep failed.
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// Every run failed (each is listed, one per line, with its error): nothing to chart.
+    #[error("all {} runs of the sweep failed:{}", .0.len(), failure_lines(.0))]
+    AllFailed(Vec<SweepRecord>),
     /// A file could not be read or written.
     #[error("cannot access {path}")]
     Io {
@@ -170,6 +173,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         }
         file.flush().map_err(io(&path))?;
         writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io(&path))?;
+        refuse_all_failed(&records)?;
         if spec.shard != Shard::WHOLE {
             return Ok(());
         }
@@ -180,8 +184,24 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
             let text = std::fs::read_to_string(path).map_err(io(path))?;
             records.extend(read_records(&text)?);
         }
+        refuse_all_failed(&records)?;
         records
     };
+    let failed: Vec<SweepRecord> = records
+        .iter()
+        .filter(|r| r.error.is_some())
+        .cloned()
+        .collect();
+    if !failed.is_empty() {
+        writeln!(
+            out,
+            "{} of {} runs failed:{}",
+            failed.len(),
+            records.len(),
+            failure_lines(&failed)
+        )
+        .map_err(io(&args.out))?;
+    }
     let comparison = comparison_table(&records);
     if !comparison.is_empty() {
         let path = args.out.join("comparison.md");
@@ -198,6 +218,28 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     }
     write_summary(&records, out).map_err(io(&args.out))?;
     Ok(())
+}
+
+/// [`SweepCommandError::AllFailed`] when there are runs and every one failed.
+fn refuse_all_failed(records: &[SweepRecord]) -> Result<(), SweepCommandError> {
+    if !records.is_empty() && records.iter().all(|r| r.error.is_some()) {
+        return Err(SweepCommandError::AllFailed(records.to_vec()));
+    }
+    Ok(())
+}
+
+/// One indented line per failed run: scenario, seed, k, preset and the error.
+fn failure_lines(records: &[SweepRecord]) -> String {
+    records
+        .iter()
+        .filter_map(|r| {
+            let error = r.error.as_deref()?;
+            Some(format!(
+                "\n  - {} seed {} k = {} {}: {error}",
+                r.scenario, r.seed, r.k, r.preset
+            ))
+        })
+        .collect()
 }
 
 /// The mean full time, top-priority time and bound ratio per preset and k.

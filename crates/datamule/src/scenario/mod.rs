@@ -44,11 +44,14 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Validates the model and converts it into domain types.
+    /// Validates the model and converts it into domain types. Every angle is first reduced
+    /// to `[0, 2π)` ([`ScenarioFile::reduce_angles`]; parsing already did it), so the planner,
+    /// the verifier and the plan's copy of the scenario all see the same angle.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] listing every problem (see [`ScenarioProblem`](datamule_format::ScenarioProblem)).
-    pub fn from_file_model(model: ScenarioFile) -> Result<Scenario, ScenarioError> {
+    pub fn from_file_model(mut model: ScenarioFile) -> Result<Scenario, ScenarioError> {
+        model.reduce_angles();
         let hulls = validate::validate(&model).map_err(ScenarioError::Invalid)?;
         let Some(parts) = build::build(&model, hulls) else {
             return Err(ScenarioError::Invalid(Vec::new()));
