@@ -68,15 +68,28 @@ impl Staircase {
         0.0
     }
 
-    /// The rate at distance `d` read with [`crate::tolerance::DISTANCE_TOLERANCE`] of slack
-    /// towards the closer zone (a NaN distance still gives zero).
+    /// The rate at distance `d` read with [`Staircase::slack`] towards the closer zone (a NaN
+    /// distance still gives zero).
     pub fn rate_with_slack(&self, d: f64) -> f64 {
-        self.rate(with_slack(d))
+        self.rate(self.with_slack(d))
     }
 
     /// The zone of distance `d` read with the same slack as [`Staircase::rate_with_slack`].
     pub fn zone_with_slack(&self, d: f64) -> Option<u8> {
-        self.zone(with_slack(d))
+        self.zone(self.with_slack(d))
+    }
+
+    /// The slack at zone bounds, metres: [`crate::tolerance::DISTANCE_TOLERANCE`] times `Rmin`
+    /// (the zones are `Rmin / 2` wide, so the slack is the same fraction of a zone at any
+    /// scale).
+    pub fn slack(&self) -> f64 {
+        crate::tolerance::Scale::new(self.r_min, 1.0).distance()
+    }
+
+    /// `d − slack`, clamped at zero; NaN stays NaN (so it reads as out of range).
+    fn with_slack(&self, d: f64) -> f64 {
+        let slack = d - self.slack();
+        if slack < 0.0 { 0.0 } else { slack }
     }
 
     /// The rate of zone `zone` (1 the closest), bytes per second; zero for zone 0.
@@ -98,12 +111,6 @@ impl Staircase {
         }
         (2..=self.zones).find(|&zone| d <= (f64::from(zone) + 1.0) / 2.0 * self.r_min)
     }
-}
-
-/// `d − DISTANCE_TOLERANCE`, clamped at zero; NaN stays NaN (so it reads as out of range).
-fn with_slack(d: f64) -> f64 {
-    let slack = d - crate::tolerance::DISTANCE_TOLERANCE;
-    if slack < 0.0 { 0.0 } else { slack }
 }
 
 /// What a node is for.
@@ -170,6 +177,13 @@ pub struct ScenarioModel {
     pub obstacles: Vec<Vec<DVec2>>,
     /// The safety hulls, one per obstacle.
     pub hulls: Vec<HullModel>,
+}
+
+impl ScenarioModel {
+    /// The length and time scales every tolerance is relative to (`Rmin`, `Rmin / v`).
+    pub fn scale(&self) -> crate::tolerance::Scale {
+        crate::tolerance::Scale::new(self.r_min, self.speed)
+    }
 }
 
 /// One driven segment with the times the plan reports for it.

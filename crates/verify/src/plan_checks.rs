@@ -17,9 +17,7 @@ use crate::options::VerifyOptions;
 use crate::path::Segment;
 use crate::scenario_check::scenario_problems;
 use crate::scenario_copy::scenario_mismatch;
-use crate::tolerance::{
-    DISTANCE_TOLERANCE, POSITION_TOLERANCE, ROUNDING_RELATIVE_TOLERANCE, time_tolerance, within,
-};
+use crate::tolerance::{ROUNDING_RELATIVE_TOLERANCE, within};
 use crate::violation::{VerifyReport, Violation};
 
 /// Relative tolerance for reported rates, data amounts and transfer times (they are computed
@@ -266,6 +264,7 @@ fn check_records(
     options: &VerifyOptions,
     violations: &mut Vec<Violation>,
 ) {
+    let scale = model.scale();
     let mut zone_counts = vec![0_u32; usize::from(model.rates.zones)];
     let mut start_zone_counts = zone_counts.clone();
     let mut end_zone_counts = zone_counts.clone();
@@ -373,21 +372,21 @@ fn check_records(
         "full_time",
         metrics.full_time,
         driven_max,
-        time_tolerance(driven_max),
+        scale.time(driven_max),
     );
-    if (t_full_max - driven_max).abs() > time_tolerance(driven_max) {
+    if (t_full_max - driven_max).abs() > scale.time(driven_max) {
         compare(
             "max agent t_full",
             t_full_max,
             driven_max,
-            time_tolerance(driven_max),
+            scale.time(driven_max),
         );
     }
     compare(
         "estimated_time",
         metrics.estimated_time,
         estimated_max,
-        time_tolerance(estimated_max),
+        scale.time(estimated_max),
     );
     if let Some(top) = top_priority {
         compare(
@@ -400,7 +399,7 @@ fn check_records(
             "priority_time",
             metrics.priority_time,
             priority_time,
-            options.time_step + time_tolerance(priority_time),
+            scale.time_step(options.time_step) + scale.time(priority_time),
         );
     }
     if metrics.zone_counts != zone_counts {
@@ -488,7 +487,7 @@ fn check_start_record(
         "distance",
         record.distance,
         distance,
-        POSITION_TOLERANCE * (1.0 + circle.radius),
+        model.scale().position() * (1.0 + circle.radius / model.scale().length),
     );
     let zone = reported_zone(model, record);
     compare(
@@ -511,6 +510,7 @@ fn check_visit_record(
     violations: &mut Vec<Violation>,
 ) -> Option<u8> {
     let node = &model.nodes[outcome.node].id;
+    let scale = model.scale();
     let mut compare = |field: &'static str, reported: f64, expected: f64, tolerance: f64| {
         if !within(reported, expected, tolerance) {
             violations.push(Violation::VisitMismatch {
@@ -527,13 +527,13 @@ fn check_visit_record(
         "arrival",
         record.arrival,
         outcome.arrival,
-        time_tolerance(outcome.arrival),
+        scale.time(outcome.arrival),
     );
     compare(
         "leave",
         record.leave,
         outcome.leave,
-        time_tolerance(outcome.leave),
+        scale.time(outcome.leave),
     );
     // The node's position after a very long time is only known to its angle's rounding.
     let orbit = &model.nodes[outcome.node].orbit;
@@ -546,10 +546,10 @@ fn check_visit_record(
         "distance",
         record.distance,
         outcome.distance,
-        POSITION_TOLERANCE + rounding,
+        scale.position() + rounding,
     );
     compare("data", record.data, data, relative(data));
-    // At a zone bound (up to DISTANCE_TOLERANCE) either neighbouring zone is accepted; the
+    // At a zone bound (up to the staircase's slack) either neighbouring zone is accepted; the
     // rate and transfer time must then be those of the reported zone.
     let zone = reported_zone(model, record);
     compare(
@@ -574,7 +574,7 @@ fn check_visit_record(
             "arrival + download_time",
             record.arrival + record.download_time,
             completion,
-            options.time_step + time_tolerance(completion),
+            scale.time_step(options.time_step) + scale.time(completion),
         );
     }
     if !outcome.loops_agree(record.loops) {
@@ -588,11 +588,11 @@ fn check_visit_record(
     zone
 }
 
-/// The zone of `record.distance`: at a zone bound (up to [`DISTANCE_TOLERANCE`]) either
+/// The zone of `record.distance`: at a zone bound (up to [`Staircase::slack`](crate::model::Staircase::slack)) either
 /// neighbouring zone is accepted, the reported one when it is one of them.
 fn reported_zone(model: &ScenarioModel, record: &VisitRecord) -> Option<u8> {
     let below = model.rates.zone_with_slack(record.distance);
-    let above = model.rates.zone(record.distance + DISTANCE_TOLERANCE);
+    let above = model.rates.zone(record.distance + model.rates.slack());
     if Some(record.zone) == above {
         above
     } else {

@@ -9,8 +9,7 @@ use crate::model::{AgentPlanModel, NodeRole, Orbit, ScenarioModel, Staircase, Ti
 use crate::options::VerifyOptions;
 use crate::path::Segment;
 use crate::tolerance::{
-    HEADING_TOLERANCE, MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, heading_slack, time_tolerance,
-    within,
+    HEADING_TOLERANCE, MAX_STEPS_PER_SESSION, ON_CIRCLE_TOLERANCE, Scale, heading_slack, within,
 };
 use crate::violation::Violation;
 
@@ -90,6 +89,7 @@ pub fn check_contact(
     violations: &mut Vec<Violation>,
 ) -> (Vec<VisitOutcome>, Option<VisitOutcome>) {
     let segments = &agent_plan.segments;
+    let scale = scenario.scale();
     let mut collected = 0.0;
     let mut outcomes = Vec::new();
     for (claim_index, claim) in agent_plan.visits.iter().enumerate() {
@@ -100,13 +100,14 @@ pub fn check_contact(
             continue;
         }
         collected += node.data;
-        let mut runs = runs_near(segments, &node.orbit, claim.arrival, claim.leave);
+        let mut runs = runs_near(segments, &node.orbit, claim.arrival, claim.leave, scale);
         if runs.is_empty() {
             runs = runs_on_orbit(segments, &node.orbit);
         }
-        let Some(&(first, last)) = best_run(segments, &runs, claim.arrival, claim.leave) else {
+        let Some(&(first, last)) = best_run(segments, &runs, claim.arrival, claim.leave, scale)
+        else {
             // A node with no data may be touched without driving on its circle.
-            let touched = position_at_time(segments, claim.arrival)
+            let touched = position_at_time(segments, claim.arrival, scale)
                 .is_some_and(|p| on_circle(p, &node.orbit));
             if node.data <= 0.0 && touched {
                 outcomes.push(touch_outcome(
@@ -139,7 +140,7 @@ pub fn check_contact(
             ("arrival", claim.arrival, outcome.arrival),
             ("leave", claim.leave, outcome.leave),
         ] {
-            if !within(reported, expected, time_tolerance(expected)) {
+            if !within(reported, expected, scale.time(expected)) {
                 violations.push(Violation::VisitMismatch {
                     agent,
                     node: node.id.clone(),
@@ -183,7 +184,7 @@ fn simulate_stay(
         &segments[first..=last],
         orbit,
         &scenario.rates,
-        options.time_step,
+        scenario.scale().time_step(options.time_step),
         required,
     );
     let (swept, swept_tolerance) = swept_angle(&segments[first..=last]);
@@ -319,23 +320,29 @@ fn transfer_complete(
     options: &VerifyOptions,
 ) -> bool {
     let instant =
-        scenario.rates.rate_with_slack(outcome.distance) * time_tolerance(outcome.arrival);
+        scenario.rates.rate_with_slack(outcome.distance) * scenario.scale().time(outcome.arrival);
     outcome.downloaded + instant >= required * (1.0 - options.data_tolerance)
 }
 
-/// Whether `p` lies on the orbit's circle (within [`ON_CIRCLE_TOLERANCE`]).
+/// Whether `p` lies on the orbit's circle (within [`on_circle_tolerance`]).
 fn on_circle(p: glam::DVec2, orbit: &Orbit) -> bool {
-    ((p - orbit.center).length() - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+    ((p - orbit.center).length() - orbit.radius).abs() <= on_circle_tolerance(orbit)
+}
+
+/// [`ON_CIRCLE_TOLERANCE`] times the orbit's radius, metres: relative to the scenario's scale,
+/// since every node circle's radius is in `[Rmin, 2 Rmin]` (Assumption 1).
+pub fn on_circle_tolerance(orbit: &Orbit) -> f64 {
+    ON_CIRCLE_TOLERANCE * orbit.radius
 }
 
 /// The robot's position at time `t`: on the segment whose interval contains `t` (the last one
 /// after the end), `None` before the first one starts.
-fn position_at_time(segments: &[TimedSegment], t: f64) -> Option<glam::DVec2> {
+fn position_at_time(segments: &[TimedSegment], t: f64, scale: Scale) -> Option<glam::DVec2> {
     let index = segments.partition_point(|s| s.end_time < t);
     segments
         .get(index)
         .or_else(|| segments.last())
-        .filter(|s| s.start_time <= t + time_tolerance(t) || index > 0)
+        .filter(|s| s.start_time <= t + scale.time(t) || index > 0)
         .map(|s| s.position_at(t))
 }
 
@@ -348,7 +355,7 @@ fn touch_outcome(
     scenario: &ScenarioModel,
 ) -> VisitOutcome {
     let orbit = &scenario.nodes[node].orbit;
-    let distance = position_at_time(segments, t)
+    let distance = position_at_time(segments, t, scenario.scale())
         .map_or(f64::INFINITY, |p| (p - orbit.position_at(t)).length());
     VisitOutcome {
         claim,
@@ -364,18 +371,19 @@ fn touch_outcome(
 }
 
 /// Whether a segment is driven on the orbit's circle in its rotation: an arc with the circle's
-/// centre and radius (within [`ON_CIRCLE_TOLERANCE`]) whose sweep has the rotation's sign.
+/// centre and radius (within [`on_circle_tolerance`]) whose sweep has the rotation's sign.
 /// Zero-length segments lying on the circle count too (they do not interrupt a stay).
 pub fn on_orbit(segment: &Segment, orbit: &Orbit) -> bool {
     match segment {
         Segment::Arc(arc) => {
-            (arc.center - orbit.center).length() <= ON_CIRCLE_TOLERANCE
-                && (arc.radius - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+            (arc.center - orbit.center).length() <= on_circle_tolerance(orbit)
+                && (arc.radius - orbit.radius).abs() <= on_circle_tolerance(orbit)
                 && (arc.sweep == 0.0 || arc.sweep.signum() == rotation_sign(orbit.rotation))
         }
         Segment::Line(line) => {
             line.length() == 0.0
-                && ((line.from - orbit.center).length() - orbit.radius).abs() <= ON_CIRCLE_TOLERANCE
+                && ((line.from - orbit.center).length() - orbit.radius).abs()
+                    <= on_circle_tolerance(orbit)
         }
     }
 }
@@ -415,8 +423,9 @@ fn runs_near(
     orbit: &Orbit,
     arrival: f64,
     leave: f64,
+    scale: Scale,
 ) -> Vec<(usize, usize)> {
-    let slack = time_tolerance(leave.abs().max(arrival.abs()));
+    let slack = scale.time(leave.abs().max(arrival.abs()));
     let lo = segments.partition_point(|s| s.end_time < arrival - slack);
     let hi = segments.partition_point(|s| s.start_time <= leave + slack);
     let mut runs = Vec::new();
@@ -447,8 +456,7 @@ fn runs_near(
 
 /// Integrates `rate(distance(robot, node))` over the segments' reported times with midpoint
 /// steps of at most `time_step` (exactly splitting each segment's interval), using the node's
-/// re-simulated position at each step. Distances get [`DISTANCE_TOLERANCE`](crate::DISTANCE_TOLERANCE) of slack at zone
-/// bounds.
+/// re-simulated position at each step. Distances get [`Staircase::slack`] at zone bounds.
 ///
 /// # Returns
 /// The data transferred (bytes) and the time at which it first reaches `required`
@@ -497,6 +505,7 @@ fn best_run<'a>(
     runs: &'a [(usize, usize)],
     arrival: f64,
     leave: f64,
+    scale: Scale,
 ) -> Option<&'a (usize, usize)> {
     let overlap = |&(first, last): &(usize, usize)| {
         let start = segments[first].start_time.max(arrival);
@@ -506,7 +515,7 @@ fn best_run<'a>(
     let mut best: Option<(&(usize, usize), f64)> = None;
     for run in runs {
         let amount = overlap(run);
-        if amount >= -time_tolerance(arrival) && best.is_none_or(|(_, b)| amount > b) {
+        if amount >= -scale.time(arrival) && best.is_none_or(|(_, b)| amount > b) {
             best = Some((run, amount));
         }
     }

@@ -21,8 +21,7 @@ use crate::model::{AgentPlanModel, NodeRole, PlanModel, ScenarioModel, TimedSegm
 use crate::options::VerifyOptions;
 use crate::path::Segment;
 use crate::tolerance::{
-    CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, HEADING_TOLERANCE, HULL_TOLERANCE,
-    POSITION_TOLERANCE, heading_slack, rounding_slack, time_tolerance,
+    CURVATURE_RELATIVE_TOLERANCE, HEADING_TOLERANCE, Scale, heading_slack, rounding_slack,
 };
 use crate::violation::Violation;
 
@@ -72,9 +71,15 @@ pub fn verify_model(
         if let Some(&start) = scenario.agent_starts.get(agent) {
             check_start(agent, segments, scenario, start, &mut violations);
         }
-        check_times(agent, agent_plan, scenario.speed, &mut violations);
+        check_times(
+            agent,
+            agent_plan,
+            scenario.speed,
+            scenario.scale(),
+            &mut violations,
+        );
         if let Some(field) = scenario.field {
-            team::check_field(agent, segments, field, &mut violations);
+            team::check_field(agent, segments, field, scenario.scale(), &mut violations);
         }
     }
     check_coverage(scenario, plan, &mut violations);
@@ -141,6 +146,7 @@ pub fn check_smooth(
     violations: &mut Vec<Violation>,
 ) {
     let max_curvature = 1.0 / r_min;
+    let position_tolerance = Scale::new(r_min, 1.0).position();
     for (index, timed) in segments.iter().enumerate() {
         let curvature = timed.segment.curvature();
         if timed.segment.length() > 0.0
@@ -161,7 +167,7 @@ pub fn check_smooth(
             let start = timed.segment.start_pose();
             let gap = (end.position - start.position).length();
             let slack = rounding_slack(&before.segment) + rounding_slack(&timed.segment);
-            if gap > POSITION_TOLERANCE + slack {
+            if gap > position_tolerance + slack {
                 violations.push(Violation::PositionGap {
                     agent,
                     segment: index,
@@ -204,7 +210,7 @@ pub fn check_collisions(
     for (index, timed) in segments.iter().enumerate() {
         for hull in &scenario.hulls {
             let depth = hull.inflation - distance_segment_polygon(&timed.segment, &hull.core);
-            if depth > HULL_TOLERANCE {
+            if depth > scenario.scale().hull() {
                 violations.push(Violation::HullPenetration {
                     agent,
                     segment: index,
@@ -215,7 +221,7 @@ pub fn check_collisions(
         }
         for (obstacle_index, obstacle) in scenario.obstacles.iter().enumerate() {
             let clearance = distance_segment_polygon(&timed.segment, obstacle);
-            if clearance < scenario.d_safe - CLEARANCE_TOLERANCE {
+            if clearance < scenario.d_safe - scenario.scale().clearance() {
                 violations.push(Violation::Clearance {
                     agent,
                     segment: index,
@@ -252,7 +258,7 @@ pub fn check_start(
         .map_or(0.0, |s| {
             angle_difference(s.segment.start_pose().heading, expected_heading).abs()
         });
-    if distance > POSITION_TOLERANCE || heading_gap > HEADING_TOLERANCE {
+    if distance > scenario.scale().position() || heading_gap > HEADING_TOLERANCE {
         violations.push(Violation::WrongStart {
             agent,
             node: node.id.clone(),
@@ -268,11 +274,12 @@ pub fn check_times(
     agent: usize,
     agent_plan: &AgentPlanModel,
     speed: f64,
+    scale: Scale,
     violations: &mut Vec<Violation>,
 ) {
     let mut expected_start = 0.0;
     for (index, timed) in agent_plan.segments.iter().enumerate() {
-        if (timed.start_time - expected_start).abs() > time_tolerance(expected_start) {
+        if (timed.start_time - expected_start).abs() > scale.time(expected_start) {
             violations.push(Violation::TimeMismatch {
                 agent,
                 segment: index,
@@ -283,7 +290,7 @@ pub fn check_times(
         }
         let expected_duration = timed.segment.length() / speed;
         let duration = timed.end_time - timed.start_time;
-        if (duration - expected_duration).abs() > time_tolerance(timed.end_time) {
+        if (duration - expected_duration).abs() > scale.time(timed.end_time) {
             violations.push(Violation::TimeMismatch {
                 agent,
                 segment: index,
@@ -294,7 +301,7 @@ pub fn check_times(
         }
         expected_start = timed.end_time;
     }
-    if (agent_plan.t_full - expected_start).abs() > time_tolerance(expected_start) {
+    if (agent_plan.t_full - expected_start).abs() > scale.time(expected_start) {
         violations.push(Violation::MetricMismatch {
             metric: format!("agent {} t_full", agent + 1),
             reported: agent_plan.t_full,

@@ -13,7 +13,6 @@ use glam::DVec2;
 
 use crate::model::{PlanModel, ScenarioModel, TimedSegment};
 use crate::path::Segment;
-use crate::tolerance::DISTANCE_TOLERANCE;
 use crate::violation::Violation;
 
 /// The largest error of the sampled separation, as a fraction of the separation.
@@ -28,11 +27,12 @@ pub fn check_field(
     agent: usize,
     segments: &[TimedSegment],
     field: (f64, f64),
+    scale: crate::tolerance::Scale,
     violations: &mut Vec<Violation>,
 ) {
     for (segment, timed) in segments.iter().enumerate() {
         let excursion = excursion(&timed.segment, field);
-        if excursion > DISTANCE_TOLERANCE {
+        if excursion > scale.distance() {
             violations.push(Violation::OutsideField {
                 agent,
                 segment,
