@@ -3,7 +3,7 @@
 //! [`proptest_config`] is the one proptest configuration of the workspace: each property states
 //! how many cases it runs by default, and `PROPTEST_CASES` overrides every one of them at once
 //! (`PROPTEST_CASES=2000 cargo test --workspace` for a deep sweep, `PROPTEST_CASES=4` for a
-//! quick one).
+//! quick one). [`outputs`] checks that the CLI's figures, pages and tables parse.
 //!
 //! ```
 //! let config = datamule_testkit::proptest_config(64);
@@ -14,6 +14,9 @@
 //! ```
 
 use proptest::test_runner::{Config, FileFailurePersistence};
+
+/// Checks that outputs (SVG, HTML, CSV) parse.
+pub mod outputs;
 
 /// `default_cases` cases, or `PROPTEST_CASES` when it is set to a number.
 pub fn proptest_config(default_cases: u32) -> Config {

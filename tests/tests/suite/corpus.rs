@@ -119,6 +119,32 @@ pub const CASES: &[(&str, Expect)] = &[
         Error(&["obstacle 2 (obstacles[1])", "outside the field"]),
     ),
     ("valid.json", Plan),
+    // Issue 17: angles far from zero are reduced once on input, so planner and verifier agree.
+    ("huge_angles.ron", Plan),
+    // Issue 17: tolerances relative to the scenario's scale, at Rmin = 1 µm and 1 km.
+    ("tiny_r_min.ron", Plan),
+    ("huge_r_min.ron", Plan),
+    ("tiny_speed.ron", Plan),
+    ("huge_speed.ron", Plan),
+    // Issue 17: 1e8 loops on one stay; every output stays small (one circle, a count label).
+    ("tiny_base_rate.ron", Plan),
+    // Issue 17: a byte-order mark is skipped.
+    ("bom.ron", Plan),
+    ("bom.json", Plan),
+    // Issue 17: ids that are markup, script or CSV text are escaped in every output ...
+    ("hostile_ids.ron", Plan),
+    // ... and control characters, which XML cannot hold, are refused.
+    (
+        "control_char_id.ron",
+        Error(&[
+            "sensor node `N\\u{1}1` (sensors[0])",
+            "id holds the control character U+0001",
+        ]),
+    ),
+    (
+        "control_char_name.ron",
+        Error(&["scenario: name holds the control character U+001B"]),
+    ),
 ];
 
 /// The outcome of one scenario text: `Ok(number of verified plans)` or the error message with
@@ -133,9 +159,52 @@ pub fn run_text(text: &str, path: Option<&Path>, origin: &str) -> Result<usize, 
             report.is_viable(),
             "{origin}: the planner's plan for k = {k} is not viable:\n{report}"
         );
+        check_outputs(&scenario, &plan_file, &format!("{origin} k = {k}"));
         plans += 1;
     }
     Ok(plans)
+}
+
+/// Renders every output `datamule plan` writes for `plan_file` and checks that each parses:
+/// the SVG figure and the HTML page (its figure and its embedded data), every agent's
+/// trajectory CSV at the default step (or the typed refusal naming the agent when it would be
+/// too long), and the metrics CSV. A renderer that hangs on a corpus file fails the case's
+/// time bound.
+pub fn check_outputs(scenario: &Scenario, plan_file: &datamule::PlanFile, what: &str) {
+    use datamule_cli::trajectory::{TRAJECTORY_HEADER, check_sample_count, trajectory_csv};
+    use datamule_testkit::outputs::{check_csv, check_html, check_svg};
+    let svg = datamule_cli::svg::plan_svg(scenario, plan_file);
+    check_svg(&svg).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let html = datamule_cli::animation::plan_html(scenario, plan_file);
+    let data = check_html(&html).unwrap_or_else(|e| panic!("{what}: {e}"));
+    assert_eq!(
+        data["agents"].as_array().map(Vec::len),
+        Some(plan_file.agents.len()),
+        "{what}: the page's data lists every agent"
+    );
+    let columns = TRAJECTORY_HEADER.split(',').count();
+    let dt = datamule_cli::cli::DEFAULT_DT;
+    for agent in &plan_file.agents {
+        match check_sample_count(agent, dt) {
+            Ok(()) => {
+                let csv = trajectory_csv(agent, scenario.robot().speed, dt)
+                    .unwrap_or_else(|e| panic!("{what}: {e}"));
+                let rows = check_csv(&csv, columns).unwrap_or_else(|e| panic!("{what}: {e}"));
+                assert!(rows >= 2, "{what}: a trajectory of {rows} samples");
+            }
+            Err(refusal) => {
+                let message = refusal.to_string();
+                assert!(
+                    message.contains(&format!("agent {}", agent.agent + 1)),
+                    "{what}: {message}"
+                );
+            }
+        }
+    }
+    let metrics = datamule_cli::report::metrics_csv(what, std::slice::from_ref(plan_file));
+    let header = metrics.lines().next().unwrap_or_default();
+    let columns = header.split(',').count();
+    check_csv(&metrics, columns).unwrap_or_else(|e| panic!("{what}: {e}"));
 }
 
 /// Runs `job` on its own thread; a panic or a run longer than [`CASE_BOUND`] fails the test.
