@@ -138,13 +138,20 @@ impl Element for SensorSpec {
     }
 }
 
-/// A node's circle field by field; `angle` is how the file names its angle.
+/// A node's circle field by field; `angle` is how the file names its angle. Angles are compared
+/// reduced to `[0, 2π)` ([`datamule_format::scenario::reduce_angle`], as parsing reduces them), so
+/// a copy written by another tool with `-π/2` matches a scenario file read as `3π/2`.
 fn compare_circle(diff: &mut Diff, name: &str, angle: &str, copy: &CircleSpec, given: &CircleSpec) {
     diff.value(&format!("{name} id"), &copy.id, &given.id);
     diff.value(&format!("{name} center"), &copy.center, &given.center);
     diff.value(&format!("{name} radius"), &copy.radius, &given.radius);
     diff.value(&format!("{name} rotation"), &copy.rotation, &given.rotation);
-    diff.value(&format!("{name} {angle}"), &copy.angle, &given.angle);
+    let reduce = datamule_format::scenario::reduce_angle;
+    diff.value(
+        &format!("{name} {angle}"),
+        &reduce(copy.angle),
+        &reduce(given.angle),
+    );
 }
 
 impl Element for ObstacleSpec {

@@ -121,6 +121,13 @@ pub const CASES: &[(&str, Expect)] = &[
     ("valid.json", Plan),
     // Issue 17: angles far from zero are reduced once on input, so planner and verifier agree.
     ("huge_angles.ron", Plan),
+    (
+        "infinite_angle.ron",
+        Error(&[
+            "start node `S1` (agents[0]): start_angle is not finite (-inf)",
+            "sensor node `N1` (sensors[0]): initial_angle is not finite (NaN)",
+        ]),
+    ),
     // Issue 17: tolerances relative to the scenario's scale, at Rmin = 1 µm and 1 km.
     ("tiny_r_min.ron", Plan),
     ("huge_r_min.ron", Plan),
