@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The Python package's CI: a fresh virtual environment, the pinned build and test tools, the
+# wheel built by maturin from crates/py, installed with pip like a user would, then pytest.
+#
+#   contrib/python/ci.sh
+#
+# Needs python3 (3.9 or later, with the venv module) and the Rust toolchain; installs nothing
+# outside the venv (default: target/python-ci/venv, removed and made anew each run).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root=$PWD
+work=${WORK:-$root/target/python-ci}
+python=${PYTHON:-python3}
+
+rm -rf "$work"
+mkdir -p "$work"
+"$python" -m venv "$work/venv"
+venv_python=$work/venv/bin/python
+"$venv_python" -m pip install --quiet --disable-pip-version-check \
+    -r "$root/contrib/python/requirements-ci.txt"
+
+# The release wheel a user installs (target/release; `--profile test` cannot share the test
+# build: `cargo rustc --profile test` compiles the test harness, not the library).
+"$work/venv/bin/maturin" build --quiet --release \
+    --manifest-path "$root/crates/py/Cargo.toml" --interpreter "$venv_python" --out "$work/wheels"
+"$venv_python" -m pip install --quiet --disable-pip-version-check --no-index \
+    "$work"/wheels/datamule_py-*.whl
+
+# Run from outside the source tree, so `import datamule` can only find the installed wheel.
+cd "$work"
+"$venv_python" -m pytest -q "$root/crates/py/tests"

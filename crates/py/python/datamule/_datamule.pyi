@@ -1,0 +1,40 @@
+"""Type stubs of the extension module (the functions are documented in docs/python.md)."""
+
+import os
+from typing import Any, Optional, Union
+
+#: A scenario: None (the paper scenario), a dict of scenario JSON, RON or JSON text (a str with
+#: a newline, or starting with "(", "{" or "//"), or a path to a .ron / .json file.
+Scenario = Union[None, dict[str, Any], str, "os.PathLike[str]"]
+#: A plan: a dict of plan JSON (as returned by plan), JSON text, or a path to a plan file.
+Plan = Union[dict[str, Any], str, "os.PathLike[str]"]
+
+PAPER_SCENARIO: str
+__version__: str
+
+class DatamuleError(ValueError):
+    """Bad input: the message is the Rust error's, with its causes."""
+
+def plan(
+    scenario: Scenario = None,
+    k: int = 3,
+    preset: Optional[str] = None,
+    seed: Optional[int] = None,
+) -> dict[str, Any]:
+    """Plans the scenario with k agents; the plan JSON as Python data."""
+
+def verify(plan: Plan, scenario: Scenario = None) -> list[str]:
+    """The violations of Definition 1 (empty: the plan is viable)."""
+
+def generate(
+    nodes: int = 40,
+    obstacles: int = 15,
+    start_nodes: int = 5,
+    seed: int = 0,
+    field: float = 200.0,
+    top_priority_nodes: Optional[int] = None,
+) -> dict[str, Any]:
+    """A random valid scenario (scenario JSON as Python data)."""
+
+def load_scenario(path: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
+    """Reads and validates a scenario file (RON or JSON); scenario JSON as Python data."""
