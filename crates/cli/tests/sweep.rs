@@ -1,5 +1,5 @@
 //! `datamule sweep` end to end: files written, shards that concatenate to the whole sweep,
-//! charts redrawn from the pieces, and the plan summary's lower-bound table.
+//! charts redrawn from the pieces, shards merged back byte for byte, and the plan summary's lower-bound table.
 
 use std::path::{Path, PathBuf};
 
@@ -100,6 +100,63 @@ fn shards_concatenate_to_the_whole_sweep_and_chart_alike() {
 }
 
 #[test]
+fn merged_shards_are_byte_identical_to_the_whole_sweep() {
+    let dir = scratch("merge");
+    let common = [
+        "sweep",
+        "--generate",
+        "6,1",
+        "--field",
+        "120",
+        "--seeds",
+        "1..3",
+        "--agents",
+        "1,2",
+        "--preset",
+        "paper",
+        "--no-timing",
+    ];
+    let (whole, pieces, merged) = (dir.join("whole"), dir.join("pieces"), dir.join("merged"));
+    let path = |p: &Path| p.display().to_string();
+    let mut args = common.to_vec();
+    let whole_str = path(&whole);
+    args.extend(["--out", &whole_str]);
+    run(&args);
+    // 6 runs in 4 pieces: pieces 0 and 1 hold two runs, 2 and 3 one.
+    let pieces_str = path(&pieces);
+    let mut files = Vec::new();
+    for shard in ["3/4", "1/4", "0/4", "2/4"] {
+        let mut args = common.to_vec();
+        args.extend(["--shard", shard, "--out", &pieces_str]);
+        run(&args);
+        files.push(path(
+            &pieces.join(format!("sweep-{}-of-4.jsonl", &shard[..1])),
+        ));
+    }
+    let merged_str = path(&merged);
+    let mut args = vec!["sweep", "--merge"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--out", &merged_str]);
+    let printed = run(&args);
+    assert!(printed.contains("sweep.jsonl: 6 runs"), "{printed}");
+    for file in ["sweep.jsonl", "fig2.svg", "fig3.svg"] {
+        assert_eq!(
+            std::fs::read(merged.join(file)).expect("merged"),
+            std::fs::read(whole.join(file)).expect("whole"),
+            "{file} differs"
+        );
+    }
+    // Without one piece there is nothing to merge.
+    let mut args = vec!["sweep", "--merge"];
+    args.extend(files[1..].iter().map(String::as_str));
+    args.extend(["--out", &merged_str]);
+    let mut sink = Vec::new();
+    let error = datamule_cli::cli::run(args.iter().copied(), &mut sink).expect_err("3/4 missing");
+    assert!(format!("{error:?}").contains("ShardSet"), "{error:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_sweep_arguments_are_errors() {
     let dir = scratch("bad");
     let out = dir.display().to_string();
@@ -108,6 +165,16 @@ fn bad_sweep_arguments_are_errors() {
         vec!["sweep", "--seeds", "5..1", "--out", &out],
         vec!["sweep", "--presets", "fast", "--out", &out],
         vec!["sweep", "--generate", "40", "--out", &out],
+        vec!["sweep", "--merge", "pieces.jsonl", "--out", &out],
+        vec![
+            "sweep",
+            "--merge",
+            "sweep-0-of-1.jsonl",
+            "--charts",
+            "x",
+            "--out",
+            &out,
+        ],
     ] {
         let mut sink = Vec::new();
         assert!(

@@ -7,7 +7,7 @@ use datamule::{Preset, Scenario};
 use super::charts::{preset_label, presets_of};
 use super::{
     ScenarioSource, Shard, SweepError, SweepRecord, SweepSpec, comparison_table, fig2_svg,
-    fig3_svg, read_records, run_sweep_with_progress, spread,
+    fig3_svg, merge_shards, read_records, run_sweep_with_progress, spread,
 };
 
 /// `datamule sweep`: the arguments.
@@ -52,6 +52,11 @@ pub struct SweepArgs {
     /// instead of running a sweep.
     #[arg(long, value_name = "FILE", num_args = 1..)]
     pub charts: Vec<std::path::PathBuf>,
+    /// Merge the outputs of every shard (`sweep-I-of-N.jsonl` for I = 0..N-1) into `sweep.jsonl`
+    /// in sweep order, then write the charts, comparison and summary as an unsharded run does
+    /// (with `--no-timing` on the shards, byte-identical to it) instead of running a sweep.
+    #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with_all = ["charts", "shard"])]
+    pub merge: Vec<std::path::PathBuf>,
 }
 
 /// Why `datamule sweep` failed.
@@ -137,14 +142,11 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         move |source| SweepCommandError::Io { path, source }
     };
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let records = if args.charts.is_empty() {
+    let records = if !args.merge.is_empty() {
+        merge_command(&args.merge, &args.out, out)?
+    } else if args.charts.is_empty() {
         let spec = sweep_spec(args)?;
-        let name = if spec.shard == Shard::WHOLE {
-            "sweep.jsonl".to_owned()
-        } else {
-            format!("sweep-{}-of-{}.jsonl", spec.shard.index, spec.shard.count)
-        };
-        let path = args.out.join(name);
+        let path = args.out.join(spec.shard.file_name());
         let mut file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
         // A sweep takes minutes: a bar of runs done on a terminal, nothing otherwise.
         let bar = crate::progress::progress_bar(0);
@@ -198,6 +200,37 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     }
     write_summary(&records, out).map_err(io(&args.out))?;
     Ok(())
+}
+
+/// `--merge`: every shard's file into `out/sweep.jsonl` in sweep order; the merged records.
+fn merge_command(
+    files: &[std::path::PathBuf],
+    dir: &std::path::Path,
+    out: &mut impl Write,
+) -> Result<Vec<SweepRecord>, SweepCommandError> {
+    let mut pieces = Vec::new();
+    for path in files {
+        let name = path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let shard = Shard::from_file_name(&name).ok_or(SweepError::ShardFileName { name })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SweepCommandError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        pieces.push((shard, text));
+    }
+    let pieces: Vec<(Shard, &str)> = pieces.iter().map(|(s, t)| (*s, t.as_str())).collect();
+    let merged = merge_shards(&pieces)?;
+    let records = read_records(&merged)?;
+    let path = dir.join(Shard::WHOLE.file_name());
+    let io = |source| SweepCommandError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    std::fs::write(&path, &merged).map_err(io)?;
+    writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io)?;
+    Ok(records)
 }
 
 /// The mean full time, top-priority time and bound ratio per preset and k.

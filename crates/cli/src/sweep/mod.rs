@@ -34,4 +34,4 @@ pub use charts::{fig2_svg, fig3_svg};
 pub use command::{SweepArgs, SweepCommandError, parse_counts, parse_seeds, sweep_command};
 pub use records::{Spread, SweepError, SweepRecord, comparison_table, read_records, spread};
 pub use runs::{RunSpec, ScenarioSource, SweepSpec, run_sweep, run_sweep_with_progress, runs};
-pub use shard::Shard;
+pub use shard::{Shard, merge_shards};

@@ -70,6 +70,18 @@ pub enum SweepError {
     /// Writing a record failed.
     #[error("cannot write the sweep output")]
     Write(#[source] std::io::Error),
+    /// A file given to `--merge` is not named like a shard's output.
+    #[error("{name}: not a shard's output: `sweep --shard I/N` writes sweep-I-of-N.jsonl")]
+    ShardFileName {
+        /// The file name.
+        name: String,
+    },
+    /// The shards given to `--merge` are not every piece of one sweep exactly once.
+    #[error("cannot merge the shards: {problem}")]
+    ShardSet {
+        /// What is wrong, naming the shards (`I/N`).
+        problem: String,
+    },
     /// Line `line` of a sweep file is not a record.
     #[error("line {line} of the sweep output is not a record")]
     Parse {

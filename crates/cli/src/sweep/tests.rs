@@ -82,6 +82,61 @@ fn shard_outputs_concatenate_to_the_whole_sweep() {
 }
 
 #[test]
+fn merged_shards_are_the_whole_sweep_byte_for_byte() {
+    let mut whole = Vec::new();
+    run_sweep(&small_spec(Shard::WHOLE), &mut whole).expect("sweeps");
+    let whole = String::from_utf8(whole).expect("utf-8");
+    // 4 runs: in 3 pieces (2, 1, 1 runs), and in 5 (the last one empty).
+    for count in [1, 2, 3, 5] {
+        let texts: Vec<(Shard, String)> = (0..count)
+            .rev()
+            .map(|index| {
+                let shard = Shard { index, count };
+                let mut bytes = Vec::new();
+                run_sweep(&small_spec(shard), &mut bytes).expect("sweeps");
+                (shard, String::from_utf8(bytes).expect("utf-8"))
+            })
+            .collect();
+        let pieces: Vec<(Shard, &str)> = texts.iter().map(|(s, t)| (*s, t.as_str())).collect();
+        assert_eq!(
+            merge_shards(&pieces).expect("merges"),
+            whole,
+            "{count} pieces"
+        );
+    }
+}
+
+#[test]
+fn shard_sets_that_are_not_one_sweep_are_errors() {
+    let piece = |index, count| Shard { index, count };
+    let problem = |pieces: &[(Shard, &str)]| match merge_shards(pieces) {
+        Err(SweepError::ShardSet { problem }) => problem,
+        other => panic!("expected a ShardSet error, got {other:?}"),
+    };
+    assert!(problem(&[]).contains("no shard"));
+    assert!(problem(&[(piece(0, 2), "a\n")]).contains("1/2 is missing"));
+    assert!(problem(&[(piece(0, 2), "a\n"), (piece(0, 2), "b\n")]).contains("0/2 is given twice"));
+    assert!(problem(&[(piece(0, 2), "a\n"), (piece(1, 3), "b\n")]).contains("different splits"));
+    // Piece 1 cannot hold more runs than piece 0, nor two fewer.
+    assert!(problem(&[(piece(0, 2), "a\n"), (piece(1, 2), "b\nd\n")]).contains("1/2 has 2 runs"));
+    assert!(
+        problem(&[(piece(0, 2), "a\nc\ne\n"), (piece(1, 2), "b\n")]).contains("1/2 has 1 runs")
+    );
+    assert_eq!(
+        Shard::from_file_name("sweep-1-of-2.jsonl"),
+        Some(piece(1, 2))
+    );
+    for bad in [
+        "sweep.jsonl",
+        "sweep-1-of-1.jsonl",
+        "sweep-a-of-2.jsonl",
+        "x-0-of-2.jsonl",
+    ] {
+        assert_eq!(Shard::from_file_name(bad), None, "{bad}");
+    }
+}
+
+#[test]
 fn output_does_not_depend_on_the_thread_count() {
     let spec = SweepSpec {
         presets: vec![Preset::Paper, Preset::Improved],
