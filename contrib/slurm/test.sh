@@ -18,8 +18,12 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null \
         slurmctld slurmd slurm-client munge >/dev/null
 fi
 
-cargo build --release --quiet -p datamule-cli --bin datamule
-export DATAMULE=$root/target/release/datamule
+# DATAMULE may name an already built binary; otherwise build the release one.
+if [[ -z ${DATAMULE:-} ]]; then
+    cargo build --release --quiet -p datamule-cli --bin datamule
+    DATAMULE=$root/target/release/datamule
+fi
+export DATAMULE
 
 work=$(mktemp -d /tmp/datamule-slurm-XXXXXX)
 chmod 755 "$work"
