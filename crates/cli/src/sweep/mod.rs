@@ -6,7 +6,9 @@
 //! `k`. [`Shard`](crate::sweep::Shard) `I/N` keeps the runs whose position is `I` modulo `N`, so `N` independent
 //! jobs (a job array on a cluster scheduler) cover the sweep exactly once and their JSON lines,
 //! concatenated in any order, chart the same as one run ([`read_records`](crate::sweep::read_records), [`fig2_svg`](crate::sweep::fig2_svg),
-//! [`fig3_svg`](crate::sweep::fig3_svg) sort and group them).
+//! [`fig3_svg`](crate::sweep::fig3_svg) sort and group them), and
+//! [`merge_shards`](crate::sweep::merge_shards) (`sweep --merge`) puts them back in sweep order,
+//! byte-identical to the unsharded `sweep.jsonl` (`contrib/slurm/`, `docs/slurm.md`).
 //!
 //! ```
 //! use datamule_cli::sweep::Shard;
