@@ -133,3 +133,14 @@ def test_missing_file_raises_os_error_naming_it(tmp_path):
 def test_not_a_plan_raises(small):
     with pytest.raises(datamule.DatamuleError, match=r"<dict>:1:\d+: unknown field `name`"):
         datamule.verify(small)
+
+
+@pytest.mark.parametrize("doc", ["README.md", "docs/python.md", "crates/py/README.md"])
+def test_the_documented_examples_run(doc, monkeypatch, capsys):
+    text = (ROOT / doc).read_text()
+    blocks = [block.split("```", 1)[0] for block in text.split("```python\n")[1:]]
+    assert blocks, f"{doc} has no Python example"
+    monkeypatch.chdir(ROOT)  # the examples name files relative to the repository
+    for block in blocks:
+        exec(compile(block, doc, "exec"), {})
+    assert capsys.readouterr().out.strip(), f"{doc}'s example printed nothing"
