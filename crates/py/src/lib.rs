@@ -17,6 +17,8 @@
 //! plan = datamule.plan(datamule.generate(nodes=12, obstacles=3, start_nodes=2, seed=1), k=2)
 //! assert datamule.verify(plan) == []
 //! ```
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 use std::path::PathBuf;
 
