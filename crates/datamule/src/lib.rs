@@ -51,7 +51,9 @@ pub mod error;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 pub mod improve;
+pub mod legs;
 pub mod lower_bound;
+pub mod model_bound;
 /// The algorithms' parameters for a scenario.
 pub mod params;
 /// Algorithm 1: scenario to plan, with the paper's measurements.

@@ -50,6 +50,9 @@ pub struct LowerBound {
     /// The bound on the full collection time (max over the agents of `t_full`), seconds:
     /// `max(parts.single_node, parts.shared_work)`.
     pub value: f64,
+    /// The assignment bound, also valid for every viable plan and at least [`Self::value`]:
+    /// `max(value, parts.assignment_work)`, seconds.
+    pub assignment: f64,
     /// The terms it is made of.
     pub parts: LowerBoundParts,
 }
@@ -72,6 +75,16 @@ pub struct LowerBoundParts {
     /// A bound on the time by which every top-priority node has been read (the plan's
     /// `priority_time`): `max_i [reach_i/v + g_i/r1]` over the top-priority nodes, seconds.
     pub priority: f64,
+    /// The total travel of all agents together by assignment on the circle gaps, metres: the
+    /// cheapest way to give every start and every sensor one successor (a different sensor or
+    /// an end node) and every sensor one predecessor, each link costing the gap between its
+    /// circles (see `docs/lower-bound.md`).
+    pub assignment_travel: f64,
+    /// The shared work with that travel: `(assignment_travel/v + 2 Σ g_i/r1) / k`, seconds.
+    pub assignment_work: f64,
+    /// Every sensor node's single-node term `reach_i/v + 2 g_i/r1 + home_i/v` (scenario order),
+    /// seconds; [`LowerBoundParts::single_node`] is the largest.
+    pub node_times: Vec<f64>,
 }
 
 /// Why a lower bound could not be computed.
@@ -94,13 +107,24 @@ impl LowerBound {
     /// `makespan / value`: how far a plan's full collection time is above the bound (at least 1
     /// for every viable plan; `f64::INFINITY` when the bound is 0 and the makespan is not).
     pub fn ratio(&self, makespan: f64) -> f64 {
-        if self.value > 0.0 {
-            makespan / self.value
-        } else if makespan > 0.0 {
-            f64::INFINITY
-        } else {
-            1.0
-        }
+        ratio(makespan, self.value)
+    }
+}
+
+/// `makespan / bound`, `f64::INFINITY` when the bound is 0 and the makespan is not, 1 when both
+/// are 0.
+///
+/// ```
+/// assert_eq!(datamule::lower_bound::ratio(3.0, 2.0), 1.5);
+/// assert_eq!(datamule::lower_bound::ratio(0.0, 0.0), 1.0);
+/// ```
+pub fn ratio(makespan: f64, bound: f64) -> f64 {
+    if bound > 0.0 {
+        makespan / bound
+    } else if makespan > 0.0 {
+        f64::INFINITY
+    } else {
+        1.0
     }
 }
 
@@ -163,10 +187,12 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
     let mut single_node = 0.0;
     let mut slowest_node = None;
     let mut priority: f64 = 0.0;
+    let mut node_times = Vec::with_capacity(circles.len());
     let top = scenario.top_priority();
     for (i, sensor) in scenario.sensors().iter().enumerate() {
         let read = transfer_of(sensor.data);
         let time = (reach[i] + home[i]) / speed + 2.0 * read;
+        node_times.push(time);
         if slowest_node.is_none() || time > single_node {
             single_node = time;
             slowest_node = Some(sensor.id.clone());
@@ -204,8 +230,12 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
             .map(|sensor| transfer_of(sensor.data))
             .sum::<f64>();
     let shared_work = (travel / speed + transfer) / k as f64;
+    let assignment_travel = gap_assignment(&poses, &circles, &home, &direct);
+    let assignment_work = (assignment_travel / speed + transfer) / k as f64;
+    let value = single_node.max(shared_work);
     Ok(LowerBound {
-        value: single_node.max(shared_work),
+        value,
+        assignment: value.max(assignment_work),
         parts: LowerBoundParts {
             single_node,
             slowest_node,
@@ -213,8 +243,58 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
             travel,
             transfer,
             priority,
+            assignment_travel,
+            assignment_work,
+            node_times,
         },
     })
+}
+
+/// The cheapest assignment of one successor to every start pose and every sensor circle (a
+/// different sensor, or one of `k` end slots) on the gaps between them (metres): `poses` the
+/// start poses, `home[i]` sensor `i`'s gap to the nearest end circle, `direct[l]` pose `l`'s.
+fn gap_assignment(
+    poses: &[DVec2],
+    circles: &[DirectedCircle],
+    home: &[f64],
+    direct: &[f64],
+) -> f64 {
+    let (k, n) = (poses.len(), circles.len());
+    // Tails: poses 0..k, sensors k..k+n; heads: sensors 0..n, end slots n..n+k.
+    min_cost_assignment(k + n, |tail, head| match (tail < k, head < n) {
+        (true, true) => point_circle_distance(poses[tail], &circles[head]),
+        (true, false) => direct[tail],
+        (false, true) if tail - k == head => f64::INFINITY,
+        (false, true) => circle_distance(&circles[tail - k], &circles[head]),
+        (false, false) => home[tail - k],
+    })
+}
+
+/// The least total cost of a perfect matching of `size` rows to `size` columns under `cost`
+/// (`f64::INFINITY`: not allowed), by the Hungarian algorithm on costs rounded down to
+/// micrometres, so the result never exceeds the true minimum by more than rounding
+/// (`pathfinding::kuhn_munkres`). Forbidden pairs cost 10⁹ m, so a matrix without any allowed
+/// perfect matching gives at least that.
+pub(crate) fn min_cost_assignment(size: usize, cost: impl Fn(usize, usize) -> f64) -> f64 {
+    const SCALE: f64 = 1e6;
+    const FORBIDDEN: i64 = 1_000_000_000_000_000;
+    if size == 0 {
+        return 0.0;
+    }
+    let weights: Vec<i64> = (0..size * size)
+        .map(|cell| {
+            let c = cost(cell / size, cell % size);
+            if c.is_finite() {
+                ((c * SCALE).floor() as i64).min(FORBIDDEN)
+            } else {
+                FORBIDDEN
+            }
+        })
+        .collect();
+    let matrix =
+        pathfinding::matrix::Matrix::from_vec(size, size, weights).expect("size × size weights");
+    let (total, _) = pathfinding::kuhn_munkres::kuhn_munkres_min(&matrix);
+    total as f64 / SCALE
 }
 
 /// The table `datamule plan` prints after the paper's tables: per plan, the full collection
@@ -423,7 +503,11 @@ mod tests {
                 travel: 0.0,
                 transfer: 0.0,
                 priority: 0.0,
+                assignment_travel: 0.0,
+                assignment_work: 0.0,
+                node_times: Vec::new(),
             },
+            assignment: value,
         };
         assert_eq!(bound(2.0).ratio(3.0), 1.5);
         assert_eq!(bound(0.0).ratio(3.0), f64::INFINITY);

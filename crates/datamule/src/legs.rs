@@ -1,0 +1,173 @@
+//! The model's legs between every pair of circles of a field, and the least time a stay on a
+//! circle can take: the ingredients of the model bound ([`crate::model_bound`]) and of the
+//! exact optimum's relaxation ([`crate::exact`]).
+//!
+//! A leg of a plan is one of the alternatives `P_ij` that Algorithms 3-4 enumerate between two
+//! circles ([`datamule_aco_dynamic::leg_alternatives`]); a stay joins the circle at the leg's
+//! arrival angle and leaves it at the next leg's departure angle after at least the transfer
+//! time, adding whole loops as needed (`datamule_timing::NodeMotion::visit_waiting`).
+//!
+//! ```
+//! use datamule::legs::stay_length;
+//! use datamule_geometry::{DirectedCircle, Rotation};
+//! use glam::DVec2;
+//! use std::f64::consts::{FRAC_PI_2, PI, TAU};
+//! let circle = DirectedCircle::new(DVec2::ZERO, 4.0, Rotation::CounterClockwise)?;
+//! // A quarter turn counter-clockwise, no transfer: a quarter of the circumference.
+//! assert!((stay_length(&circle, 0.0, FRAC_PI_2, 0.0) - TAU).abs() < 1e-9);
+//! // With 10 m to drive while downloading, one more whole loop (2π·4 ≈ 25.1 m).
+//! assert!((stay_length(&circle, 0.0, FRAC_PI_2, 10.0) - (2.0 * PI + 8.0 * PI)).abs() < 1e-9);
+//! # Ok::<(), datamule_geometry::GeometryError>(())
+//! ```
+
+use std::f64::consts::TAU;
+
+use datamule_aco_dynamic::{AlternativeParams, leg_alternatives};
+use datamule_geometry::DirectedCircle;
+
+use crate::scenario::Scenario;
+
+/// The ends and length of one alternative of a leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegEnds {
+    /// Length, metres.
+    pub length: f64,
+    /// Polar angle where it leaves the first circle.
+    pub depart: f64,
+    /// Polar angle where it joins the second circle.
+    pub arrive: f64,
+}
+
+/// Every alternative between every pair of circles of a field with `k` agents, in the team
+/// indexing of [`crate::problem::team_problem`] (starts `0..k`, sensors `k..k+n`, ends after).
+///
+/// Only legs a plan can drive are enumerated: from a start or a sensor to a different sensor or
+/// an end. A pair without a collision-free alternative has none.
+#[derive(Debug, Clone)]
+pub struct LegTable {
+    k: usize,
+    sensors: usize,
+    circles: Vec<DirectedCircle>,
+    legs: Vec<Vec<LegEnds>>,
+}
+
+impl LegTable {
+    /// The alternatives of every leg under each of `params` (their union, shortest first).
+    ///
+    /// # Panics
+    /// When `k` exceeds the scenario's start nodes.
+    pub fn new(scenario: &Scenario, k: usize, params: &[AlternativeParams]) -> Self {
+        let circles: Vec<DirectedCircle> = scenario.starts()[..k]
+            .iter()
+            .map(|start| start.circle)
+            .chain(scenario.sensors().iter().map(|s| *s.motion.circle()))
+            .chain(scenario.end_nodes().iter().map(|e| *e.motion.circle()))
+            .collect();
+        let nodes = circles.len();
+        let sensors = scenario.sensors().len();
+        // One row of legs per tail, in parallel (each leg is independent; the order of the
+        // rows does not depend on the threads).
+        use rayon::prelude::*;
+        let rows: Vec<Vec<Vec<LegEnds>>> = (0..k + sensors)
+            .into_par_iter()
+            .map(|from| {
+                (0..nodes)
+                    .map(|to| {
+                        if from == to || to < k {
+                            return Vec::new();
+                        }
+                        let mut leg: Vec<LegEnds> = params
+                            .iter()
+                            .filter_map(|params| {
+                                leg_alternatives(
+                                    &circles[from],
+                                    &circles[to],
+                                    scenario.hulls(),
+                                    params,
+                                )
+                                .ok()
+                            })
+                            .flatten()
+                            .map(|alt| LegEnds {
+                                length: alt.length,
+                                depart: alt.depart_angle,
+                                arrive: alt.arrive_angle,
+                            })
+                            .collect();
+                        leg.sort_by(|a, b| a.length.total_cmp(&b.length));
+                        leg.dedup();
+                        leg
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut legs: Vec<Vec<LegEnds>> = rows.into_iter().flatten().collect();
+        legs.resize(nodes * nodes, Vec::new());
+        LegTable {
+            k,
+            sensors,
+            circles,
+            legs,
+        }
+    }
+
+    /// The number of agents `k`.
+    pub fn k(&self) -> usize {
+        self.k
+    }
+
+    /// The number of sensor nodes `n`.
+    pub fn sensors(&self) -> usize {
+        self.sensors
+    }
+
+    /// The number of nodes, `k + n + ends`.
+    pub fn len(&self) -> usize {
+        self.circles.len()
+    }
+
+    /// Whether the table has no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.circles.is_empty()
+    }
+
+    /// The end nodes' indices.
+    pub fn ends(&self) -> std::ops::Range<usize> {
+        self.k + self.sensors..self.circles.len()
+    }
+
+    /// The circle of `node`.
+    pub fn circle(&self, node: usize) -> &DirectedCircle {
+        &self.circles[node]
+    }
+
+    /// The alternatives from `from` to `to`, shortest first (empty for a leg no plan drives).
+    pub fn legs(&self, from: usize, to: usize) -> &[LegEnds] {
+        &self.legs[from * self.circles.len() + to]
+    }
+}
+
+/// The least length (metres) a robot drives on `circle` when it joins at `arrive` and leaves at
+/// `depart` after driving at least `min_length` metres on it: the sweep from `arrive` to
+/// `depart` in the circle's rotation plus the fewest whole loops that make it `≥ min_length`.
+///
+/// This is how `datamule_timing::NodeMotion::visit_waiting` times a stay (without waiting
+/// loops, which only add loops); the tolerances are a little wider than the timer's, so the
+/// result never exceeds the timer's stay.
+pub fn stay_length(circle: &DirectedCircle, arrive: f64, depart: f64, min_length: f64) -> f64 {
+    let mut sweep = circle.sweep_to(arrive, depart);
+    if sweep > TAU - 1e-7 {
+        sweep = 0.0;
+    }
+    let loop_length = TAU * circle.radius;
+    let direct = sweep * circle.radius;
+    let loops = ((min_length - direct) / loop_length - 1e-7).ceil().max(0.0);
+    direct + loops * loop_length
+}
+
+/// The least length (metres) driven on sensor `sensor`'s circle while downloading its data at
+/// the best rate `r1`, `v · g / r1` (a hair less, for rounding).
+pub fn download_length(scenario: &Scenario, sensor: usize) -> f64 {
+    let data = scenario.sensors()[sensor].data;
+    scenario.robot().speed * data / scenario.rate().base_rate() * (1.0 - 1e-9)
+}
