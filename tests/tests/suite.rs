@@ -6,6 +6,7 @@ mod suite {
     pub mod command;
     pub mod corpus;
     pub mod determinism;
+    pub mod exact;
     pub mod fixtures;
     pub mod generators;
     pub mod large;

@@ -42,6 +42,22 @@ pub enum PlanError {
         /// [`crate::pipeline::CLUSTER_WORK_LIMIT`].
         limit: f64,
     },
+    /// The exact optimum ([`crate::exact::exact_optimum`]) is exhaustive and refuses fields
+    /// beyond its limits: use at most `max_sensors` sensor nodes and `max_agents` agents.
+    #[error(
+        "the exact optimum takes at most {max_sensors} sensor nodes and {max_agents} agents, \
+         not {sensors} and {k}"
+    )]
+    TooLargeForExact {
+        /// Sensor nodes in the scenario.
+        sensors: usize,
+        /// Agents requested.
+        k: usize,
+        /// [`crate::exact::MAX_EXACT_SENSORS`].
+        max_sensors: usize,
+        /// [`crate::exact::MAX_EXACT_AGENTS`].
+        max_agents: usize,
+    },
     /// Algorithm 2 failed (bad parameters).
     #[error("clustering (algorithm 2) failed")]
     Cluster(#[source] ClusterError),

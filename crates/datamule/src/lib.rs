@@ -48,6 +48,7 @@
 
 /// Why a plan could not be made.
 pub mod error;
+pub mod exact;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 pub mod improve;

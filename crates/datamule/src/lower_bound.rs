@@ -298,7 +298,9 @@ pub(crate) fn min_cost_assignment(size: usize, cost: impl Fn(usize, usize) -> f6
 }
 
 /// The table `datamule plan` prints after the paper's tables: per plan, the full collection
-/// time, the lower bound and their ratio (and the top-priority time against its bound).
+/// time, the lower bound and their ratio, the top-priority time against its bound, then the
+/// assignment bound and the model bound ([`crate::model_bound`], valid for plans made of the
+/// model's legs and stays) with their ratios.
 ///
 /// # Examples
 /// ```
@@ -315,24 +317,33 @@ pub(crate) fn min_cost_assignment(size: usize, cost: impl Fn(usize, usize) -> f6
 pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
     use std::fmt::Write as _;
     let mut text = String::from(
-        "Lower bound on the full collection time (docs/lower-bound.md)\n\
-         k  planned t_full  lower bound  ratio  top-priority  its bound\n\
-         -------------------------------------------------------------\n",
+        "Lower bound on the full collection time (docs/lower-bound.md; the model bound holds for \
+         plans made of the model's legs and stays)\n\
+         k  planned t_full  lower bound  ratio  top-priority  its bound  assignment  ratio  \
+         model bound  ratio\n\
+         ----------------------------------------------------------------------------------\
+         -------------------------\n",
     );
     for plan in plans {
         let Ok(bound) = lower_bound(scenario, plan.k) else {
             continue;
         };
+        let model = crate::model_bound::model_bound(scenario, plan.k)
+            .map_or(bound.assignment, |model| model.value);
         let m = &plan.metrics;
         let _ = writeln!(
             text,
-            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1}",
+            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {:>12.1} {:>6.2}",
             plan.k,
             m.full_time,
             bound.value,
             bound.ratio(m.full_time),
             m.priority_time,
-            bound.parts.priority
+            bound.parts.priority,
+            bound.assignment,
+            ratio(m.full_time, bound.assignment),
+            model,
+            ratio(m.full_time, model),
         );
     }
     text

@@ -1,0 +1,71 @@
+//! Both presets against the model's optimum on 30 small generated fields (docs/benchmarks.md,
+//! "Gap to the exact optimum").
+//!
+//! `cargo run --release -p datamule --example exact_gap [-- FIELDS]`
+//!
+//! Field `f` (0-based): `n = 6 + f % 3` sensor nodes, `1 + f % 3` obstacles, `k = 2 + f % 2`
+//! agents, generator seed `100 + f`, side `200 √(n / 40)` m (the paper's density).
+
+use std::time::Instant;
+
+use datamule::exact::exact_optimum;
+use datamule::generate::{GenerateParams, generate};
+use datamule::{PlanOptions, Preset, Scenario};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let fields: usize = std::env::args()
+        .nth(1)
+        .map(|arg| arg.parse())
+        .transpose()?
+        .unwrap_or(30);
+    println!(
+        "field  n  obst  k   optimum  paper  improved   gap_paper  gap_improved  solved  assign  t_exact"
+    );
+    let mut gaps: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let mut exact_seconds = 0.0;
+    for field in 0..fields {
+        let (n, obstacles, k) = (6 + field % 3, 1 + field % 3, 2 + field % 2);
+        let seed = 100 + field as u64;
+        let side = 200.0 * (n as f64 / 40.0).sqrt();
+        let model = generate(
+            &GenerateParams::new(n, obstacles, k)
+                .seed(seed)
+                .field_size(side),
+        )?;
+        let scenario = Scenario::from_file_model(model)?;
+        let clock = Instant::now();
+        let optimum = exact_optimum(&scenario, k)?;
+        let elapsed = clock.elapsed().as_secs_f64();
+        exact_seconds += elapsed;
+        let mut times = [0.0; 2];
+        for (slot, preset) in [Preset::Paper, Preset::Improved].into_iter().enumerate() {
+            let options = PlanOptions::new(k).seed(seed).preset(preset);
+            times[slot] = datamule::plan(&scenario, &options)?.metrics.full_time;
+            gaps[slot].push(times[slot] / optimum.full_time - 1.0);
+        }
+        println!(
+            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}% {:>7} {:>7} {:>7.2}s",
+            optimum.full_time,
+            times[0],
+            times[1],
+            100.0 * gaps[0].last().expect("pushed"),
+            100.0 * gaps[1].last().expect("pushed"),
+            optimum.solved,
+            optimum.assignments,
+            elapsed
+        );
+    }
+    for (name, gaps) in ["paper", "improved"].iter().zip(&gaps) {
+        let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+        let worst = gaps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let best = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+        println!(
+            "{name:<9} gap mean {:.2} %, worst {:.2} %, best {:.2} %",
+            100.0 * mean,
+            100.0 * worst,
+            100.0 * best
+        );
+    }
+    println!("exact optimum: {exact_seconds:.1} s wall over {fields} fields");
+    Ok(())
+}
