@@ -38,13 +38,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let elapsed = clock.elapsed().as_secs_f64();
         exact_seconds += elapsed;
         let mut times = [0.0; 2];
+        let mut plans = Vec::new();
         for (slot, preset) in [Preset::Paper, Preset::Improved].into_iter().enumerate() {
             let options = PlanOptions::new(k).seed(seed).preset(preset);
-            times[slot] = datamule::plan(&scenario, &options)?.metrics.full_time;
+            let plan = datamule::plan(&scenario, &options)?;
+            times[slot] = plan.metrics.full_time;
             gaps[slot].push(times[slot] / optimum.full_time - 1.0);
+            plans.push(plan.agents);
         }
+        // `*`: the improved preset returned the paper preset's plan (it did not dominate it).
+        let fallback = if plans[0] == plans[1] { "*" } else { " " };
         println!(
-            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}% {:>7} {:>7} {:>7.2}s",
+            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>6} {:>7} {:>7.2}s",
             optimum.full_time,
             times[0],
             times[1],

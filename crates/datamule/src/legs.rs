@@ -171,3 +171,41 @@ pub fn download_length(scenario: &Scenario, sensor: usize) -> f64 {
     let data = scenario.sensors()[sensor].data;
     scenario.robot().speed * data / scenario.rate().base_rate() * (1.0 - 1e-9)
 }
+
+#[cfg(test)]
+mod tests {
+    use datamule_geometry::Rotation;
+    use datamule_timing::NodeMotion;
+    use glam::DVec2;
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        /// The least stay is exactly the timer's stay when the download runs at the length it
+        /// is given, for both rotations and any angles: never more (it is a lower bound), and
+        /// not less by more than rounding (it is tight).
+        #[test]
+        fn stay_length_is_the_timers_stay(
+            radius in 4.0f64..8.0,
+            clockwise in any::<bool>(),
+            arrive in -7.0f64..7.0,
+            depart in -7.0f64..7.0,
+            download in 0.0f64..30.0,
+            arrival_time in 0.0f64..200.0,
+        ) {
+            let rotation = if clockwise { Rotation::Clockwise } else { Rotation::CounterClockwise };
+            let circle = DirectedCircle::new(DVec2::new(3.0, -2.0), radius, rotation).unwrap();
+            let speed = 4.0;
+            let motion = NodeMotion::new(circle, 0.5, speed).unwrap();
+            let visit = motion.visit(arrive, arrival_time, download, depart).unwrap();
+            let timer = (visit.departure_time - arrival_time) * speed;
+            let ours = stay_length(&circle, arrive, depart, download * speed);
+            prop_assert!(ours <= timer + 1e-9, "{ours} > {timer}");
+            // Equal, except where the two tolerances disagree about a whole loop.
+            let loop_length = TAU * radius;
+            let close = (ours - timer).abs() < 1e-6 || (timer - ours - loop_length).abs() < 1e-5;
+            prop_assert!(close, "{ours} against {timer}");
+        }
+    }
+}

@@ -4,6 +4,7 @@
 
 use datamule::generate::{GenerateParams, generate};
 use datamule::lower_bound::{LowerBoundError, lower_bound};
+use datamule::model_bound::model_bound;
 use datamule::{PlanOptions, Preset, Scenario};
 use datamule_verify::verify_plan;
 use proptest::prelude::*;
@@ -50,6 +51,16 @@ proptest! {
             prop_assert!(report.is_viable(), "planner output rejected: {report}");
             let full = plan.metrics.full_time;
             prop_assert!(bound.value <= full + SLACK, "bound {} > full time {full}", bound.value);
+            // The assignment bound (every plan) and the model bound (every plan of the model's
+            // legs and stays, which both presets make) hold too.
+            prop_assert!(bound.assignment <= full + SLACK, "assignment {} > {full}", bound.assignment);
+            let model = model_bound(&scenario, k).expect("k is within the start nodes");
+            prop_assert!(model.value <= full + SLACK, "model bound {} > {full}", model.value);
+            // The theory: legs are no shorter than the gaps and stays no shorter than the
+            // downloads, so the model's shared work is at least the assignment's.
+            prop_assert!(model.shared_work + SLACK >= bound.parts.assignment_work);
+            prop_assert!(model.value + SLACK >= bound.assignment);
+            prop_assert!(bound.assignment + SLACK >= bound.value);
             prop_assert!(bound.ratio(full) >= 1.0 - SLACK);
             prop_assert!(
                 bound.parts.priority <= plan.metrics.priority_time + SLACK,
@@ -87,6 +98,32 @@ fn bound_is_not_vacuous_on_the_paper_scenario() {
     }
 }
 
+/// On the embedded scenario, every plan either preset makes for k = 2..5 takes at least all
+/// three bounds, and the bounds are ordered as the theory says.
+#[test]
+fn every_bound_holds_for_both_presets_on_the_paper_scenario() {
+    let scenario = Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("the paper scenario");
+    for k in 2..=5 {
+        let plain = lower_bound(&scenario, k).expect("five start nodes");
+        let model = model_bound(&scenario, k).expect("five start nodes");
+        assert!(plain.assignment >= plain.value);
+        assert!(model.shared_work >= plain.parts.assignment_work);
+        assert!(model.value >= plain.assignment);
+        // The model bound counts the arcs on the circles: well above the plain bound here.
+        assert!(model.value > 1.2 * plain.assignment, "k = {k}");
+        for preset in [Preset::Paper, Preset::Improved] {
+            let options = PlanOptions::new(k).seed(scenario.seed()).preset(preset);
+            let plan = datamule::plan(&scenario, &options).expect("plans");
+            let full = plan.metrics.full_time;
+            assert!(
+                model.value <= full + SLACK,
+                "{preset:?} k = {k}: {} > {full}",
+                model.value
+            );
+        }
+    }
+}
+
 #[test]
 fn bad_agent_counts_are_typed_errors() {
     let scenario = small_scenario(3, 0, 2, 1);
@@ -117,5 +154,12 @@ fn bound_table_prints_each_plan_against_its_bound() {
         assert!((fields[2] - bound.value).abs() < 0.051);
         assert!((fields[3] - plan.metrics.full_time / bound.value).abs() < 0.0051);
         assert!(fields[3] >= 1.0);
+        // The assignment bound and the model bound, each with its ratio.
+        let model = model_bound(&scenario, plan.k).expect("bound");
+        assert!((fields[6] - bound.assignment).abs() < 0.051);
+        assert!((fields[7] - plan.metrics.full_time / bound.assignment).abs() < 0.0051);
+        assert!((fields[8] - model.value).abs() < 0.051);
+        assert!((fields[9] - plan.metrics.full_time / model.value).abs() < 0.0051);
+        assert!(fields[7] >= 1.0 && fields[9] >= 1.0 && fields[9] <= fields[7]);
     }
 }
