@@ -142,5 +142,13 @@ fn plan_prints_the_lower_bound_ratio() {
         .and_then(|f| f.parse().ok())
         .expect("a ratio");
     assert!(ratio >= 1.0, "{row}");
+    // The assignment bound's and the model bound's ratios follow, the model bound the tighter.
+    let fields: Vec<f64> = row
+        .split_whitespace()
+        .map(|f| f.parse().expect("numbers"))
+        .collect();
+    assert_eq!(fields.len(), 10, "{row}");
+    assert!(fields[7] >= 1.0 && fields[7] <= ratio, "{row}");
+    assert!(fields[9] >= 1.0 && fields[9] <= fields[7], "{row}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -68,7 +68,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             elapsed
         );
     }
-    for (name, gaps) in ["paper", "improved", "improved without separation"].iter().zip(&gaps) {
+    for (name, gaps) in ["paper", "improved", "improved without separation"]
+        .iter()
+        .zip(&gaps)
+    {
         let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
         let worst = gaps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let best = gaps.iter().copied().fold(f64::INFINITY, f64::min);

@@ -11,11 +11,17 @@
 //! `docs/lower-bound.md`.
 //!
 //! ```
-//! let scenario = datamule::Scenario::from_ron_str(datamule::PAPER_SCENARIO)?;
-//! let plain = datamule::lower_bound::lower_bound(&scenario, 3)?;
-//! let model = datamule::model_bound::model_bound(&scenario, 3)?;
-//! assert!(model.value >= plain.assignment);
-//! assert!(model.shared_work >= plain.parts.assignment_work);
+//! use datamule::generate::{generate, GenerateParams};
+//! let model = generate(&GenerateParams::new(6, 2, 2).seed(1).field_size(90.0))?;
+//! let scenario = datamule::Scenario::from_file_model(model)?;
+//! let plain = datamule::lower_bound::lower_bound(&scenario, 2)?;
+//! let bound = datamule::model_bound::model_bound(&scenario, 2)?;
+//! // Legs are no shorter than the gaps, stays no shorter than the downloads.
+//! assert!(bound.shared_work >= plain.parts.assignment_work);
+//! assert!(bound.value >= plain.assignment);
+//! // And no plan of the model beats it.
+//! let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(2).seed(1))?;
+//! assert!(bound.value <= plan.metrics.full_time + 1e-6);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
