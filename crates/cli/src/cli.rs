@@ -297,7 +297,7 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let summary = report::summary_tables(&origin, &plans, &dir);
     let summary = format!(
         "{summary}\n{}",
-        datamule::lower_bound::bound_table(&scenario, &plans)
+        datamule::model_bound::bound_table(&scenario, &plans)
     );
     write_file(&dir.join("summary.txt"), &summary)?;
     write_file(

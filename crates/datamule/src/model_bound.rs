@@ -29,7 +29,7 @@ use datamule_format::Preset;
 use serde::{Deserialize, Serialize};
 
 use crate::legs::{LegEnds, LegTable, download_length, stay_length};
-use crate::lower_bound::{LowerBoundError, lower_bound, min_cost_assignment};
+use crate::lower_bound::{LowerBoundError, lower_bound, min_cost_assignment, ratio};
 use crate::params::dynamic_params;
 use crate::scenario::Scenario;
 
@@ -78,6 +78,57 @@ pub fn model_bound(scenario: &Scenario, k: usize) -> Result<ModelBound, LowerBou
         .map(|preset| dynamic_params(scenario, preset, 0, n_prime).alternatives);
     let table = LegTable::new(scenario, k, &params);
     Ok(model_bound_on(scenario, &table, plain.assignment, &plain))
+}
+
+/// The table `datamule plan` prints after the paper's tables: per plan, the full collection
+/// time, the lower bound and their ratio, the top-priority time against its bound, then the
+/// assignment bound and the model bound ([`model_bound`], valid for plans made of the model's
+/// legs and stays) with their ratios.
+///
+/// # Examples
+/// ```
+/// let scenario = datamule::Scenario::from_ron_str(r#"(
+///     field: (width: 100.0, height: 100.0),
+///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
+///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
+/// )"#)?;
+/// let text = datamule::model_bound::bound_table(&scenario, &[]);
+/// assert!(text.starts_with("Lower bound"));
+/// # Ok::<(), datamule::ScenarioError>(())
+/// ```
+pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::from(
+        "Lower bound on the full collection time (docs/lower-bound.md; the model bound holds for \
+         plans made of the model's legs and stays)\n\
+         k  planned t_full  lower bound  ratio  top-priority  its bound  assignment  ratio  \
+         model bound  ratio\n\
+         ----------------------------------------------------------------------------------\
+         -------------------------\n",
+    );
+    for plan in plans {
+        let Ok(bound) = lower_bound(scenario, plan.k) else {
+            continue;
+        };
+        let model = model_bound(scenario, plan.k).map_or(bound.assignment, |model| model.value);
+        let m = &plan.metrics;
+        let _ = writeln!(
+            text,
+            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {:>12.1} {:>6.2}",
+            plan.k,
+            m.full_time,
+            bound.value,
+            bound.ratio(m.full_time),
+            m.priority_time,
+            bound.parts.priority,
+            bound.assignment,
+            ratio(m.full_time, bound.assignment),
+            model,
+            ratio(m.full_time, model),
+        );
+    }
+    text
 }
 
 /// [`model_bound`] on a built leg table.

@@ -140,7 +140,7 @@ fn bound_table_prints_each_plan_against_its_bound() {
     let plans: Vec<_> = (1..=2)
         .map(|k| datamule::plan(&scenario, &PlanOptions::new(k).seed(7)).expect("plans"))
         .collect();
-    let table = datamule::lower_bound::bound_table(&scenario, &plans);
+    let table = datamule::model_bound::bound_table(&scenario, &plans);
     let rows: Vec<&str> = table.lines().skip(3).collect();
     assert_eq!(rows.len(), 2);
     for (row, plan) in rows.iter().zip(&plans) {
