@@ -7,6 +7,7 @@ mod suite {
     pub mod corpus;
     pub mod determinism;
     pub mod estimates;
+    pub mod exact;
     pub mod fixtures;
     pub mod generators;
     pub mod large;
