@@ -69,6 +69,7 @@ mod aco;
 mod alternatives;
 mod error;
 mod exact;
+mod fast_stay;
 mod link;
 mod matrix;
 mod params;

@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 
 use datamule_timing::NodeMotion;
 
-use crate::walk::{arrival_after, contact, end_stay, sensor_stay, start_motion, start_stay};
+use crate::fast_stay::PhaseZones;
+use crate::walk::{arrival_after, start_motion, start_stay};
 use crate::{AlternativeParams, TeamProblem, leg_alternatives};
 
 /// Seconds of route cost per second a route's top-priority completion exceeds the cap set by
@@ -75,6 +76,9 @@ pub struct RouteTimer<'a> {
     /// Per `from` node, the legs computed so far: `(to, alternatives)` sorted by `to`.
     legs: Vec<Vec<(usize, Vec<LegOption>)>>,
     start_motions: Vec<Option<NodeMotion>>,
+    /// Per sensor, then per end (team order), the zone thresholds of its circle.
+    sensor_zones: Vec<PhaseZones>,
+    end_zones: Vec<PhaseZones>,
     stays: u64,
     top_priority: Option<u32>,
     priority_weight: f64,
@@ -101,6 +105,16 @@ impl<'a> RouteTimer<'a> {
             keep,
             legs: vec![Vec::new(); problem.len()],
             start_motions,
+            sensor_zones: problem
+                .sensors
+                .iter()
+                .map(|sensor| PhaseZones::new(&problem.rates, &sensor.stop.motion))
+                .collect(),
+            end_zones: problem
+                .ends
+                .iter()
+                .map(|end| PhaseZones::new(&problem.rates, &end.motion))
+                .collect(),
             stays: 0,
             top_priority: problem.top_priority(),
             priority_weight: 0.0,
@@ -215,7 +229,8 @@ impl<'a> RouteTimer<'a> {
             }
         }
         for m in arrival.len() / keep..legs {
-            let sensor = &problem.sensors[problem.sensor(route[m])?].stop;
+            let index = problem.sensor(route[m])?;
+            let (sensor, zones) = (&problem.sensors[index].stop, &self.sensor_zones[index]);
             let (previous, current) = (leg(m - 1), leg(m));
             for a in 0..keep {
                 let mut best = (f64::INFINITY, 0);
@@ -226,18 +241,17 @@ impl<'a> RouteTimer<'a> {
                             continue;
                         }
                         stays += 1;
-                        let Ok(stay) = sensor_stay(
+                        let Ok(departure) = zones.sensor_departure(
                             &problem.rates,
-                            &sensor.motion,
                             sensor.data_bytes,
                             incoming.arrive_angle,
                             time,
                             option.depart_angle,
-                            0,
                         ) else {
                             continue;
                         };
-                        let next = arrival_after(&stay, option.length, speed);
+                        // As `arrival_after`.
+                        let next = departure + option.length / speed;
                         if next < best.0 {
                             best = (next, b);
                         }
@@ -247,7 +261,7 @@ impl<'a> RouteTimer<'a> {
                 back.push(best.1);
             }
         }
-        let end = &problem.ends[problem.end(route[legs])?];
+        let end_zones = &self.end_zones[problem.end(route[legs])?];
         let total: f64 = route[1..legs]
             .iter()
             .filter_map(|&node| problem.sensor(node))
@@ -259,17 +273,13 @@ impl<'a> RouteTimer<'a> {
             if !time.is_finite() {
                 continue;
             }
-            let Ok(stay) = end_stay(
-                &problem.rates,
-                &end.motion,
-                total,
-                incoming.arrive_angle,
-                time,
-            ) else {
+            let Ok(departure) =
+                end_zones.end_departure(&problem.rates, total, incoming.arrive_angle, time)
+            else {
                 continue;
             };
-            if stay.visit.departure_time < best.0 {
-                best = (stay.visit.departure_time, a);
+            if departure < best.0 {
+                best = (departure, a);
             }
         }
         self.stays += stays + legs as u64;
@@ -286,18 +296,14 @@ impl<'a> RouteTimer<'a> {
         let mut top_completion: f64 = 0.0;
         let mut completions = Vec::with_capacity(legs - 1);
         for m in 1..legs {
-            let sensor = &problem.sensors[problem.sensor(route[m])?];
+            let index = problem.sensor(route[m])?;
+            let sensor = &problem.sensors[index];
             let time = arrival[(m - 1) * keep + choice[m - 1]];
             let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             weighted += time * sensor.priority_weight;
-            let (_, _, download) = contact(
-                &problem.rates,
-                &sensor.stop.motion,
-                sensor.stop.data_bytes,
-                angle,
-                time,
-            )
-            .ok()?;
+            let (_, _, download) = self.sensor_zones[index]
+                .contact(&problem.rates, sensor.stop.data_bytes, angle, time)
+                .ok()?;
             let completion = time + download;
             if Some(sensor.priority) == self.top_priority {
                 top_completion = top_completion.max(completion);
