@@ -91,7 +91,7 @@ impl PhaseZones {
         // As `NodeMotion::phase`: the robot's angle minus the node's unwrapped angle.
         let node = self.motion.initial_angle() + self.sign * self.angular_speed * arrival_time;
         let gap = arrival_angle - node;
-        if !(gap.abs() <= MAX_FAST_GAP) {
+        if gap.is_nan() || gap.abs() > MAX_FAST_GAP {
             return None;
         }
         let reduced = (gap - (gap / TAU).round() * TAU).abs();
