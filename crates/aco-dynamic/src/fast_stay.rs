@@ -242,6 +242,34 @@ mod tests {
         assert_eq!(zone(theta), None, "on the threshold the exact path decides");
     }
 
+    #[test]
+    fn gaps_at_the_thresholds_give_the_exact_departures() {
+        let rates = RateModel::paper(4.0).expect("valid");
+        for (radius, clockwise) in [(4.0, false), (5.5, true), (7.99, false), (8.0, true)] {
+            let motion = motion(radius, clockwise, 1.0);
+            let table = PhaseZones::new(&rates, &motion);
+            for zone in table.zones.iter().filter(|zone| zone.threshold.is_finite()) {
+                for offset in [-1e-8, -1e-10, 0.0, 1e-10, 1e-8, 0.02] {
+                    for (time, side) in [(0.0, 1.0), (123.25, -1.0), (1999.0, 1.0)] {
+                        let node = motion.angle_at(time).expect("finite");
+                        let angle = node + side * (zone.threshold + offset);
+                        let fast =
+                            table.sensor_departure(&rates, PAPER_NODE_DATA, angle, time, 2.0);
+                        let exact =
+                            sensor_stay(&rates, &motion, PAPER_NODE_DATA, angle, time, 2.0, 0)
+                                .map(|stay| stay.visit.departure_time);
+                        assert_eq!(
+                            bits(fast),
+                            bits(exact),
+                            "R {radius}, zone {}, {offset:e}",
+                            zone.index
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     proptest! {
         #[test]
         fn fast_departures_equal_the_stay_functions(
