@@ -1,4 +1,5 @@
-//! The `datamule` command line: `plan`, `validate`, `generate`, `mtsp`, `verify` and `draw`.
+//! The `datamule` command line: `plan`, `validate`, `generate`, `import`, `mtsp`, `verify` and
+//! `draw`.
 //!
 //! [`run`](crate::cli::run) takes the arguments (without the program name) and a writer for standard output, so
 //! tests call it with real argument vectors. With no subcommand it runs `plan` with its
@@ -62,6 +63,10 @@ enum Command {
     /// --out).
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Generate(GenerateArgs),
+    /// Import a GeoJSON field (Points with a `role` are nodes, Polygons obstacles; longitude/
+    /// latitude projected to metres) and write it as a scenario (see docs/geojson.md).
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
+    Import(crate::geo::ImportArgs),
     /// Solve a TSPLIB instance as a min-max mTSP with Algorithm 2 (benchmark mode); the last
     /// line printed is the longest tour length.
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
@@ -94,6 +99,8 @@ enum Command {
         /// Output directory [default: the plan's directory]; files are named after the plan.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        geojson: crate::geo::GeoJsonArgs,
     },
 }
 
@@ -129,6 +136,8 @@ struct PlanArgs {
     /// Do not write the HTML animations.
     #[arg(long)]
     no_animation: bool,
+    #[command(flatten)]
+    geojson: crate::geo::GeoJsonArgs,
 }
 
 #[derive(Debug, Args)]
@@ -208,6 +217,7 @@ where
         Some(Command::Plan(args)) => run_plan(&args, out),
         Some(Command::Validate { scenarios }) => crate::check::run_validate(&scenarios, out),
         Some(Command::Generate(args)) => run_generate(&args, out),
+        Some(Command::Import(args)) => crate::geo::run_import(&args, out),
         Some(Command::Mtsp(args)) => crate::mtsp::mtsp_command(&args, out)
             .map(|_| ())
             .map_err(CliError::Mtsp),
@@ -217,7 +227,11 @@ where
         Some(Command::Verify { scenario, plans }) => {
             crate::check::run_verify(scenario.as_deref(), &plans, out)
         }
-        Some(Command::Draw { plan, out: dir }) => run_draw(&plan, dir.as_deref(), out),
+        Some(Command::Draw {
+            plan,
+            out: dir,
+            geojson,
+        }) => run_draw(&plan, dir.as_deref(), &geojson, out),
     }
 }
 
@@ -232,6 +246,7 @@ impl PlanArgs {
 
 fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let (origin, scenario) = load_scenario(args.scenario.as_deref())?;
+    args.geojson.check()?;
     let dt = args.dt.unwrap_or(DEFAULT_DT);
     if !(dt.is_finite() && dt > 0.0) {
         return Err(usage(format!(
@@ -380,6 +395,7 @@ fn write_outputs(
             &crate::animation::plan_html(scenario, plan),
         )?;
     }
+    args.geojson.write(plan, dir, &stem)?;
     if args.trajectory {
         for agent in &plan.agents {
             let path = dir.join(format!("{stem}-agent{}.csv", agent.agent + 1));
@@ -443,7 +459,13 @@ fn run_generate(args: &GenerateArgs, out: &mut impl Write) -> Result<(), CliErro
     }
 }
 
-fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(), CliError> {
+fn run_draw(
+    path: &Path,
+    dir: Option<&Path>,
+    geojson: &crate::geo::GeoJsonArgs,
+    out: &mut impl Write,
+) -> Result<(), CliError> {
+    geojson.check()?;
     let plan = read_plan(path)?;
     let scenario = embedded_scenario(&plan, path)?;
     let dir = dir
@@ -463,5 +485,8 @@ fn run_draw(path: &Path, dir: Option<&Path>, out: &mut impl Write) -> Result<(),
     let html = dir.join(format!("{stem}.html"));
     write_file(&svg, &crate::svg::plan_svg(&scenario, &plan))?;
     write_file(&html, &crate::animation::plan_html(&scenario, &plan))?;
+    if let Some(geojson) = geojson.write(&plan, &dir, &stem)? {
+        writeln!(out, "wrote {}", geojson.display()).map_err(CliError::Stdout)?;
+    }
     writeln!(out, "wrote {} and {}", svg.display(), html.display()).map_err(CliError::Stdout)
 }

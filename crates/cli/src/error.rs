@@ -81,6 +81,10 @@ pub enum CliError {
     /// `sweep` failed.
     #[error(transparent)]
     Sweep(crate::sweep::SweepCommandError),
+    /// A GeoJSON field could not be imported or a plan not exported (the message names the
+    /// feature).
+    #[error(transparent)]
+    GeoJson(datamule_geojson::GeoJsonError),
     /// `verify` or `validate` checked several files and some failed (each is reported on its
     /// own line of standard output).
     #[error("{}", checked_message(*.failed, *.unreadable, *.total, .noun))]
@@ -115,7 +119,8 @@ impl CliError {
                 MtspCommandError::Write(_) | MtspCommandError::Tsplib(TsplibError::Io { .. }),
             ) => EXIT_IO,
             CliError::Checked { unreadable, .. } if *unreadable > 0 => EXIT_IO,
-            CliError::Generate(_) => EXIT_USAGE,
+            CliError::Generate(_)
+            | CliError::GeoJson(datamule_geojson::GeoJsonError::Option { .. }) => EXIT_USAGE,
             _ => EXIT_INVALID,
         }
     }

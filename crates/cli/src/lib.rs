@@ -18,6 +18,8 @@ mod check;
 pub mod cli;
 /// Why a command failed, exit codes, and the closed-pipe-tolerant standard output.
 pub mod error;
+/// `import` and the `--geojson` output.
+pub mod geo;
 /// Reading scenario and plan files.
 mod input;
 /// The `mtsp` command and the TSPLIB reader.

@@ -250,6 +250,7 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
             .collect(),
         solver: SolverSpec::default(),
         seed: params.seed,
+        geo: None,
     };
     Scenario::from_file_model(model.clone()).map_err(GenerateError::Invalid)?;
     Ok(model)

@@ -32,6 +32,8 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// The optional geographic reference of a scenario imported from GeoJSON.
+pub mod geo;
 /// The nodes of a scenario file (one circle type for all three kinds).
 pub mod node;
 /// The plan JSON schema.
@@ -43,6 +45,7 @@ pub mod scenario;
 /// Field-level validation of scenario files (everything that needs no geometry).
 mod validate;
 
+pub use geo::{GeoReference, ProjectionKind};
 pub use node::{CircleSpec, DEFAULT_NODE_DATA, EndSpec, RotationSpec, SensorSpec, StartSpec};
 pub use plan::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,

@@ -11,6 +11,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::geo::GeoReference;
 use crate::node::{CircleSpec, EndSpec, SensorSpec, StartSpec};
 use crate::problem::{ScenarioError, Subject};
 
@@ -68,6 +69,10 @@ pub struct ScenarioFile {
     /// Seed of every random number generator of the planner (default 0).
     #[serde(default)]
     pub seed: u64,
+    /// Where the field lies on Earth, for a scenario imported from GeoJSON (default: none; not
+    /// written when absent, so files and plans without it are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geo: Option<GeoReference>,
 }
 
 /// The sensing field `[0, width] × [0, height]`, metres.

@@ -166,6 +166,7 @@ prop_compose! {
                 },
             },
             seed,
+            geo: None,
         }
     }
 }

@@ -88,6 +88,7 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
             },
         },
         seed: 1,
+        geo: None,
     }
 }
 

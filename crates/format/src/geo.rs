@@ -1,0 +1,55 @@
+//! The optional geographic reference of a scenario ([`GeoReference`]): how its field coordinates
+//! map back to the coordinates of the GIS file it was imported from (`datamule import`), so
+//! that plans can be written in the input's coordinates again.
+//!
+//! A field point `(x, y)` is `projected − offset`, where `projected` is the input position in
+//! metres: the position itself for [`ProjectionKind::Metres`], or its transverse Mercator
+//! easting and northing (WGS 84, scale 1, about `origin`) for
+//! [`ProjectionKind::TransverseMercator`]. The projection is documented in `docs/geojson.md`.
+
+use serde::{Deserialize, Serialize};
+
+/// How a field maps to the coordinates it was imported from (`geo` in a scenario file).
+///
+/// ```
+/// use datamule_format::{GeoReference, ProjectionKind};
+/// let geo = GeoReference {
+///     projection: ProjectionKind::TransverseMercator,
+///     origin: Some([-1.25, 51.75]),
+///     offset: [-150.0, -120.0],
+///     crs: None,
+/// };
+/// let text = serde_json::to_string(&geo).unwrap();
+/// assert_eq!(serde_json::from_str::<GeoReference>(&text).unwrap(), geo);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct GeoReference {
+    /// How input positions become metres.
+    pub projection: ProjectionKind,
+    /// The projection's origin `[longitude, latitude]` in degrees (WGS 84): its central
+    /// meridian and the latitude of zero northing. Required for `transverse_mercator`, absent
+    /// for `metres`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<[f64; 2]>,
+    /// The projected position of the field's corner `(0, 0)`, metres: a field point is the
+    /// projected position minus `offset`.
+    pub offset: [f64; 2],
+    /// The name of the input's coordinate reference system when it was read as metres (e.g.
+    /// `"EPSG:32630"`), written back into exported files (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crs: Option<String>,
+}
+
+/// How input positions become metres.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ProjectionKind {
+    /// Longitude and latitude (RFC 7946) projected by a transverse Mercator on the WGS 84
+    /// ellipsoid, scale 1 on the central meridian through `origin`.
+    TransverseMercator,
+    /// The input was already in metres (a projected CRS): positions are only shifted.
+    Metres,
+}
