@@ -155,14 +155,15 @@ pub(crate) fn run_import(args: &ImportArgs, out: &mut impl Write) -> Result<(), 
         path: path.display().to_string(),
         source,
     })?;
+    let count = |n: usize, noun: &str| format!("{n} {noun}{}", if n == 1 { "" } else { "s" });
     writeln!(
         out,
-        "wrote {}: {} sensor nodes, {} start nodes, {} end nodes, {} obstacles, field {} m x {} m; {projection}",
+        "wrote {}: {}, {}, {}, {}, field {} m x {} m; {projection}",
         path.display(),
-        model.sensors.len(),
-        model.agents.len(),
-        model.end_nodes.len(),
-        model.obstacles.len(),
+        count(model.sensors.len(), "sensor node"),
+        count(model.agents.len(), "start node"),
+        count(model.end_nodes.len(), "end node"),
+        count(model.obstacles.len(), "obstacle"),
         model.field.width,
         model.field.height,
     )

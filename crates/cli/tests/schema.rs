@@ -55,9 +55,14 @@ fn scenario_files() -> Vec<PathBuf> {
         .expect("scenarios/")
         .flatten()
         .map(|entry| entry.path())
+        // Scenarios only: a GeoJSON field (`farm-block.geojson`) is imported, not read.
+        .filter(|path| {
+            path.extension()
+                .is_some_and(|ext| ext == "ron" || ext == "json")
+        })
         .collect();
     files.sort();
-    assert!(files.len() >= 5, "{files:?}");
+    assert!(files.len() >= 6, "{files:?}");
     files
 }
 

@@ -143,7 +143,7 @@ pub fn import_str(
 
     // Project about the centre of everything's bounding box, then shift into the field.
     let all = items.iter().flat_map(|item| match item {
-        Item::Node { at, .. } => std::slice::from_ref(at).iter().copied().collect::<Vec<_>>(),
+        Item::Node { at, .. } => vec![*at],
         Item::Obstacle { rings } => rings.iter().flatten().copied().collect(),
     });
     let Some(bbox) = bounding_box(all) else {
