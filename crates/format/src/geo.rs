@@ -53,3 +53,48 @@ pub enum ProjectionKind {
     /// The input was already in metres (a projected CRS): positions are only shifted.
     Metres,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ScenarioFile;
+    use crate::scenario::tests::SMALL;
+
+    #[test]
+    fn geo_is_optional_and_not_written_when_absent() {
+        let model = ScenarioFile::from_ron_str(SMALL, "<ron>").expect("valid");
+        assert_eq!(model.geo, None);
+        assert!(!model.to_json_string().contains("geo"));
+        assert!(!model.to_ron_string().contains("geo"));
+    }
+
+    #[test]
+    fn geo_round_trips_in_ron_and_json() {
+        let mut model = ScenarioFile::from_ron_str(SMALL, "<ron>").expect("valid");
+        model.geo = Some(GeoReference {
+            projection: ProjectionKind::TransverseMercator,
+            origin: Some([5.663014, 51.987982]),
+            offset: [-213.464, -152.003],
+            crs: None,
+        });
+        let ron = model.to_ron_string();
+        assert!(ron.contains("projection: transverse_mercator"), "{ron}");
+        assert_eq!(
+            ScenarioFile::from_ron_str(&ron, "<ron>").expect("ron"),
+            model
+        );
+        let json = model.to_json_string();
+        assert_eq!(
+            ScenarioFile::from_json_str(&json, "<json>").expect("json"),
+            model
+        );
+        let metres = SMALL.replace(
+            "solver:",
+            "geo: (projection: metres, offset: (500000.0, 5760000.0), crs: \"EPSG:32631\"),\n    solver:",
+        );
+        let read = ScenarioFile::from_ron_str(&metres, "<ron>").expect("ron");
+        let geo = read.geo.expect("read");
+        assert_eq!((geo.projection, geo.origin), (ProjectionKind::Metres, None));
+        assert_eq!(geo.crs.as_deref(), Some("EPSG:32631"));
+    }
+}

@@ -5,7 +5,18 @@ use geojson::{Feature, JsonObject};
 use serde_json::Value;
 
 use crate::error::{FeatureProblem, GeoJsonError};
-use crate::import::CrsChoice;
+
+/// How to read coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CrsChoice {
+    /// From the collection's `crs` member: longitude/latitude (RFC 7946) when it has none.
+    #[default]
+    Auto,
+    /// Longitude/latitude degrees (WGS 84), projected.
+    LonLat,
+    /// Metres in a projected CRS, read as they are.
+    Metres,
+}
 
 /// What the positions are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -9,7 +9,7 @@ use datamule_format::{
 use geojson::{Feature, GeoJson, GeometryValue, JsonObject, Position};
 use serde_json::Value;
 
-use crate::crs::{CoordinateKind, collection_crs, feature_crs};
+use crate::crs::{CoordinateKind, CrsChoice, collection_crs, feature_crs};
 use crate::error::{FeatureProblem, FeatureRef, GeoJsonError};
 use crate::polygon::obstacle_ring;
 use crate::projection::LocalProjection;
@@ -20,18 +20,6 @@ pub const DEFAULT_MARGIN: f64 = 10.0;
 /// The default radius of a node without a `radius` property, metres (within the default
 /// robot's `[Rmin, 2 Rmin]` = `[4, 8]`).
 pub const DEFAULT_RADIUS: f64 = 5.0;
-
-/// How to read coordinates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum CrsChoice {
-    /// From the collection's `crs` member: longitude/latitude (RFC 7946) when it has none.
-    #[default]
-    Auto,
-    /// Longitude/latitude degrees (WGS 84), projected.
-    LonLat,
-    /// Metres in a projected CRS, read as they are.
-    Metres,
-}
 
 /// Options of [`import_str`].
 #[derive(Debug, Clone, PartialEq)]

@@ -28,7 +28,8 @@ pub mod projection;
 /// Typed node properties.
 mod properties;
 
+pub use crs::CrsChoice;
 pub use error::{FeatureProblem, FeatureRef, GeoJsonError};
 pub use export::{DEFAULT_CHORD_ERROR, ExportOptions, plan_geojson};
-pub use import::{CrsChoice, DEFAULT_MARGIN, DEFAULT_RADIUS, ImportOptions, Imported, import_str};
+pub use import::{DEFAULT_MARGIN, DEFAULT_RADIUS, ImportOptions, Imported, import_str};
 pub use projection::LocalProjection;
