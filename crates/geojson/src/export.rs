@@ -1,6 +1,6 @@
-//! [`PlanFile`] → GeoJSON: each agent's path as a LineString (arcs densified within a chord
+//! [`PlanFile`](datamule_format::PlanFile) → GeoJSON: each agent's path as a LineString (arcs densified within a chord
 //! error), the visits as Points, and optionally the nodes and obstacles, in the coordinates the
-//! scenario was imported from ([`plan_geojson`]).
+//! scenario was imported from ([`plan_geojson`](crate::export::plan_geojson)).
 
 use std::collections::HashMap;
 

@@ -1,4 +1,5 @@
-//! GeoJSON FeatureCollection → [`ScenarioFile`]: [`import_str`] with [`ImportOptions`].
+//! GeoJSON FeatureCollection → [`ScenarioFile`](datamule_format::ScenarioFile):
+//! [`import_str`](crate::import::import_str) with [`ImportOptions`](crate::import::ImportOptions).
 
 use std::collections::HashSet;
 

@@ -3,7 +3,7 @@
 //! - [`import_str`]: a GeoJSON FeatureCollection → a [`ScenarioFile`](datamule_format::ScenarioFile).
 //!   Points with a `role` (`sensor`, `start`, `end`) are nodes, Polygons obstacles;
 //!   longitude/latitude is projected by a local transverse Mercator
-//!   ([`LocalProjection`](crate::projection::LocalProjection)), recorded in the scenario's `geo`.
+//!   ([`LocalProjection`]), recorded in the scenario's `geo`.
 //! - [`plan_geojson`]: a [`PlanFile`](datamule_format::PlanFile) → GeoJSON: each agent's path as
 //!   a LineString (arcs within a chord error), the visits as Points, the nodes and obstacles, in
 //!   the input's coordinates.

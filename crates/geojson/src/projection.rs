@@ -1,4 +1,5 @@
-//! The map between input coordinates and a field's metres: [`LocalProjection`].
+//! The map between input coordinates and a field's metres:
+//! [`LocalProjection`](crate::projection::LocalProjection).
 //!
 //! Longitude/latitude (RFC 7946, WGS 84) is projected by a transverse Mercator on the WGS 84
 //! ellipsoid (proj4rs' exact Poder/Engsager algorithm) with scale 1 on the central meridian
@@ -9,7 +10,7 @@
 //! meridian and growing as `k − 1 ≈ E² / (2 ρ ν)` with the easting `E` (ρ, ν the ellipsoid's
 //! radii of curvature, both at least `b²/a` = 6 335 439 m). So the projected distance `d` of two
 //! field points and their geodesic distance `s` satisfy `s ≤ d ≤ k_max · s`: the relative error
-//! is at most [`relative_distance_bound`]`(w) = 1.01 · w² / (2 (b²/a)²)` for a field reaching
+//! is at most [`relative_distance_bound`](crate::projection::relative_distance_bound)`(w) = 1.01 · w² / (2 (b²/a)²)` for a field reaching
 //! `w` metres east or west of the central meridian (the factor 1.01 covers the higher-order
 //! terms for `w` up to 500 km). A 1 km wide field (`w` = 500 m) is off by at most 3.2 nm per metre.
 
