@@ -309,3 +309,19 @@ fn metres_are_read_as_they_are_from_a_declared_crs_or_the_option() {
         Err(GeoJsonError::Crs { .. })
     ));
 }
+
+#[test]
+fn each_part_of_a_multipolygon_is_an_obstacle() {
+    let mut features = base();
+    features[4] = r#"{"type":"Feature","properties":{"name":"sheds"},"geometry":{"type":"MultiPolygon","coordinates":[
+        [[[5.6609,51.9874],[5.6610,51.9874],[5.6610,51.9875],[5.6609,51.9874]]],
+        [[[5.6611,51.9876],[5.6612,51.9876],[5.6612,51.9877],[5.6611,51.9877],[5.6611,51.9876]]]]}}"#
+        .to_string();
+    let scenario = import(&features).expect("valid").scenario;
+    let sizes: Vec<usize> = scenario
+        .obstacles
+        .iter()
+        .map(|o| o.vertices.len())
+        .collect();
+    assert_eq!(sizes, [3, 4]);
+}
