@@ -20,6 +20,8 @@ pub mod cli;
 pub mod error;
 /// Escaping of ids and names for XML, HTML script blocks and CSV.
 pub mod escape;
+/// `import` and the `--geojson` output.
+pub mod geo;
 /// Reading scenario and plan files.
 mod input;
 /// The `mtsp` command and the TSPLIB reader.
