@@ -279,19 +279,39 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         source,
     })?;
 
-    let bar =
-        crate::progress::progress_bar(agent_counts.iter().sum::<usize>() + agent_counts.len());
+    // Steps: per k, its sub-paths and the finished plan, and for the improved preset 100 more
+    // for the search (the share of its stay budget spent, which is where its time goes).
+    let search_steps = if preset == Preset::Improved { 100 } else { 0 };
+    let bar = crate::progress::progress_bar(
+        agent_counts.iter().sum::<usize>() + agent_counts.len() * (1 + search_steps),
+    );
     // The agent counts are independent runs: plan them in parallel, collect in order (so the
     // first failing k is reported, whatever the threads).
     let results: Vec<Result<PlanFile, CliError>> = agent_counts
         .par_iter()
         .map(|&k| {
             let options = PlanOptions::new(k).seed(seed).preset(preset);
+            let searched = std::sync::atomic::AtomicUsize::new(0);
+            // Advances the bar to `percent` of this k's search steps.
+            let search_to = |bar: &indicatif::ProgressBar, percent: usize| {
+                let before = searched.fetch_max(percent, std::sync::atomic::Ordering::Relaxed);
+                if percent > before {
+                    bar.inc((percent - before) as u64);
+                }
+            };
             plan_with_progress(&scenario, &options, &|event| {
                 if let Some(bar) = &bar {
                     match event {
                         Progress::Clustering => bar.set_message(format!("k = {k}: clustering")),
+                        Progress::Reference => {
+                            bar.set_message(format!("k = {k}: the paper preset's plan"));
+                        }
+                        Progress::Search { permille } => {
+                            bar.set_message(format!("k = {k}: improved search"));
+                            search_to(bar, permille as usize * search_steps / 1000);
+                        }
                         Progress::SubPath { agent, .. } => {
+                            search_to(bar, search_steps);
                             bar.inc(1);
                             bar.set_message(format!("k = {k}: sub-path {}", agent + 1));
                         }

@@ -147,6 +147,8 @@ fn run_one(
                 Progress::Clustering => &cluster_start,
                 Progress::SubPath { .. } => &paths_start,
                 Progress::Done => &done,
+                // Part of the clustering stage (the improved preset's reference and search).
+                Progress::Reference | Progress::Search { .. } => return,
             };
             let _ = first.set(Instant::now());
         },

@@ -232,6 +232,22 @@ pub fn improved_clustering(
     params: &ImproveParams,
     reference: Option<&Reference>,
 ) -> Result<ImprovedClustering, PlanError> {
+    improved_clustering_with_progress(scenario, k, seed, params, reference, &|_| {})
+}
+
+/// [`improved_clustering`], telling `progress` the share of the stay budget spent, in permille
+/// (0 to 1000, rising; called at most once per permille).
+///
+/// # Errors
+/// As [`improved_clustering`].
+pub fn improved_clustering_with_progress(
+    scenario: &Scenario,
+    k: usize,
+    seed: u64,
+    params: &ImproveParams,
+    reference: Option<&Reference>,
+    progress: &dyn Fn(u32),
+) -> Result<ImprovedClustering, PlanError> {
     check_counts(scenario, k)?;
     let team = team_problem(scenario, k);
     let mut alternatives = improved_alternatives(scenario, seed, k);
@@ -260,11 +276,20 @@ pub fn improved_clustering(
             .stays_per_node
             .saturating_mul(scenario.sensors().len() as u64),
     );
+    let reported = std::cell::Cell::new(0u32);
+    let report = |stays: u64| {
+        let permille = (stays.min(budget) * 1000 / budget.max(1)) as u32;
+        if permille > reported.get() {
+            reported.set(permille);
+            progress(permille);
+        }
+    };
     let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>| {
         improve_routes(routes, &neighbours, |route| {
             if timer.stays() >= budget {
                 return f64::INFINITY;
             }
+            report(timer.stays());
             timer.cost(route)
         });
     };

@@ -52,6 +52,14 @@ pub struct PlanOptions {
 pub enum Progress {
     /// Algorithm 2 is about to run.
     Clustering,
+    /// The improved preset: the paper preset's plan (its reference) is about to be made.
+    Reference,
+    /// The improved preset's search on the route timer has spent `permille` thousandths of its
+    /// stay budget (rising; it may stop before 1000).
+    Search {
+        /// Share of the budget spent, 0 to 1000.
+        permille: u32,
+    },
     /// The sub-path of agent `agent` (0-based) of `agents` is about to be planned.
     SubPath {
         /// The agent index.
@@ -191,7 +199,10 @@ fn improved_plan(
     let paper_params = cluster_params(scenario.solver(), Preset::Paper, seed);
     let paper = (cluster_work(&paper_params, n_prime, scenario.sensors().len())
         <= improve.reference_work_limit)
-        .then(|| paper_plan(scenario, k, seed, &|_| {}).ok())
+        .then(|| {
+            progress(Progress::Reference);
+            paper_plan(scenario, k, seed, &|_| {}).ok()
+        })
         .flatten();
     let reference = paper
         .as_ref()
@@ -199,8 +210,14 @@ fn improved_plan(
             routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
             priority_time: priority_time(scenario, agents),
         });
-    let found =
-        crate::improve::improved_clustering(scenario, k, seed, improve, reference.as_ref())?;
+    let found = crate::improve::improved_clustering_with_progress(
+        scenario,
+        k,
+        seed,
+        improve,
+        reference.as_ref(),
+        &|permille| progress(Progress::Search { permille }),
+    )?;
     let cap = reference.as_ref().map(|r| r.priority_time);
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let team = team_problem(scenario, k);
@@ -588,6 +605,37 @@ mod tests {
                 paper.1
             );
         }
+    }
+
+    #[test]
+    fn the_improved_preset_reports_its_reference_and_search() {
+        let mut file =
+            generate(&GenerateParams::new(10, 3, 2).seed(1).field_size(150.0)).expect("generated");
+        file.solver.cluster.cycles = Some(20);
+        file.solver.dynamic.cycles = Some(5);
+        let scenario = Scenario::from_file_model(file).expect("valid");
+        let events = std::sync::Mutex::new(Vec::new());
+        let options = PlanOptions::new(2).seed(1).preset(Preset::Improved);
+        plan_with_progress(&scenario, &options, &|event| {
+            events.lock().expect("not poisoned").push(event);
+        })
+        .expect("plans");
+        let events = events.into_inner().expect("not poisoned");
+        let position = |wanted: fn(&Progress) -> bool| events.iter().position(wanted);
+        let reference = position(|e| matches!(e, Progress::Reference)).expect("a reference");
+        let search = position(|e| matches!(e, Progress::Search { .. })).expect("a search");
+        let sub_path = position(|e| matches!(e, Progress::SubPath { .. })).expect("sub-paths");
+        assert!(reference < search && search < sub_path, "{events:?}");
+        let permilles: Vec<u32> = events
+            .iter()
+            .filter_map(|e| match e {
+                Progress::Search { permille } => Some(*permille),
+                _ => None,
+            })
+            .collect();
+        assert!(permilles.windows(2).all(|w| w[0] < w[1]), "{permilles:?}");
+        assert!(permilles.iter().all(|&p| (1..=1000).contains(&p)));
+        assert_eq!(events.last(), Some(&Progress::Done));
     }
 
     #[test]
