@@ -29,6 +29,10 @@ pub(crate) struct Solution {
 ///    evaporation beyond the normalisation, as in the paper.
 /// 4. The best walk of each cycle is kept; the result is the best of those (first found on ties).
 /// 5. Beyond the paper, with `local_search`: [`improve_locally`] on the result.
+///
+/// # Errors
+/// [`DynamicError::WorkLimit`] before any walk when `n_cycles × ants × circles` exceeds
+/// [`DynamicParams::max_stays`]; the first infeasible walk's error when no walk is feasible.
 pub(crate) fn solve_aco(
     rng: &mut impl RngCore,
     walker: &Walker<'_>,
@@ -37,6 +41,15 @@ pub(crate) fn solve_aco(
     let legs = walker.legs();
     let speed = walker.problem().speed;
     let n_ants = params.ants_for(legs.len() + 1);
+    // The work limit, checked before any walk: every ant of every cycle times every circle.
+    let stays = params.n_cycles as f64 * n_ants as f64 * (legs.len() + 1) as f64;
+    if stays > params.max_stays as f64 {
+        return Err(DynamicError::WorkLimit {
+            search: "algorithm 5",
+            stays,
+            limit: params.max_stays,
+        });
+    }
     let heuristic: Vec<Vec<f64>> = legs
         .iter()
         .map(|leg| {

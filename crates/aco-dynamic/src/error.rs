@@ -115,6 +115,18 @@ pub enum DynamicError {
         /// The outer bound of the last zone.
         max: f64,
     },
+    /// The search would do more work than [`crate::DynamicParams::max_stays`] allows: lower
+    /// the colony's cycles or ants, use [`crate::Solver::Auto`] instead of the exact search, or
+    /// raise the limit.
+    #[error("{search} needs more than {limit} stays on circles (about {stays:.1e})")]
+    WorkLimit {
+        /// Which search: `algorithm 5` (the colony) or `the exact branch and bound`.
+        search: &'static str,
+        /// The stays it would compute (the colony's estimate, or the limit reached).
+        stays: f64,
+        /// [`crate::DynamicParams::max_stays`].
+        limit: u64,
+    },
     /// The rate model rejected a query (a bad data amount, say).
     #[error("rate model rejected node {node}")]
     Transmission {

@@ -87,7 +87,7 @@ pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
 pub use alternatives::{Alternative, BOUNDARY_TOLERANCE, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
 pub use matrix::{PHASE_SAMPLES, expected_download, leg_cost_matrix};
-pub use params::{AlternativeParams, AlternativeSource, DynamicParams, Solver};
+pub use params::{AlternativeParams, AlternativeSource, DEFAULT_MAX_STAYS, DynamicParams, Solver};
 pub use plan::{
     Decision, PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
     plan_sub_path_with_rng, retime_sub_path, time_sub_path,

@@ -180,7 +180,17 @@ pub struct DynamicParams {
     pub local_search: bool,
     /// Seed of the `ChaCha8Rng` created by [`crate::plan_sub_path`].
     pub seed: u64,
+    /// The work limit of one sub-path's search, in stays on circles (the branch and bound's
+    /// unit, [`DynamicParams::exact_budget`]): the colony is refused up front when
+    /// `n_cycles × ants × circles` exceeds it, and [`Solver::Exact`] stops with an error when
+    /// its search reaches it ([`DynamicError::WorkLimit`](crate::DynamicError::WorkLimit)).
+    /// Default [`DEFAULT_MAX_STAYS`], at least 1. Deterministic: a count, never a clock.
+    pub max_stays: u64,
 }
+
+/// The default [`DynamicParams::max_stays`]: 20 million stays, a few seconds to a minute of one
+/// core in a release build (the paper scenario's colony needs about 10⁴ per agent).
+pub const DEFAULT_MAX_STAYS: u64 = 20_000_000;
 
 impl DynamicParams {
     /// The paper's Algorithm 5 as stated (Sect. 5): always the colony, N_c = 50,
@@ -200,6 +210,7 @@ impl DynamicParams {
             deposit_time_floor: 1.0,
             local_search: false,
             seed: 0,
+            max_stays: DEFAULT_MAX_STAYS,
         }
     }
 
@@ -288,6 +299,12 @@ impl DynamicParams {
         self
     }
 
+    /// Sets [`Self::max_stays`].
+    pub fn max_stays(mut self, stays: u64) -> Self {
+        self.max_stays = stays;
+        self
+    }
+
     /// The number of ants for a sub-path of `n_circles` circles.
     pub(crate) fn ants_for(&self, n_circles: usize) -> usize {
         self.n_ants.unwrap_or((n_circles / 4).max(1))
@@ -299,6 +316,9 @@ impl DynamicParams {
             |what: &'static str, value: f64| Err(DynamicError::InvalidParameter { what, value });
         if self.n_cycles == 0 {
             return bad("n_cycles", 0.0);
+        }
+        if self.max_stays == 0 {
+            return bad("max_stays", 0.0);
         }
         if self.n_ants == Some(0) {
             return bad("n_ants", 0.0);

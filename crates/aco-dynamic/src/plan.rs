@@ -148,7 +148,9 @@ impl SubPath {
 /// [`DynamicError::EmptyHull`], [`DynamicError::CircleBlocked`],
 /// [`DynamicError::InvalidInput`], [`DynamicError::InvalidParameter`]);
 /// [`DynamicError::NoAlternative`] naming both nodes of a leg that cannot be driven;
-/// [`DynamicError::OutOfRange`] when every choice reaches some node out of radio range.
+/// [`DynamicError::OutOfRange`] when every choice reaches some node out of radio range;
+/// [`DynamicError::WorkLimit`] when the colony would need, or [`Solver::Exact`] reaches, more
+/// than [`DynamicParams::max_stays`] stays.
 ///
 /// # Algorithm
 /// 1. Validate; reject circles that enter a hull (the robot drives whole loops on them).
@@ -250,20 +252,22 @@ fn choose(
         }
     };
     let (solution, decision) = if exact_without_limit {
-        // Without a budget the search always completes, so `Exhausted` does not occur.
-        match solve_exact(&walker, None)? {
-            ExactOutcome::Optimal(solution) | ExactOutcome::Exhausted(Some(solution)) => {
-                (solution, Decision::Exact)
-            }
-            ExactOutcome::Exhausted(None) => {
-                return Err(DynamicError::InvalidParameter {
-                    what: "exact_budget",
-                    value: 0.0,
+        // Bounded by the work limit only: `Exact` asked for the optimum, so reaching the limit
+        // is an error; `Auto` gets here with at most `exact_limit` combinations, well below it,
+        // and would fall back to the colony.
+        match solve_exact(&walker, Some(params.max_stays))? {
+            ExactOutcome::Optimal(solution) => (solution, Decision::Exact),
+            ExactOutcome::Exhausted(_) if params.solver == Solver::Exact => {
+                return Err(DynamicError::WorkLimit {
+                    search: "the exact branch and bound",
+                    stays: params.max_stays as f64,
+                    limit: params.max_stays,
                 });
             }
+            ExactOutcome::Exhausted(_) => (solve_aco(rng, &walker, params)?, Decision::Colony),
         }
     } else if params.solver == Solver::Auto && params.exact_budget > 0 {
-        match solve_exact(&walker, Some(params.exact_budget))? {
+        match solve_exact(&walker, Some(params.exact_budget.min(params.max_stays)))? {
             ExactOutcome::Optimal(solution) => (solution, Decision::Exact),
             ExactOutcome::Exhausted(incumbent) => {
                 let colony = solve_aco(rng, &walker, params)?;

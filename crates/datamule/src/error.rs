@@ -27,12 +27,12 @@ pub enum PlanError {
         sensors: usize,
     },
     /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
-    /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`, or set
-    /// `solver.cluster.max_teams` / `max_candidates`.
+    /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`,
+    /// `solver.cluster.teams` or `solver.cluster.candidate_fraction`.
     #[error(
         "{sensors} sensor nodes: algorithm 2 would evaluate about {work:.1e} candidates \
-         (limit {limit:.0e}); lower solver.cluster.cycles or set solver.cluster.max_teams \
-         or max_candidates"
+         (limit {limit:.0e}); lower solver.cluster.cycles, solver.cluster.teams or \
+         solver.cluster.candidate_fraction"
     )]
     TooLarge {
         /// Sensor nodes in the scenario.
@@ -56,6 +56,19 @@ pub enum PlanError {
         /// The planner's error.
         #[source]
         source: DynamicError,
+    },
+    /// One agent's choice among its alternatives would exceed the work limit
+    /// (`DynamicError::WorkLimit`): `advice` names the scenario fields that change it.
+    #[error("agent {number} (start `{start}`): {cause}; {advice}", number = agent + 1)]
+    SearchTooLarge {
+        /// The agent index (0-based; the message counts from 1).
+        agent: usize,
+        /// Its start node.
+        start: String,
+        /// The planner's [`DynamicError::WorkLimit`] (in the message, so not a `source`).
+        cause: DynamicError,
+        /// Which scenario fields to change.
+        advice: &'static str,
     },
     /// No waiting loops keep two robots `robot.min_separation` apart: move their start nodes,
     /// give the shared end node a radius other than the circles before it, or lower the

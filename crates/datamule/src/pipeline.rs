@@ -267,10 +267,8 @@ fn plan_agents(
         .enumerate()
         .map(|(agent, route)| {
             progress(Progress::SubPath { agent, agents: k });
-            plan_route(agent, &route.nodes).map_err(|source| PlanError::SubPath {
-                agent,
-                start: scenario.starts()[agent].id.clone(),
-                source,
+            plan_route(agent, &route.nodes).map_err(|source| {
+                sub_path_error(agent, scenario.starts()[agent].id.clone(), source)
             })
         })
         .collect::<Result<_, _>>()?;
@@ -295,6 +293,30 @@ fn plan_agents(
             agent_plan(agent, problem, sub_path, route.length / speed)
         })
         .collect())
+}
+
+/// The error of agent `agent`'s sub-path: [`PlanError::SearchTooLarge`] for a work limit
+/// (with the scenario fields that set it), else [`PlanError::SubPath`].
+fn sub_path_error(agent: usize, start: String, source: DynamicError) -> PlanError {
+    match source {
+        DynamicError::WorkLimit { search, .. } => PlanError::SearchTooLarge {
+            agent,
+            start,
+            advice: if search == "algorithm 5" {
+                "lower solver.dynamic.cycles or solver.dynamic.ants, or raise \
+                 solver.dynamic.max_stays"
+            } else {
+                "use solver.dynamic.solver: auto (the exact search within a budget, then the \
+                 colony) or raise solver.dynamic.max_stays"
+            },
+            cause: source,
+        },
+        source => PlanError::SubPath {
+            agent,
+            start,
+            source,
+        },
+    }
 }
 
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`], so that `plan`

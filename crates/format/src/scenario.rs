@@ -223,6 +223,12 @@ pub struct DynamicOverrides {
     pub alternatives: Option<AlternativeChoice>,
     /// Keep at most this many alternatives per leg, the shortest (default 16).
     pub max_alternatives: Option<usize>,
+    /// The work limit of one agent's search, in stays on circles (default 2·10⁷): the colony
+    /// is refused when `cycles × ants × circles` exceeds it, the exact search stops with an
+    /// error on reaching it. Not written when unset, so files and plans without it stay as
+    /// they were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_stays: Option<u64>,
 }
 
 /// The text format of a scenario file.

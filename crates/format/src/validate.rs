@@ -149,25 +149,27 @@ impl Checks<'_> {
         }
     }
 
-    /// Ids: empty and duplicates, in file order (starts, ends, sensors).
+    /// Ids: empty and duplicates, in file order (starts, ends, sensors); a duplicate names the
+    /// id's first node. A hash map of first occurrences keeps this linear in the node count.
     fn ids(&mut self, model: &ScenarioFile) {
-        let nodes: Vec<(Subject, &CircleSpec)> = model.circles().collect();
-        for (position, (subject, circle)) in nodes.iter().enumerate() {
+        let mut first_of: std::collections::HashMap<&str, Subject> =
+            std::collections::HashMap::new();
+        for (subject, circle) in model.circles() {
             if circle.id.is_empty() {
-                self.problems.push(ScenarioProblem::EmptyId {
-                    subject: subject.clone(),
-                });
+                self.problems.push(ScenarioProblem::EmptyId { subject });
                 continue;
             }
-            if let Some((first, _)) = nodes[..position]
-                .iter()
-                .find(|(_, other)| other.id == circle.id)
-            {
-                self.problems.push(ScenarioProblem::DuplicateId {
-                    id: circle.id.clone(),
-                    first: first.clone(),
-                    second: subject.clone(),
-                });
+            match first_of.entry(circle.id.as_str()) {
+                std::collections::hash_map::Entry::Occupied(first) => {
+                    self.problems.push(ScenarioProblem::DuplicateId {
+                        id: circle.id.clone(),
+                        first: first.get().clone(),
+                        second: subject,
+                    });
+                }
+                std::collections::hash_map::Entry::Vacant(slot) => {
+                    slot.insert(subject);
+                }
             }
         }
     }
@@ -297,6 +299,12 @@ impl Checks<'_> {
             (
                 "dynamic.max_alternatives",
                 count(d.max_alternatives),
+                at_least_one,
+                ">= 1",
+            ),
+            (
+                "dynamic.max_stays",
+                d.max_stays.map(|v| v as f64),
                 at_least_one,
                 ">= 1",
             ),

@@ -84,6 +84,7 @@ mod error;
 #[cfg(feature = "generators")]
 pub mod generators;
 mod hull;
+mod pairs;
 mod path;
 mod rect;
 mod tangents;
@@ -96,6 +97,7 @@ pub use hull::{
     POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, convex_hull_ccw,
     safety_hull, safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
+pub use pairs::meeting_pairs;
 pub use path::{Arc, Line, Path, Segment};
 pub use rect::Rect;
 pub use tangents::{

@@ -9,7 +9,7 @@ use datamule::{PlanOptions, Scenario, plan};
 use datamule_verify::verify_plan;
 
 /// How long one corpus case may take before it counts as a hang (a bound, not a benchmark).
-pub const CASE_BOUND: Duration = Duration::from_secs(120);
+pub const CASE_BOUND: Duration = Duration::from_secs(60);
 
 /// What a corpus case must give.
 #[derive(Debug, Clone, Copy)]
@@ -119,6 +119,29 @@ pub const CASES: &[(&str, Expect)] = &[
         Error(&["obstacle 2 (obstacles[1])", "outside the field"]),
     ),
     ("valid.json", Plan),
+    // Issue 17: unbounded work. Algorithm 5 with 10^12 cycles or ants is refused by its work
+    // limit before any walk; the exact search on 30 nodes and 25 obstacles stops at it.
+    (
+        "dynamic_cycles_1e12.ron",
+        Error(&[
+            "agent 1 (start `S1`)",
+            "algorithm 5",
+            "solver.dynamic.cycles",
+        ]),
+    ),
+    (
+        "dynamic_ants_1e12.ron",
+        Error(&["agent 1 (start `S1`)", "algorithm 5", "solver.dynamic.ants"]),
+    ),
+    (
+        "exact_search_work_limit.ron",
+        Error(&[
+            "agent 1 (start `S1`)",
+            "exact branch and bound",
+            "20000000 stays",
+            "solver.dynamic.max_stays",
+        ]),
+    ),
 ];
 
 /// The outcome of one scenario text: `Ok(number of verified plans)` or the error message with
@@ -228,4 +251,70 @@ fn corpus_gives_typed_errors_or_verified_plans() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// A scenario too large to keep as a file: `sensors` nodes on a 20 m grid (radius 4-8 m,
+/// alternating rotations), one obstacle of `vertices` points on a circle beside them, and the
+/// last sensor node a copy of the first (same id, same circle).
+fn large_scenario(sensors: usize, vertices: usize) -> String {
+    use std::fmt::Write as _;
+    let columns = (sensors as f64).sqrt().ceil() as usize;
+    let side = 20.0 * (columns as f64 + 2.0) + 200.0;
+    let mut text = format!(
+        "(field: (width: {side:.1}, height: {side:.1}),\n\
+         agents: [(id: \"S1\", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],\n\
+         end_nodes: [(id: \"E1\", center: (10.0, 30.0), radius: 4.0, rotation: ccw)],\n\
+         sensors: [\n"
+    );
+    let node = |index: usize| {
+        let (x, y) = (
+            30.0 + 20.0 * (index % columns) as f64,
+            30.0 + 20.0 * (index / columns) as f64,
+        );
+        let rotation = if index % 2 == 0 { "cw" } else { "ccw" };
+        let radius = 4.0 + (index % 5) as f64;
+        format!(
+            "(id: \"N{}\", center: ({x:.1}, {y:.1}), radius: {radius:.1}, rotation: {rotation}),\n",
+            index + 1
+        )
+    };
+    for index in 0..sensors - 1 {
+        text.push_str(&node(index));
+    }
+    text.push_str(&node(0));
+    text.push_str("],\nobstacles: [(vertices: [");
+    for vertex in 0..vertices {
+        let angle = std::f64::consts::TAU * vertex as f64 / vertices as f64;
+        let _ = write!(
+            text,
+            "({:.6}, {:.6}),",
+            side - 80.0 + 50.0 * angle.cos(),
+            side - 80.0 + 50.0 * angle.sin()
+        );
+    }
+    text.push_str("])],\n)\n");
+    text
+}
+
+/// Issue 17: validation compared every pair of sensor nodes (40 000 took a minute in a release
+/// build) and every pair of an obstacle's points (100 000 took 16 s). Both now use an index;
+/// the problems are still found: the duplicated last node repeats the first one's id and
+/// circle (a concentric pair).
+#[test]
+fn large_scenarios_validate_within_the_bound() {
+    let text = large_scenario(40_000, 100_000);
+    let outcome = bounded("40 000 sensors, 100 000 vertices", move || {
+        Scenario::from_str_auto(&text, None, "<large>")
+            .map(|_| ())
+            .map_err(|e| chain(&e))
+    });
+    let message = outcome.expect_err("the last node duplicates the first");
+    for part in [
+        "duplicate id `N1`",
+        "sensor node `N1` (sensors[0])",
+        "sensor node `N1` (sensors[39999])",
+        "concentric",
+    ] {
+        assert!(message.contains(part), "`{part}` not in: {message}");
+    }
 }

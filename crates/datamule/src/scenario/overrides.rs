@@ -160,6 +160,9 @@ mod tests {
         if let Some(v) = o.max_alternatives {
             params = params.alternatives(params.alternatives.max_alternatives(v));
         }
+        if let Some(v) = o.max_stays {
+            params = params.max_stays(v);
+        }
         params
     }
 
@@ -241,6 +244,10 @@ mod tests {
             },
             DynamicOverrides {
                 max_alternatives: Some(3),
+                ..none
+            },
+            DynamicOverrides {
+                max_stays: Some(12_345),
                 ..none
             },
         ];

@@ -3,7 +3,10 @@
 //! circle enters one, and every leg has its direction-correct tangent.
 
 use datamule_format::{ScenarioFile, ScenarioProblem, Subject};
-use datamule_geometry::{Arc, DirectedCircle, SafetyHull, Segment, safety_hulls, tangent_directed};
+use datamule_geometry::{
+    Arc, DirectedCircle, HullIndex, SafetyHull, Segment, meeting_pairs, safety_hulls,
+    tangent_directed,
+};
 use glam::DVec2;
 
 use super::build::directed_circle;
@@ -68,8 +71,33 @@ impl Circles {
 
 /// Every start → sensor, sensor → sensor and sensor → end leg between sound circles must have
 /// its direction-correct tangent.
+///
+/// # Algorithm
+/// A tangent can only be missing when the circles overlap or contain one another, when their
+/// centres coincide (within [`datamule_geometry::CONCENTRIC_TOLERANCE`] times their scale) or
+/// when their distance overflows (`TangentError`), so only the pairs whose grown boxes meet
+/// ([`leg_box`], [`meeting_pairs`]) are checked, in `O(n log n + pairs)` instead of every pair.
+/// The legs are checked and reported in the order of a full scan: each start's sensors, then
+/// each sensor's later sensors and the end nodes.
 fn check_legs(problems: &mut Vec<ScenarioProblem>, circles: &Circles) {
-    let mut leg = |from: &(Subject, DirectedCircle), to: &(Subject, DirectedCircle)| {
+    // All circles in one list: starts, sensors, end nodes; a leg runs from the lower index.
+    let all: Vec<&(Subject, DirectedCircle)> = circles
+        .starts
+        .iter()
+        .chain(&circles.sensors)
+        .chain(&circles.end_nodes)
+        .collect();
+    let sensors = circles.starts.len()..circles.starts.len() + circles.sensors.len();
+    let boxes: Vec<(DVec2, DVec2)> = all.iter().map(|(_, circle)| leg_box(circle)).collect();
+    for (from, to) in meeting_pairs(&boxes) {
+        // Start → sensor, sensor → sensor, sensor → end: at least one end is a sensor, and the
+        // lower index never belongs to an end node nor the higher one to a start node.
+        if !(sensors.contains(&from) || sensors.contains(&to)) {
+            continue;
+        }
+        let (from, to) = (all[from], all[to]);
+        // The tangent exists one way exactly when it exists the other way (containment and
+        // overlap are symmetric), so each pair is checked once.
         if let Err(reason) = tangent_directed(&from.1, &to.1) {
             problems.push(ScenarioProblem::ImpossibleLeg {
                 from: from.0.clone(),
@@ -77,23 +105,20 @@ fn check_legs(problems: &mut Vec<ScenarioProblem>, circles: &Circles) {
                 reason: reason.to_string(),
             });
         }
-    };
-    let sensors = &circles.sensors;
-    for start in &circles.starts {
-        for sensor in sensors {
-            leg(start, sensor);
-        }
     }
-    for (from_index, from) in sensors.iter().enumerate() {
-        // The tangent exists one way exactly when it exists the other way (containment and
-        // overlap are symmetric), so each pair of sensor nodes is checked once.
-        for to in &sensors[from_index + 1..] {
-            leg(from, to);
-        }
-        for end in &circles.end_nodes {
-            leg(from, end);
-        }
-    }
+}
+
+/// A box around `circle` that meets the box of every circle it may have no direction-correct
+/// tangent with: its radius plus the concentric tolerance at its scale, grown by a relative
+/// `1e-9` for rounding. Centres beyond `1e100` m make a box the index pairs with every circle.
+fn leg_box(circle: &DirectedCircle) -> (DVec2, DVec2) {
+    let scale = 1.0 + circle.center.length();
+    let half =
+        (circle.radius + datamule_geometry::CONCENTRIC_TOLERANCE * scale) * (1.0 + 1e-9) + 1e-300;
+    (
+        circle.center - DVec2::splat(half),
+        circle.center + DVec2::splat(half),
+    )
 }
 
 /// The safety hulls of the sound obstacles (Definition 2), with the file index of each sound
@@ -135,6 +160,9 @@ fn check_hull_entries(
         .iter()
         .chain(&circles.sensors)
         .chain(&circles.end_nodes);
+    // The hierarchy gives exactly the hulls a scan of every hull would (ascending), looking
+    // only at those whose boxes meet the circle's.
+    let index = HullIndex::new(hulls.to_vec());
     for (subject, circle) in all {
         let loop_arc = Segment::Arc(Arc {
             center: circle.center,
@@ -142,17 +170,15 @@ fn check_hull_entries(
             start_angle: 0.0,
             sweep: std::f64::consts::TAU,
         });
-        for hull in hulls {
-            if hull.enters(&loop_arc) {
-                let index = hull
-                    .sources
-                    .first()
-                    .map_or(0, |&s| file_index.get(s).copied().unwrap_or(s));
-                problems.push(ScenarioProblem::CircleEntersHull {
-                    subject: subject.clone(),
-                    obstacle: Subject::Obstacle { index },
-                });
-            }
+        for hull in index.entered_by(&loop_arc) {
+            let index = index[hull]
+                .sources
+                .first()
+                .map_or(0, |&s| file_index.get(s).copied().unwrap_or(s));
+            problems.push(ScenarioProblem::CircleEntersHull {
+                subject: subject.clone(),
+                obstacle: Subject::Obstacle { index },
+            });
         }
     }
 }
@@ -182,6 +208,93 @@ mod tests {
             Err(problems) => problems,
             Ok(_) => panic!("expected problems"),
         }
+    }
+
+    /// The full scan [`check_legs`] replaced: every start → sensor, sensor → later sensor and
+    /// sensor → end pair.
+    fn legs_by_full_scan(circles: &Circles) -> Vec<ScenarioProblem> {
+        let mut problems = Vec::new();
+        let mut leg = |from: &(Subject, DirectedCircle), to: &(Subject, DirectedCircle)| {
+            if let Err(reason) = tangent_directed(&from.1, &to.1) {
+                problems.push(ScenarioProblem::ImpossibleLeg {
+                    from: from.0.clone(),
+                    to: to.0.clone(),
+                    reason: reason.to_string(),
+                });
+            }
+        };
+        for start in &circles.starts {
+            for sensor in &circles.sensors {
+                leg(start, sensor);
+            }
+        }
+        for (index, from) in circles.sensors.iter().enumerate() {
+            for to in &circles.sensors[index + 1..] {
+                leg(from, to);
+            }
+            for end in &circles.end_nodes {
+                leg(from, end);
+            }
+        }
+        problems
+    }
+
+    #[test]
+    fn indexed_leg_check_reports_what_the_full_scan_reports_in_its_order() {
+        use datamule_geometry::Rotation;
+        // 3 starts, 300 sensors and 2 end nodes packed so that many overlap, touch, contain or
+        // coincide, plus one circle so far away that its legs overflow.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut circle = |index: usize, id: String, kind: usize, far: bool| {
+            let center = if far {
+                DVec2::splat(1e200)
+            } else if index % 37 == 0 {
+                DVec2::new(50.0, 50.0)
+            } else {
+                DVec2::new(300.0 * next(), 300.0 * next())
+            };
+            let radius = 4.0 + 4.0 * next();
+            let rotation = if next() < 0.5 {
+                Rotation::Clockwise
+            } else {
+                Rotation::CounterClockwise
+            };
+            let subject = match kind {
+                0 => Subject::Start { index, id },
+                1 => Subject::Sensor { index, id },
+                _ => Subject::End { index, id },
+            };
+            (
+                subject,
+                DirectedCircle::new(center, radius, rotation).expect("valid circle"),
+            )
+        };
+        let circles = Circles {
+            starts: (0..3)
+                .map(|i| circle(i, format!("S{i}"), 0, false))
+                .collect(),
+            sensors: (0..300)
+                .map(|i| circle(i, format!("N{i}"), 1, i == 150))
+                .collect(),
+            end_nodes: (0..2)
+                .map(|i| circle(i, format!("E{i}"), 2, false))
+                .collect(),
+        };
+        let mut problems = Vec::new();
+        check_legs(&mut problems, &circles);
+        let expected = legs_by_full_scan(&circles);
+        assert!(
+            expected.len() > 300,
+            "the set is dense: {} problems",
+            expected.len()
+        );
+        assert_eq!(problems, expected);
     }
 
     #[test]
