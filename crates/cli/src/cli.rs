@@ -283,6 +283,8 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
                 k,
                 source: Box::new(source),
             })
+            // Every plan passes the independent verifier before anything is written.
+            .and_then(|plan| crate::self_check::verified_plan(&scenario, plan, &origin))
         })
         .collect();
     if let Some(bar) = bar {

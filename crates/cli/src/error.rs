@@ -48,6 +48,21 @@ pub enum CliError {
         #[source]
         source: Box<PlanError>,
     },
+    /// The planner made a plan the independent verifier rejects (a planner bug): nothing was
+    /// written. Exit code 1, like any plan that is not viable.
+    #[error(
+        "internal error: the plan for {origin} with k = {k} agents fails the independent \
+         verifier, so nothing was written; this is a planner bug, please report it with the \
+         scenario:\n{violations}"
+    )]
+    PlannerBug {
+        /// The scenario.
+        origin: String,
+        /// The number of agents.
+        k: usize,
+        /// The verifier's violations, one per line.
+        violations: String,
+    },
     /// A file could not be written: check the output directory.
     #[error("cannot write {path}")]
     Write {

@@ -26,6 +26,7 @@ pub mod mtsp;
 mod progress;
 /// The tables `datamule plan` prints.
 pub mod report;
+pub mod self_check;
 /// SVG figures of plans (the paper's Fig. 4).
 pub mod svg;
 /// Sweeps over seeds, agent counts and presets, with the paper's charts.
