@@ -17,6 +17,14 @@ use crate::trajectory::Trajectory;
 /// The default tolerance on distances, metres: results are within this of the exact minimum.
 pub const DISTANCE_TOLERANCE: f64 = 1e-6;
 
+/// At most this many windows are examined by one [`closest_approach`] or [`first_conflict`]
+/// (a count, so the result never depends on the machine). Robots that stay just beyond the
+/// separation for a long time (days of waiting loops) would otherwise be split down to the
+/// finest width over the whole stretch. When the count is reached, the answer is the
+/// conservative one: [`closest_approach`] reports the smallest lower bound still open,
+/// [`first_conflict`] a conflict at the earliest window not examined.
+pub const MAX_WINDOWS: usize = 1_000_000;
+
 /// Where and when two robots come closest (or first come too close).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Approach {
@@ -58,8 +66,16 @@ pub fn closest_approach(a: &Trajectory, b: &Trajectory, horizon: f64, tolerance:
         .windows(2)
         .map(|w| Reverse(window(w[0], w[1])))
         .collect();
+    let mut examined = 0;
     while let Some(Reverse(current)) = heap.pop() {
         if current.lower_bound >= best.distance - tolerance {
+            break;
+        }
+        examined += 1;
+        if examined > MAX_WINDOWS {
+            // Not certified within the tolerance: report the smallest bound still open, a
+            // distance the robots certainly keep.
+            best.distance = current.lower_bound.max(0.0);
             break;
         }
         if current.middle.distance < best.distance {
@@ -99,7 +115,7 @@ pub fn first_conflict(
     tolerance: f64,
 ) -> Option<Approach> {
     let mut found: Option<Approach> = None;
-    search(a, b, horizon, tolerance, |window| {
+    let unexamined = search(a, b, horizon, tolerance, |window| {
         let later = found.is_some_and(|conflict| window.from >= conflict.time);
         if later || window.lower_bound >= separation - tolerance {
             return Verdict::Drop;
@@ -110,7 +126,17 @@ pub fn first_conflict(
         // Split even then: the first half may hold an earlier conflict.
         Verdict::Split
     });
-    found
+    match unexamined {
+        // The budget ran out before this window: count it as a conflict (the conservative
+        // answer), unless a conflict was found before it.
+        Some(window) if found.is_none_or(|conflict| conflict.time > window.from) => {
+            Some(Approach {
+                distance: window.lower_bound.max(0.0),
+                ..window.middle
+            })
+        }
+        _ => found,
+    }
 }
 
 /// A time window with the robots' distance at its middle and a lower bound over the window.
@@ -165,20 +191,26 @@ enum Verdict {
     Split,
 }
 
-/// Depth-first, earliest window first, over the breakpoint intervals of `[0, horizon]`.
+/// Depth-first, earliest window first, over the breakpoint intervals of `[0, horizon]`; the
+/// first window not examined when [`MAX_WINDOWS`] were, if any.
 fn search(
     a: &Trajectory,
     b: &Trajectory,
     horizon: f64,
     tolerance: f64,
     mut judge: impl FnMut(&Window) -> Verdict,
-) {
+) -> Option<Window> {
     let speed = a.max_speed() + b.max_speed();
     let finest = finest_width(speed, tolerance);
     let cuts = breakpoints(a, b, horizon);
     let mut stack: Vec<(f64, f64)> = cuts.windows(2).rev().map(|w| (w[0], w[1])).collect();
+    let mut examined = 0;
     while let Some((from, to)) = stack.pop() {
         let window = Window::new(a, b, from, to, speed);
+        examined += 1;
+        if examined > MAX_WINDOWS {
+            return Some(window);
+        }
         if let Verdict::Split = judge(&window)
             && to - from > finest
         {
@@ -188,6 +220,7 @@ fn search(
             stack.push((from, middle));
         }
     }
+    None
 }
 
 /// `0`, `horizon` and every piece boundary of either robot in between, sorted.
@@ -235,5 +268,45 @@ fn sample(a: &Trajectory, b: &Trajectory, time: f64) -> Approach {
         time,
         piece_a: a.piece_at(time),
         piece_b: b.piece_at(time),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::TimedPiece;
+    use datamule_geometry::Line;
+    use glam::DVec2;
+
+    /// A robot driving 400 m along `y` in 100 s.
+    fn along(y: f64) -> Trajectory {
+        Trajectory::new(vec![TimedPiece {
+            segment: Segment::Line(Line {
+                from: DVec2::new(0.0, y),
+                to: DVec2::new(400.0, y),
+            }),
+            start_time: 0.0,
+            end_time: 100.0,
+        }])
+    }
+
+    /// Two robots side by side 1 m apart for 100 s, asked about a separation 10 µm below
+    /// that: certifying it would split [0, 100] into windows of about 2.7 µs (3.6·10⁷ of them).
+    /// The window budget stops the search with the conservative answer.
+    #[test]
+    fn a_search_that_would_split_too_finely_stops_at_the_window_budget() {
+        let (a, b) = (along(0.0), along(1.0));
+        let conflict = first_conflict(&a, &b, 1.0 - 1e-5, 100.0, DISTANCE_TOLERANCE)
+            .expect("an uncertified stretch counts as a conflict");
+        assert!(conflict.distance <= 1.0 && conflict.distance >= 0.0);
+        assert!((0.0..=100.0).contains(&conflict.time));
+        let closest = closest_approach(&a, &b, 100.0, 1e-9);
+        assert!(
+            closest.distance < 1.0 && closest.distance > 0.9,
+            "a certain lower bound, below the true 1 m: {}",
+            closest.distance
+        );
+        // A looser question is answered exactly, well within the budget.
+        assert!(first_conflict(&a, &b, 0.5, 100.0, DISTANCE_TOLERANCE).is_none());
     }
 }

@@ -19,7 +19,7 @@ pub mod resolve;
 /// A robot's motion in time.
 pub mod trajectory;
 
-pub use approach::{Approach, DISTANCE_TOLERANCE, closest_approach, first_conflict};
+pub use approach::{Approach, DISTANCE_TOLERANCE, MAX_WINDOWS, closest_approach, first_conflict};
 pub use resolve::{AfterUpload, Separated, SeparationError, Timed, pair_horizon, separate};
 pub use trajectory::{TimedPiece, Trajectory};
 
