@@ -60,7 +60,7 @@ fn scenario_text(sensors: usize, vertices: usize) -> String {
         let x = 30.0 + spacing * column as f64;
         let y = 30.0 + spacing * row as f64;
         let radius = 4.0 + (node % 5) as f64;
-        let rotation = if node % 2 == 0 { "cw" } else { "ccw" };
+        let rotation = if node.is_multiple_of(2) { "cw" } else { "ccw" };
         let _ = writeln!(
             text,
             "  (id: \"N{}\", center: ({x:.1}, {y:.1}), radius: {radius:.1}, rotation: {rotation}),",

@@ -271,7 +271,7 @@ fn large_scenario(sensors: usize, vertices: usize) -> String {
             30.0 + 20.0 * (index % columns) as f64,
             30.0 + 20.0 * (index / columns) as f64,
         );
-        let rotation = if index % 2 == 0 { "cw" } else { "ccw" };
+        let rotation = if index.is_multiple_of(2) { "cw" } else { "ccw" };
         let radius = 4.0 + (index % 5) as f64;
         format!(
             "(id: \"N{}\", center: ({x:.1}, {y:.1}), radius: {radius:.1}, rotation: {rotation}),\n",

@@ -254,7 +254,7 @@ mod tests {
         let mut circle = |index: usize, id: String, kind: usize, far: bool| {
             let center = if far {
                 DVec2::splat(1e200)
-            } else if index % 37 == 0 {
+            } else if index.is_multiple_of(37) {
                 DVec2::new(50.0, 50.0)
             } else {
                 DVec2::new(300.0 * next(), 300.0 * next())

@@ -214,7 +214,7 @@ fn unique_points(points: &[DVec2], eps: f64) -> Vec<DVec2> {
     let cell_side = 2.0 * eps;
     let cell_of = |p: DVec2| {
         let cell = (p / cell_side).floor();
-        (cell.abs().max_element() < 1e15).then(|| (cell.x as i64, cell.y as i64))
+        (cell.abs().max_element() < 1e15).then_some((cell.x as i64, cell.y as i64))
     };
     let gridded = eps.is_finite() && eps > 0.0 && points.iter().all(|p| cell_of(*p).is_some());
     let mut unique: Vec<DVec2> = Vec::with_capacity(points.len());
