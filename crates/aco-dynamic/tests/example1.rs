@@ -150,3 +150,44 @@ fn t_full_by_the_papers_formula(
     // Summed in the order of the paper's formula; the planner sums in driving order too.
     ((t_start + to_n1.length / SPEED) + t_1 + to_end.length / SPEED) + t_end
 }
+
+/// Issue 17: the work limit, in stays on circles. The colony is refused before any walk when
+/// `cycles × ants × circles` exceeds it; the exact search errs when it reaches it (and `auto`
+/// falls back to the colony instead); just enough work passes.
+#[test]
+fn the_work_limit_refuses_the_colony_and_stops_the_exact_search() {
+    use datamule_aco_dynamic::DynamicError;
+    let (problem, hulls) = field();
+    // Three circles (Start, N1, End): 10 cycles × 2 ants × 3 circles = 60 stays.
+    let colony = DynamicParams::paper().n_cycles(10).n_ants(2);
+    assert!(plan_sub_path(&problem, &hulls, &colony.max_stays(60)).is_ok());
+    assert_eq!(
+        plan_sub_path(&problem, &hulls, &colony.max_stays(59)).map(|_| ()),
+        Err(DynamicError::WorkLimit {
+            search: "algorithm 5",
+            stays: 60.0,
+            limit: 59
+        })
+    );
+    let exact = DynamicParams::new().solver(Solver::Exact);
+    assert!(plan_sub_path(&problem, &hulls, &exact).is_ok());
+    assert!(matches!(
+        plan_sub_path(&problem, &hulls, &exact.max_stays(1)),
+        Err(DynamicError::WorkLimit {
+            search: "the exact branch and bound",
+            limit: 1,
+            ..
+        })
+    ));
+    let auto = DynamicParams::new().max_stays(1).n_cycles(1).n_ants(1);
+    let error = plan_sub_path(&problem, &hulls, &auto).expect_err("the colony needs 3 stays");
+    assert!(matches!(
+        error,
+        DynamicError::WorkLimit {
+            search: "algorithm 5",
+            ..
+        }
+    ));
+    let fallback = plan_sub_path(&problem, &hulls, &auto.max_stays(3)).expect("colony fits");
+    assert_eq!(fallback.decided_by, Decision::Colony);
+}
