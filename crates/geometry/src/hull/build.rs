@@ -167,7 +167,7 @@ pub fn convex_hull_ccw(points: &[DVec2]) -> Vec<DVec2> {
             .iter()
             .fold(0.0_f64, |m, p| m.max(p.abs().max_element()));
     let eps = POINT_MERGE_TOLERANCE * scale;
-    let unique = unique_points(points, eps);
+    let unique = super::unique::unique_points(points, eps);
     if unique.len() <= 1 {
         return unique;
     }
@@ -199,50 +199,6 @@ pub fn convex_hull_ccw(points: &[DVec2]) -> Vec<DVec2> {
     }
     remove_flat_vertices(&mut hull, eps);
     hull
-}
-
-/// The points, in order, each kept when it is farther than `eps` from every point kept before
-/// it.
-///
-/// # Algorithm
-/// The kept points are hashed on a grid of cell side `2·eps`; a point within `eps` of a kept one
-/// lies in the same or an adjacent cell, so each point is compared with the few kept points of
-/// 9 cells (kept points are more than `eps` apart, so a cell holds at most a handful): `O(n)`
-/// instead of comparing every pair. With a non-finite point or `eps` (or cells beyond `i64`) it
-/// falls back to comparing every pair, which gives the same result.
-fn unique_points(points: &[DVec2], eps: f64) -> Vec<DVec2> {
-    let cell_side = 2.0 * eps;
-    let cell_of = |p: DVec2| {
-        let cell = (p / cell_side).floor();
-        (cell.abs().max_element() < 1e15).then_some((cell.x as i64, cell.y as i64))
-    };
-    let gridded = eps.is_finite() && eps > 0.0 && points.iter().all(|p| cell_of(*p).is_some());
-    let mut unique: Vec<DVec2> = Vec::with_capacity(points.len());
-    if !gridded {
-        for &point in points {
-            if unique.iter().all(|u| u.distance(point) > eps) {
-                unique.push(point);
-            }
-        }
-        return unique;
-    }
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> =
-        std::collections::HashMap::new();
-    for &point in points {
-        let Some((cx, cy)) = cell_of(point) else {
-            continue;
-        };
-        let near = (cx - 1..=cx + 1)
-            .flat_map(|x| (cy - 1..=cy + 1).map(move |y| (x, y)))
-            .filter_map(|cell| grid.get(&cell))
-            .flatten()
-            .any(|&kept| unique[kept].distance(point) <= eps);
-        if !near {
-            grid.entry((cx, cy)).or_default().push(unique.len());
-            unique.push(point);
-        }
-    }
-    unique
 }
 
 #[derive(Debug)]
@@ -426,15 +382,24 @@ fn remove_flat_vertices(polygon: &mut Vec<DVec2>, eps: f64) {
     }
 }
 
+/// The first pair `(first, second)` in index order whose hulls overlap.
+///
+/// Overlapping hulls have meeting bounding boxes, so only the pairs [`crate::meeting_pairs`]
+/// gives (boxes grown by [`TOUCH_TOLERANCE`] and a relative `1e-9` for rounding) are tested, in
+/// the same order as a scan of every pair: `O(h log h + pairs)` instead of `O(h²)`.
 fn first_overlapping_pair(hulls: &[SafetyHull]) -> Option<(usize, usize)> {
-    for first in 0..hulls.len() {
-        for second in first + 1..hulls.len() {
-            if hulls_overlap(&hulls[first], &hulls[second]) {
-                return Some((first, second));
-            }
-        }
-    }
-    None
+    let boxes: Vec<(DVec2, DVec2)> = hulls
+        .iter()
+        .map(|hull| {
+            let (low, high) = hull.aabb();
+            let scale = 1.0 + low.abs().max_element().max(high.abs().max_element());
+            let pad = DVec2::splat(TOUCH_TOLERANCE + 1e-9 * scale);
+            (low - pad, high + pad)
+        })
+        .collect();
+    crate::meeting_pairs(&boxes)
+        .into_iter()
+        .find(|&(first, second)| hulls_overlap(&hulls[first], &hulls[second]))
 }
 
 #[cfg(test)]
@@ -476,24 +441,48 @@ mod tests {
     }
 
     #[test]
-    fn unique_points_keeps_what_comparing_every_pair_keeps() {
-        // Clusters of points closer than eps, on and across grid cell borders.
-        let eps = 1e-3;
-        let mut points = Vec::new();
-        for i in 0..300 {
-            let base = DVec2::new((i % 17) as f64 * 0.0015, (i / 17) as f64 * 0.0009);
-            points.push(base);
-            points.push(base + DVec2::new(0.9e-3, 0.0));
-            points.push(base + DVec2::new(-0.4e-3, 0.6e-3));
+    fn merging_finds_the_pairs_a_scan_of_every_pair_finds() {
+        // 150 small obstacles, crowded so that many hulls merge in chains.
+        let mut state = 0x853c_49e6_748f_ea9b_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let obstacles: Vec<Vec<DVec2>> = (0..150)
+            .map(|_| {
+                let centre = DVec2::new(200.0 * next(), 200.0 * next());
+                (0..3)
+                    .map(|_| centre + DVec2::new(3.0 * next(), 3.0 * next()))
+                    .collect()
+            })
+            .collect();
+        let merged = safety_hulls(&obstacles, 1.0, 4.0).expect("valid");
+        // The reference: the scan of every pair this function used before.
+        let mut hulls: Vec<SafetyHull> = obstacles
+            .iter()
+            .enumerate()
+            .map(|(index, points)| build(points, 1.0, 4.0, vec![index]).expect("valid"))
+            .collect();
+        let scan = |hulls: &[SafetyHull]| {
+            (0..hulls.len()).find_map(|first| {
+                (first + 1..hulls.len())
+                    .find(|&second| hulls_overlap(&hulls[first], &hulls[second]))
+                    .map(|second| (first, second))
+            })
+        };
+        while let Some((first, second)) = scan(&hulls) {
+            let absorbed = hulls.remove(second);
+            let mut points = hulls[first].obstacle.clone();
+            points.extend_from_slice(&absorbed.obstacle);
+            let mut sources = hulls[first].sources.clone();
+            sources.extend_from_slice(&absorbed.sources);
+            sources.sort_unstable();
+            hulls[first] = build(&points, 1.0, 4.0, sources).expect("valid");
         }
-        let mut brute: Vec<DVec2> = Vec::new();
-        for &point in &points {
-            if brute.iter().all(|u| u.distance(point) > eps) {
-                brute.push(point);
-            }
-        }
-        assert!(brute.len() < points.len() / 2, "the clusters merge");
-        assert_eq!(unique_points(&points, eps), brute);
+        assert!(merged.len() < 120, "many merge: {} hulls", merged.len());
+        assert_eq!(merged, hulls);
     }
 
     #[test]

@@ -10,6 +10,7 @@ mod core;
 mod index;
 mod query;
 mod tangent;
+mod unique;
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
