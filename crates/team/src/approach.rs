@@ -21,8 +21,9 @@ pub const DISTANCE_TOLERANCE: f64 = 1e-6;
 /// (a count, so the result never depends on the machine). Robots that stay just beyond the
 /// separation for a long time (days of waiting loops) would otherwise be split down to the
 /// finest width over the whole stretch. When the count is reached, the answer is the
-/// conservative one: [`closest_approach`] reports the smallest lower bound still open,
-/// [`first_conflict`] a conflict at the earliest window not examined.
+/// answer given: [`closest_approach`] the least distance seen so far (a real instant, not
+/// certified within the tolerance), [`first_conflict`] a conflict at the earliest window not
+/// examined (the conservative answer).
 pub const MAX_WINDOWS: usize = 1_000_000;
 
 /// Where and when two robots come closest (or first come too close).
@@ -73,9 +74,8 @@ pub fn closest_approach(a: &Trajectory, b: &Trajectory, horizon: f64, tolerance:
         }
         examined += 1;
         if examined > MAX_WINDOWS {
-            // Not certified within the tolerance: report the smallest bound still open, a
-            // distance the robots certainly keep.
-            best.distance = current.lower_bound.max(0.0);
+            // Not certified within the tolerance: keep the least distance seen (a real
+            // instant; robots at a constant distance, the usual cause, are exact already).
             break;
         }
         if current.middle.distance < best.distance {
@@ -302,8 +302,8 @@ mod tests {
         assert!((0.0..=100.0).contains(&conflict.time));
         let closest = closest_approach(&a, &b, 100.0, 1e-9);
         assert!(
-            closest.distance < 1.0 && closest.distance > 0.9,
-            "a certain lower bound, below the true 1 m: {}",
+            (closest.distance - 1.0).abs() < 1e-9,
+            "the least distance seen: {}",
             closest.distance
         );
         // A looser question is answered exactly, well within the budget.
