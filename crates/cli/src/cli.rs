@@ -28,9 +28,6 @@ pub use datamule::PAPER_SCENARIO;
 /// The default output directory of `plan`.
 pub const DEFAULT_OUT_DIR: &str = "plans";
 
-/// The default seed of every command (`plan` takes the scenario's, whose own default is this).
-pub const DEFAULT_SEED: u64 = 0;
-
 /// The default agent counts of `plan`: the paper's k = 2..5.
 pub const DEFAULT_AGENTS: [usize; 4] = [2, 3, 4, 5];
 
@@ -158,7 +155,7 @@ struct GenerateArgs {
     start_nodes: usize,
     /// Seed of the generator, also written as the scenario's seed [default: 0, the default
     /// seed of every command].
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_SEED, hide_default_value = true)]
+    #[arg(long, value_name = "S", default_value_t = datamule::format::DEFAULT_SEED, hide_default_value = true)]
     seed: u64,
     /// Side of the square field, metres.
     #[arg(long, value_name = "METRES", default_value_t = 200.0)]

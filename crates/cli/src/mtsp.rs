@@ -18,7 +18,7 @@ pub struct MtspArgs {
     #[arg(long, short = 'm', value_name = "M")]
     pub salesmen: usize,
     /// Seed of the colony [default: 0, the default seed of every command].
-    #[arg(long, value_name = "S", default_value_t = crate::cli::DEFAULT_SEED, hide_default_value = true)]
+    #[arg(long, value_name = "S", default_value_t = datamule::format::DEFAULT_SEED, hide_default_value = true)]
     pub seed: u64,
     /// Wall-clock budget; lifts the cycle bound (unless --cycles is given) and makes the result
     /// machine-dependent.
@@ -161,9 +161,29 @@ pub fn mtsp_command(
     }
     let started = Instant::now();
     let budget = args.time_limit.map(Duration::from_secs_f64);
-    let stop = || budget.is_some_and(|budget| started.elapsed() >= budget);
+    // A bar of cycles done (or of tenths of the time budget) on a terminal, nothing otherwise.
+    let bar = crate::progress::progress_bar(match budget {
+        Some(budget) => (budget.as_secs_f64() * 10.0).ceil() as usize,
+        None => params.cycles,
+    });
+    if let Some(bar) = &bar {
+        bar.set_message("algorithm 2 cycles");
+    }
+    // Asked before each cycle after the first.
+    let stop = || {
+        if let Some(bar) = &bar {
+            match budget {
+                Some(_) => bar.set_position((started.elapsed().as_secs_f64() * 10.0) as u64),
+                None => bar.inc(1),
+            }
+        }
+        budget.is_some_and(|budget| started.elapsed() >= budget)
+    };
     let solution = solve_mtsp_until(&instance.coordinates, args.salesmen, &params, &stop)
         .map_err(MtspCommandError::Solve)?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
     write_solution(out, &instance, args, &solution).map_err(MtspCommandError::Write)?;
     Ok(solution)
 }

@@ -27,6 +27,9 @@ pub const DEFAULT_MIN_SEPARATION: f64 = 1.0;
 pub const DEFAULT_BASE_RATE: f64 = 250_000.0;
 /// Default number of transmission zones (paper, Table 1).
 pub const DEFAULT_ZONES: u8 = 7;
+
+/// The seed of a scenario that names none, and the default seed of every `datamule` command.
+pub const DEFAULT_SEED: u64 = 0;
 /// Relative slack allowed on the Assumption 1 bounds `Rmin <= R <= 2 Rmin`, so that a radius
 /// written as `4.0` passes when `Rmin = 4.0 / 1.0` is computed with rounding.
 pub const RADIUS_TOLERANCE: f64 = 1e-9;
@@ -66,7 +69,7 @@ pub struct ScenarioFile {
     /// Solver preset and overrides (default: the paper's preset, no overrides).
     #[serde(default)]
     pub solver: SolverSpec,
-    /// Seed of every random number generator of the planner (default 0).
+    /// Seed of every random number generator of the planner (default [`DEFAULT_SEED`], 0).
     #[serde(default)]
     pub seed: u64,
     /// Where the field lies on Earth, for a scenario imported from GeoJSON (default: none; not
