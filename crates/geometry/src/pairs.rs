@@ -4,13 +4,13 @@ use glam::DVec2;
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 
-use crate::MAX_INDEXED_COORDINATE;
+use crate::hull::index::indexable;
 
 /// Every pair `(i, j)`, `i < j`, ascending, of boxes `(low, high)` that meet (share a point,
 /// borders included), found with a parry2d bounding-volume hierarchy instead of comparing every
 /// pair.
 ///
-/// A box that is not finite, not ordered or reaches beyond [`MAX_INDEXED_COORDINATE`] is kept
+/// A box that is not finite, not ordered or reaches beyond [`crate::MAX_INDEXED_COORDINATE`] is kept
 /// out of the tree and paired with every other box, so the result is a superset of the meeting
 /// pairs that callers filter with their exact test; for ordinary boxes it is exactly the meeting
 /// pairs.
@@ -66,16 +66,6 @@ pub fn meeting_pairs(boxes: &[(DVec2, DVec2)]) -> Vec<(usize, usize)> {
 /// Whether two boxes share a point.
 fn meet((low_a, high_a): (DVec2, DVec2), (low_b, high_b): (DVec2, DVec2)) -> bool {
     low_a.x <= high_b.x && low_b.x <= high_a.x && low_a.y <= high_b.y && low_b.y <= high_a.y
-}
-
-/// Whether a box can go into the tree: finite, ordered, within [`MAX_INDEXED_COORDINATE`].
-fn indexable((low, high): (DVec2, DVec2)) -> bool {
-    low.is_finite()
-        && high.is_finite()
-        && low.x <= high.x
-        && low.y <= high.y
-        && low.abs().max_element() <= MAX_INDEXED_COORDINATE
-        && high.abs().max_element() <= MAX_INDEXED_COORDINATE
 }
 
 #[cfg(test)]

@@ -230,8 +230,9 @@ pub(crate) fn piece_box(piece: &Segment) -> (DVec2, DVec2) {
     }
 }
 
-/// Whether a hull box can go into the tree: finite, ordered, within [`MAX_INDEXED_COORDINATE`].
-fn indexable((low, high): (DVec2, DVec2)) -> bool {
+/// Whether a box can go into a tree: finite, ordered, within [`MAX_INDEXED_COORDINATE`] (the
+/// hull index's and [`crate::meeting_pairs`]'s rule).
+pub(crate) fn indexable((low, high): (DVec2, DVec2)) -> bool {
     low.is_finite()
         && high.is_finite()
         && low.x <= high.x

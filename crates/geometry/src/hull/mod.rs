@@ -7,7 +7,7 @@
 
 mod build;
 mod core;
-mod index;
+pub(crate) mod index;
 mod query;
 mod tangent;
 mod unique;
