@@ -3,6 +3,24 @@
 use datamule_aco_cluster::ClusterError;
 use datamule_aco_dynamic::DynamicError;
 
+/// An error's message followed by each cause's, joined by `: ` (`outer: inner: ...`).
+///
+/// # Examples
+/// ```
+/// let error = datamule::Scenario::from_ron_str("(").unwrap_err();
+/// assert!(datamule::error::error_chain(&error).starts_with(&error.to_string()));
+/// ```
+pub fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        text.push_str(": ");
+        text.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    text
+}
+
 /// Why a plan could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {

@@ -27,6 +27,7 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
+use datamule::error::error_chain as message;
 use datamule::generate::{GenerateParams, generate as generate_scenario};
 use datamule::{PlanFile, PlanOptions, Preset, Scenario, ScenarioError, ScenarioFile};
 
@@ -37,18 +38,6 @@ create_exception!(
     "Bad input for datamule: a scenario with problems, a plan that cannot be made or read, an \
      unknown preset. The message is the Rust error's, with its causes."
 );
-
-/// The Rust error and its causes, `outer: inner: ...`.
-fn message(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(cause) = source {
-        text.push_str(": ");
-        text.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    text
-}
 
 /// `OSError(errno, message, path)` (Python picks the errno's subclass, e.g. `FileNotFoundError`).
 fn os_error(path: &str, error: &dyn std::error::Error, io: &std::io::Error) -> PyErr {

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
+use datamule::error::error_chain as chain;
 use datamule::{PlanOptions, Scenario, plan};
 use datamule_verify::verify_plan;
 
@@ -260,17 +261,6 @@ pub fn bounded<T: Send + 'static>(name: &str, job: impl FnOnce() -> T + Send + '
             panic!("{name}: panicked: {}", panic.unwrap_or_default())
         }
     }
-}
-
-fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(cause) = source {
-        text.push_str(": ");
-        text.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    text
 }
 
 fn corpus_dir() -> PathBuf {

@@ -1,7 +1,6 @@
 //! What a sweep runs ([`SweepSpec`](crate::sweep::SweepSpec), [`runs`](fn@crate::sweep::runs)) and running it ([`run_sweep`](crate::sweep::run_sweep)).
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::io::Write;
 use std::time::Instant;
 
@@ -203,15 +202,7 @@ fn run_one(label: &str, scenario: &Scenario, run: RunSpec, timing: bool) -> Swee
             record.zone_counts = m.zone_counts.clone();
             record.ratio = bound.filter(|&b| b > 0.0).map(|b| m.full_time / b);
         }
-        Err(error) => {
-            let mut message = error.to_string();
-            let mut source = std::error::Error::source(&error);
-            while let Some(cause) = source {
-                let _ = write!(message, ": {cause}");
-                source = cause.source();
-            }
-            record.error = Some(message);
-        }
+        Err(error) => record.error = Some(datamule::error::error_chain(&error)),
     }
     record
 }
