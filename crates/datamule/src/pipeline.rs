@@ -298,15 +298,19 @@ fn plan_agents(
     let k = clustering.routes.len();
     let speed = scenario.robot().speed;
     let team = team_problem(scenario, k);
+    let euclidean = cluster_problem(scenario, k)?;
     let driven: Vec<(Vec<usize>, SubPath)> = clustering
         .routes
         .par_iter()
         .enumerate()
         .map(|(agent, route)| {
             progress(Progress::SubPath { agent, agents: k });
-            crate::resequence::plan_resequencing(scenario, k, &route.nodes, |nodes| {
-                plan_route(agent, nodes)
-            })
+            crate::resequence::plan_resequencing(
+                &team,
+                euclidean.distances(),
+                &route.nodes,
+                |nodes| plan_route(agent, nodes),
+            )
             .map_err(|source| sub_path_error(agent, scenario.starts()[agent].id.clone(), source))
         })
         .collect::<Result<_, _>>()?;
@@ -316,7 +320,7 @@ fn plan_agents(
         .zip(&clustering.routes)
         .any(|(a, b)| *a != b.nodes)
     {
-        clustering = euclidean_clustering(scenario, k, &routes)?;
+        clustering = evaluate_routes(&euclidean, &routes).map_err(PlanError::Cluster)?;
     }
     let planned: Vec<SubPath> = driven.into_iter().map(|(_, sub_path)| sub_path).collect();
     let problems: Vec<SubPathProblem> = clustering

@@ -14,9 +14,9 @@
 //! or when it fails at a later circle than before, or at the same circle but at a node not moved
 //! yet (progress), and at most [`MAX_MOVES`] nodes are moved. Everything is deterministic (the planner's seeds do not depend on the order).
 
-use datamule_aco_dynamic::DynamicError;
-
-use crate::scenario::Scenario;
+use datamule_aco_cluster::DistanceMatrix;
+use datamule_aco_cluster::iterated::matrix_route_cost;
+use datamule_aco_dynamic::{DynamicError, TeamProblem};
 
 /// The places tried for one out-of-range node (nearest first in added route length).
 pub const MAX_CANDIDATES: usize = 16;
@@ -24,12 +24,13 @@ pub const MAX_CANDIDATES: usize = 16;
 /// At most this many out-of-range nodes moved in one route.
 pub const MAX_MOVES: usize = 8;
 
-/// Plans `route` (clustering indexing: start, sensors, end) with `plan_route`; when a node is
-/// out of range, moves it elsewhere in the route as the module says. Returns the route driven
-/// (equal to `route` unless a node had to move) and its sub-path, or the first error.
+/// Plans `route` (the clustering's indexing of `team` and `distances`: start, sensors, end) with
+/// `plan_route`; when a node is out of range, moves it elsewhere in the route as the module
+/// says, shortest centre-to-centre route first. Returns the route driven (equal to `route`
+/// unless a node had to move) and its sub-path, or the first error.
 pub(crate) fn plan_resequencing<T>(
-    scenario: &Scenario,
-    k: usize,
+    team: &TeamProblem<'_>,
+    distances: &DistanceMatrix,
     route: &[usize],
     plan_route: impl Fn(&[usize]) -> Result<T, DynamicError>,
 ) -> Result<(Vec<usize>, T), DynamicError> {
@@ -37,12 +38,11 @@ pub(crate) fn plan_resequencing<T>(
         Ok(sub_path) => return Ok((route.to_vec(), sub_path)),
         Err(error) => error,
     };
-    let nodes = NodeTable::new(scenario, k);
     let mut current = route.to_vec();
     let mut error = first_error.clone();
     let mut moved: Vec<usize> = Vec::new();
     for _ in 0..MAX_MOVES {
-        let Some(from) = nodes.failed_position(&current, &error) else {
+        let Some(from) = failed_position(team, &current, &error) else {
             break;
         };
         moved.push(current[from]);
@@ -52,7 +52,7 @@ pub(crate) fn plan_resequencing<T>(
                 let mut moved = current.clone();
                 let node = moved.remove(from);
                 moved.insert(to, node);
-                (nodes.length(&moved), moved)
+                (matrix_route_cost(distances, &moved), moved)
             })
             .collect();
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -61,7 +61,7 @@ pub(crate) fn plan_resequencing<T>(
             match plan_route(&candidate) {
                 Ok(sub_path) => return Ok((candidate, sub_path)),
                 Err(next) => {
-                    let Some(at) = nodes.failed_position(&candidate, &next) else {
+                    let Some(at) = failed_position(team, &candidate, &next) else {
                         continue;
                     };
                     // Progress: the walk gets further, or as far but stuck at a node not
@@ -86,54 +86,25 @@ pub(crate) fn plan_resequencing<T>(
     Err(first_error)
 }
 
-/// Ids and centres in the clustering's node indexing (starts `0..k`, sensors, end nodes).
-struct NodeTable<'s> {
-    ids: Vec<&'s str>,
-    centres: Vec<glam::DVec2>,
-}
-
-impl<'s> NodeTable<'s> {
-    fn new(scenario: &'s Scenario, k: usize) -> Self {
-        let mut ids = Vec::new();
-        let mut centres = Vec::new();
-        for start in &scenario.starts()[..k] {
-            ids.push(start.id.as_str());
-            centres.push(start.circle.center);
-        }
-        for sensor in scenario.sensors() {
-            ids.push(sensor.id.as_str());
-            centres.push(sensor.motion.circle().center);
-        }
-        for end in scenario.end_nodes() {
-            ids.push(end.id.as_str());
-            centres.push(end.motion.circle().center);
-        }
-        NodeTable { ids, centres }
-    }
-
-    /// The position in `route` of the sensor node `error` finds out of range, if it is one.
-    fn failed_position(&self, route: &[usize], error: &DynamicError) -> Option<usize> {
-        let DynamicError::OutOfRange { node, .. } = error else {
-            return None;
-        };
-        let position = route
-            .iter()
-            .position(|&i| self.ids.get(i) == Some(&node.as_str()))?;
-        (position > 0 && position + 1 < route.len()).then_some(position)
-    }
-
-    /// The route's centre-to-centre length, metres.
-    fn length(&self, route: &[usize]) -> f64 {
-        route
-            .windows(2)
-            .map(|pair| self.centres[pair[0]].distance(self.centres[pair[1]]))
-            .sum()
-    }
+/// The position in `route` of the sensor node `error` finds out of range, if it is one (the
+/// sub-path's ids are the route's nodes in order).
+fn failed_position(team: &TeamProblem<'_>, route: &[usize], error: &DynamicError) -> Option<usize> {
+    let DynamicError::OutOfRange { node, .. } = error else {
+        return None;
+    };
+    let position = team
+        .sub_path(route)
+        .ids()
+        .iter()
+        .position(|id| id == node)?;
+    (position > 0 && position + 1 < route.len()).then_some(position)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Scenario;
+    use crate::problem::{cluster_problem, team_problem};
 
     /// The paper's field with three zones (8 m of range): agent 2 of k = 2 meets four radius-8 m
     /// circles back to back, where no waiting loop can fix a wrong phase.
@@ -171,7 +142,11 @@ mod tests {
         let scenario = three_zones();
         let route = vec![0, 2, 3, 1 + scenario.sensors().len() + 1];
         let calls = std::cell::Cell::new(0);
-        let (driven, _) = plan_resequencing(&scenario, 2, &route, |r| {
+        let (team, problem) = (
+            team_problem(&scenario, 2),
+            cluster_problem(&scenario, 2).expect("k = 2"),
+        );
+        let (driven, _) = plan_resequencing(&team, problem.distances(), &route, |r| {
             calls.set(calls.get() + 1);
             assert_eq!(r, route.as_slice());
             Ok(())
@@ -190,7 +165,11 @@ mod tests {
             max: 8.0,
         };
         let first = scenario.sensors()[0].id.clone();
-        let error = plan_resequencing(&scenario, 2, &route, |r| -> Result<(), _> {
+        let (team, problem) = (
+            team_problem(&scenario, 2),
+            cluster_problem(&scenario, 2).expect("k = 2"),
+        );
+        let error = plan_resequencing(&team, problem.distances(), &route, |r| -> Result<(), _> {
             // Whatever is at position 1 fails: no progress, so the search stops.
             Err(out_of_range(&scenario.sensors()[r[1] - 2].id))
         })
