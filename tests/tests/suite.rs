@@ -13,6 +13,7 @@ mod suite {
     pub mod large;
     pub mod lower_bound;
     pub mod mutation;
+    pub mod priorities;
     pub mod properties;
     pub mod team;
     pub mod verifier_agreement;

@@ -138,6 +138,8 @@ struct Colony<'p> {
     n_nodes: usize,
     eta_beta: Vec<f64>,
     filter: Vec<f64>,
+    /// `(P^F)^γ` per node, the choice rule's priority factor (Eq. 13).
+    choice_filter: Vec<f64>,
     candidates: Vec<usize>,
     n_candidates: usize,
     tau: Vec<f64>,
@@ -184,6 +186,12 @@ impl<'p> Colony<'p> {
             }
         }
         let filter = sensor_filter(problem);
+        let gamma = params.choice_exponent();
+        let choice_filter = if gamma == 1.0 {
+            filter.clone()
+        } else {
+            filter.iter().map(|f| f.powf(gamma)).collect()
+        };
         let tau0 = params.initial_pheromone.unwrap_or_else(|| {
             let nearest = nearest_neighbour_length(problem);
             if nearest > 0.0 {
@@ -203,6 +211,7 @@ impl<'p> Colony<'p> {
             n_nodes,
             eta_beta,
             filter,
+            choice_filter,
             candidates,
             n_candidates,
             tau: vec![tau0; n_nodes * n_nodes],
@@ -405,7 +414,7 @@ impl<'p> Colony<'p> {
                 tau.powf(params.alpha)
             };
             self.weights
-                .push(tau_alpha * self.eta_beta[row + node] * self.filter[node]);
+                .push(tau_alpha * self.eta_beta[row + node] * self.choice_filter[node]);
         }
         match params.rule {
             ChoiceRule::Paper => {

@@ -55,6 +55,20 @@ pub enum PriorityModel {
     Weighted,
 }
 
+impl PriorityModel {
+    /// The model's exponent γ on P^F_j in the choice rule (Eq. 13): 1 under
+    /// [`PriorityModel::Literal`] (as printed); 2 under [`PriorityModel::Weighted`], the least of
+    /// the exponents measured (1, 1.5, 2) at which the top-priority time falls by at least 15 %
+    /// against equal priorities for at most 5 % more full collection time (docs/benchmarks.md,
+    /// "Priorities").
+    pub fn choice_exponent(self) -> f64 {
+        match self {
+            PriorityModel::Literal => 1.0,
+            PriorityModel::Weighted => 2.0,
+        }
+    }
+}
+
 /// Parameters of the clustering colony (Algorithm 2) and its extensions.
 ///
 /// Build from [`ClusterParams::paper`] or [`ClusterParams::improved`] and adjust with the chained
@@ -116,6 +130,11 @@ pub struct ClusterParams {
     /// How P^F enters Eqs. (8) and (10) (paper preset: [`PriorityModel::Weighted`]; the
     /// formulas as printed are [`PriorityModel::Literal`]).
     pub priority_model: PriorityModel,
+    /// γ, the exponent on the priority filter in the choice rule (Eq. 13 with `(P^F_j)^γ`, as α
+    /// and β are exponents on τ and η); `None` takes the priority model's own
+    /// ([`PriorityModel::choice_exponent`]: 1 as printed under [`PriorityModel::Literal`], 2 under
+    /// [`PriorityModel::Weighted`]). Finite and non-negative; 0 drops P^F from the choice.
+    pub priority_exponent: Option<f64>,
     /// Seed of the `ChaCha8Rng` created by [`crate::cluster_nodes`].
     pub seed: u64,
 }
@@ -150,6 +169,7 @@ impl ClusterParams {
             local_search: LocalSearchMode::Off,
             restart_after: None,
             priority_model: PriorityModel::Weighted,
+            priority_exponent: None,
             seed: 0,
         }
     }
@@ -157,7 +177,8 @@ impl ClusterParams {
     /// Beyond the paper, deterministic for a seed (iteration-bounded, no time limit): 300 cycles of
     /// 8 teams, ACS choice rule with ξ = 0.1, candidate lists of 20 % of n, at least 10 and at most 15, with the
     /// non-strict end rule, global-best deposit only, min-max local search on each cycle's best team,
-    /// pheromone restart after 60 cycles without improvement.
+    /// pheromone restart after 60 cycles without improvement; the choice rule's priority exponent
+    /// γ = 1 (its search minimises J itself; a steeper bias keeps it off the optimum).
     pub fn improved() -> Self {
         Self {
             cycles: 300,
@@ -173,6 +194,7 @@ impl ClusterParams {
             best_deposit: BestDeposit::GlobalBest,
             local_search: LocalSearchMode::CycleBest,
             restart_after: Some(60),
+            priority_exponent: Some(1.0),
             ..Self::paper()
         }
     }
@@ -234,6 +256,11 @@ impl ClusterParams {
             && !(tau.is_finite() && tau > 0.0)
         {
             return bad("initial_pheromone", tau, "finite and positive");
+        }
+        if let Some(gamma) = self.priority_exponent
+            && !nonneg(gamma)
+        {
+            return bad("priority_exponent", gamma, "finite and non-negative");
         }
         if self.restart_after == Some(0) {
             return bad("restart_after", 0.0, "at least 1");
@@ -355,6 +382,24 @@ impl ClusterParams {
     pub fn priority_model(mut self, model: PriorityModel) -> Self {
         self.priority_model = model;
         self
+    }
+    /// Sets [`Self::priority_exponent`].
+    pub fn priority_exponent(mut self, gamma: Option<f64>) -> Self {
+        self.priority_exponent = gamma;
+        self
+    }
+    /// γ in effect: [`Self::priority_exponent`], or the priority model's own.
+    ///
+    /// ```
+    /// use datamule_aco_cluster::{ClusterParams, PriorityModel};
+    /// assert_eq!(ClusterParams::paper().choice_exponent(), 2.0);
+    /// let literal = ClusterParams::paper().priority_model(PriorityModel::Literal);
+    /// assert_eq!(literal.choice_exponent(), 1.0);
+    /// assert_eq!(literal.priority_exponent(Some(0.5)).choice_exponent(), 0.5);
+    /// ```
+    pub fn choice_exponent(&self) -> f64 {
+        self.priority_exponent
+            .unwrap_or_else(|| self.priority_model.choice_exponent())
     }
     /// Sets [`Self::seed`].
     pub fn seed(mut self, seed: u64) -> Self {

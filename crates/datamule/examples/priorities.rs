@@ -6,6 +6,7 @@
 //! cargo run --release -p datamule --example priorities                  # embedded + seeds 1..30
 //! cargo run --release -p datamule --example priorities -- --fields 5    # embedded + seeds 1..5
 //! cargo run --release -p datamule --example priorities -- --variants weighted,equal
+//! cargo run --release -p datamule --example priorities -- --variants gamma=1,gamma=1.5,equal
 //! ```
 //!
 //! Fields: the embedded paper scenario and `datamule::generate` with 40 sensor nodes, 15
@@ -14,7 +15,9 @@
 //! - `weighted`: the paper preset as it is (`priority_model: weighted`, the default);
 //! - `literal`: the paper preset with `priority_model: literal` (Eqs. 8 and 10 as printed);
 //! - `equal`: the paper preset with every sensor node at priority 1;
-//! - `improved`: the improved preset (its default priority handling).
+//! - `improved`: the improved preset (its default priority handling);
+//! - `gamma=X`: the paper preset with the choice rule's priority exponent γ = X
+//!   (`solver.cluster.priority_exponent`; the default reading's own is 2).
 //!
 //! Every measurement uses the field's own priority-1 nodes (also for `equal`): the top-priority
 //! time is their latest `arrival + download_time`, the relative position of a node is
@@ -108,7 +111,10 @@ fn run(field: &ScenarioFile, k: usize, variant: &str) -> Result<Measure, String>
         "literal" => model.solver.cluster.priority_model = Some(PriorityModelChoice::Literal),
         "equal" => model.sensors.iter_mut().for_each(|s| s.priority = 1),
         "improved" => preset = Preset::Improved,
-        other => return Err(format!("unknown variant `{other}`")),
+        other => match other.strip_prefix("gamma=").map(str::parse::<f64>) {
+            Some(Ok(gamma)) => model.solver.cluster.priority_exponent = Some(gamma),
+            _ => return Err(format!("unknown variant `{other}`")),
+        },
     }
     let scenario = Scenario::from_file_model(model).map_err(|e| e.to_string())?;
     let plan = plan(&scenario, &PlanOptions::new(k).preset(preset)).map_err(|e| e.to_string())?;

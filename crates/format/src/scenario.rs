@@ -195,6 +195,11 @@ pub struct ClusterOverrides {
     /// How priorities enter Eqs. (8) and (10): `weighted` (default, priorities steer) or
     /// `literal` (the formulas as printed); see `docs/model.md`.
     pub priority_model: Option<PriorityModelChoice>,
+    /// `γ`, the exponent on the priority filter in the choice rule (Eq. 13 with `(P^F_j)^γ`),
+    /// finite and non-negative; unset: 2 under `weighted`, 1 under `literal` (as printed).
+    /// Not written when unset, so files and plans without it stay as they were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub priority_exponent: Option<f64>,
 }
 
 /// How priorities enter Algorithm 2's cost and deposit (`datamule_aco_cluster::PriorityModel`).

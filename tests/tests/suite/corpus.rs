@@ -9,8 +9,10 @@ use datamule::error::error_chain as chain;
 use datamule::{PlanOptions, Scenario, plan};
 use datamule_verify::verify_plan;
 
-/// How long one corpus case may take before it counts as a hang (a bound, not a benchmark).
-pub const CASE_BOUND: Duration = Duration::from_secs(60);
+/// How long one corpus case may take before it counts as a hang (a bound, not a benchmark):
+/// generous, since CI runs the suite's tests side by side on two cores (the 10 000-node case
+/// alone takes about 30 s there).
+pub const CASE_BOUND: Duration = Duration::from_secs(300);
 
 /// What a corpus case must give.
 #[derive(Debug, Clone, Copy)]

@@ -131,6 +131,9 @@ mod tests {
                 PriorityModelChoice::Weighted => PriorityModel::Weighted,
             });
         }
+        if let Some(v) = o.priority_exponent {
+            params = params.priority_exponent(Some(v));
+        }
         params
     }
 
@@ -216,6 +219,10 @@ mod tests {
                 priority_model: Some(PriorityModelChoice::Literal),
                 ..none
             },
+            ClusterOverrides {
+                priority_exponent: Some(0.123),
+                ..none
+            },
         ]
     }
 
@@ -285,6 +292,7 @@ mod tests {
                     q0: o.q0.or(acc.q0),
                     candidate_fraction: o.candidate_fraction.or(acc.candidate_fraction),
                     priority_model: o.priority_model.or(acc.priority_model),
+                    priority_exponent: o.priority_exponent.or(acc.priority_exponent),
                 }),
         );
         for preset in cluster_presets() {
