@@ -308,6 +308,12 @@ impl Checks<'_> {
             ("cluster.rho", c.rho, unit, "[0, 1]"),
             ("cluster.q0", c.q0, unit, "[0, 1]"),
             (
+                "cluster.priority_exponent",
+                c.priority_exponent,
+                exponent,
+                "finite, >= 0",
+            ),
+            (
                 "cluster.candidate_fraction",
                 c.candidate_fraction,
                 fraction,
@@ -487,7 +493,7 @@ mod tests {
     fn solver_overrides_are_range_checked() {
         let text = SMALL.replace(
             "cluster: (cycles: 10)",
-            "cluster: (cycles: 0, rho: 1.5), dynamic: (q0: -0.1)",
+            "cluster: (cycles: 0, rho: 1.5, priority_exponent: Some(-2.0)), dynamic: (q0: -0.1)",
         );
         let problems = invalid(&text);
         let fields: Vec<&str> = problems
@@ -497,7 +503,15 @@ mod tests {
                 _ => "other",
             })
             .collect();
-        assert_eq!(fields, vec!["cluster.cycles", "cluster.rho", "dynamic.q0"]);
+        assert_eq!(
+            fields,
+            vec![
+                "cluster.cycles",
+                "cluster.rho",
+                "cluster.priority_exponent",
+                "dynamic.q0"
+            ]
+        );
     }
 
     #[test]
