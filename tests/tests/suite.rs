@@ -14,6 +14,7 @@ mod suite {
     pub mod lower_bound;
     pub mod mutation;
     pub mod properties;
+    pub mod start_data;
     pub mod team;
     pub mod verifier_agreement;
 }

@@ -224,11 +224,11 @@ mod tests {
         SubPathProblem::new(
             4.0,
             RateModel::paper(4.0).expect("valid rates"),
-            StartStop {
-                id: "s".into(),
-                circle: circle(0.0, Rotation::CounterClockwise),
-                start_angle: -std::f64::consts::FRAC_PI_2,
-            },
+            StartStop::new(
+                "s",
+                circle(0.0, Rotation::CounterClockwise),
+                -std::f64::consts::FRAC_PI_2,
+            ),
             vec![SensorStop {
                 id: "a".into(),
                 motion: motion(40.0, Rotation::CounterClockwise),

@@ -45,7 +45,7 @@
 //! let problem = SubPathProblem::new(
 //!     v,
 //!     RateModel::paper(r_min)?,
-//!     StartStop { id: "start".into(), circle: circle(0.0, 0.0, Rotation::CounterClockwise)?, start_angle: 0.0 },
+//!     StartStop::new("start", circle(0.0, 0.0, Rotation::CounterClockwise)?, 0.0),
 //!     vec![SensorStop {
 //!         id: "n1".into(),
 //!         motion: NodeMotion::new(circle(60.0, 0.0, Rotation::Clockwise)?, 2.0, v)?,

@@ -70,7 +70,7 @@ pub fn expected_download(rates: &RateModel, radius: f64, bytes: f64) -> f64 {
 ///     speed: 4.0,
 ///     rates: RateModel::paper(4.0)?,
 ///     hulls: &hulls,
-///     starts: vec![StartStop { id: "s".into(), circle: circle(0.0)?, start_angle: 0.0 }],
+///     starts: vec![StartStop::new("s", circle(0.0)?, 0.0)],
 ///     sensors: Vec::new(),
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle(50.0)?, 0.0, 4.0)? }],
 /// };

@@ -64,12 +64,12 @@ pub struct VisitReport {
     pub departure_angle: f64,
     /// The constant robot-node distance during the stay, metres (phase chord).
     pub distance: f64,
-    /// The transmission zone of that distance (Table 1), `None` at the start circle or out of
-    /// range with nothing to transfer.
+    /// The transmission zone of that distance (Table 1), `None` out of range with nothing to
+    /// transfer.
     pub zone: Option<u8>,
-    /// The rate in that zone, bytes/s (0 at the start circle).
+    /// The rate in that zone, bytes/s (0 out of range).
     pub rate: f64,
-    /// Transfer time: download at a sensor, upload at the end node, 0 at the start. Seconds.
+    /// Transfer time: download at a sensor or start node, upload at the end node. Seconds.
     pub download_time: f64,
     /// Extra loops before the departure (sensors), full loops during the upload (end node).
     pub loops: u32,
@@ -173,7 +173,7 @@ impl SubPath {
 /// let problem = SubPathProblem::new(
 ///     v,
 ///     RateModel::paper(4.0)?,
-///     StartStop { id: "start".into(), circle: circle(0.0, 0.0, Rotation::CounterClockwise)?, start_angle: 0.0 },
+///     StartStop::new("start", circle(0.0, 0.0, Rotation::CounterClockwise)?, 0.0),
 ///     vec![SensorStop {
 ///         id: "n1".into(),
 ///         motion: NodeMotion::new(circle(40.0, 0.0, Rotation::Clockwise)?, 0.0, v)?,
@@ -347,7 +347,7 @@ pub fn time_sub_path<H: HullSet + ?Sized>(
 /// let problem = SubPathProblem::new(
 ///     v,
 ///     RateModel::paper(4.0)?,
-///     StartStop { id: "S".into(), circle: circle(0.0, Rotation::CounterClockwise)?, start_angle: 0.0 },
+///     StartStop::new("S", circle(0.0, Rotation::CounterClockwise)?, 0.0),
 ///     vec![SensorStop { id: "N".into(), motion: NodeMotion::new(circle(40.0, Rotation::Clockwise)?, 0.0, v)?, data_bytes: PAPER_NODE_DATA }],
 ///     EndStop { id: "E".into(), motion: NodeMotion::new(circle(80.0, Rotation::CounterClockwise)?, 1.0, v)? },
 /// );
@@ -532,12 +532,11 @@ fn assemble(
     }
     let report = |index: usize, stay: &Stay| VisitReport {
         id: ids[index].to_owned(),
-        // The start node has no transfer, hence no meaningful distance.
         arrival_time: stay.visit.arrival_time,
         leave_time: stay.visit.departure_time,
         arrival_angle: stay.visit.arrival_angle,
         departure_angle: stay.visit.departure_angle,
-        distance: if index == 0 { 0.0 } else { stay.visit.distance },
+        distance: stay.visit.distance,
         zone: stay.zone,
         rate: stay.rate,
         download_time: stay.visit.download_time,

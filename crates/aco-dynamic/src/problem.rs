@@ -5,8 +5,23 @@ use datamule_timing::NodeMotion;
 use datamule_transmission::RateModel;
 use serde::{Deserialize, Serialize};
 
-/// The start node: the robot is on `circle` at polar angle `start_angle` at `t = 0` and has
-/// nothing to download there.
+/// The start node: the robot is on `circle` at polar angle `start_angle` at `t = 0`; the node
+/// moves on the same circle at the robot's speed from `node_angle` (Assumption 1) and holds
+/// `data_bytes` for the robot to read before it leaves (the stay is
+/// [`crate::walk`]'s `start_stay`).
+///
+/// # Examples
+/// ```
+/// use datamule_aco_dynamic::StartStop;
+/// use datamule_geometry::{DirectedCircle, Rotation};
+/// use glam::DVec2;
+/// let circle = DirectedCircle::new(DVec2::ZERO, 5.0, Rotation::Clockwise)?;
+/// let beside = StartStop::new("S1", circle, 1.0);
+/// assert_eq!((beside.node_angle, beside.data_bytes), (1.0, 0.0));
+/// let reading = beside.with_node(2.0, 1e5);
+/// assert_eq!((reading.start_angle, reading.node_angle, reading.data_bytes), (1.0, 2.0, 1e5));
+/// # Ok::<(), datamule_geometry::GeometryError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StartStop {
     /// The node id used in reports and error messages.
@@ -15,6 +30,30 @@ pub struct StartStop {
     pub circle: DirectedCircle,
     /// Where the robot is at `t = 0`, polar angle in radians.
     pub start_angle: f64,
+    /// Where the start node is at `t = 0`, polar angle in radians.
+    pub node_angle: f64,
+    /// The data to read at the start node, bytes, finite and `>= 0`.
+    pub data_bytes: f64,
+}
+
+impl StartStop {
+    /// A start node beside the robot (at `start_angle`) with nothing to read.
+    pub fn new(id: impl Into<String>, circle: DirectedCircle, start_angle: f64) -> Self {
+        Self {
+            id: id.into(),
+            circle,
+            start_angle,
+            node_angle: start_angle,
+            data_bytes: 0.0,
+        }
+    }
+
+    /// The same start with the node at `node_angle` at `t = 0`, holding `data_bytes`.
+    pub fn with_node(mut self, node_angle: f64, data_bytes: f64) -> Self {
+        self.node_angle = node_angle;
+        self.data_bytes = data_bytes;
+        self
+    }
 }
 
 /// A sensor node to read: its motion on its data collection circle and the data it holds.
@@ -105,8 +144,10 @@ impl SubPathProblem {
         circles
     }
 
-    /// Σ g_i, the bytes uploaded at the end node.
+    /// Σ g_i, the bytes uploaded at the end node: the start node's data, then every sensor's.
     pub fn total_data(&self) -> f64 {
-        self.stops.iter().map(|stop| stop.data_bytes).sum()
+        self.stops
+            .iter()
+            .fold(self.start.data_bytes, |total, stop| total + stop.data_bytes)
     }
 }

@@ -35,7 +35,7 @@ pub struct TeamSensor {
 ///     speed: 4.0,
 ///     rates: RateModel::paper(4.0)?,
 ///     hulls: &hulls,
-///     starts: vec![StartStop { id: "s".into(), circle, start_angle: 0.0 }],
+///     starts: vec![StartStop::new("s", circle, 0.0)],
 ///     sensors: Vec::new(),
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle, 0.0, 4.0)? }],
 /// };

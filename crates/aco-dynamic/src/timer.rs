@@ -57,7 +57,7 @@ pub struct RouteTime {
 ///     speed: v,
 ///     rates: RateModel::paper(4.0)?,
 ///     hulls: &hulls,
-///     starts: vec![StartStop { id: "s".into(), circle: circle(0.0, 0.0)?, start_angle: 0.0 }],
+///     starts: vec![StartStop::new("s", circle(0.0, 0.0)?, 0.0)],
 ///     sensors: vec![TeamSensor { stop: sensor, priority: 1, priority_weight: 1.0 }],
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle(60.0, 40.0)?, 0.0, v)? }],
 /// };
@@ -94,7 +94,7 @@ impl<'a> RouteTimer<'a> {
         let start_motions = problem
             .starts
             .iter()
-            .map(|start| start_motion(start.circle, problem.speed).ok())
+            .map(|start| start_motion(start, problem.speed).ok())
             .collect();
         let keep = keep.max(1);
         RouteTimer {
@@ -194,8 +194,8 @@ impl<'a> RouteTimer<'a> {
         let table = &self.legs;
         let leg = |index: usize| leg_options(table, route[index], route[index + 1]);
         let mut stays = 0u64;
-        let start = self.start_motions.get(route[0]).copied().flatten()?;
-        let start_angle = problem.starts[route[0]].start_angle;
+        let start_motion = self.start_motions.get(route[0]).copied().flatten()?;
+        let start = &problem.starts[route[0]];
         // The Viterbi state of leg m depends only on route[..m + 2]: resume after the prefix
         // this start's previous route shares with this one.
         let mut prefix = self.prefixes.remove(&route[0]).unwrap_or_default();
@@ -219,7 +219,7 @@ impl<'a> RouteTimer<'a> {
         if arrival.is_empty() {
             for a in 0..keep {
                 let time = leg(0).get(a).map_or(f64::INFINITY, |option| {
-                    start_stay(&start, start_angle, option.depart_angle, 0)
+                    start_stay(&problem.rates, &start_motion, start, option.depart_angle, 0)
                         .map_or(f64::INFINITY, |stay| {
                             arrival_after(&stay, option.length, speed)
                         })
@@ -262,11 +262,13 @@ impl<'a> RouteTimer<'a> {
             }
         }
         let end_zones = &self.end_zones[problem.end(route[legs])?];
-        let total: f64 = route[1..legs]
+        // As `SubPathProblem::total_data`: the start node's data, then the sensors'.
+        let total = route[1..legs]
             .iter()
             .filter_map(|&node| problem.sensor(node))
-            .map(|index| problem.sensors[index].stop.data_bytes)
-            .sum();
+            .fold(start.data_bytes, |total, index| {
+                total + problem.sensors[index].stop.data_bytes
+            });
         let mut best = (f64::INFINITY, 0);
         for (a, incoming) in leg(legs - 1).iter().enumerate() {
             let time = arrival[(legs - 1) * keep + a];

@@ -6,21 +6,20 @@
 //! [`arrival_after`]) are the one timing of a circle: the walker, the exact search and the
 //! route timer ([`crate::RouteTimer`]) all call them.
 
-use datamule_geometry::DirectedCircle;
 use datamule_timing::{NodeMotion, TimingError, Visit};
 use datamule_transmission::{RateModel, TransmissionError};
 
 use crate::waiting::moves_phase;
-use crate::{Alternative, DynamicError, SubPathProblem};
+use crate::{Alternative, DynamicError, StartStop, SubPathProblem};
 
 /// One stay on a circle of the sequence, with the radio numbers that decided it.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Stay {
     /// The timing of the stay (arrival, loops, departure, on-circle arc).
     pub visit: Visit,
-    /// Zone index, `None` at the start circle or when nothing is transferred out of range.
+    /// Zone index, `None` when nothing is transferred out of range.
     pub zone: Option<u8>,
-    /// Transfer rate, bytes/s (zero at the start circle).
+    /// Transfer rate, bytes/s (zero out of range).
     pub rate: f64,
 }
 
@@ -62,12 +61,11 @@ impl<'a> Walker<'a> {
         problem: &'a SubPathProblem,
         legs: &'a [Vec<Alternative>],
     ) -> Result<Self, DynamicError> {
-        let start_motion = start_motion(problem.start.circle, problem.speed).map_err(|source| {
-            DynamicError::Timing {
+        let start_motion =
+            start_motion(&problem.start, problem.speed).map_err(|source| DynamicError::Timing {
                 node: problem.start.id.clone(),
                 source,
-            }
-        })?;
+            })?;
         Ok(Self {
             problem,
             legs,
@@ -200,18 +198,15 @@ impl<'a> Walker<'a> {
 
     /// The stay on the start circle, leaving at `depart_angle` after `waiting` loops.
     fn start_stay_waiting(&self, depart_angle: f64, waiting: u32) -> Result<Stay, WalkError> {
+        let start = &self.problem.start;
         start_stay(
+            &self.problem.rates,
             &self.start_motion,
-            self.problem.start.start_angle,
+            start,
             depart_angle,
             waiting,
         )
-        .map_err(|source| {
-            WalkError::Fatal(DynamicError::Timing {
-                node: self.problem.start.id.clone(),
-                source,
-            })
-        })
+        .map_err(|error| error.for_node(&start.id))
     }
 
     /// The stay at sensor `stop` (0-based), joined at `arrival_angle` at `arrival_time` and
@@ -319,9 +314,10 @@ impl StayError {
     }
 }
 
-/// The motion of a start circle: the robot's own circle at speed `speed`, phase 0 at `t = 0`.
-pub(crate) fn start_motion(circle: DirectedCircle, speed: f64) -> Result<NodeMotion, TimingError> {
-    NodeMotion::new(circle, 0.0, speed)
+/// The motion of a start node: on the robot's start circle at speed `speed`, from its node
+/// angle at `t = 0`.
+pub(crate) fn start_motion(start: &StartStop, speed: f64) -> Result<NodeMotion, TimingError> {
+    NodeMotion::new(start.circle, start.node_angle, speed)
 }
 
 /// When the robot joins the next circle after leaving `stay` along a leg of `length` metres
@@ -330,20 +326,24 @@ pub(crate) fn arrival_after(stay: &Stay, length: f64, speed: f64) -> f64 {
     stay.visit.departure_time + length / speed
 }
 
-/// The stay on a start circle (`motion` from [`start_motion`]): from `start_angle` at `t = 0`
-/// to `depart_angle` after `waiting` whole loops, nothing transferred.
+/// The stay on a start circle (`motion` from [`start_motion`]), the one timing of every start
+/// stay: from the robot's start angle at `t = 0`, long enough to read the start node's data at
+/// the rate of their fixed distance (whole loops added as needed, then `waiting` more), left at
+/// `depart_angle`. Without data it is the drive to `depart_angle`; the zone is that of the
+/// distance all the same (Table 2 counts it).
 pub(crate) fn start_stay(
+    rates: &RateModel,
     motion: &NodeMotion,
-    start_angle: f64,
+    start: &StartStop,
     depart_angle: f64,
     waiting: u32,
-) -> Result<Stay, TimingError> {
-    let visit = motion.start_waiting(start_angle, depart_angle, waiting)?;
-    Ok(Stay {
-        visit,
-        zone: None,
-        rate: 0.0,
-    })
+) -> Result<Stay, StayError> {
+    let (zone, rate, download_time) =
+        contact(rates, motion, start.data_bytes, start.start_angle, 0.0)?;
+    let visit = motion
+        .start_reading(start.start_angle, download_time, depart_angle, waiting)
+        .map_err(StayError::Timing)?;
+    Ok(Stay { visit, zone, rate })
 }
 
 /// The stay on a sensor's circle: joined at `arrival_angle` at `arrival_time` (which fix the

@@ -74,10 +74,16 @@ fn field(k: usize, n: usize, seed: u64) -> Field {
         &circles,
     );
     let starts = (0..k)
-        .map(|s| StartStop {
-            id: format!("s{s}"),
-            circle: circles[s],
-            start_angle: rng.random_range(0.0..6.0),
+        .map(|s| {
+            // Every other start node holds data, a random phase away from its robot.
+            let start = StartStop::new(format!("s{s}"), circles[s], rng.random_range(0.0..6.0));
+            let node_angle = start.start_angle + rng.random_range(-3.0..3.0);
+            let data = if s % 2 == 1 {
+                rng.random_range(0.5..2.0) * PAPER_NODE_DATA
+            } else {
+                0.0
+            };
+            start.with_node(node_angle, data)
         })
         .collect();
     let sensors = (0..n)

@@ -64,6 +64,7 @@ fn validate_accepts_every_committed_scenario() {
         "corridor.ron",
         "two-ends.ron",
         "open-field.json",
+        "start-data.ron",
     ] {
         let out = run_ok(&["validate", &repo(&format!("scenarios/{name}"))]);
         assert!(out.contains(": ok ("), "{name}: {out}");

@@ -28,7 +28,7 @@ use datamule_aco_dynamic::{DynamicParams, Solver, TeamProblem, plan_sub_path};
 use datamule_format::Preset;
 
 use crate::error::PlanError;
-use crate::legs::{LegTable, download_length, stay_length};
+use crate::legs::{LegTable, download_length, start_read_length, stay_length};
 use crate::params::dynamic_params;
 use crate::problem::{check_counts, team_problem};
 use crate::scenario::Scenario;
@@ -279,6 +279,7 @@ impl Relaxation {
             .map(|agent| {
                 let circle = table.circle(agent);
                 let start_angle = scenario.starts()[agent].start_angle;
+                let read = start_read_length(scenario, agent);
                 (0..n)
                     .map(|j| {
                         let mut values = vec![f64::INFINITY; incoming[j].len()];
@@ -288,7 +289,7 @@ impl Relaxation {
                             .unwrap_or(0);
                         for (b, leg) in table.legs(agent, k + j).iter().enumerate() {
                             values[base + b] =
-                                stay_length(circle, start_angle, leg.depart, 0.0) + leg.length;
+                                stay_length(circle, start_angle, leg.depart, read) + leg.length;
                         }
                         values
                     })
@@ -299,10 +300,11 @@ impl Relaxation {
             .map(|agent| {
                 let circle = table.circle(agent);
                 let start_angle = scenario.starts()[agent].start_angle;
+                let read = start_read_length(scenario, agent);
                 table
                     .ends()
                     .flat_map(|end| table.legs(agent, end).iter())
-                    .map(|leg| stay_length(circle, start_angle, leg.depart, 0.0) + leg.length)
+                    .map(|leg| stay_length(circle, start_angle, leg.depart, read) + leg.length)
                     .fold(f64::INFINITY, f64::min)
             })
             .collect();

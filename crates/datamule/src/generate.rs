@@ -200,6 +200,8 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
                 rotation: random_rotation(&mut rng),
                 angle: round(rng.random_range(0.0..TAU)),
             },
+            data: 0.0,
+            initial_angle: None,
         });
     }
 

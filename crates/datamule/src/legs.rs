@@ -168,7 +168,17 @@ pub fn stay_length(circle: &DirectedCircle, arrive: f64, depart: f64, min_length
 /// The least length (metres) driven on sensor `sensor`'s circle while downloading its data at
 /// the best rate `r1`, `v · g / r1` (a hair less, for rounding).
 pub fn download_length(scenario: &Scenario, sensor: usize) -> f64 {
-    let data = scenario.sensors()[sensor].data;
+    least_length(scenario, scenario.sensors()[sensor].data)
+}
+
+/// The least length (metres) driven on start node `start`'s circle while reading its data
+/// (0 without data) at the best rate `r1`, as [`download_length`].
+pub fn start_read_length(scenario: &Scenario, start: usize) -> f64 {
+    least_length(scenario, scenario.starts()[start].data)
+}
+
+/// `v · data / r1`, a hair less for rounding.
+fn least_length(scenario: &Scenario, data: f64) -> f64 {
     scenario.robot().speed * data / scenario.rate().base_rate() * (1.0 - 1e-9)
 }
 

@@ -223,11 +223,17 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
             .max(spanning_tree(&circles, &home) + first_legs)
             .max(spanning_tree(&circles, &hub))
     };
+    // Each sensor's data is read and uploaded; each start node's is uploaded too (its read on
+    // the start circle may overlap the drive away from the start pose, so it is not counted).
     let transfer: f64 = 2.0
         * scenario
             .sensors()
             .iter()
             .map(|sensor| transfer_of(sensor.data))
+            .sum::<f64>()
+        + scenario.starts()[..k]
+            .iter()
+            .map(|start| transfer_of(start.data))
             .sum::<f64>();
     let shared_work = (travel / speed + transfer) / k as f64;
     let assignment_travel = gap_assignment(&poses, &circles, &home, &direct);

@@ -28,7 +28,7 @@
 use datamule_format::Preset;
 use serde::{Deserialize, Serialize};
 
-use crate::legs::{LegEnds, LegTable, download_length, stay_length};
+use crate::legs::{LegEnds, LegTable, download_length, start_read_length, stay_length};
 use crate::lower_bound::{LowerBoundError, lower_bound, min_cost_assignment, ratio};
 use crate::params::dynamic_params;
 use crate::scenario::Scenario;
@@ -66,9 +66,11 @@ pub struct ModelBound {
 ///    arrival angle to its departure.
 /// 3. Link costs: sensor `i` → sensor `j`: `min_a len(a) + B_i(a)/2 + A_j(a)/2`; start `l` →
 ///    sensor `j`: `min_a len(a) + stay_l(a) + A_j(a)/2` (`stay_l` the sweep from the start
-///    angle); to an end: the same without the `A` term.
+///    angle, whole loops added to cover the read of the start node's data at `r1`); to an
+///    end: the same without the `A` term.
 /// 4. The Hungarian algorithm on starts and sensors against sensors and `k` end slots gives
-///    `travel`; shared work `(travel/v + Σ g_i/r1) / k`.
+///    `travel`; shared work `(travel/v + (Σ g_i + Σ_l g_l^start)/r1) / k` (every agent uploads
+///    its start node's data too).
 ///
 /// `O(n² a² + (n + k)³)` for `n` sensors with `a` alternatives per leg, after the legs.
 pub fn model_bound(scenario: &Scenario, k: usize) -> Result<ModelBound, LowerBoundError> {
@@ -141,7 +143,14 @@ fn model_bound_on(
     let (k, n) = (table.k(), table.sensors());
     let speed = scenario.robot().speed;
     let base_rate = scenario.rate().base_rate();
-    let upload: f64 = scenario.sensors().iter().map(|s| s.data / base_rate).sum();
+    // Every agent uploads its start node's data too.
+    let upload: f64 = scenario
+        .sensors()
+        .iter()
+        .map(|s| s.data)
+        .chain(scenario.starts()[..k].iter().map(|s| s.data))
+        .map(|data| data / base_rate)
+        .sum();
     let ends = table.ends();
     // Incoming and outgoing alternatives of sensor node `k + j`.
     let incoming = |j: usize| {
@@ -200,11 +209,17 @@ fn model_bound_on(
         .iter()
         .map(|s| s.start_angle)
         .collect();
+    let start_reads: Vec<f64> = (0..k).map(|l| start_read_length(scenario, l)).collect();
     // The cost of leaving tail `from` along `leg` into head sensor `to` (None: an end), with
     // the weights `(before, after)` that split each sensor's stay between its two links.
     let link = |from: usize, to: Option<usize>, leg: &LegEnds, (wb, wa): (f64, f64)| {
         let before = if from < k {
-            stay_length(table.circle(from), start_angles[from], leg.depart, 0.0)
+            stay_length(
+                table.circle(from),
+                start_angles[from],
+                leg.depart,
+                start_reads[from],
+            )
         } else if wb > 0.0 {
             wb * lookup(&depart_cost[from - k], leg.depart)
         } else {

@@ -424,7 +424,10 @@ fn agent_plan(
         sequence: problem.stops.iter().map(|s| s.id.clone()).collect(),
         estimated_time,
         segments,
-        start_visit: Some(start_visit_record(problem, &sub_path.start_visit)),
+        start_visit: Some(visit_record(
+            &sub_path.start_visit,
+            problem.start.data_bytes,
+        )),
         visits,
         end_visit: visit_record(&sub_path.end_visit, problem.total_data()),
         t_full: sub_path.t_full,
@@ -442,16 +445,6 @@ fn segment_record(timed: &TimedSegment, last_circle: usize) -> SegmentRecord {
         },
     };
     crate::record::segment_record(&timed.segment, role, timed.start_time, timed.end_time)
-}
-
-/// The start stay as a visit record: nothing is transferred, but the robot-node distance (0:
-/// the robot starts at its start node) has a zone, which Table 2 counts.
-fn start_visit_record(problem: &SubPathProblem, report: &VisitReport) -> VisitRecord {
-    let mut record = visit_record(report, 0.0);
-    let zone = problem.rates.zone(report.distance).ok().flatten();
-    record.zone = zone.map_or(0, |zone| zone.index);
-    record.rate = zone.map_or(0.0, |zone| zone.rate);
-    record
 }
 
 fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {

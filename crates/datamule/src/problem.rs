@@ -105,10 +105,9 @@ pub fn team_problem(scenario: &Scenario, k: usize) -> TeamProblem<'_> {
         hulls: scenario.hulls(),
         starts: scenario.starts()[..k.min(scenario.starts().len())]
             .iter()
-            .map(|start| StartStop {
-                id: start.id.clone(),
-                circle: start.circle,
-                start_angle: start.start_angle,
+            .map(|start| {
+                StartStop::new(start.id.clone(), start.circle, start.start_angle)
+                    .with_node(start.node_angle, start.data)
             })
             .collect(),
         sensors: scenario

@@ -2,8 +2,9 @@
 //! sensor nodes ([`StartSpec`], [`EndSpec`], [`SensorSpec`]).
 //!
 //! The file format predates the shared type and stays as it was: each kind is read and written
-//! through a private flat struct with exactly its fields, in their order (`start_angle` for a
-//! start node, `initial_angle` for end and sensor nodes), unknown fields rejected, defaults
+//! through a private flat struct with exactly its fields, in their order (`start_angle`, then
+//! the optional `initial_angle` and `data`, for a start node; `initial_angle` for end and
+//! sensor nodes), unknown fields rejected, defaults
 //! filled in, and named as the public type in error messages.
 
 use serde::{Deserialize, Serialize};
@@ -60,12 +61,46 @@ pub struct CircleSpec {
 }
 
 /// A start node: the circle an agent starts on, and where on it (written `start_angle`).
+///
+/// The start node is a moving node like the others (Assumption 1 covers all `n'` nodes): it
+/// moves on the start circle in the circle's rotation at the robots' speed, from
+/// `initial_angle` at time 0, and may hold `data` for the robot to read before it leaves.
+/// Robot and node drive the same circle at the same speed, so their distance is the fixed
+/// chord between `start_angle` and `initial_angle`.
+///
+/// # Examples
+/// ```
+/// use datamule_format::{Format, ScenarioFile};
+/// let text = r#"(
+///     field: (width: 100.0, height: 100.0),
+///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw, start_angle: 1.0,
+///               initial_angle: 2.0, data: 1000.0)],
+///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
+/// )"#;
+/// let model = ScenarioFile::parse(text, Format::Ron, "example.ron")?;
+/// let start = &model.agents[0];
+/// assert_eq!((start.circle.angle, start.node_angle(), start.data), (1.0, 2.0, 1000.0));
+/// # Ok::<(), datamule_format::ScenarioError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(from = "StartSpecRepr", into = "StartSpecRepr")]
 pub struct StartSpec {
     /// The start circle; `angle` is the robot's polar angle at time 0.
     pub circle: CircleSpec,
+    /// Data stored at the start node, bytes (default 0: nothing to read).
+    pub data: f64,
+    /// The start node's polar angle at time 0, radians; `None` (the default) puts it beside
+    /// the robot, at `circle.angle`.
+    pub initial_angle: Option<f64>,
+}
+
+impl StartSpec {
+    /// The start node's polar angle at time 0: `initial_angle`, or the robot's start angle.
+    pub fn node_angle(&self) -> f64 {
+        self.initial_angle.unwrap_or(self.circle.angle)
+    }
 }
 
 /// An end node: a moving node on its circle where the robots upload.
@@ -110,6 +145,10 @@ struct StartSpecRepr {
     rotation: RotationSpec,
     #[serde(default)]
     start_angle: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    initial_angle: Option<f64>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    data: f64,
 }
 
 /// An end node as written.
@@ -154,6 +193,8 @@ impl From<StartSpecRepr> for StartSpec {
             radius,
             rotation,
             start_angle,
+            initial_angle,
+            data,
         } = repr;
         StartSpec {
             circle: CircleSpec {
@@ -163,6 +204,8 @@ impl From<StartSpecRepr> for StartSpec {
                 rotation,
                 angle: start_angle,
             },
+            data,
+            initial_angle,
         }
     }
 }
@@ -182,6 +225,8 @@ impl From<StartSpec> for StartSpecRepr {
             radius,
             rotation,
             start_angle: angle,
+            initial_angle: spec.initial_angle,
+            data: spec.data,
         }
     }
 }
@@ -273,6 +318,12 @@ impl From<SensorSpec> for SensorSpecRepr {
     }
 }
 
+/// Whether a start node's data is the default 0 (left out when written, so files and plans
+/// of scenarios without start data stay as they were).
+fn is_zero(data: &f64) -> bool {
+    *data == 0.0
+}
+
 fn default_node_data() -> f64 {
     DEFAULT_NODE_DATA
 }
@@ -296,6 +347,13 @@ mod tests {
         };
         let start = StartSpec {
             circle: circle("S1"),
+            data: 0.0,
+            initial_angle: None,
+        };
+        let reading = StartSpec {
+            circle: circle("S2"),
+            data: 5.0,
+            initial_angle: Some(1.5),
         };
         let end = EndSpec {
             circle: circle("E1"),
@@ -309,6 +367,14 @@ mod tests {
             serde_json::to_string(&start).expect("plain data"),
             r#"{"id":"S1","center":[1.0,2.0],"radius":4.0,"rotation":"clockwise","start_angle":0.5}"#
         );
+        let written = serde_json::to_string(&reading).expect("plain data");
+        assert_eq!(
+            written,
+            r#"{"id":"S2","center":[1.0,2.0],"radius":4.0,"rotation":"clockwise","start_angle":0.5,"initial_angle":1.5,"data":5.0}"#
+        );
+        let read: StartSpec = serde_json::from_str(&written).expect("round trip");
+        assert_eq!((read.node_angle(), read.data), (1.5, 5.0));
+        assert_eq!(start.node_angle(), 0.5);
         assert_eq!(
             serde_json::to_string(&end).expect("plain data"),
             r#"{"id":"E1","center":[1.0,2.0],"radius":4.0,"rotation":"clockwise","initial_angle":0.5}"#

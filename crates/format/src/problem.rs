@@ -112,6 +112,22 @@ pub enum ScenarioProblem {
         /// The radius read.
         radius: f64,
     },
+    /// A start node holds data but sits out of radio range of its robot: both drive the start
+    /// circle at the same speed, so the chord between `start_angle` and `initial_angle` never
+    /// changes and no waiting helps. Move `initial_angle` closer to `start_angle`.
+    #[error(
+        "{subject}: holds {data} bytes but the robot-node distance on the start circle is {distance} m, beyond the last zone's {max} m (no waiting changes it); put initial_angle closer to start_angle"
+    )]
+    StartDataOutOfRange {
+        /// The start node.
+        subject: Subject,
+        /// The data read, bytes.
+        data: f64,
+        /// The chord between the robot's and the node's angle, metres.
+        distance: f64,
+        /// The largest distance of any zone, metres.
+        max: f64,
+    },
     /// An id is empty: give every node a name.
     #[error("{subject}: id is empty")]
     EmptyId {

@@ -369,7 +369,8 @@ impl ScenarioFile {
         Ok(model)
     }
 
-    /// Reduces every node's angle (`start_angle`, `initial_angle`) to `[0, 2π)` with
+    /// Reduces every node's angle (`start_angle`, `initial_angle`, a start node's
+    /// `initial_angle` too) to `[0, 2π)` with
     /// [`reduce_angle`], once, so that everything reading the model (the planner, the
     /// verifier, the plan's copy of the scenario) sees the same value. Parsing does it; call it
     /// on a model built in code. Reducing twice changes nothing.
@@ -397,6 +398,9 @@ impl ScenarioFile {
             .chain(self.sensors.iter_mut().map(|node| &mut node.circle));
         for circle in circles {
             circle.angle = reduce_angle(circle.angle);
+        }
+        for start in &mut self.agents {
+            start.initial_angle = start.initial_angle.map(reduce_angle);
         }
     }
 

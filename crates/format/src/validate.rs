@@ -196,13 +196,22 @@ impl Checks<'_> {
         }
     }
 
-    /// Every node: its circle, its angle, and a sensor node's data and priority.
+    /// Every node: its circle, its angle, a start node's node angle and data, and a sensor
+    /// node's data and priority.
     fn nodes(&mut self, model: &ScenarioFile) {
         let field = sound_field(&model.field);
         let r_min = model.robot.r_min();
         for (subject, circle) in model.circles() {
             self.circle(&subject, circle, r_min, field);
             self.finite(&subject, angle_field(&subject), circle.angle);
+            if let Subject::Start { index, .. } = subject
+                && let Some(start) = model.agents.get(index)
+            {
+                if let Some(angle) = start.initial_angle {
+                    self.finite(&subject, "initial_angle", angle);
+                }
+                self.non_negative(&subject, "data", start.data);
+            }
             if let Subject::Sensor { index, .. } = subject
                 && let Some(sensor) = model.sensors.get(index)
             {
@@ -458,6 +467,33 @@ mod tests {
         assert!(has(&|p| matches!(p, ScenarioProblem::ZeroPriority { .. })));
         assert!(has(&|p| matches!(p, ScenarioProblem::OutsideField { .. })));
         assert_eq!(problems.len(), 4, "{problems:?}");
+    }
+
+    #[test]
+    fn bad_start_data_and_node_angle_name_the_start_node() {
+        let start = "(id: \"S1\", center: (10.0, 10.0), radius: 4.0, rotation: ccw)";
+        for (written, field) in [
+            ("data: -1.0", "data"),
+            ("data: inf", "data"),
+            ("initial_angle: NaN", "initial_angle"),
+        ] {
+            let with = start.replace("ccw)", &format!("ccw, {written})"));
+            let problems = invalid(&SMALL.replace(start, &with));
+            assert_eq!(problems.len(), 1, "{written}: {problems:?}");
+            let message = problems[0].to_string();
+            assert!(
+                message.contains("start node `S1`") && message.contains(field),
+                "{message}"
+            );
+        }
+        let fine = start.replace("ccw)", "ccw, data: 10.0, initial_angle: -1.0)");
+        let model =
+            ScenarioFile::from_ron_str(&SMALL.replace(start, &fine), "<ron>").expect("parses");
+        assert_eq!(model.field_problems(), vec![]);
+        assert_eq!(
+            model.agents[0].initial_angle,
+            Some(std::f64::consts::TAU - 1.0)
+        );
     }
 
     #[test]

@@ -200,7 +200,17 @@ fn scenario_features(
             "rotation": rotation,
         });
         let extra = match subject {
-            Subject::Start { .. } => json!({"role": "start", "start_angle": circle.angle}),
+            Subject::Start { index, .. } => {
+                let start = &scenario.agents[index];
+                let mut start_properties = json!({"role": "start", "start_angle": circle.angle});
+                if let Some(angle) = start.initial_angle {
+                    merge(&mut start_properties, json!({"initial_angle": angle}));
+                }
+                if start.data != 0.0 {
+                    merge(&mut start_properties, json!({"data": start.data}));
+                }
+                start_properties
+            }
             Subject::End { .. } => json!({"role": "end", "initial_angle": circle.angle}),
             Subject::Sensor { index, .. } => {
                 let sensor = &scenario.sensors[index];

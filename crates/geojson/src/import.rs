@@ -222,7 +222,11 @@ pub fn import_str(
                     angle: properties.angle,
                 };
                 match role {
-                    Role::Start => scenario.agents.push(StartSpec { circle }),
+                    Role::Start => scenario.agents.push(StartSpec {
+                        circle,
+                        data: properties.data,
+                        initial_angle: properties.node_angle,
+                    }),
                     Role::End => scenario.end_nodes.push(EndSpec { circle }),
                     Role::Sensor => scenario.sensors.push(SensorSpec {
                         circle,

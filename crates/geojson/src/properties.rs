@@ -39,7 +39,7 @@ impl Role {
     /// The properties a node of this role reads (besides `name`, `description`, `marker-*`).
     pub fn known(self) -> &'static str {
         match self {
-            Role::Start => "role, id, radius, rotation, start_angle",
+            Role::Start => "role, id, radius, rotation, start_angle, initial_angle, data",
             Role::End => "role, id, radius, rotation, initial_angle",
             Role::Sensor => "role, id, radius, rotation, initial_angle, data, priority",
         }
@@ -52,7 +52,7 @@ impl Role {
         ) || key.starts_with("marker-");
         common
             || match self {
-                Role::Start => key == "start_angle",
+                Role::Start => matches!(key, "start_angle" | "initial_angle" | "data"),
                 Role::End => key == "initial_angle",
                 Role::Sensor => matches!(key, "initial_angle" | "data" | "priority"),
             }
@@ -95,7 +95,9 @@ pub struct NodeProperties {
     pub rotation: RotationSpec,
     /// `start_angle` / `initial_angle`, radians (default 0).
     pub angle: f64,
-    /// `data`, bytes (sensors).
+    /// A start node's `initial_angle` (the node's angle at t = 0), radians, if given.
+    pub node_angle: Option<f64>,
+    /// `data`, bytes (sensors: default 500 000; start nodes: default 0).
     pub data: f64,
     /// `priority` (sensors, default 1).
     pub priority: u32,
@@ -152,12 +154,21 @@ pub fn node(
             })?,
         Some(other) => return Err(type_error("priority", "a positive integer", other)),
     };
+    let default_data = match role {
+        Role::Start => 0.0,
+        Role::End | Role::Sensor => datamule_format::DEFAULT_NODE_DATA,
+    };
+    let node_angle = match role {
+        Role::Start => number(properties, "initial_angle")?,
+        Role::End | Role::Sensor => None,
+    };
     Ok(NodeProperties {
         id,
         radius: number(properties, "radius")?.unwrap_or(default_radius),
         rotation,
         angle: number(properties, angle_key)?.unwrap_or(0.0),
-        data: number(properties, "data")?.unwrap_or(datamule_format::DEFAULT_NODE_DATA),
+        node_angle,
+        data: number(properties, "data")?.unwrap_or(default_data),
         priority,
     })
 }
@@ -225,6 +236,25 @@ mod tests {
     }
 
     #[test]
+    fn a_start_node_reads_its_node_angle_and_data() {
+        let beside = node(Role::Start, Some(&props(r#"{"start_angle":1}"#)), 5.0).expect("ok");
+        assert_eq!(
+            (beside.angle, beside.node_angle, beside.data),
+            (1.0, None, 0.0)
+        );
+        let reading = node(
+            Role::Start,
+            Some(&props(r#"{"start_angle":1,"initial_angle":2,"data":300}"#)),
+            5.0,
+        )
+        .expect("ok");
+        assert_eq!(
+            (reading.angle, reading.node_angle, reading.data),
+            (1.0, Some(2.0), 300.0)
+        );
+    }
+
+    #[test]
     fn ill_typed_and_unknown_properties_are_named() {
         let error = node(Role::Sensor, Some(&props(r#"{"radius":"big"}"#)), 5.0).unwrap_err();
         assert!(
@@ -235,11 +265,14 @@ mod tests {
         assert!(error.to_string().contains("`priority`"), "{error}");
         let error = node(Role::Sensor, Some(&props(r#"{"priority":0}"#)), 5.0).unwrap_err();
         assert!(error.to_string().contains("positive integer"), "{error}");
-        let error = node(Role::Start, Some(&props(r#"{"initial_angle":1}"#)), 5.0).unwrap_err();
+        let error = node(Role::Start, Some(&props(r#"{"priority":1}"#)), 5.0).unwrap_err();
         assert!(
-            error
-                .to_string()
-                .contains("unknown property `initial_angle`"),
+            error.to_string().contains("unknown property `priority`"),
+            "{error}"
+        );
+        let error = node(Role::End, Some(&props(r#"{"data":1}"#)), 5.0).unwrap_err();
+        assert!(
+            error.to_string().contains("unknown property `data`"),
             "{error}"
         );
         let error = node(Role::End, Some(&props(r#"{"rotation":"left"}"#)), 5.0).unwrap_err();

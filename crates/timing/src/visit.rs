@@ -25,7 +25,8 @@ pub const ANGLE_TOLERANCE: f64 = 1e-9;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VisitKind {
-    /// The start circle: no transfer, from the start angle (at time 0) to the departure angle.
+    /// The start circle: from the start angle (at time 0) to the departure angle, reading the
+    /// start node's data if it holds any.
     Start,
     /// A sensor node: download, then leave at the departure angle (extra loops if needed).
     Sensor,
@@ -54,12 +55,13 @@ pub struct Visit {
     pub phase: f64,
     /// The constant robot-node distance, metres (the chord of `phase`).
     pub distance: f64,
-    /// The transfer time needed: download at a sensor node, upload at the end node, zero at the
-    /// start node. Seconds.
+    /// The transfer time needed: download at a sensor or start node (zero at a start node
+    /// without data), upload at the end node. Seconds.
     pub download_time: f64,
     /// Extra full loops: at a sensor node, loops added beyond the direct travel from arrival to
     /// departure so that the stay covers the download; at the end node, the full loops
-    /// completed during the upload; at the start node, the waiting loops before leaving.
+    /// completed during the upload; at the start node, the loops added for its download and
+    /// the waiting loops before leaving.
     pub loops: u32,
     /// When the robot leaves the circle (or, at the end node, when the path ends), seconds.
     pub departure_time: f64,
@@ -282,8 +284,51 @@ impl NodeMotion {
         departure_angle: f64,
         waiting_loops: u32,
     ) -> Result<Visit, TimingError> {
-        let mut visit =
-            self.visit_waiting(start_angle, 0.0, 0.0, departure_angle, waiting_loops)?;
+        self.start_reading(start_angle, 0.0, departure_angle, waiting_loops)
+    }
+
+    /// The start circle when this motion is the start node's and it holds data: the robot is
+    /// at `start_angle` at time 0, reads for `download_time` seconds while driving the circle
+    /// (the distance to the node stays the chord of their angles), and leaves at
+    /// `departure_angle` after the fewest whole loops that cover the download, then
+    /// `waiting_loops` more (as [`NodeMotion::visit_waiting`] from time 0).
+    ///
+    /// # Errors
+    ///
+    /// As [`NodeMotion::visit`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use datamule_geometry::{DirectedCircle, Rotation};
+    /// use datamule_timing::{NodeMotion, VisitKind};
+    /// use glam::DVec2;
+    /// use std::f64::consts::PI;
+    ///
+    /// // One radian per second; the node a quarter turn ahead of the robot.
+    /// let circle = DirectedCircle::new(DVec2::ZERO, 4.0, Rotation::CounterClockwise)?;
+    /// let node = NodeMotion::new(circle, PI / 2.0, 4.0)?;
+    /// // Leaving at π/2 takes π/2 s, too short for a 2 s read: one more loop.
+    /// let stay = node.start_reading(0.0, 2.0, PI / 2.0, 0)?;
+    /// assert_eq!((stay.kind, stay.loops), (VisitKind::Start, 1));
+    /// assert!((stay.departure_time - 2.5 * PI).abs() < 1e-12);
+    /// assert!((stay.distance - 4.0 * 2f64.sqrt()).abs() < 1e-12);
+    /// # Ok::<(), datamule_timing::TimingError>(())
+    /// ```
+    pub fn start_reading(
+        &self,
+        start_angle: f64,
+        download_time: f64,
+        departure_angle: f64,
+        waiting_loops: u32,
+    ) -> Result<Visit, TimingError> {
+        let mut visit = self.visit_waiting(
+            start_angle,
+            0.0,
+            download_time,
+            departure_angle,
+            waiting_loops,
+        )?;
         visit.kind = VisitKind::Start;
         Ok(visit)
     }

@@ -133,7 +133,7 @@ pub struct NodeModel {
     pub role: NodeRole,
     /// Its motion on its data collection circle.
     pub orbit: Orbit,
-    /// Data stored (sensor nodes), bytes.
+    /// Data stored (sensor and start nodes), bytes.
     pub data: f64,
 }
 
@@ -173,6 +173,9 @@ pub struct ScenarioModel {
     pub nodes: Vec<NodeModel>,
     /// Per agent, the index (into `nodes`) of its start node.
     pub agent_starts: Vec<usize>,
+    /// Per agent, the robot's polar angle on its start circle at time 0 (the start node itself
+    /// moves on that circle from its own initial angle, in `nodes`).
+    pub start_angles: Vec<f64>,
     /// The raw obstacles' vertices.
     pub obstacles: Vec<Vec<DVec2>>,
     /// The safety hulls, one per obstacle.

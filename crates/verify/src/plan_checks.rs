@@ -116,16 +116,19 @@ pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Opti
         ));
     }
     let mut agent_starts = Vec::new();
+    let mut start_angles = Vec::new();
     for start in scenario.agents.iter().take(k) {
         agent_starts.push(nodes.len());
+        start_angles.push(start.circle.angle);
+        // The start node moves on the start circle from its own angle (by default the robot's).
         nodes.push(node(
             &start.circle.id,
             NodeRole::Start,
             start.circle.center,
             start.circle.radius,
             start.circle.rotation,
-            start.circle.angle,
-            0.0,
+            start.initial_angle.unwrap_or(start.circle.angle),
+            start.data,
         ));
     }
     for end in &scenario.end_nodes {
@@ -165,6 +168,7 @@ pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Opti
         },
         nodes,
         agent_starts,
+        start_angles,
         obstacles: raw.iter().map(|points| convex_hull(points)).collect(),
         hulls,
     };
@@ -289,9 +293,13 @@ fn check_records(
                 expected: start.circle.id.clone(),
             });
         }
-        if let (Some(record), Some(start)) = (&agent_plan.start_visit, scenario.agents.get(agent))
+        if let (Some(record), Some(start), Some(read)) = (
+            &agent_plan.start_visit,
+            scenario.agents.get(agent),
+            &outcome.start,
+        ) && record_names_start(agent, record, start, violations)
             && let Some(zone) =
-                check_start_record(agent, record, start, agent_plan, model, violations)
+                check_visit_record(agent, record, start.data, read, model, options, violations)
         {
             start_zone_counts[usize::from(zone) - 1] += 1;
         }
@@ -305,7 +313,9 @@ fn check_records(
                 expected: visited.join(","),
             });
         }
-        let mut collected = 0.0;
+        let mut collected = outcome
+            .start
+            .map_or(0.0, |read| model.nodes[read.node].data);
         for visit in &outcome.visits {
             let Some(record) = plan_model.agents[agent]
                 .visits
@@ -437,66 +447,23 @@ fn check_records(
     }
 }
 
-/// The start stay's record against the scenario: the start node, arrival at `t = 0`, nothing
-/// transferred, and the robot-node distance at `t = 0` (the robot at the start of its first
-/// segment, the start node at its start angle; both drive the circle, so it stays constant)
-/// with its zone. Returns the zone when the record names the agent's start node.
-fn check_start_record(
+/// Whether the start stay's record names the agent's start node (reported when not).
+fn record_names_start(
     agent: usize,
     record: &VisitRecord,
     start: &datamule_format::StartSpec,
-    agent_plan: &datamule_format::AgentPlan,
-    model: &ScenarioModel,
     violations: &mut Vec<Violation>,
-) -> Option<u8> {
-    let circle = &start.circle;
-    if record.node != circle.id {
+) -> bool {
+    let named = record.node == start.circle.id;
+    if !named {
         violations.push(Violation::RecordMismatch {
             agent,
             field: "start_visit.node",
             reported: record.node.clone(),
-            expected: circle.id.clone(),
+            expected: start.circle.id.clone(),
         });
-        return None;
     }
-    let robot = match agent_plan.segments.first()? {
-        datamule_format::SegmentRecord::Line { from, .. } => DVec2::from(*from),
-        datamule_format::SegmentRecord::Arc {
-            center,
-            radius,
-            start_angle,
-            ..
-        } => DVec2::from(*center) + *radius * DVec2::from_angle(*start_angle),
-    };
-    let node = DVec2::from(circle.center) + circle.radius * DVec2::from_angle(circle.angle);
-    let distance = robot.distance(node);
-    let mut compare = |field: &'static str, reported: f64, expected: f64, tolerance: f64| {
-        if !within(reported, expected, tolerance) {
-            violations.push(Violation::VisitMismatch {
-                agent,
-                node: circle.id.clone(),
-                field,
-                reported,
-                expected,
-            });
-        }
-    };
-    compare("arrival", record.arrival, 0.0, 0.0);
-    compare("data", record.data, 0.0, 0.0);
-    compare(
-        "distance",
-        record.distance,
-        distance,
-        model.scale().position() * (1.0 + circle.radius / model.scale().length),
-    );
-    let zone = reported_zone(model, record);
-    compare(
-        "zone",
-        f64::from(record.zone),
-        zone.map_or(0.0, f64::from),
-        0.0,
-    );
-    zone
+    named
 }
 
 /// The fields of one visit record against what was re-derived.

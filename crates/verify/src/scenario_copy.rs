@@ -113,6 +113,13 @@ impl Element for StartSpec {
 
     fn compare(&self, diff: &mut Diff, name: &str, given: &Self) {
         compare_circle(diff, name, "start_angle", &self.circle, &given.circle);
+        let reduce = datamule_format::scenario::reduce_angle;
+        diff.value(
+            &format!("{name} initial_angle"),
+            &reduce(self.node_angle()),
+            &reduce(given.node_angle()),
+        );
+        diff.value(&format!("{name} data"), &self.data, &given.data);
     }
 }
 
@@ -231,6 +238,11 @@ mod tests {
             (
                 |s| s.agents[0].circle.angle = 0.0,
                 "start node S1 start_angle",
+            ),
+            (|s| s.agents[0].data = 5.0, "start node S1 data"),
+            (
+                |s| s.agents[1].initial_angle = Some(1.0),
+                "start node S2 initial_angle",
             ),
             (
                 |s| {

@@ -1,6 +1,7 @@
 //! proptest generators of small valid scenarios (STYLE §13): 2-6 sensor nodes, 1-3 agents,
 //! 1-2 end nodes, 0-3 small obstacles kept clear of every circle, random radii in
-//! `[Rmin, 2 Rmin]`, rotations, initial phases, data (zero for about one node in eight) and
+//! `[Rmin, 2 Rmin]`, rotations, initial phases, data (zero for about one node in eight; about
+//! half the start nodes hold data, their node some phase away from the robot) and
 //! priorities, and small solver
 //! parameters so each case plans fast.
 //!
@@ -69,7 +70,10 @@ prop_compose! {
         n_ends in 1..=2_usize,
         circles in prop::collection::vec(circle_draw(), n_sensors + 5),
         obstacles in prop::collection::vec(obstacle_draw(), n_obstacles),
-        data in prop::collection::vec(prop_oneof![1 => Just(0.0), 7 => 50_000.0..2_000_000.0_f64], n_sensors),
+        (data, start_data) in (
+            prop::collection::vec(prop_oneof![1 => Just(0.0), 7 => 50_000.0..2_000_000.0_f64], n_sensors),
+            prop::collection::vec(prop::option::of((-3.0..3.0_f64, 0.0..1_000_000.0_f64)), 3),
+        ),
         priorities in prop::collection::vec(1..=3_u32, n_sensors),
         cells in Just((0..CELLS * CELLS).collect::<Vec<usize>>()).prop_shuffle(),
         d_safe in 0.5..3.0_f64,
@@ -94,6 +98,10 @@ prop_compose! {
         let mut next_cell = || cell_iter.next().expect("25 cells are enough");
         let agents = (0..k).map(|i| {
             let draw = &circles[i];
+            // About half the start nodes hold data, some phase away from their robot (every
+            // chord is within Table 1's seven zones on a circle of at most 2 Rmin).
+            let (initial_angle, data) = start_data[i]
+                .map_or((None, 0.0), |(offset, data)| (Some(draw.angle + offset), data));
             StartSpec {
                 circle: CircleSpec {
                     id: format!("S{}", i + 1),
@@ -102,6 +110,8 @@ prop_compose! {
                     rotation: rotation(draw),
                     angle: draw.angle,
                 },
+                data,
+                initial_angle,
             }
         }).collect();
         let end_nodes = (0..n_ends).map(|i| {

@@ -49,6 +49,8 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
             rotation,
             angle: 0.0,
         },
+        data: 0.0,
+        initial_angle: None,
     };
     ScenarioFile {
         name: Some(format!("grid of {n} sensor nodes")),

@@ -125,11 +125,7 @@ pub fn random_case_in(
     let problem = SubPathProblem::new(
         SPEED,
         RateModel::paper(R_MIN).ok()?,
-        StartStop {
-            id: "start".into(),
-            circle: ordered[0],
-            start_angle: rng.random_range(0.0..TAU),
-        },
+        StartStop::new("start", ordered[0], rng.random_range(0.0..TAU)),
         sensors,
         EndStop {
             id: "end".into(),

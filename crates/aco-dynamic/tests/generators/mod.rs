@@ -39,11 +39,7 @@ pub fn problem(
     SubPathProblem::new(
         SPEED,
         RateModel::paper(R_MIN).expect("valid rate model"),
-        StartStop {
-            id: "start".into(),
-            circle: start.0,
-            start_angle: start.1,
-        },
+        StartStop::new("start", start.0, start.1),
         stops
             .iter()
             .enumerate()

@@ -3,7 +3,9 @@
 //! hulls ([`SharedHulls`]) of the planners.
 
 use datamule_aco_dynamic::{AlternativeSource, SharedHulls, Solver};
-use datamule_format::{AlternativeChoice, CircleSpec, RotationSpec, ScenarioFile, SolverChoice};
+use datamule_format::{
+    AlternativeChoice, CircleSpec, RotationSpec, ScenarioFile, SolverChoice, StartSpec,
+};
 use datamule_geometry::{DirectedCircle, Rotation, SafetyHull};
 use datamule_timing::NodeMotion;
 use datamule_transmission::RateModel;
@@ -52,6 +54,11 @@ pub struct StartNode {
     pub circle: DirectedCircle,
     /// The robot's polar angle on the circle at time 0, radians.
     pub start_angle: f64,
+    /// The start node's polar angle at time 0, radians (it moves on the circle like the
+    /// robot; by default it starts beside it, at `start_angle`).
+    pub node_angle: f64,
+    /// Data stored at the start node, bytes (0: nothing to read).
+    pub data: f64,
 }
 
 /// A validated end node.
@@ -170,6 +177,8 @@ pub(super) fn build(model: &ScenarioFile, hulls: Vec<SafetyHull>) -> Option<Part
             id: start.circle.id.clone(),
             circle: directed_circle(&start.circle)?,
             start_angle: start.circle.angle,
+            node_angle: start.node_angle(),
+            data: start.data,
         })
     });
     let end_nodes = model.end_nodes.iter().filter_map(|end| {
@@ -207,6 +216,14 @@ pub(super) fn build(model: &ScenarioFile, hulls: Vec<SafetyHull>) -> Option<Part
         obstacles: obstacles.collect(),
         hulls: SharedHulls::new(hulls),
     })
+}
+
+/// The constant robot-node distance on a start circle (the chord between the robot's start
+/// angle and the node's angle; both move at `speed`), `None` for numbers the timing rejects.
+pub(super) fn start_distance(start: &StartSpec, circle: DirectedCircle, speed: f64) -> Option<f64> {
+    NodeMotion::new(circle, start.node_angle(), speed)
+        .and_then(|node| node.phase_distance(start.circle.angle, 0.0))
+        .ok()
 }
 
 /// A node moving on its circle at the robots' speed, from its angle at time 0.

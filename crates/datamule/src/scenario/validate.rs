@@ -7,6 +7,7 @@ use datamule_geometry::{
     Arc, DirectedCircle, HullIndex, SafetyHull, Segment, meeting_pairs, safety_hulls,
     tangent_directed,
 };
+use datamule_transmission::RateModel;
 use glam::DVec2;
 
 use super::build::directed_circle;
@@ -25,6 +26,7 @@ pub(super) fn validate(model: &ScenarioFile) -> Result<Vec<SafetyHull>, Vec<Scen
     let mut geometric = Vec::new();
     let circles = Circles::of(model);
     check_legs(&mut geometric, &circles);
+    check_start_data(&mut geometric, model, &circles);
     let hulls = hulls(&mut geometric, model);
     if let Some((hulls, file_index)) = &hulls {
         check_hull_entries(&mut geometric, &circles, hulls, file_index);
@@ -103,6 +105,38 @@ fn check_legs(problems: &mut Vec<ScenarioProblem>, circles: &Circles) {
                 from: from.0.clone(),
                 to: to.0.clone(),
                 reason: reason.to_string(),
+            });
+        }
+    }
+}
+
+/// A start node with data must be in radio range of its robot: both drive the start circle at
+/// the same speed, so the chord between the robot's `start_angle` and the node's
+/// `initial_angle` is their distance for ever, and no waiting helps.
+fn check_start_data(problems: &mut Vec<ScenarioProblem>, model: &ScenarioFile, circles: &Circles) {
+    let Some(rates) = model.robot.r_min().and_then(|r_min| {
+        RateModel::new(model.rate.base_rate, r_min)
+            .and_then(|rates| rates.with_zones(model.rate.zones))
+            .ok()
+    }) else {
+        return;
+    };
+    for (subject, circle) in &circles.starts {
+        let Subject::Start { index, .. } = subject else {
+            continue;
+        };
+        let Some(start) = model.agents.get(*index).filter(|start| start.data > 0.0) else {
+            continue;
+        };
+        let Some(distance) = super::build::start_distance(start, *circle, model.robot.speed) else {
+            continue;
+        };
+        if matches!(rates.zone(distance), Ok(None)) {
+            problems.push(ScenarioProblem::StartDataOutOfRange {
+                subject: subject.clone(),
+                data: start.data,
+                distance,
+                max: rates.max_distance(),
             });
         }
     }

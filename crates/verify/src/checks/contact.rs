@@ -13,7 +13,8 @@ use crate::tolerance::{
 };
 use crate::violation::Violation;
 
-/// checks).
+/// What the verifier re-derived about one stay on a node's circle (a start stay, a sensor
+/// visit or the upload), for the record and metric checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VisitOutcome {
     /// Index into the agent's claimed visits.
@@ -78,19 +79,31 @@ pub fn loops_agree(loops: u32, swept: f64, tolerance: f64) -> bool {
     rest >= -tolerance && rest <= TAU + tolerance
 }
 
-/// Condition 3: every claimed sensor visit is driven on the node's circle and downloads all
-/// the node's data; the final stay on the end circle uploads everything collected. Returns
-/// what was re-derived per driven visit, and the upload outcome.
+/// What condition 3 re-derived for one agent: the start stay, the sensor visits, the upload.
+pub type ContactOutcomes = (
+    Option<VisitOutcome>,
+    Vec<VisitOutcome>,
+    Option<VisitOutcome>,
+);
+
+/// Condition 3: the stay on the start circle reads the start node's data (the node moves on
+/// that circle too), every claimed sensor visit is driven on the node's circle and downloads
+/// all the node's data; the final stay on the end circle uploads everything collected.
+/// Returns what was re-derived for the start stay, per driven visit, and for the upload.
 pub fn check_contact(
     agent: usize,
     agent_plan: &AgentPlanModel,
     scenario: &ScenarioModel,
     options: &VerifyOptions,
     violations: &mut Vec<Violation>,
-) -> (Vec<VisitOutcome>, Option<VisitOutcome>) {
+) -> ContactOutcomes {
     let segments = &agent_plan.segments;
     let scale = scenario.scale();
-    let mut collected = 0.0;
+    let start = scenario
+        .agent_starts
+        .get(agent)
+        .and_then(|&start| check_start_read(agent, segments, start, scenario, options, violations));
+    let mut collected = start.map_or(0.0, |outcome| scenario.nodes[outcome.node].data);
     let mut outcomes = Vec::new();
     for (claim_index, claim) in agent_plan.visits.iter().enumerate() {
         let Some(node) = scenario.nodes.get(claim.node) else {
@@ -161,7 +174,37 @@ pub fn check_contact(
         outcomes.push(outcome);
     }
     let upload = check_end(agent, agent_plan, scenario, options, collected, violations);
-    (outcomes, upload)
+    (start, outcomes, upload)
+}
+
+/// The start stay: the run of segments on the start circle from `t = 0` (none when the robot
+/// leaves at once), re-simulated against the start node's own motion, which must read the
+/// node's data. `None` without segments.
+fn check_start_read(
+    agent: usize,
+    segments: &[TimedSegment],
+    start: usize,
+    scenario: &ScenarioModel,
+    options: &VerifyOptions,
+    violations: &mut Vec<Violation>,
+) -> Option<VisitOutcome> {
+    let node = scenario.nodes.get(start)?;
+    segments.first()?;
+    let outcome = match runs_on_orbit(segments, &node.orbit).first() {
+        Some(&(0, last)) => {
+            simulate_stay(segments, 0, last, start, 0, scenario, node.data, options)
+        }
+        _ => touch_outcome(segments, start, 0, 0.0, scenario),
+    };
+    if !transfer_complete(&outcome, node.data, scenario, options) {
+        violations.push(Violation::DownloadIncomplete {
+            agent,
+            node: node.id.clone(),
+            downloaded: outcome.downloaded,
+            required: node.data,
+        });
+    }
+    Some(outcome)
 }
 
 /// Re-simulates the stay on segments `first..=last` against the node's motion.

@@ -9,8 +9,8 @@ pub mod contact;
 pub mod team;
 
 pub use contact::{
-    VisitOutcome, check_contact, integrate_transfer, loops_agree, on_orbit, runs_on_orbit,
-    swept_angle,
+    ContactOutcomes, VisitOutcome, check_contact, integrate_transfer, loops_agree, on_orbit,
+    runs_on_orbit, swept_angle,
 };
 
 use std::f64::consts::FRAC_PI_2;
@@ -28,6 +28,8 @@ use crate::violation::Violation;
 /// What the verifier re-derived for one agent.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AgentOutcome {
+    /// The stay on the start circle (its read of the start node's data).
+    pub start: Option<VisitOutcome>,
     /// One entry per driven sensor visit.
     pub visits: Vec<VisitOutcome>,
     /// The upload at the end circle, if the path ends on one.
@@ -66,8 +68,13 @@ pub fn verify_model(
         }
         check_smooth(agent, segments, scenario.r_min, &mut violations);
         check_collisions(agent, segments, scenario, &mut violations);
-        let (visits, upload) = check_contact(agent, agent_plan, scenario, options, &mut violations);
-        outcomes.push(AgentOutcome { visits, upload });
+        let (start, visits, upload) =
+            check_contact(agent, agent_plan, scenario, options, &mut violations);
+        outcomes.push(AgentOutcome {
+            start,
+            visits,
+            upload,
+        });
         if let Some(&start) = scenario.agent_starts.get(agent) {
             check_start(agent, segments, scenario, start, &mut violations);
         }
@@ -234,9 +241,8 @@ pub fn check_collisions(
     }
 }
 
-/// What the verifier re-derived about one claimed sensor visit (for the record and metric
-/// Condition 4 (start): the first segment starts where the start node is at time 0, heading
-/// along its circle.
+/// Condition 4 (start): the first segment starts where the robot is at time 0 (its start
+/// angle on the start circle), heading along the circle.
 pub fn check_start(
     agent: usize,
     segments: &[TimedSegment],
@@ -248,8 +254,13 @@ pub fn check_start(
         return;
     };
     let orbit = &node.orbit;
-    let expected_position = orbit.position_at(0.0);
-    let expected_heading = orbit.angle_at(0.0) + rotation_sign(orbit.rotation) * FRAC_PI_2;
+    let robot_angle = scenario
+        .start_angles
+        .get(agent)
+        .copied()
+        .unwrap_or(orbit.initial_angle);
+    let expected_position = orbit.center + orbit.radius * glam::DVec2::from_angle(robot_angle);
+    let expected_heading = robot_angle + rotation_sign(orbit.rotation) * FRAC_PI_2;
     let first = segments[0].segment.start_pose();
     let distance = (first.position - expected_position).length();
     let heading_gap = segments
