@@ -67,22 +67,6 @@ pub struct CircleSpec {
 /// `initial_angle` at time 0, and may hold `data` for the robot to read before it leaves.
 /// Robot and node drive the same circle at the same speed, so their distance is the fixed
 /// chord between `start_angle` and `initial_angle`.
-///
-/// # Examples
-/// ```
-/// use datamule_format::{Format, ScenarioFile};
-/// let text = r#"(
-///     field: (width: 100.0, height: 100.0),
-///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw, start_angle: 1.0,
-///               initial_angle: 2.0, data: 1000.0)],
-///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
-///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
-/// )"#;
-/// let model = ScenarioFile::parse(text, Format::Ron, "example.ron")?;
-/// let start = &model.agents[0];
-/// assert_eq!((start.circle.angle, start.node_angle(), start.data), (1.0, 2.0, 1000.0));
-/// # Ok::<(), datamule_format::ScenarioError>(())
-/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(from = "StartSpecRepr", into = "StartSpecRepr")]
@@ -98,6 +82,22 @@ pub struct StartSpec {
 
 impl StartSpec {
     /// The start node's polar angle at time 0: `initial_angle`, or the robot's start angle.
+    ///
+    /// # Examples
+    /// ```
+    /// use datamule_format::{Format, ScenarioFile};
+    /// let text = r#"(
+    ///     field: (width: 100.0, height: 100.0),
+    ///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw, start_angle: 1.0,
+    ///               initial_angle: 2.0, data: 1000.0)],
+    ///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
+    ///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
+    /// )"#;
+    /// let model = ScenarioFile::parse(text, Format::Ron, "example.ron")?;
+    /// let start = &model.agents[0];
+    /// assert_eq!((start.circle.angle, start.node_angle(), start.data), (1.0, 2.0, 1000.0));
+    /// # Ok::<(), datamule_format::ScenarioError>(())
+    /// ```
     pub fn node_angle(&self) -> f64 {
         self.initial_angle.unwrap_or(self.circle.angle)
     }

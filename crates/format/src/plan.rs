@@ -123,7 +123,8 @@ pub enum SegmentRecord {
     },
 }
 
-/// A stay on a node's circle: a download at a sensor node or the upload at the end node.
+/// A stay on a node's circle: a download at a sensor node, the stay on the start circle (a
+/// download when the start node holds data) or the upload at the end node.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
@@ -142,7 +143,8 @@ pub struct VisitRecord {
     pub zone: u8,
     /// The transmission rate `r(distance)`, bytes/s.
     pub rate: f64,
-    /// The data moved, bytes (`g_i` for a sensor node, the sum carried for the end node).
+    /// The data moved, bytes (`g_i` for a sensor node, the start node's data for the start
+    /// stay, the sum carried, start node's data included, for the end node).
     pub data: f64,
     /// The transfer time `data / rate` (Eq. 3), seconds; the transfer ends at
     /// `arrival + download_time`.
