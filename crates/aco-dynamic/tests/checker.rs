@@ -2,6 +2,7 @@
 
 use datamule_aco_dynamic::{PathPart, SubPath, SubPathProblem};
 use datamule_geometry::{SafetyHull, Segment};
+use datamule_timing::NodeMotion;
 
 /// Tolerance on joints and times.
 pub const TOLERANCE: f64 = 1e-6;
@@ -83,12 +84,14 @@ pub fn check_sub_path(problem: &SubPathProblem, hulls: &[SafetyHull], sub_path: 
             "leave at {index}"
         );
         assert!(report.leave_time >= report.arrival_time);
-        if index == 0 {
+        // The start node moves on the start circle from its own angle.
+        let start = &problem.start;
+        let start_motion =
+            NodeMotion::new(start.circle, start.node_angle, speed).expect("valid start motion");
+        let (motion, bytes) = if index == 0 {
             assert_eq!(report.arrival_time, 0.0);
-            assert_eq!(report.download_time, 0.0);
-            continue;
-        }
-        let (motion, bytes) = if index + 1 == circles.len() {
+            (&start_motion, start.data_bytes)
+        } else if index + 1 == circles.len() {
             (&problem.end.motion, problem.total_data())
         } else {
             (

@@ -585,10 +585,18 @@ pub(crate) mod tests {
 
     #[test]
     fn each_kind_accepts_only_its_own_angle_field() {
+        // A start node has both: the robot's `start_angle` and its own `initial_angle`.
         let start_with_initial =
             SMALL.replace("rotation: ccw)]", "rotation: ccw, initial_angle: 1.0)]");
-        let error = ScenarioFile::from_ron_str(&start_with_initial, "<ron>").expect_err("rejected");
-        assert!(error.to_string().contains("initial_angle"), "{error}");
+        let model = ScenarioFile::from_ron_str(&start_with_initial, "<ron>").expect("accepted");
+        assert_eq!(model.agents[0].initial_angle, Some(1.0));
+        let end_with_start = SMALL.replace(
+            "rotation: counter_clockwise)]",
+            "rotation: counter_clockwise, start_angle: 1.0)]",
+        );
+        assert_ne!(end_with_start, SMALL);
+        let error = ScenarioFile::from_ron_str(&end_with_start, "<ron>").expect_err("rejected");
+        assert!(error.to_string().contains("start_angle"), "{error}");
         let sensor_with_start = SMALL.replace("rotation: cw,", "rotation: cw, start_angle: 1.0,");
         let error = ScenarioFile::from_ron_str(&sensor_with_start, "<ron>").expect_err("rejected");
         assert!(error.to_string().contains("start_angle"), "{error}");

@@ -101,9 +101,18 @@ fn equals_an_independent_brute_force_on_three_and_four_nodes() {
 
 #[test]
 fn never_above_a_verified_plan_and_never_below_a_bound() {
-    for (nodes, obstacles, k, seed) in [(5, 1, 2, 21), (6, 2, 3, 22), (6, 1, 2, 23), (7, 2, 3, 24)]
-    {
-        let scenario = field(nodes, obstacles, k, seed);
+    let cases = [(5, 1, 2, 21), (6, 2, 3, 22), (6, 1, 2, 23), (7, 2, 3, 24)];
+    for (case, (nodes, obstacles, k, seed)) in cases.into_iter().enumerate() {
+        let mut scenario = field(nodes, obstacles, k, seed);
+        if case % 2 == 1 {
+            // Start nodes that hold data, some phase ahead of their robots (issue 12, part 3).
+            let mut model = scenario.model().clone();
+            for (index, start) in model.agents.iter_mut().enumerate() {
+                start.data = 300_000.0 * (index + 1) as f64;
+                start.initial_angle = Some(start.circle.angle + 0.9 * (index + 1) as f64);
+            }
+            scenario = Scenario::from_file_model(model).expect("valid");
+        }
         let optimum = exact_optimum(&scenario, k).expect("small enough");
         for preset in [Preset::Paper, Preset::Improved] {
             let plan = datamule::plan(&scenario, &PlanOptions::new(k).seed(seed).preset(preset))

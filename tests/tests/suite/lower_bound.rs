@@ -13,8 +13,15 @@ use proptest::prelude::*;
 /// short by a relative 1e-4 of the data; the planner's own times are exact up to rounding).
 const SLACK: f64 = 1e-6;
 
-/// A small generated scenario with light solver settings so each case plans quickly.
-fn small_scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> Scenario {
+/// A small generated scenario with light solver settings so each case plans quickly; with
+/// `start_data` every start node holds data, its node some phase ahead of the robot.
+fn small_scenario(
+    nodes: usize,
+    obstacles: usize,
+    agents: usize,
+    seed: u64,
+    start_data: bool,
+) -> Scenario {
     let mut model = generate(
         &GenerateParams::new(nodes, obstacles, agents)
             .seed(seed)
@@ -23,6 +30,12 @@ fn small_scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> S
     .expect("the generator places a handful of nodes in a 120 m field");
     model.solver.cluster.cycles = Some(40);
     model.solver.dynamic.cycles = Some(8);
+    if start_data {
+        for (index, start) in model.agents.iter_mut().enumerate() {
+            start.data = 400_000.0 * (index + 1) as f64;
+            start.initial_angle = Some(start.circle.angle + 0.7 * (index + 1) as f64);
+        }
+    }
     Scenario::from_file_model(model).expect("generated scenarios are valid")
 }
 
@@ -37,9 +50,10 @@ proptest! {
         agents in 1usize..4,
         seed in 0u64..1_000,
         improved in any::<bool>(),
+        start_data in any::<bool>(),
     ) {
         let agents = agents.min(nodes);
-        let scenario = small_scenario(nodes, obstacles, agents, seed);
+        let scenario = small_scenario(nodes, obstacles, agents, seed, start_data);
         let preset = if improved { Preset::Improved } else { Preset::Paper };
         for k in 1..=agents {
             let bound = lower_bound(&scenario, k).expect("k is within the start nodes");
@@ -126,7 +140,7 @@ fn every_bound_holds_for_both_presets_on_the_paper_scenario() {
 
 #[test]
 fn bad_agent_counts_are_typed_errors() {
-    let scenario = small_scenario(3, 0, 2, 1);
+    let scenario = small_scenario(3, 0, 2, 1, false);
     assert_eq!(lower_bound(&scenario, 0), Err(LowerBoundError::NoAgents));
     assert_eq!(
         lower_bound(&scenario, 3),
@@ -136,7 +150,7 @@ fn bad_agent_counts_are_typed_errors() {
 
 #[test]
 fn bound_table_prints_each_plan_against_its_bound() {
-    let scenario = small_scenario(5, 1, 2, 7);
+    let scenario = small_scenario(5, 1, 2, 7, false);
     let plans: Vec<_> = (1..=2)
         .map(|k| datamule::plan(&scenario, &PlanOptions::new(k).seed(7)).expect("plans"))
         .collect();

@@ -76,9 +76,13 @@ proptest! {
         pick in any::<prop::sample::Index>(),
     ) {
         // The hand-built plans drive straight tangents, so drop the obstacles; they are not
-        // separated either (the planner's job), so switch the separation check off.
+        // separated either (the planner's job), so switch the separation check off. They leave
+        // the start circle at once, so their start nodes hold nothing.
         file.obstacles.clear();
         file.robot.min_separation = 0.0;
+        for start in &mut file.agents {
+            start.data = 0.0;
+        }
         let scenario = Scenario::from_file_model(file).expect("generated scenarios are valid");
         let sequences = round_robin(&scenario);
         let borrowed: Vec<Vec<&str>> = sequences.iter().map(|s| s.iter().map(String::as_str).collect()).collect();

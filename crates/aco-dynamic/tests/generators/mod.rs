@@ -78,7 +78,8 @@ prop_compose! {
 
 prop_compose! {
     /// A field of 40 m cells: start, 0-3 sensors and end in distinct cells of a 3 x 3 grid,
-    /// point and polygon obstacles anywhere, with the hulls that would enter a circle removed.
+    /// point and polygon obstacles anywhere, with the hulls that would enter a circle removed;
+    /// about half the start nodes hold data.
     pub fn arb_field()(
         order in Just((0..9usize).collect::<Vec<_>>()).prop_shuffle(),
         n_stops in 0usize..=3,
@@ -94,8 +95,16 @@ prop_compose! {
             0..5,
         ),
         d_safe in 1.0..6.0f64,
+        start_node in prop::option::of((-3.0..3.0f64, 0.0..2.0 * PAPER_NODE_DATA)),
     ) -> (SubPathProblem, Vec<SafetyHull>) {
-        field_of(&circles, &angles, &data, &obstacles, d_safe)
+        let (mut problem, hulls) = field_of(&circles, &angles, &data, &obstacles, d_safe);
+        // About half the start nodes hold data, some phase away from the robot (every chord of
+        // a circle of at most 2 Rmin is within the paper's seven zones).
+        if let Some((offset, bytes)) = start_node {
+            let angle = problem.start.start_angle;
+            problem.start = problem.start.with_node(angle + offset, bytes);
+        }
+        (problem, hulls)
     }
 }
 
