@@ -73,7 +73,8 @@ enum Item {
 /// ```
 /// use datamule_geojson::{ImportOptions, import_str};
 /// let text = r#"{"type": "FeatureCollection", "features": [
-///   {"type": "Feature", "properties": {"role": "start"}, "geometry": {"type": "Point", "coordinates": [-1.2500, 51.7500]}},
+///   {"type": "Feature", "properties": {"role": "start", "initial_angle": 0.5, "data": 1000},
+///    "geometry": {"type": "Point", "coordinates": [-1.2500, 51.7500]}},
 ///   {"type": "Feature", "properties": {"role": "end"}, "geometry": {"type": "Point", "coordinates": [-1.2490, 51.7500]}},
 ///   {"type": "Feature", "properties": {"role": "sensor", "priority": 2}, "geometry": {"type": "Point", "coordinates": [-1.2495, 51.7504]}},
 ///   {"type": "Feature", "properties": {"name": "barn"}, "geometry": {"type": "Polygon", "coordinates":
@@ -84,6 +85,8 @@ enum Item {
 /// assert_eq!((scenario.agents.len(), scenario.sensors.len(), scenario.obstacles.len()), (1, 1, 1));
 /// assert_eq!(scenario.sensors[0].circle.id, "N1");
 /// assert_eq!(scenario.sensors[0].priority, 2);
+/// // The start node starts half a radian from its robot and holds 1000 bytes.
+/// assert_eq!((scenario.agents[0].initial_angle, scenario.agents[0].data), (Some(0.5), 1000.0));
 /// // About 69 m from start to end (0.001° of longitude at 51.75° N), plus the margins.
 /// assert!((scenario.field.width - (69.1 + 2.0 * (10.0 + 5.0))).abs() < 0.5);
 /// # Ok::<(), datamule_geojson::GeoJsonError>(())
