@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 
 /// The start node: the robot is on `circle` at polar angle `start_angle` at `t = 0`; the node
 /// moves on the same circle at the robot's speed from `node_angle` (Assumption 1) and holds
-/// `data_bytes` for the robot to read before it leaves (the stay is
-/// [`crate::walk`]'s `start_stay`).
+/// `data_bytes` for the robot to read before it leaves (one function, the walk's start stay,
+/// times it for every planner).
 ///
 /// # Examples
 /// ```
