@@ -42,6 +42,10 @@ pub struct RouteTime {
 /// functions as Algorithm 5's walk, so the time of a choice is the `t_full` that
 /// [`crate::time_sub_path`] gives it, bit for bit.
 ///
+/// A timer is `Clone`; [`RouteTimer::fork`] gives one that keeps the leg cache but counts its
+/// own stays, and [`RouteTimer::absorb`] takes a fork's legs and stays back, so parallel
+/// searches each count a deterministic amount of work.
+///
 /// # Examples
 /// ```
 /// use datamule_aco_dynamic::{AlternativeParams, EndStop, RouteTimer, SensorStop, SharedHulls, StartStop, TeamProblem, TeamSensor, time_sub_path};
@@ -69,6 +73,7 @@ pub struct RouteTime {
 /// assert_eq!(timed.top_completion, timed.completions[0]);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+#[derive(Clone)]
 pub struct RouteTimer<'a> {
     problem: &'a TeamProblem<'a>,
     alternatives: AlternativeParams,
@@ -137,6 +142,29 @@ impl<'a> RouteTimer<'a> {
     /// How many circle stays the timer has computed so far (its work counter).
     pub fn stays(&self) -> u64 {
         self.stays
+    }
+
+    /// A timer with this one's settings and cached legs, its stay counter at zero and no
+    /// resumable prefixes: what it times, and the stays it counts for that, do not depend on
+    /// what this timer timed before (only on the routes given to it).
+    pub fn fork(&self) -> Self {
+        RouteTimer {
+            stays: 0,
+            prefixes: BTreeMap::new(),
+            ..self.clone()
+        }
+    }
+
+    /// Takes `fork`'s cached legs (those this timer lacks) and adds its stays to this one's.
+    pub fn absorb(&mut self, fork: RouteTimer<'a>) {
+        self.stays += fork.stays;
+        for (from, targets) in fork.legs.into_iter().enumerate() {
+            for (to, options) in targets {
+                if let Err(at) = self.legs[from].binary_search_by_key(&to, |(target, _)| *target) {
+                    self.legs[from].insert(at, (to, options));
+                }
+            }
+        }
     }
 
     /// The length of the shortest alternative from node `from` to node `to` (team
@@ -362,7 +390,7 @@ impl<'a> RouteTimer<'a> {
 /// A timed route's Viterbi state, `keep` entries per leg: `arrival[m * keep + a]`, the arrival
 /// at circle `m + 1` through alternative `a` of leg `m`, and `back[m * keep + a]`, the best
 /// alternative of leg `m - 1` before it.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 struct Prefix {
     route: Vec<usize>,
     arrival: Vec<f64>,

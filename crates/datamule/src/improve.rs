@@ -48,6 +48,10 @@ use datamule_aco_dynamic::{
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::PlanError;
 use crate::params::{cluster_params, dynamic_params};
@@ -236,7 +240,7 @@ pub fn improved_clustering(
 }
 
 /// [`improved_clustering`], telling `progress` the share of the stay budget spent, in permille
-/// (0 to 1000, rising; called at most once per permille).
+/// (0 to 1000, rising; called at most once per permille, from the searching threads).
 ///
 /// # Errors
 /// As [`improved_clustering`].
@@ -246,7 +250,7 @@ pub fn improved_clustering_with_progress(
     seed: u64,
     params: &ImproveParams,
     reference: Option<&Reference>,
-    progress: &dyn Fn(u32),
+    progress: &(dyn Fn(u32) + Sync),
 ) -> Result<ImprovedClustering, PlanError> {
     check_counts(scenario, k)?;
     let team = team_problem(scenario, k);
@@ -276,61 +280,72 @@ pub fn improved_clustering_with_progress(
             .stays_per_node
             .saturating_mul(scenario.sensors().len() as u64),
     );
-    let reported = std::cell::Cell::new(0u32);
-    let report = |stays: u64| {
-        let permille = (stays.min(budget) * 1000 / budget.max(1)) as u32;
-        if permille > reported.get() {
-            reported.set(permille);
-            progress(permille);
-        }
-    };
-    let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>| {
-        improve_routes(routes, &neighbours, |route| {
-            if timer.stays() >= budget {
-                return f64::INFINITY;
-            }
-            report(timer.stays());
-            timer.cost(route)
-        });
-    };
-    search(&mut routes, &mut timer);
-    let mut best_key = sorted_costs(&routes, |route| timer.cost(route));
-    if params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit {
-        // A second start: the paper's Euclidean clustering with the improved colony.
-        let euclidean = cluster_problem(scenario, k)?;
-        let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
-        let mut candidate: Vec<Vec<usize>> = other.routes.into_iter().map(|r| r.nodes).collect();
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
+    let reporter = Reporter::new(budget, timer.stays(), progress);
+    // The starts, searched in parallel, each by its own fork of the timer: Algorithm 2 on the
+    // obstacle-aware matrix, on the paper's Euclidean matrix, and the reference's sequences.
+    let euclidean =
+        params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit;
+    let reference = reference.filter(|r| r.routes.len() == routes.len());
+    let mut starts = vec![Start::Routes(routes)];
+    if euclidean {
+        starts.push(Start::Euclidean);
     }
-    if let Some(reference) = reference.filter(|r| r.routes.len() == routes.len()) {
-        // Another start: the reference's own sequences.
-        let mut candidate = reference.routes.clone();
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
+    if let Some(reference) = reference {
+        starts.push(Start::Routes(reference.routes.clone()));
     }
-    // Iterated local search: perturb the best routes, search again, keep the better.
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
-    for _ in 0..params.perturbations {
-        if timer.stays() >= budget {
-            break;
+    let mut known = KnownCosts::default();
+    let searched: Vec<Result<Searched<'_>, PlanError>> = starts
+        .into_par_iter()
+        .map(|start| {
+            let routes = match start {
+                Start::Routes(routes) => routes,
+                Start::Euclidean => {
+                    let euclidean = cluster_problem(scenario, k)?;
+                    let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
+                    other.routes.into_iter().map(|r| r.nodes).collect()
+                }
+            };
+            Ok(search_from(
+                &timer,
+                &known,
+                routes,
+                &neighbours,
+                budget,
+                &reporter,
+            ))
+        })
+        .collect();
+    let searched = searched.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut best: Option<(Vec<Vec<usize>>, CostKey)> = None;
+    for candidate in &searched {
+        keep_better(&mut best, &candidate.routes, &candidate.key);
+    }
+    let (mut routes, mut best_key) = best.expect("the first start is always searched");
+    absorb_all(&mut timer, &mut known, searched);
+    // Iterated local search: perturb the best routes, search again, keep the better;
+    // `ROUND_BATCH` rounds at a time in parallel, each from the same best routes with its own
+    // random stream, compared in round order.
+    let mut round = 0;
+    while round < params.perturbations && timer.stays() < budget {
+        let batch = ROUND_BATCH.min(params.perturbations - round);
+        let limit = (budget - timer.stays()) / batch as u64;
+        let searched: Vec<Searched<'_>> = (round..round + batch)
+            .into_par_iter()
+            .map(|round| {
+                let mut candidate = routes.clone();
+                let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
+                rng.set_stream(round as u64);
+                perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
+                search_from(&timer, &known, candidate, &neighbours, limit, &reporter)
+            })
+            .collect();
+        let mut best = Some((routes, best_key));
+        for candidate in &searched {
+            keep_better(&mut best, &candidate.routes, &candidate.key);
         }
-        let mut candidate = routes.clone();
-        perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
+        (routes, best_key) = best.expect("just set");
+        absorb_all(&mut timer, &mut known, searched);
+        round += batch;
     }
     // Try every end node for each route.
     let ends = team.ends();
@@ -374,6 +389,151 @@ pub fn improved_clustering_with_progress(
         choices,
         alternatives: timer.alternatives(),
     })
+}
+
+/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
+/// the plan does not depend on it).
+pub const ROUND_BATCH: usize = 2;
+
+/// Where one local search of [`improved_clustering`] starts.
+enum Start {
+    /// From these routes.
+    Routes(Vec<Vec<usize>>),
+    /// From Algorithm 2 (improved colony) on the paper's Euclidean matrix.
+    Euclidean,
+}
+
+/// [`sorted_costs`]' key: the route costs sorted from the largest, and per route its cost.
+type CostKey = (Vec<f64>, Vec<f64>);
+
+/// One searched candidate, the fork of the timer that searched it (its stays and legs) and
+/// the route costs it computed.
+struct Searched<'a> {
+    routes: Vec<Vec<usize>>,
+    key: CostKey,
+    timer: RouteTimer<'a>,
+    costs: HashMap<u128, f64>,
+}
+
+/// The route costs computed so far, by [`route_key`]: a route's cost is a function of the
+/// route alone, so a search asks the timer only for routes no earlier search has timed (a
+/// perturbation round re-checks mostly unchanged routes). A search reads the costs known when
+/// it started and its own, never a parallel search's, so its work stays deterministic.
+type KnownCosts = Arc<HashMap<u128, f64>>;
+
+/// A 128-bit fingerprint of a route (two multiplicative hashes), the key of [`KnownCosts`].
+fn route_key(route: &[usize]) -> u128 {
+    let (mut a, mut b) = (0x243f_6a88_85a3_08d3_u64, 0x1319_8a2e_0370_7344_u64);
+    for &node in route {
+        let node = node as u64;
+        a = (a.rotate_left(5) ^ node).wrapping_mul(0x517c_c1b7_2722_0a95);
+        b = (b.rotate_left(7) ^ node).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    (u128::from(a) << 64) | u128::from(b ^ route.len() as u64)
+}
+
+/// Local search from `routes` under a fork of `timer` that may compute `limit` stays (after
+/// which every new candidate is rejected), reading `known` costs first.
+fn search_from<'a>(
+    timer: &RouteTimer<'a>,
+    known: &KnownCosts,
+    mut routes: Vec<Vec<usize>>,
+    neighbours: &[Vec<usize>],
+    limit: u64,
+    reporter: &Reporter<'_>,
+) -> Searched<'a> {
+    let mut fork = timer.fork();
+    let mut costs: HashMap<u128, f64> = HashMap::new();
+    let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
+        let key = route_key(route);
+        if let Some(&cost) = known.get(&key).or_else(|| costs.get(&key)) {
+            return cost;
+        }
+        if limited && fork.stays() >= limit {
+            return f64::INFINITY;
+        }
+        let before = fork.stays();
+        let cost = fork.cost(route);
+        reporter.spent(fork.stays() - before);
+        costs.insert(key, cost);
+        cost
+    };
+    improve_routes(&mut routes, neighbours, |route| {
+        cost(route, &mut fork, true)
+    });
+    let key = sorted_costs(&routes, |route| cost(route, &mut fork, false));
+    Searched {
+        routes,
+        key,
+        timer: fork,
+        costs,
+    }
+}
+
+/// Tells a progress callback the share of the stay budget spent by every search together, in
+/// permille, rising (the searches run in parallel, so the lock keeps the calls in order).
+struct Reporter<'p> {
+    budget: u64,
+    spent: AtomicU64,
+    reported: Mutex<u32>,
+    last: AtomicU32,
+    progress: &'p (dyn Fn(u32) + Sync),
+}
+
+impl<'p> Reporter<'p> {
+    fn new(budget: u64, spent: u64, progress: &'p (dyn Fn(u32) + Sync)) -> Self {
+        Reporter {
+            budget: budget.max(1),
+            spent: AtomicU64::new(spent),
+            reported: Mutex::new(0),
+            last: AtomicU32::new(0),
+            progress,
+        }
+    }
+
+    /// Counts `stays` more and reports a new permille.
+    fn spent(&self, stays: u64) {
+        let spent = self.spent.fetch_add(stays, Ordering::Relaxed) + stays;
+        let permille = (spent.min(self.budget) * 1000 / self.budget) as u32;
+        if permille <= self.last.load(Ordering::Relaxed) {
+            return;
+        }
+        let mut reported = self.reported.lock().unwrap_or_else(PoisonError::into_inner);
+        if permille > *reported {
+            *reported = permille;
+            self.last.store(permille, Ordering::Relaxed);
+            (self.progress)(permille);
+        }
+    }
+}
+
+/// Takes the searches' timers and costs back into `timer` and `known`, in order.
+fn absorb_all<'a>(timer: &mut RouteTimer<'a>, known: &mut KnownCosts, searched: Vec<Searched<'a>>) {
+    let mut costs = Vec::with_capacity(searched.len());
+    for candidate in searched {
+        timer.absorb(candidate.timer);
+        costs.push(candidate.costs);
+    }
+    // Every search's handle on `known` is gone: this does not copy the map.
+    let known = Arc::make_mut(known);
+    for costs in costs {
+        known.extend(costs);
+    }
+}
+
+/// Keeps the candidate if there is no best yet or its key is lexicographically smaller (the
+/// earlier one on ties).
+fn keep_better(
+    best: &mut Option<(Vec<Vec<usize>>, CostKey)>,
+    routes: &[Vec<usize>],
+    key: &CostKey,
+) {
+    if best
+        .as_ref()
+        .is_none_or(|(_, best_key)| lexicographic_less(&key.0, &best_key.0))
+    {
+        *best = Some((routes.to_vec(), key.clone()));
+    }
 }
 
 /// What [`improved_clustering`] found: the routes, and for each the timer's choice of
@@ -508,6 +668,45 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn one_and_two_threads_give_identical_plans() {
+        use crate::{PlanOptions, plan};
+        for seed in [3, 11] {
+            let scenario = scenario(12, 3, 3, seed);
+            let options = PlanOptions::new(3).seed(seed).preset(Preset::Improved);
+            let in_pool = |threads: usize| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .expect("a thread pool")
+                    .install(|| plan(&scenario, &options).expect("plans"))
+                    .to_json_string()
+            };
+            assert_eq!(in_pool(1), in_pool(2), "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn parallel_searches_give_the_same_clustering_as_one_thread() {
+        let scenario = scenario(12, 3, 3, 5);
+        let params = ImproveParams::new().max_stays(200_000);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool")
+                .install(|| improved_clustering(&scenario, 3, 5, &params, None).expect("plans"))
+        };
+        assert_eq!(run(1), run(2));
+    }
+
+    #[test]
+    fn route_keys_tell_orders_and_lengths_apart() {
+        assert_ne!(route_key(&[0, 1, 2, 9]), route_key(&[0, 2, 1, 9]));
+        assert_ne!(route_key(&[0, 1, 9]), route_key(&[0, 1, 9, 9]));
+        assert_eq!(route_key(&[0, 1, 9]), route_key(&[0, 1, 9]));
     }
 
     #[test]
