@@ -50,6 +50,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -412,14 +413,38 @@ struct Searched<'a> {
     routes: Vec<Vec<usize>>,
     key: CostKey,
     timer: RouteTimer<'a>,
-    costs: HashMap<u128, f64>,
+    costs: RouteCosts,
 }
 
 /// The route costs computed so far, by [`route_key`]: a route's cost is a function of the
 /// route alone, so a search asks the timer only for routes no earlier search has timed (a
 /// perturbation round re-checks mostly unchanged routes). A search reads the costs known when
 /// it started and its own, never a parallel search's, so its work stays deterministic.
-type KnownCosts = Arc<HashMap<u128, f64>>;
+type KnownCosts = Arc<RouteCosts>;
+
+/// Route costs by [`route_key`].
+type RouteCosts = HashMap<u128, f64, BuildHasherDefault<KeyHasher>>;
+
+/// The hasher of [`RouteCosts`]: a [`route_key`] is already a hash, so it folds the key's
+/// halves instead of hashing them again.
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &byte in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(byte);
+        }
+    }
+
+    fn write_u128(&mut self, key: u128) {
+        self.0 = (key as u64) ^ ((key >> 64) as u64);
+    }
+}
 
 /// A 128-bit fingerprint of a route (two multiplicative hashes), the key of [`KnownCosts`].
 fn route_key(route: &[usize]) -> u128 {
@@ -443,7 +468,7 @@ fn search_from<'a>(
     reporter: &Reporter<'_>,
 ) -> Searched<'a> {
     let mut fork = timer.fork();
-    let mut costs: HashMap<u128, f64> = HashMap::new();
+    let mut costs = RouteCosts::default();
     let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
         let key = route_key(route);
         if let Some(&cost) = known.get(&key).or_else(|| costs.get(&key)) {
