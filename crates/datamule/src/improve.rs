@@ -25,34 +25,37 @@
 //!    [`datamule_aco_cluster::iterated`]); every end
 //!    node is tried per route.
 //!
-//! The local search starts from three clusterings and keeps the best: Algorithm 2 on
-//! [`cost_matrix`], Algorithm 2 on the paper's Euclidean matrix, and the [`Reference`] (the
-//! paper preset's own sequences for the same seed, which the pipeline computes first); the
-//! reference's top-priority time caps the search's ([`datamule_aco_dynamic::PRIORITY_CAP_PENALTY`]).
+//! The local search starts from three clusterings: Algorithm 2 on [`cost_matrix`], Algorithm 2
+//! on the paper's Euclidean matrix, and the [`Reference`] (the paper preset's own sequences for
+//! the same seed, which the pipeline computes first); the reference's top-priority time caps
+//! the search's ([`datamule_aco_dynamic::PRIORITY_CAP_PENALTY`]). The starts and the
+//! perturbation rounds ([`ROUND_BATCH`] at a time) run in parallel (rayon), each on a fork of
+//! the timer with its own stay count and random stream, reduced in a fixed order, so the plan
+//! is the same for every thread count (`crate::search`).
 //!
-//! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
-//! colony's choice and the timer's choice, so the planned time never exceeds the estimate. The
-//! pipeline returns the paper preset's plan instead if the improved plan is not at least as
-//! good in both full time and top-priority time, so the preset never loses to the paper's.
-//! This module only wires those pieces together. Everything is deterministic: seeded colonies, ordered maps, budgets counted in computed
-//! stays, never in seconds.
+//! The search hands on not one team but its [`ImproveParams::finalists`] best distinct ones
+//! ([`improved_finalists`]). For each, [`plan_route`] plans every sequence with Algorithms 3-5
+//! and keeps the better of the colony's choice and the timer's choice (so the planned time
+//! never exceeds the estimate), then the pipeline re-sequences and separates the robots, and
+//! keeps the finalist whose separated plan has the least full time among those at least as
+//! good as the paper preset's plan in both full time and top-priority time; if none is, it
+//! returns the paper preset's plan, so the preset never loses to the paper's. The finalists
+//! exist because the search's cap acts on the timer's unseparated times: the separation's
+//! waiting loops can make the search's best team read its top-priority nodes after the
+//! reference, and a slightly worse team by the timer is often the better separated plan
+//! (`docs/model.md`, presets).
+//!
+//! This module only wires those pieces together. Everything is deterministic: seeded
+//! colonies, ordered maps, budgets counted in computed stays, never in seconds.
 
-use datamule_aco_cluster::iterated::{lexicographic_less, matrix_descent, perturb, sorted_costs};
+use datamule_aco_cluster::iterated::matrix_descent;
 use datamule_aco_cluster::{
-    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, improve_routes,
-    neighbour_lists,
+    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, neighbour_lists,
 };
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicError, DynamicParams, RouteTimer, SubPath,
     TeamProblem, leg_cost_matrix, plan_sub_path, time_sub_path,
 };
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
-use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::PlanError;
 use crate::params::{cluster_params, dynamic_params};
@@ -75,9 +78,6 @@ pub struct Reference {
     /// When the reference has read every top-priority node, seconds.
     pub priority_time: f64,
 }
-
-/// Mixed into the seed of the perturbations so they do not replay the colony's draws.
-const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
 /// Parameters of the improvement.
 ///
@@ -132,6 +132,14 @@ pub struct ImproveParams {
     /// about 10 s: up to about 200 sensor nodes with the paper's parameters); beyond, the
     /// improved preset runs without the never-worse guarantee.
     pub reference_work_limit: f64,
+    /// How many of the best distinct teams the search hands on (default 8): the pipeline plans
+    /// and separates each and keeps the best separated plan that is at least as good as the
+    /// [`Reference`], since the search's cap acts on the timer's unseparated times. On the
+    /// embedded scenario (k = 2..5) 1 gives 350.3 / 271.2 / 250.6 / 226.0 s (k = 4 and 5 fall
+    /// back to the reference), 4 gives 350.3 / 260.4 / 207.8 / 184.3 s, 8 gives
+    /// 350.3 / 260.4 / 203.6 / 184.3 s and 16 gives 350.3 / 260.4 / 203.6 / 173.0 s for 11 %
+    /// more CPU than 8.
+    pub finalists: usize,
 }
 
 impl ImproveParams {
@@ -149,6 +157,7 @@ impl ImproveParams {
             euclidean_start: true,
             perturbations: 60,
             reference_work_limit: 2e9,
+            finalists: 8,
         }
     }
 
@@ -183,6 +192,12 @@ impl ImproveParams {
         } else {
             0.0
         };
+        self
+    }
+
+    /// Sets how many teams the search hands on (at least 1).
+    pub fn finalists(mut self, teams: usize) -> Self {
+        self.finalists = teams.max(1);
         self
     }
 
@@ -237,22 +252,25 @@ pub fn improved_clustering(
     params: &ImproveParams,
     reference: Option<&Reference>,
 ) -> Result<ImprovedClustering, PlanError> {
-    improved_clustering_with_progress(scenario, k, seed, params, reference, &|_| {})
+    let mut finalists = improved_finalists(scenario, k, seed, params, reference, &|_| {})?;
+    Ok(finalists.swap_remove(0))
 }
 
-/// [`improved_clustering`], telling `progress` the share of the stay budget spent, in permille
-/// (0 to 1000, rising; called at most once per permille, from the searching threads).
+/// [`improved_clustering`]'s finalists: the [`ImproveParams::finalists`] best distinct teams
+/// the search found (at least one), best first by the search's key, so the first is
+/// [`improved_clustering`]'s; `progress` is told the share of the stay budget spent, in
+/// permille (0 to 1000, rising; called at most once per permille, from the searching threads).
 ///
 /// # Errors
 /// As [`improved_clustering`].
-pub fn improved_clustering_with_progress(
+pub fn improved_finalists(
     scenario: &Scenario,
     k: usize,
     seed: u64,
     params: &ImproveParams,
     reference: Option<&Reference>,
     progress: &(dyn Fn(u32) + Sync),
-) -> Result<ImprovedClustering, PlanError> {
+) -> Result<Vec<ImprovedClustering>, PlanError> {
     check_counts(scenario, k)?;
     let team = team_problem(scenario, k);
     let mut alternatives = improved_alternatives(scenario, seed, k);
@@ -281,9 +299,8 @@ pub fn improved_clustering_with_progress(
             .stays_per_node
             .saturating_mul(scenario.sensors().len() as u64),
     );
-    let reporter = Reporter::new(budget, timer.stays(), progress);
-    // The starts, searched in parallel, each by its own fork of the timer: Algorithm 2 on the
-    // obstacle-aware matrix, on the paper's Euclidean matrix, and the reference's sequences.
+    // The starts: Algorithm 2 on the obstacle-aware matrix, on the paper's Euclidean matrix,
+    // and the reference's sequences.
     let euclidean =
         params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit;
     let reference = reference.filter(|r| r.routes.len() == routes.len());
@@ -294,62 +311,55 @@ pub fn improved_clustering_with_progress(
     if let Some(reference) = reference {
         starts.push(Start::Routes(reference.routes.clone()));
     }
-    let mut known = KnownCosts::default();
-    let searched: Vec<Result<Searched<'_>, PlanError>> = starts
-        .into_par_iter()
-        .map(|start| {
-            let routes = match start {
-                Start::Routes(routes) => routes,
-                Start::Euclidean => {
-                    let euclidean = cluster_problem(scenario, k)?;
-                    let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
-                    other.routes.into_iter().map(|r| r.nodes).collect()
-                }
-            };
-            Ok(search_from(
-                &timer,
-                &known,
-                routes,
-                &neighbours,
-                budget,
-                &reporter,
-            ))
-        })
-        .collect();
-    let searched = searched.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let mut best: Option<(Vec<Vec<usize>>, CostKey)> = None;
-    for candidate in &searched {
-        keep_better(&mut best, &candidate.routes, &candidate.key);
-    }
-    let (mut routes, mut best_key) = best.expect("the first start is always searched");
-    absorb_all(&mut timer, &mut known, searched);
-    // Iterated local search: perturb the best routes, search again, keep the better;
-    // `ROUND_BATCH` rounds at a time in parallel, each from the same best routes with its own
-    // random stream, compared in round order.
-    let mut round = 0;
-    while round < params.perturbations && timer.stays() < budget {
-        let batch = ROUND_BATCH.min(params.perturbations - round);
-        let limit = (budget - timer.stays()) / batch as u64;
-        let searched: Vec<Searched<'_>> = (round..round + batch)
-            .into_par_iter()
-            .map(|round| {
-                let mut candidate = routes.clone();
-                let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
-                rng.set_stream(round as u64);
-                perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
-                search_from(&timer, &known, candidate, &neighbours, limit, &reporter)
-            })
-            .collect();
-        let mut best = Some((routes, best_key));
-        for candidate in &searched {
-            keep_better(&mut best, &candidate.routes, &candidate.key);
+    let routes_of = |start: Start| match start {
+        Start::Routes(routes) => Ok(routes),
+        Start::Euclidean => {
+            let euclidean = cluster_problem(scenario, k)?;
+            let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
+            Ok(other.routes.into_iter().map(|r| r.nodes).collect())
         }
-        (routes, best_key) = best.expect("just set");
-        absorb_all(&mut timer, &mut known, searched);
-        round += batch;
-    }
-    // Try every end node for each route.
-    let ends = team.ends();
+    };
+    let settings = crate::search::Settings {
+        budget,
+        perturbations: params.perturbations,
+        seed,
+        finalists: params.finalists,
+    };
+    let teams = crate::search::iterated_search(
+        &mut timer,
+        starts,
+        routes_of,
+        &neighbours,
+        &settings,
+        progress,
+    )?;
+    let speed = scenario.robot().speed;
+    Ok(teams
+        .into_iter()
+        .map(|routes| finish(&mut timer, routes, speed))
+        .collect())
+}
+
+/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
+/// the plan does not depend on it).
+pub const ROUND_BATCH: usize = 2;
+
+/// Where one local search of [`improved_finalists`] starts.
+enum Start {
+    /// From these routes.
+    Routes(Vec<Vec<usize>>),
+    /// From Algorithm 2 (improved colony) on the paper's Euclidean matrix.
+    Euclidean,
+}
+
+/// A searched team with every end node tried per route, timed: the routes with their timed
+/// estimates and the timer's choices.
+fn finish(
+    timer: &mut RouteTimer<'_>,
+    mut routes: Vec<Vec<usize>>,
+    speed: f64,
+) -> ImprovedClustering {
+    let ends = timer.problem().ends();
     if ends.len() > 1 {
         for route in &mut routes {
             let last = route.len() - 1;
@@ -364,7 +374,6 @@ pub fn improved_clustering_with_progress(
             route[last] = best.1;
         }
     }
-    let speed = scenario.robot().speed;
     let mut choices = Vec::with_capacity(routes.len());
     let routes: Vec<Route> = routes
         .into_iter()
@@ -385,179 +394,10 @@ pub fn improved_clustering_with_progress(
         })
         .collect();
     let cost = routes.iter().map(|r| r.cost).fold(0.0, f64::max);
-    Ok(ImprovedClustering {
+    ImprovedClustering {
         clustering: Clustering { routes, cost },
         choices,
         alternatives: timer.alternatives(),
-    })
-}
-
-/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
-/// the plan does not depend on it).
-pub const ROUND_BATCH: usize = 2;
-
-/// Where one local search of [`improved_clustering`] starts.
-enum Start {
-    /// From these routes.
-    Routes(Vec<Vec<usize>>),
-    /// From Algorithm 2 (improved colony) on the paper's Euclidean matrix.
-    Euclidean,
-}
-
-/// [`sorted_costs`]' key: the route costs sorted from the largest, and per route its cost.
-type CostKey = (Vec<f64>, Vec<f64>);
-
-/// One searched candidate, the fork of the timer that searched it (its stays and legs) and
-/// the route costs it computed.
-struct Searched<'a> {
-    routes: Vec<Vec<usize>>,
-    key: CostKey,
-    timer: RouteTimer<'a>,
-    costs: RouteCosts,
-}
-
-/// The route costs computed so far, by [`route_key`]: a route's cost is a function of the
-/// route alone, so a search asks the timer only for routes no earlier search has timed (a
-/// perturbation round re-checks mostly unchanged routes). A search reads the costs known when
-/// it started and its own, never a parallel search's, so its work stays deterministic.
-type KnownCosts = Arc<RouteCosts>;
-
-/// Route costs by [`route_key`].
-type RouteCosts = HashMap<u128, f64, BuildHasherDefault<KeyHasher>>;
-
-/// The hasher of [`RouteCosts`]: a [`route_key`] is already a hash, so it folds the key's
-/// halves instead of hashing them again.
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &byte in bytes {
-            self.0 = self.0.rotate_left(8) ^ u64::from(byte);
-        }
-    }
-
-    fn write_u128(&mut self, key: u128) {
-        self.0 = (key as u64) ^ ((key >> 64) as u64);
-    }
-}
-
-/// A 128-bit fingerprint of a route (two multiplicative hashes), the key of [`KnownCosts`].
-fn route_key(route: &[usize]) -> u128 {
-    let (mut a, mut b) = (0x243f_6a88_85a3_08d3_u64, 0x1319_8a2e_0370_7344_u64);
-    for &node in route {
-        let node = node as u64;
-        a = (a.rotate_left(5) ^ node).wrapping_mul(0x517c_c1b7_2722_0a95);
-        b = (b.rotate_left(7) ^ node).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    }
-    (u128::from(a) << 64) | u128::from(b ^ route.len() as u64)
-}
-
-/// Local search from `routes` under a fork of `timer` that may compute `limit` stays (after
-/// which every new candidate is rejected), reading `known` costs first.
-fn search_from<'a>(
-    timer: &RouteTimer<'a>,
-    known: &KnownCosts,
-    mut routes: Vec<Vec<usize>>,
-    neighbours: &[Vec<usize>],
-    limit: u64,
-    reporter: &Reporter<'_>,
-) -> Searched<'a> {
-    let mut fork = timer.fork();
-    let mut costs = RouteCosts::default();
-    let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
-        let key = route_key(route);
-        if let Some(&cost) = known.get(&key).or_else(|| costs.get(&key)) {
-            return cost;
-        }
-        if limited && fork.stays() >= limit {
-            return f64::INFINITY;
-        }
-        let before = fork.stays();
-        let cost = fork.cost(route);
-        reporter.spent(fork.stays() - before);
-        costs.insert(key, cost);
-        cost
-    };
-    improve_routes(&mut routes, neighbours, |route| {
-        cost(route, &mut fork, true)
-    });
-    let key = sorted_costs(&routes, |route| cost(route, &mut fork, false));
-    Searched {
-        routes,
-        key,
-        timer: fork,
-        costs,
-    }
-}
-
-/// Tells a progress callback the share of the stay budget spent by every search together, in
-/// permille, rising (the searches run in parallel, so the lock keeps the calls in order).
-struct Reporter<'p> {
-    budget: u64,
-    spent: AtomicU64,
-    reported: Mutex<u32>,
-    last: AtomicU32,
-    progress: &'p (dyn Fn(u32) + Sync),
-}
-
-impl<'p> Reporter<'p> {
-    fn new(budget: u64, spent: u64, progress: &'p (dyn Fn(u32) + Sync)) -> Self {
-        Reporter {
-            budget: budget.max(1),
-            spent: AtomicU64::new(spent),
-            reported: Mutex::new(0),
-            last: AtomicU32::new(0),
-            progress,
-        }
-    }
-
-    /// Counts `stays` more and reports a new permille.
-    fn spent(&self, stays: u64) {
-        let spent = self.spent.fetch_add(stays, Ordering::Relaxed) + stays;
-        let permille = (spent.min(self.budget) * 1000 / self.budget) as u32;
-        if permille <= self.last.load(Ordering::Relaxed) {
-            return;
-        }
-        let mut reported = self.reported.lock().unwrap_or_else(PoisonError::into_inner);
-        if permille > *reported {
-            *reported = permille;
-            self.last.store(permille, Ordering::Relaxed);
-            (self.progress)(permille);
-        }
-    }
-}
-
-/// Takes the searches' timers and costs back into `timer` and `known`, in order.
-fn absorb_all<'a>(timer: &mut RouteTimer<'a>, known: &mut KnownCosts, searched: Vec<Searched<'a>>) {
-    let mut costs = Vec::with_capacity(searched.len());
-    for candidate in searched {
-        timer.absorb(candidate.timer);
-        costs.push(candidate.costs);
-    }
-    // Every search's handle on `known` is gone: this does not copy the map.
-    let known = Arc::make_mut(known);
-    for costs in costs {
-        known.extend(costs);
-    }
-}
-
-/// Keeps the candidate if there is no best yet or its key is lexicographically smaller (the
-/// earlier one on ties).
-fn keep_better(
-    best: &mut Option<(Vec<Vec<usize>>, CostKey)>,
-    routes: &[Vec<usize>],
-    key: &CostKey,
-) {
-    if best
-        .as_ref()
-        .is_none_or(|(_, best_key)| lexicographic_less(&key.0, &best_key.0))
-    {
-        *best = Some((routes.to_vec(), key.clone()));
     }
 }
 
@@ -728,10 +568,33 @@ mod tests {
     }
 
     #[test]
-    fn route_keys_tell_orders_and_lengths_apart() {
-        assert_ne!(route_key(&[0, 1, 2, 9]), route_key(&[0, 2, 1, 9]));
-        assert_ne!(route_key(&[0, 1, 9]), route_key(&[0, 1, 9, 9]));
-        assert_eq!(route_key(&[0, 1, 9]), route_key(&[0, 1, 9]));
+    fn finalists_are_distinct_teams_best_first() {
+        let scenario = scenario(12, 3, 3, 7);
+        let params = ImproveParams::new().max_stays(300_000).finalists(3);
+        let finalists = improved_finalists(&scenario, 3, 7, &params, None, &|_| {}).expect("plans");
+        assert!((1..=3).contains(&finalists.len()), "{}", finalists.len());
+        let teams: Vec<Vec<&[usize]>> = finalists
+            .iter()
+            .map(|f| {
+                f.clustering
+                    .routes
+                    .iter()
+                    .map(|r| r.nodes.as_slice())
+                    .collect()
+            })
+            .collect();
+        for (i, team) in teams.iter().enumerate() {
+            assert!(!teams[i + 1..].contains(team), "team {i} repeated");
+        }
+        // Without a reference the search's key starts with the largest route cost.
+        assert!(
+            finalists
+                .windows(2)
+                .all(|w| w[0].clustering.cost <= w[1].clustering.cost),
+            "not best first"
+        );
+        let best = improved_clustering(&scenario, 3, 7, &params, None).expect("plans");
+        assert_eq!(finalists[0], best);
     }
 
     #[test]

@@ -67,6 +67,8 @@ pub mod record;
 mod resequence;
 /// Scenario files and their validation.
 pub mod scenario;
+mod search;
+mod selection;
 mod separation;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};

@@ -12,8 +12,9 @@ use datamule_aco_dynamic::{
     DynamicError, PathPart, SubPath, SubPathProblem, TimedSegment, VisitReport, plan_sub_path,
 };
 
-use crate::problem::{check_counts, team_problem, top_priority_completion};
+use crate::problem::{check_counts, team_problem};
 use crate::scenario::Scenario;
+use crate::selection::{best_of, full_time, priority_time};
 use datamule_format::Preset;
 use datamule_format::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, SegmentRecord, SegmentRole,
@@ -210,7 +211,7 @@ fn improved_plan(
             routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
             priority_time: priority_time(scenario, agents),
         });
-    let found = crate::improve::improved_clustering_with_progress(
+    let finalists = crate::improve::improved_finalists(
         scenario,
         k,
         seed,
@@ -221,32 +222,51 @@ fn improved_plan(
     let cap = reference.as_ref().map(|r| r.priority_time);
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let team = team_problem(scenario, k);
-    // The improved routes carry the route timer's estimate (`t_full · v`) and cost in seconds;
-    // the plan records Algorithm 2's Euclidean estimate and `J` for them, as the paper preset
-    // does, so `estimated_time` and `cluster_cost` mean the same under both presets.
-    let routes: Vec<Vec<usize>> = found
-        .clustering
-        .routes
-        .iter()
-        .map(|r| r.nodes.clone())
-        .collect();
-    let improved = euclidean_clustering(scenario, k, &routes).and_then(|clustering| {
-        plan_agents(scenario, clustering, progress, |agent, route| {
-            let params = dynamic_params(
-                scenario,
-                Preset::Improved,
-                seed.wrapping_add(1 + agent as u64),
-                n_prime,
-            );
-            // The route timer's choice of alternatives fits only the route it timed.
-            let timed = found.choices[agent]
-                .as_deref()
-                .filter(|_| route == routes[agent].as_slice())
-                .map(|choice| (&found.alternatives, choice));
-            crate::improve::plan_route(scenario, &team, route, &params, timed, use_visibility, cap)
+    // Every finalist planned and separated (in parallel, collected in order); only the first
+    // reports its sub-paths.
+    use rayon::prelude::*;
+    let silent = |_: Progress| {};
+    let planned: Vec<Result<(Clustering, Vec<AgentPlan>), PlanError>> = finalists
+        .par_iter()
+        .enumerate()
+        .map(|(index, found)| {
+            let progress: &(dyn Fn(Progress) + Sync) = if index == 0 { progress } else { &silent };
+            // The improved routes carry the route timer's estimate (`t_full · v`) and cost in
+            // seconds; the plan records Algorithm 2's Euclidean estimate and `J` for them, as
+            // the paper preset does, so `estimated_time` and `cluster_cost` mean the same under
+            // both presets.
+            let routes: Vec<Vec<usize>> = found
+                .clustering
+                .routes
+                .iter()
+                .map(|r| r.nodes.clone())
+                .collect();
+            let clustering = euclidean_clustering(scenario, k, &routes)?;
+            plan_agents(scenario, clustering, progress, |agent, route| {
+                let params = dynamic_params(
+                    scenario,
+                    Preset::Improved,
+                    seed.wrapping_add(1 + agent as u64),
+                    n_prime,
+                );
+                // The route timer's choice of alternatives fits only the route it timed.
+                let timed = found.choices[agent]
+                    .as_deref()
+                    .filter(|_| route == routes[agent].as_slice())
+                    .map(|choice| (&found.alternatives, choice));
+                crate::improve::plan_route(
+                    scenario,
+                    &team,
+                    route,
+                    &params,
+                    timed,
+                    use_visibility,
+                    cap,
+                )
+            })
         })
-    });
-    better_of(scenario, improved, paper)
+        .collect();
+    best_of(scenario, planned, paper)
 }
 
 /// Algorithm 2's Euclidean lengths `L_s`, priority terms and `J` (Eqs. 10-11) of `routes`.
@@ -257,31 +277,6 @@ fn euclidean_clustering(
 ) -> Result<Clustering, PlanError> {
     let problem = cluster_problem(scenario, k)?;
     evaluate_routes(&problem, routes).map_err(PlanError::Cluster)
-}
-
-/// The improved plan if it [`dominates`] the paper preset's (or there is none), else the
-/// paper preset's.
-fn better_of(
-    scenario: &Scenario,
-    improved: Result<(Clustering, Vec<AgentPlan>), PlanError>,
-    paper: Option<(Clustering, Vec<AgentPlan>)>,
-) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
-    match (improved, paper) {
-        (Ok(improved), Some(paper)) if !dominates(scenario, &improved.1, &paper.1) => Ok(paper),
-        (Err(_), Some(paper)) => Ok(paper),
-        (result, _) => result,
-    }
-}
-
-/// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
-/// to a relative `1e-9`).
-fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
-    let no_worse = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
-    no_worse(full_time(ours), full_time(theirs))
-        && no_worse(
-            priority_time(scenario, ours),
-            priority_time(scenario, theirs),
-        )
 }
 
 /// Plans every route of `clustering` with `plan_route(agent, route)`, in parallel, collected in
@@ -462,22 +457,6 @@ fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
     }
 }
 
-/// When every top-priority node has been read (the latest end of their downloads), seconds.
-fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
-    top_priority_completion(
-        scenario,
-        agents
-            .iter()
-            .flat_map(|a| &a.visits)
-            .map(|visit| (visit.node.as_str(), visit.arrival + visit.download_time)),
-    )
-}
-
-/// The plan's full collection time: the latest agent's `t_full`, seconds.
-fn full_time(agents: &[AgentPlan]) -> f64 {
-    agents.iter().map(|a| a.t_full).fold(0.0, f64::max)
-}
-
 fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -> Metrics {
     let speed = scenario.robot().speed;
     let full_time = full_time(agents);
@@ -607,20 +586,30 @@ mod tests {
             let params = crate::improve::ImproveParams::new();
             let improved =
                 improved_plan(&scenario, 3, seed, &params, &|_| {}).expect("improved plans");
-            assert!(dominates(&scenario, &improved.1, &paper.1), "seed {seed}");
+            assert!(
+                crate::selection::dominates(&scenario, &improved.1, &paper.1),
+                "seed {seed}"
+            );
             if improved.1 == paper.1 {
                 continue;
             }
             // The selection: a plan that does not dominate the reference gives way to it.
-            let swapped = better_of(&scenario, Ok(paper.clone()), Some(improved.clone()));
+            let swapped = best_of(&scenario, vec![Ok(paper.clone())], Some(improved.clone()));
             assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
-            let failed = Err(PlanError::NoAgents);
-            assert_eq!(
-                better_of(&scenario, failed, Some(paper.clone()))
-                    .expect("a plan")
-                    .1,
-                paper.1
-            );
+            let failed = vec![Err(PlanError::NoAgents)];
+            let chosen = best_of(&scenario, failed, Some(paper.clone()));
+            assert_eq!(chosen.expect("a plan").1, paper.1);
+            // Of finalists that both dominate it, the one with the lesser (full, top-priority)
+            // time, the earlier on ties.
+            let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
+            let both = vec![Ok(paper.clone()), Ok(improved.clone())];
+            let chosen = best_of(&scenario, both, Some(paper.clone())).expect("a plan");
+            let expected = if times(&improved.1) < times(&paper.1) {
+                &improved.1
+            } else {
+                &paper.1
+            };
+            assert_eq!(&chosen.1, expected, "seed {seed}");
         }
     }
 

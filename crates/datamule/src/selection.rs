@@ -1,0 +1,79 @@
+//! Which plan the improved preset returns: of its planned and separated finalists, the best
+//! one that is at least as good as the paper preset's plan in both full time and top-priority
+//! time, else the paper preset's plan (the never-worse rule, `docs/model.md`).
+
+use datamule_aco_cluster::Clustering;
+use datamule_format::AgentPlan;
+
+use crate::error::PlanError;
+use crate::problem::top_priority_completion;
+use crate::scenario::Scenario;
+
+/// A planned team: Algorithm 2's view of its routes and the agents' plans.
+pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
+
+/// Of the planned finalists that [`dominate`](dominates) the paper preset's plan (all of them
+/// when there is none), the one with the least full time, then top-priority time (the earlier
+/// on ties); the paper preset's plan when none does; the first finalist's error when every
+/// finalist failed and there is no paper plan.
+pub(crate) fn best_of(
+    scenario: &Scenario,
+    finalists: Vec<Result<Planned, PlanError>>,
+    paper: Option<Planned>,
+) -> Result<Planned, PlanError> {
+    let mut first_error = None;
+    let mut best: Option<((f64, f64), Planned)> = None;
+    for finalist in finalists {
+        match finalist {
+            Err(error) => {
+                first_error.get_or_insert(error);
+            }
+            Ok(plan) => {
+                if paper
+                    .as_ref()
+                    .is_some_and(|paper| !dominates(scenario, &plan.1, &paper.1))
+                {
+                    continue;
+                }
+                let times = (full_time(&plan.1), priority_time(scenario, &plan.1));
+                if best.as_ref().is_none_or(|(best, _)| times < *best) {
+                    best = Some((times, plan));
+                }
+            }
+        }
+    }
+    match (best, paper, first_error) {
+        (Some((_, plan)), _, _) => Ok(plan),
+        (None, Some(paper), _) => Ok(paper),
+        (None, None, Some(error)) => Err(error),
+        // No finalists at all (the search always hands on one).
+        (None, None, None) => Err(PlanError::NoAgents),
+    }
+}
+
+/// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
+/// to a relative `1e-9`).
+pub(crate) fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
+    let no_worse = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
+    no_worse(full_time(ours), full_time(theirs))
+        && no_worse(
+            priority_time(scenario, ours),
+            priority_time(scenario, theirs),
+        )
+}
+
+/// When every top-priority node has been read (the latest end of their downloads), seconds.
+pub(crate) fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
+    top_priority_completion(
+        scenario,
+        agents
+            .iter()
+            .flat_map(|a| &a.visits)
+            .map(|visit| (visit.node.as_str(), visit.arrival + visit.download_time)),
+    )
+}
+
+/// The plan's full collection time: the latest agent's `t_full`, seconds.
+pub(crate) fn full_time(agents: &[AgentPlan]) -> f64 {
+    agents.iter().map(|a| a.t_full).fold(0.0, f64::max)
+}
