@@ -134,7 +134,8 @@ pub struct ImproveParams {
     pub reference_work_limit: f64,
     /// How many of the best distinct teams the search hands on (default 8): the pipeline plans
     /// and separates each and keeps the best separated plan that is at least as good as the
-    /// [`Reference`], since the search's cap acts on the timer's unseparated times. On the
+    /// [`Reference`], since the search's cap acts on the timer's unseparated times (without a
+    /// reference, the best team only). On the
     /// embedded scenario (k = 2..5) 1 gives 350.3 / 271.2 / 250.6 / 226.0 s (k = 4 and 5 fall
     /// back to the reference), 4 gives 350.3 / 260.4 / 207.8 / 184.3 s, 8 gives
     /// 350.3 / 260.4 / 203.6 / 184.3 s and 16 gives 350.3 / 260.4 / 203.6 / 173.0 s for 11 %
@@ -323,7 +324,12 @@ pub fn improved_finalists(
         budget,
         perturbations: params.perturbations,
         seed,
-        finalists: params.finalists,
+        // Without a reference there is no never-worse rule to meet: the best team alone.
+        finalists: if reference.is_some() {
+            params.finalists
+        } else {
+            1
+        },
     };
     let teams = crate::search::iterated_search(
         &mut timer,
@@ -340,9 +346,7 @@ pub fn improved_finalists(
         .collect())
 }
 
-/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
-/// the plan does not depend on it).
-pub const ROUND_BATCH: usize = 2;
+pub use crate::search::ROUND_BATCH;
 
 /// Where one local search of [`improved_finalists`] starts.
 enum Start {
@@ -571,8 +575,21 @@ mod tests {
     fn finalists_are_distinct_teams_best_first() {
         let scenario = scenario(12, 3, 3, 7);
         let params = ImproveParams::new().max_stays(300_000).finalists(3);
-        let finalists = improved_finalists(&scenario, 3, 7, &params, None, &|_| {}).expect("plans");
-        assert!((1..=3).contains(&finalists.len()), "{}", finalists.len());
+        let alone = improved_finalists(&scenario, 3, 7, &params, None, &|_| {}).expect("plans");
+        assert_eq!(alone.len(), 1, "without a reference, the best team only");
+        // A reference that caps nothing: the search's key is the plain route costs.
+        let reference = Reference {
+            routes: alone[0]
+                .clustering
+                .routes
+                .iter()
+                .map(|r| r.nodes.clone())
+                .collect(),
+            priority_time: f64::INFINITY,
+        };
+        let finalists =
+            improved_finalists(&scenario, 3, 7, &params, Some(&reference), &|_| {}).expect("plans");
+        assert!((2..=3).contains(&finalists.len()), "{}", finalists.len());
         let teams: Vec<Vec<&[usize]>> = finalists
             .iter()
             .map(|f| {
@@ -586,15 +603,15 @@ mod tests {
         for (i, team) in teams.iter().enumerate() {
             assert!(!teams[i + 1..].contains(team), "team {i} repeated");
         }
-        // Without a reference the search's key starts with the largest route cost.
+        // The search's key starts with the largest route cost.
         assert!(
             finalists
                 .windows(2)
                 .all(|w| w[0].clustering.cost <= w[1].clustering.cost),
             "not best first"
         );
-        let best = improved_clustering(&scenario, 3, 7, &params, None).expect("plans");
-        assert_eq!(finalists[0], best);
+        let best = improved_clustering(&scenario, 3, 7, &params, Some(&reference));
+        assert_eq!(finalists[0], best.expect("plans"));
     }
 
     #[test]

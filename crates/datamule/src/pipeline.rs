@@ -125,9 +125,10 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, Plan
 /// (obstacle-aware matrix, time-dependent local search) and [`crate::improve::plan_route`]
 /// (per agent, the better of the colony's and the local search's choice of alternatives),
 /// with the paper preset's plan for the same seed as a reference: its sequences are one start
-/// of the local search, its top-priority time caps the search's, and if the improved plan is
-/// not at least as good in both full time and top-priority time, the paper preset's plan is
-/// returned (see [`crate::improve`]).
+/// of the local search, its top-priority time caps the search's; the search's finalists
+/// ([`crate::improve::improved_finalists`]) are each planned and separated, and the one with
+/// the least full time among those at least as good as the reference in both full time and
+/// top-priority time is returned, else the paper preset's plan (see [`crate::improve`]).
 pub fn plan_with_progress(
     scenario: &Scenario,
     options: &PlanOptions,
@@ -183,7 +184,8 @@ fn paper_plan(
     })
 }
 
-/// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`].
+/// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`]: every
+/// finalist of the search planned and separated, chosen by [`best_of`].
 fn improved_plan(
     scenario: &Scenario,
     k: usize,

@@ -2,7 +2,7 @@
 //! result for every thread count.
 //!
 //! The starts are searched in parallel, then the perturbation rounds
-//! ([`crate::improve::ROUND_BATCH`] at a time, each from the same best routes with its own
+//! ([`ROUND_BATCH`] at a time, each from the same best routes with its own
 //! random stream), each search on a fork of the timer with its own stay count, reduced in a
 //! fixed order (ties keep the earlier). Route costs computed by earlier searches are reused
 //! ([`KnownCosts`]). What comes out is not one team but the [`Finalists`]: the few best distinct
@@ -21,7 +21,10 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::PlanError;
-use crate::improve::ROUND_BATCH;
+
+/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
+/// the plan does not depend on it).
+pub const ROUND_BATCH: usize = 2;
 
 /// Mixed into the seed of the perturbations so they do not replay the colony's draws.
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
