@@ -135,11 +135,10 @@ pub struct ImproveParams {
     /// How many of the best distinct teams the search hands on (default 8): the pipeline plans
     /// and separates each and keeps the best separated plan that is at least as good as the
     /// [`Reference`], since the search's cap acts on the timer's unseparated times (without a
-    /// reference, the best team only). On the
-    /// embedded scenario (k = 2..5) 1 gives 350.3 / 271.2 / 250.6 / 226.0 s (k = 4 and 5 fall
-    /// back to the reference), 4 gives 350.3 / 260.4 / 207.8 / 184.3 s, 8 gives
-    /// 350.3 / 260.4 / 203.6 / 184.3 s and 16 gives 350.3 / 260.4 / 203.6 / 173.0 s for 11 %
-    /// more CPU than 8.
+    /// reference, the best team only). On the embedded scenario (k = 2..5) one team gives
+    /// 350.6 / 268.5 / 198.8 / 182.7 s and 8 give 350.6 / 262.2 / 198.8 / 180.5 s; before the
+    /// paper preset's priority exponent 2, one team fell back to the reference at k = 4 and 5
+    /// (`docs/benchmarks.md`, issue 14).
     pub finalists: usize,
 }
 
