@@ -25,29 +25,37 @@
 //!    [`datamule_aco_cluster::iterated`]); every end
 //!    node is tried per route.
 //!
-//! The local search starts from three clusterings and keeps the best: Algorithm 2 on
-//! [`cost_matrix`], Algorithm 2 on the paper's Euclidean matrix, and the [`Reference`] (the
-//! paper preset's own sequences for the same seed, which the pipeline computes first); the
-//! reference's top-priority time caps the search's ([`datamule_aco_dynamic::PRIORITY_CAP_PENALTY`]).
+//! The local search starts from three clusterings: Algorithm 2 on [`cost_matrix`], Algorithm 2
+//! on the paper's Euclidean matrix, and the [`Reference`] (the paper preset's own sequences for
+//! the same seed, which the pipeline computes first); the reference's top-priority time caps
+//! the search's ([`datamule_aco_dynamic::PRIORITY_CAP_PENALTY`]). The starts and the
+//! perturbation rounds ([`ROUND_BATCH`] at a time) run in parallel (rayon), each on a fork of
+//! the timer with its own stay count and random stream, reduced in a fixed order, so the plan
+//! is the same for every thread count (`crate::search`).
 //!
-//! [`plan_route`] then plans each sequence with Algorithms 3-5 and keeps the better of the
-//! colony's choice and the timer's choice, so the planned time never exceeds the estimate. The
-//! pipeline returns the paper preset's plan instead if the improved plan is not at least as
-//! good in both full time and top-priority time, so the preset never loses to the paper's.
-//! This module only wires those pieces together. Everything is deterministic: seeded colonies, ordered maps, budgets counted in computed
-//! stays, never in seconds.
+//! The search hands on not one team but its [`ImproveParams::finalists`] best distinct ones
+//! ([`improved_finalists`]). For each, [`plan_route`] plans every sequence with Algorithms 3-5
+//! and keeps the better of the colony's choice and the timer's choice (so the planned time
+//! never exceeds the estimate), then the pipeline re-sequences and separates the robots, and
+//! keeps the finalist whose separated plan has the least full time among those at least as
+//! good as the paper preset's plan in both full time and top-priority time; if none is, it
+//! returns the paper preset's plan, so the preset never loses to the paper's. The finalists
+//! exist because the search's cap acts on the timer's unseparated times: the separation's
+//! waiting loops can make the search's best team read its top-priority nodes after the
+//! reference, and a slightly worse team by the timer is often the better separated plan
+//! (`docs/model.md`, presets).
+//!
+//! This module only wires those pieces together. Everything is deterministic: seeded
+//! colonies, ordered maps, budgets counted in computed stays, never in seconds.
 
-use datamule_aco_cluster::iterated::{lexicographic_less, matrix_descent, perturb, sorted_costs};
+use datamule_aco_cluster::iterated::matrix_descent;
 use datamule_aco_cluster::{
-    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, improve_routes,
-    neighbour_lists,
+    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, neighbour_lists,
 };
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicError, DynamicParams, RouteTimer, SubPath,
     TeamProblem, leg_cost_matrix, plan_sub_path, time_sub_path,
 };
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 use crate::error::PlanError;
 use crate::params::{cluster_params, dynamic_params};
@@ -70,9 +78,6 @@ pub struct Reference {
     /// When the reference has read every top-priority node, seconds.
     pub priority_time: f64,
 }
-
-/// Mixed into the seed of the perturbations so they do not replay the colony's draws.
-const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
 /// Parameters of the improvement.
 ///
@@ -127,6 +132,14 @@ pub struct ImproveParams {
     /// about 10 s: up to about 200 sensor nodes with the paper's parameters); beyond, the
     /// improved preset runs without the never-worse guarantee.
     pub reference_work_limit: f64,
+    /// How many of the best distinct teams the search hands on (default 8): the pipeline plans
+    /// and separates each and keeps the best separated plan that is at least as good as the
+    /// [`Reference`], since the search's cap acts on the timer's unseparated times (without a
+    /// reference, the best team only). On the embedded scenario (k = 2..5) one team gives
+    /// 350.6 / 268.5 / 198.8 / 182.7 s and 8 give 350.6 / 262.2 / 198.8 / 180.5 s; before the
+    /// paper preset's priority exponent 2, one team fell back to the reference at k = 4 and 5
+    /// (`docs/benchmarks.md`, issue 14).
+    pub finalists: usize,
 }
 
 impl ImproveParams {
@@ -144,6 +157,7 @@ impl ImproveParams {
             euclidean_start: true,
             perturbations: 60,
             reference_work_limit: 2e9,
+            finalists: 8,
         }
     }
 
@@ -178,6 +192,12 @@ impl ImproveParams {
         } else {
             0.0
         };
+        self
+    }
+
+    /// Sets how many teams the search hands on (at least 1).
+    pub fn finalists(mut self, teams: usize) -> Self {
+        self.finalists = teams.max(1);
         self
     }
 
@@ -232,22 +252,25 @@ pub fn improved_clustering(
     params: &ImproveParams,
     reference: Option<&Reference>,
 ) -> Result<ImprovedClustering, PlanError> {
-    improved_clustering_with_progress(scenario, k, seed, params, reference, &|_| {})
+    let mut finalists = improved_finalists(scenario, k, seed, params, reference, &|_| {})?;
+    Ok(finalists.swap_remove(0))
 }
 
-/// [`improved_clustering`], telling `progress` the share of the stay budget spent, in permille
-/// (0 to 1000, rising; called at most once per permille).
+/// [`improved_clustering`]'s finalists: the [`ImproveParams::finalists`] best distinct teams
+/// the search found (at least one), best first by the search's key, so the first is
+/// [`improved_clustering`]'s; `progress` is told the share of the stay budget spent, in
+/// permille (0 to 1000, rising; called at most once per permille, from the searching threads).
 ///
 /// # Errors
 /// As [`improved_clustering`].
-pub fn improved_clustering_with_progress(
+pub fn improved_finalists(
     scenario: &Scenario,
     k: usize,
     seed: u64,
     params: &ImproveParams,
     reference: Option<&Reference>,
-    progress: &dyn Fn(u32),
-) -> Result<ImprovedClustering, PlanError> {
+    progress: &(dyn Fn(u32) + Sync),
+) -> Result<Vec<ImprovedClustering>, PlanError> {
     check_counts(scenario, k)?;
     let team = team_problem(scenario, k);
     let mut alternatives = improved_alternatives(scenario, seed, k);
@@ -276,64 +299,70 @@ pub fn improved_clustering_with_progress(
             .stays_per_node
             .saturating_mul(scenario.sensors().len() as u64),
     );
-    let reported = std::cell::Cell::new(0u32);
-    let report = |stays: u64| {
-        let permille = (stays.min(budget) * 1000 / budget.max(1)) as u32;
-        if permille > reported.get() {
-            reported.set(permille);
-            progress(permille);
+    // The starts: Algorithm 2 on the obstacle-aware matrix, on the paper's Euclidean matrix,
+    // and the reference's sequences.
+    let euclidean =
+        params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit;
+    let reference = reference.filter(|r| r.routes.len() == routes.len());
+    let mut starts = vec![Start::Routes(routes)];
+    if euclidean {
+        starts.push(Start::Euclidean);
+    }
+    if let Some(reference) = reference {
+        starts.push(Start::Routes(reference.routes.clone()));
+    }
+    let routes_of = |start: Start| match start {
+        Start::Routes(routes) => Ok(routes),
+        Start::Euclidean => {
+            let euclidean = cluster_problem(scenario, k)?;
+            let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
+            Ok(other.routes.into_iter().map(|r| r.nodes).collect())
         }
     };
-    let search = |routes: &mut Vec<Vec<usize>>, timer: &mut RouteTimer<'_>| {
-        improve_routes(routes, &neighbours, |route| {
-            if timer.stays() >= budget {
-                return f64::INFINITY;
-            }
-            report(timer.stays());
-            timer.cost(route)
-        });
+    let settings = crate::search::Settings {
+        budget,
+        perturbations: params.perturbations,
+        seed,
+        // Without a reference there is no never-worse rule to meet: the best team alone.
+        finalists: if reference.is_some() {
+            params.finalists
+        } else {
+            1
+        },
     };
-    search(&mut routes, &mut timer);
-    let mut best_key = sorted_costs(&routes, |route| timer.cost(route));
-    if params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit {
-        // A second start: the paper's Euclidean clustering with the improved colony.
-        let euclidean = cluster_problem(scenario, k)?;
-        let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
-        let mut candidate: Vec<Vec<usize>> = other.routes.into_iter().map(|r| r.nodes).collect();
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
-    }
-    if let Some(reference) = reference.filter(|r| r.routes.len() == routes.len()) {
-        // Another start: the reference's own sequences.
-        let mut candidate = reference.routes.clone();
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
-    }
-    // Iterated local search: perturb the best routes, search again, keep the better.
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PERTURBATION_SEED);
-    for _ in 0..params.perturbations {
-        if timer.stays() >= budget {
-            break;
-        }
-        let mut candidate = routes.clone();
-        perturb(&mut candidate, &best_key.1, &neighbours, &mut rng);
-        search(&mut candidate, &mut timer);
-        let key = sorted_costs(&candidate, |route| timer.cost(route));
-        if lexicographic_less(&key.0, &best_key.0) {
-            routes = candidate;
-            best_key = key;
-        }
-    }
-    // Try every end node for each route.
-    let ends = team.ends();
+    let teams = crate::search::iterated_search(
+        &mut timer,
+        starts,
+        routes_of,
+        &neighbours,
+        &settings,
+        progress,
+    )?;
+    let speed = scenario.robot().speed;
+    Ok(teams
+        .into_iter()
+        .map(|routes| finish(&mut timer, routes, speed))
+        .collect())
+}
+
+pub use crate::search::ROUND_BATCH;
+
+/// Where one local search of [`improved_finalists`] starts.
+enum Start {
+    /// From these routes.
+    Routes(Vec<Vec<usize>>),
+    /// From Algorithm 2 (improved colony) on the paper's Euclidean matrix.
+    Euclidean,
+}
+
+/// A searched team with every end node tried per route, timed: the routes with their timed
+/// estimates and the timer's choices.
+fn finish(
+    timer: &mut RouteTimer<'_>,
+    mut routes: Vec<Vec<usize>>,
+    speed: f64,
+) -> ImprovedClustering {
+    let ends = timer.problem().ends();
     if ends.len() > 1 {
         for route in &mut routes {
             let last = route.len() - 1;
@@ -348,7 +377,6 @@ pub fn improved_clustering_with_progress(
             route[last] = best.1;
         }
     }
-    let speed = scenario.robot().speed;
     let mut choices = Vec::with_capacity(routes.len());
     let routes: Vec<Route> = routes
         .into_iter()
@@ -369,11 +397,11 @@ pub fn improved_clustering_with_progress(
         })
         .collect();
     let cost = routes.iter().map(|r| r.cost).fold(0.0, f64::max);
-    Ok(ImprovedClustering {
+    ImprovedClustering {
         clustering: Clustering { routes, cost },
         choices,
         alternatives: timer.alternatives(),
-    })
+    }
 }
 
 /// What [`improved_clustering`] found: the routes, and for each the timer's choice of
@@ -508,6 +536,81 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn one_and_two_threads_give_identical_plans() {
+        use crate::{PlanOptions, plan};
+        for seed in [3, 11] {
+            let scenario = scenario(12, 3, 3, seed);
+            let options = PlanOptions::new(3).seed(seed).preset(Preset::Improved);
+            let in_pool = |threads: usize| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .expect("a thread pool")
+                    .install(|| plan(&scenario, &options).expect("plans"))
+                    .to_json_string()
+            };
+            assert_eq!(in_pool(1), in_pool(2), "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn parallel_searches_give_the_same_clustering_as_one_thread() {
+        let scenario = scenario(12, 3, 3, 5);
+        let params = ImproveParams::new().max_stays(200_000);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool")
+                .install(|| improved_clustering(&scenario, 3, 5, &params, None).expect("plans"))
+        };
+        assert_eq!(run(1), run(2));
+    }
+
+    #[test]
+    fn finalists_are_distinct_teams_best_first() {
+        let scenario = scenario(12, 3, 3, 7);
+        let params = ImproveParams::new().max_stays(300_000).finalists(3);
+        let alone = improved_finalists(&scenario, 3, 7, &params, None, &|_| {}).expect("plans");
+        assert_eq!(alone.len(), 1, "without a reference, the best team only");
+        // A reference that caps nothing: the search's key is the plain route costs.
+        let reference = Reference {
+            routes: alone[0]
+                .clustering
+                .routes
+                .iter()
+                .map(|r| r.nodes.clone())
+                .collect(),
+            priority_time: f64::INFINITY,
+        };
+        let finalists =
+            improved_finalists(&scenario, 3, 7, &params, Some(&reference), &|_| {}).expect("plans");
+        assert!((2..=3).contains(&finalists.len()), "{}", finalists.len());
+        let teams: Vec<Vec<&[usize]>> = finalists
+            .iter()
+            .map(|f| {
+                f.clustering
+                    .routes
+                    .iter()
+                    .map(|r| r.nodes.as_slice())
+                    .collect()
+            })
+            .collect();
+        for (i, team) in teams.iter().enumerate() {
+            assert!(!teams[i + 1..].contains(team), "team {i} repeated");
+        }
+        // The search's key starts with the largest route cost.
+        assert!(
+            finalists
+                .windows(2)
+                .all(|w| w[0].clustering.cost <= w[1].clustering.cost),
+            "not best first"
+        );
+        let best = improved_clustering(&scenario, 3, 7, &params, Some(&reference));
+        assert_eq!(finalists[0], best.expect("plans"));
     }
 
     #[test]
