@@ -12,7 +12,7 @@ use crate::scenario::Scenario;
 /// A planned team: Algorithm 2's view of its routes and the agents' plans.
 pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
 
-/// Of the planned finalists that [`dominate`](dominates) the paper preset's plan (all of them
+/// Of the planned finalists no worse than the paper preset's plan in both times ([`no_worse`]; all
 /// when there is none), the one with the least full time, then top-priority time (the earlier
 /// on ties); the paper preset's plan when none does; the first finalist's error when every
 /// finalist failed and there is no paper plan.
@@ -23,19 +23,17 @@ pub(crate) fn best_of(
 ) -> Result<Planned, PlanError> {
     let mut first_error = None;
     let mut best: Option<((f64, f64), Planned)> = None;
+    let bar = paper.as_ref().map(|paper| times(scenario, &paper.1));
     for finalist in finalists {
         match finalist {
             Err(error) => {
                 first_error.get_or_insert(error);
             }
             Ok(plan) => {
-                if paper
-                    .as_ref()
-                    .is_some_and(|paper| !dominates(scenario, &plan.1, &paper.1))
-                {
+                let times = times(scenario, &plan.1);
+                if bar.is_some_and(|bar| !no_worse(times, bar)) {
                     continue;
                 }
-                let times = (full_time(&plan.1), priority_time(scenario, &plan.1));
                 if best.as_ref().is_none_or(|(best, _)| times < *best) {
                     best = Some((times, plan));
                 }
@@ -53,13 +51,20 @@ pub(crate) fn best_of(
 
 /// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
 /// to a relative `1e-9`).
+#[cfg(test)]
 pub(crate) fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
-    let no_worse = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
-    no_worse(full_time(ours), full_time(theirs))
-        && no_worse(
-            priority_time(scenario, ours),
-            priority_time(scenario, theirs),
-        )
+    no_worse(times(scenario, ours), times(scenario, theirs))
+}
+
+/// `(full time, top-priority time)` of a plan, seconds.
+fn times(scenario: &Scenario, agents: &[AgentPlan]) -> (f64, f64) {
+    (full_time(agents), priority_time(scenario, agents))
+}
+
+/// Whether times `ours` are at most `theirs` in both parts (up to a relative `1e-9`).
+fn no_worse(ours: (f64, f64), theirs: (f64, f64)) -> bool {
+    let at_most = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
+    at_most(ours.0, theirs.0) && at_most(ours.1, theirs.1)
 }
 
 /// When every top-priority node has been read (the latest end of their downloads), seconds.

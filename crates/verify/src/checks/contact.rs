@@ -5,7 +5,9 @@
 use std::f64::consts::TAU;
 
 use crate::angle::rotation_sign;
-use crate::model::{AgentPlanModel, NodeRole, Orbit, ScenarioModel, Staircase, TimedSegment};
+use crate::model::{
+    AgentPlanModel, NodeModel, NodeRole, Orbit, ScenarioModel, Staircase, TimedSegment,
+};
 use crate::options::VerifyOptions;
 use crate::path::Segment;
 use crate::tolerance::{
@@ -163,14 +165,7 @@ pub fn check_contact(
                 });
             }
         }
-        if !transfer_complete(&outcome, node.data, scenario, options) {
-            violations.push(Violation::DownloadIncomplete {
-                agent,
-                node: node.id.clone(),
-                downloaded: outcome.downloaded,
-                required: node.data,
-            });
-        }
+        check_transfer(agent, node, &outcome, scenario, options, violations);
         outcomes.push(outcome);
     }
     let upload = check_end(agent, agent_plan, scenario, options, collected, violations);
@@ -196,7 +191,20 @@ fn check_start_read(
         }
         _ => touch_outcome(segments, start, 0, 0.0, scenario),
     };
-    if !transfer_complete(&outcome, node.data, scenario, options) {
+    check_transfer(agent, node, &outcome, scenario, options, violations);
+    Some(outcome)
+}
+
+/// A [`Violation::DownloadIncomplete`] unless the stay `outcome` read all of `node`'s data.
+fn check_transfer(
+    agent: usize,
+    node: &NodeModel,
+    outcome: &VisitOutcome,
+    scenario: &ScenarioModel,
+    options: &VerifyOptions,
+    violations: &mut Vec<Violation>,
+) {
+    if !transfer_complete(outcome, node.data, scenario, options) {
         violations.push(Violation::DownloadIncomplete {
             agent,
             node: node.id.clone(),
@@ -204,7 +212,6 @@ fn check_start_read(
             required: node.data,
         });
     }
-    Some(outcome)
 }
 
 /// Re-simulates the stay on segments `first..=last` against the node's motion.
