@@ -37,16 +37,15 @@ fn sample_means(variant: impl Fn(&mut ScenarioFile)) -> (f64, f64) {
     let mut sums = (0.0, 0.0);
     let mut runs = 0.0;
     for seed in 1..=3 {
-        let field = generate(&GenerateParams::new(40, 15, 5).seed(seed)).unwrap();
+        let mut field = generate(&GenerateParams::new(40, 15, 5).seed(seed)).unwrap();
         let urgent: HashSet<String> = field
             .sensors
             .iter()
             .filter(|s| s.priority == 1)
             .map(|s| s.circle.id.clone())
             .collect();
-        let mut model = field.clone();
-        variant(&mut model);
-        let scenario = Scenario::from_file_model(model).unwrap();
+        variant(&mut field);
+        let scenario = Scenario::from_file_model(field).unwrap();
         let plan_file = plan(&scenario, &PlanOptions::new(3)).unwrap();
         let report = verify_plan(scenario.model(), &plan_file);
         assert!(report.is_viable(), "seed {seed}: {report}");
