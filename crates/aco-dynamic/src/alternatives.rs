@@ -6,6 +6,7 @@ use std::collections::BTreeSet;
 use datamule_geometry::{DirectedCircle, Rect, Rotation, SafetyHull, Segment, tangent_directed};
 use serde::{Deserialize, Serialize};
 
+use crate::jog::Jog;
 use crate::route::{Field, route_key};
 use crate::shared::{HullSet, SharedHulls};
 use crate::tree::tree_routes;
@@ -39,6 +40,10 @@ pub struct Alternative {
     pub arrive_angle: f64,
     /// The hulls passed, in driving order (empty for the direct tangent).
     pub passes: Vec<Pass>,
+    /// The S-jog that lengthens it, if any ([`Alternative::lengthened`]; never in Algorithms
+    /// 3-4's alternatives).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jog: Option<Jog>,
 }
 
 /// The collision-free alternatives from `from` to `to` around `hulls` (Algorithms 3 and 4).

@@ -67,6 +67,15 @@ pub enum DynamicError {
         /// Index of the hull it enters (0-based; messages count from 1).
         hull: usize,
     },
+    /// No line of leg `leg`'s alternative has room for a jog of `extra` metres clear of the
+    /// hulls and inside the field ([`crate::Alternative::lengthened`]).
+    #[error("leg {} has no room for a jog of {extra:.2} m", leg + 1)]
+    NoJogRoom {
+        /// The leg (0-based: leg `i` leaves circle `i`; messages count from 1).
+        leg: usize,
+        /// The length the jog was to add, metres.
+        extra: f64,
+    },
     /// An input number is NaN, infinite or out of range: pass a finite value in range.
     #[error("{what} is invalid: {value}")]
     InvalidInput {

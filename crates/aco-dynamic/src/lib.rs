@@ -70,6 +70,7 @@ mod alternatives;
 mod error;
 mod exact;
 mod fast_stay;
+mod jog;
 mod link;
 mod matrix;
 mod params;
@@ -87,6 +88,7 @@ mod walk;
 pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
 pub use alternatives::{Alternative, BOUNDARY_TOLERANCE, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
+pub use jog::Jog;
 pub use matrix::{PHASE_SAMPLES, expected_download, leg_cost_matrix};
 pub use params::{AlternativeParams, AlternativeSource, DEFAULT_MAX_STAYS, DynamicParams, Solver};
 pub use plan::{

@@ -34,6 +34,11 @@ pub enum PathPart {
         /// Index of the leg.
         leg: usize,
     },
+    /// One of the three arcs of a jog that delays the robot on leg `leg` ([`crate::Jog`]).
+    Jog {
+        /// Index of the leg.
+        leg: usize,
+    },
 }
 
 /// A segment with the times the robot starts and ends it.
@@ -525,8 +530,14 @@ fn assemble(
             &mut segments,
         );
         if let Some(&choice) = solution.choice.get(circle) {
-            for piece in &legs[circle][choice].segments {
-                push(*piece, PathPart::Leg { leg: circle }, &mut segments);
+            let alternative = &legs[circle][choice];
+            for (index, piece) in alternative.segments.iter().enumerate() {
+                let part = if alternative.jog.is_some_and(|jog| jog.holds(index)) {
+                    PathPart::Jog { leg: circle }
+                } else {
+                    PathPart::Leg { leg: circle }
+                };
+                push(*piece, part, &mut segments);
             }
         }
     }

@@ -164,6 +164,7 @@ impl<'a> Field<'a> {
             depart_angle: first.from_angle,
             arrive_angle: last.to_angle,
             passes: passes.to_vec(),
+            jog: None,
         })
     }
 

@@ -326,11 +326,17 @@ fn plan_agents(
         .map(|route| team.sub_path(&route.nodes))
         .collect();
     let robot = scenario.robot();
+    let boundary = scenario.field().boundary_rect();
     let separated = crate::separation::separate_sub_paths(
         &problems,
         planned,
         robot.min_separation,
         robot.after_upload,
+        crate::separation::JogRoom {
+            hulls: team.hulls.index(),
+            boundary: boundary.as_ref(),
+            radius: scenario.r_min(),
+        },
     )?;
     let agents = separated
         .iter()
@@ -436,6 +442,7 @@ fn segment_record(timed: &TimedSegment, last_circle: usize) -> SegmentRecord {
         PathPart::OnCircle { circle: 0 } => SegmentRole::Start,
         PathPart::OnCircle { circle } if circle == last_circle => SegmentRole::Upload,
         PathPart::OnCircle { .. } => SegmentRole::Visit,
+        PathPart::Jog { .. } => SegmentRole::Jog,
         PathPart::Leg { .. } => match timed.segment {
             datamule_geometry::Segment::Line(_) => SegmentRole::Travel,
             datamule_geometry::Segment::Arc(_) => SegmentRole::Obstacle,

@@ -1,64 +1,92 @@
 //! Robots kept apart: after every agent's sub-path is planned, the team is re-timed with
-//! waiting loops until every pair stays `robot.min_separation` apart at every instant
-//! (`datamule-team`'s prioritized planning), and the plan reports the least distance reached.
+//! waiting loops and S-jogs until every pair stays `robot.min_separation` apart at every
+//! instant (`datamule-team`'s prioritized planning), and the plan reports the least distance
+//! reached.
 
-use datamule_aco_dynamic::{SubPath, SubPathProblem, retime_sub_path};
+use datamule_aco_dynamic::{DynamicError, SubPath, SubPathProblem, retime_sub_path};
 use datamule_format::AgentPlan;
+use datamule_geometry::{HullIndex, Rect};
 use datamule_team::{
-    AfterUpload, DISTANCE_TOLERANCE, Separated, Timed, TimedPiece, Trajectory, closest_approach,
-    pair_horizon, separate,
+    AfterUpload, DISTANCE_TOLERANCE, Delays, Separated, Timed, TimedPiece, Trajectory,
+    closest_approach, pair_horizon, separate,
 };
 
 use crate::error::PlanError;
 use crate::record::record_segment;
+
+/// What a jog may use: the hulls to keep clear of, the field to stay in and the turning radius.
+#[derive(Clone, Copy)]
+pub(crate) struct JogRoom<'a> {
+    /// The safety hulls.
+    pub hulls: &'a HullIndex,
+    /// The field boundary, `None` when it is switched off.
+    pub boundary: Option<&'a Rect>,
+    /// The jog's arc radius, `Rmin`.
+    pub radius: f64,
+}
 
 /// The sub-paths re-timed so that no two robots come closer than `separation` metres (no
 /// change when `separation` is 0 or there is one robot).
 ///
 /// # Errors
 /// [`PlanError::Separation`] naming the two agents, the time and the place where no waiting
-/// loops keep them apart.
+/// loops or jogs keep them apart.
 pub(crate) fn separate_sub_paths(
     problems: &[SubPathProblem],
     sub_paths: Vec<SubPath>,
     separation: f64,
     after: AfterUpload,
+    room: JogRoom<'_>,
 ) -> Result<Vec<SubPath>, PlanError> {
     if separation <= 0.0 || sub_paths.len() < 2 {
         return Ok(sub_paths);
     }
     let robots: Vec<Timed> = sub_paths.iter().map(timed).collect();
-    let retimed = |agent: usize, waits: &[u32]| {
-        retime_with(&problems[agent], &sub_paths[agent], waits).map(|sub_path| timed(&sub_path))
+    let retimed = |agent: usize, delays: &Delays| {
+        delayed(&problems[agent], &sub_paths[agent], delays, room).map(|sub_path| timed(&sub_path))
     };
-    let Separated { waits, .. } =
+    let Separated { delays, .. } =
         separate(&robots, separation, after, retimed).map_err(PlanError::Separation)?;
     sub_paths
         .iter()
         .zip(problems)
-        .zip(&waits)
-        .map(|((sub_path, problem), waits)| {
-            if waits.iter().all(|&w| w == 0) {
+        .zip(&delays)
+        .map(|((sub_path, problem), delays)| {
+            if delays.is_none() {
                 Ok(sub_path.clone())
             } else {
-                // The resolver drove exactly this timing, so it succeeds.
-                retime_with(problem, sub_path, waits).map_err(|source| PlanError::Retime { source })
+                // The resolver drove exactly these delays, so they succeed.
+                delayed(problem, sub_path, delays, room)
+                    .map_err(|source| PlanError::Retime { source })
             }
         })
         .collect()
 }
 
-/// `sub_path` driven with `extra` more waiting loops per circle than it already has.
-fn retime_with(
+/// `sub_path` driven with `delays`' waiting loops on top of its own and its legs lengthened by
+/// `delays`' jogs.
+fn delayed(
     problem: &SubPathProblem,
     sub_path: &SubPath,
-    extra: &[u32],
-) -> Result<SubPath, datamule_aco_dynamic::DynamicError> {
+    delays: &Delays,
+    room: JogRoom<'_>,
+) -> Result<SubPath, DynamicError> {
+    let extra = &delays.waits;
     let circles = extra.len().max(sub_path.waits.len());
     let waits = (0..circles)
         .map(|c| sub_path.waits.get(c).copied().unwrap_or(0) + extra.get(c).copied().unwrap_or(0))
         .collect();
-    retime_sub_path(&problem.clone().with_waits(waits), sub_path)
+    let mut jogged = sub_path.clone();
+    for (leg, &metres) in delays.jogs.iter().enumerate() {
+        if metres > 0.0 {
+            let no_room = DynamicError::NoJogRoom { leg, extra: metres };
+            let original = sub_path.legs.get(leg).ok_or(no_room.clone())?;
+            jogged.legs[leg] = original
+                .lengthened(metres, room.radius, room.hulls, room.boundary)
+                .ok_or(no_room)?;
+        }
+    }
+    retime_sub_path(&problem.clone().with_waits(waits), &jogged)
 }
 
 /// The resolver's view of a sub-path: its timed pieces and when it leaves each circle it may

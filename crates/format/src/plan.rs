@@ -79,6 +79,9 @@ pub enum SegmentRole {
     Travel,
     /// An arc along an obstacle's safety hull.
     Obstacle,
+    /// An arc of an S-jog on a travel line: a swerve that delays the robot (to keep clear of
+    /// another robot, or to reach a node at a better phase). Not in the paper.
+    Jog,
     /// Driving on a sensor node's data collection circle (download and any extra loops).
     Visit,
     /// Driving on the end node's circle while uploading.

@@ -8,6 +8,8 @@
 //! - [`Line`], [`Arc`], [`Segment`], [`Path`]: what a Dubins car drives, with exact length, pose at
 //!   arc length, curvature, and the joint gaps that measure smoothness (Definition 1, condition 1;
 //!   Definition 3).
+//! - [`jogged_line`]: a line made a chosen amount longer by an S-jog of three arcs (a delay for a
+//!   car that cannot slow down; not in the paper).
 //! - [`safety_hull`], [`safety_hulls`] → [`SafetyHull`]: the safety convex hull of obstacles
 //!   (§2.2, Definition 2), corner circles of radius `Rmin` round the obstacle grown by `d_safe`;
 //!   overlapping hulls merged. Queries: [`SafetyHull::signed_distance`], [`SafetyHull::enters`]
@@ -84,6 +86,7 @@ mod error;
 #[cfg(feature = "generators")]
 pub mod generators;
 mod hull;
+mod jog;
 mod pairs;
 mod path;
 mod rect;
@@ -97,6 +100,7 @@ pub use hull::{
     POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, convex_hull_ccw,
     safety_hull, safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
+pub use jog::{MAX_JOG_TURN, jog_extra, jog_footprint, jog_turn, jogged_line};
 pub use pairs::meeting_pairs;
 pub use path::{Arc, Line, Path, Segment};
 pub use rect::Rect;

@@ -8,19 +8,23 @@
 //!   end circle for ever, since a Dubins car cannot stop).
 //! - [`closest_approach`] / [`first_conflict`]: the minimum distance of two robots over time, by
 //!   a branch and bound with a certified error ([`DISTANCE_TOLERANCE`]).
-//! - [`separate`]: prioritized planning with waiting loops, the lever a constant-speed car has.
+//! - [`separate`]: prioritized planning with waiting loops and jogs, the delays a constant-speed
+//!   car has.
 //!
 //! It knows geometry and time only: no radio, no colonies, no files.
 
 /// Closest approach between two robots.
 pub mod approach;
-/// Prioritized conflict resolution by waiting loops.
+/// Prioritized conflict resolution by waiting loops and jogs.
 pub mod resolve;
 /// A robot's motion in time.
 pub mod trajectory;
 
 pub use approach::{Approach, DISTANCE_TOLERANCE, MAX_WINDOWS, closest_approach, first_conflict};
-pub use resolve::{AfterUpload, Separated, SeparationError, Timed, pair_horizon, separate};
+pub use resolve::{
+    AfterUpload, Delays, JOG_LEGS, JOG_STEPS, Separated, SeparationError, Timed, pair_horizon,
+    separate,
+};
 pub use trajectory::{TimedPiece, Trajectory};
 
 /// The example in the crate's README, run as a doctest.

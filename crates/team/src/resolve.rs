@@ -1,5 +1,6 @@
-//! Prioritized planning with waiting loops: robots are fixed one at a time, each later robot
-//! waiting whole loops on earlier circles until it keeps clear of every fixed one.
+//! Prioritized planning with delays: robots are fixed one at a time, each later robot waiting
+//! whole loops on earlier circles or lengthening earlier legs by S-jogs until it keeps clear of
+//! every fixed one.
 
 use glam::DVec2;
 
@@ -11,6 +12,14 @@ pub const MAX_ROUNDS: usize = 40;
 
 /// At most this many circles before a conflict are tried for a waiting loop.
 pub const CANDIDATE_CIRCLES: usize = 8;
+
+/// The lengths a jog candidate adds to a leg, metres, smallest first: a waiting loop moves a
+/// robot by a whole circle, a jog by any amount (a fraction of a metre separates two robots
+/// that share an end circle).
+pub const JOG_STEPS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
+
+/// At most this many legs before a conflict are tried for a jog (the latest first).
+pub const JOG_LEGS: usize = 3;
 
 /// Up to this many robots every priority order is tried (5! = 120 orders); beyond, the
 /// rotations of the longest-first order.
@@ -26,11 +35,36 @@ pub struct Timed {
     pub departures: Vec<f64>,
 }
 
-/// The outcome: the waiting loops per robot and circle, and the re-timed robots.
+/// The delays of one robot.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Delays {
+    /// `waits[circle]`: whole waiting loops before leaving circle `circle` (indexing as
+    /// [`Timed::departures`]).
+    pub waits: Vec<u32>,
+    /// `jogs[leg]`: metres an S-jog adds to leg `leg`, the leg that leaves circle `leg`.
+    pub jogs: Vec<f64>,
+}
+
+impl Delays {
+    /// No delay on any of `circles` circles (and their legs).
+    pub fn none(circles: usize) -> Self {
+        Self {
+            waits: vec![0; circles],
+            jogs: vec![0.0; circles],
+        }
+    }
+
+    /// Whether nothing is delayed.
+    pub fn is_none(&self) -> bool {
+        self.waits.iter().all(|&w| w == 0) && self.jogs.iter().all(|&j| j == 0.0)
+    }
+}
+
+/// The outcome: the delays per robot, and the re-timed robots.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Separated {
-    /// `waits[robot][circle]`: whole waiting loops (indexing as [`Timed::departures`]).
-    pub waits: Vec<Vec<u32>>,
+    /// `delays[robot]`: its waiting loops and jogs.
+    pub delays: Vec<Delays>,
     /// The robots with those waits.
     pub robots: Vec<Timed>,
     /// The order in which the robots were fixed (the first is never delayed).
@@ -42,7 +76,7 @@ pub struct Separated {
 pub enum SeparationError {
     /// Every priority order tried left two robots too close.
     #[error(
-        "agents {} and {} come within {distance:.3} m of each other (at least {separation} m wanted) at t = {time:.2} s near ({:.2}, {:.2}); no waiting loops keep them apart",
+        "agents {} and {} come within {distance:.3} m of each other (at least {separation} m wanted) at t = {time:.2} s near ({:.2}, {:.2}); no waiting loops or jogs keep them apart",
         first + 1,
         second + 1,
         position.x,
@@ -64,14 +98,16 @@ pub enum SeparationError {
     },
 }
 
-/// Keeps every pair of robots at least `separation` apart by waiting loops.
+/// Keeps every pair of robots at least `separation` apart by waiting loops and jogs.
 ///
-/// `robots` are the plans without waits; `retime(robot, waits)` drives robot `robot` again with
-/// `waits[circle]` waiting loops (an error when that timing is infeasible, say a node out of
-/// radio range). Robots are fixed one at a time in a priority order; each robot, against the
-/// fixed ones, finds its first conflict and waits one more loop on the circle (among the
-/// [`CANDIDATE_CIRCLES`] left last before the conflict) that moves the conflict furthest, at
-/// most [`MAX_ROUNDS`] times. Every order is tried for up to [`MAX_PERMUTED`] robots (the
+/// `robots` are the plans without delays; `retime(robot, delays)` drives robot `robot` again
+/// with those delays (an error when that timing is infeasible, say a node out of radio range
+/// or no room for a jog). Robots are fixed one at a time in a priority order; each robot,
+/// against the fixed ones, finds its first conflict and takes the one more delay that moves
+/// the conflict furthest (then ends first): a waiting loop on one of the
+/// [`CANDIDATE_CIRCLES`] circles it leaves last before the conflict, or one of the
+/// [`JOG_STEPS`] added to one of the [`JOG_LEGS`] legs it starts last before it; at most
+/// [`MAX_ROUNDS`] times. Every order is tried for up to [`MAX_PERMUTED`] robots (the
 /// rotations of the longest-first order beyond), and the separated team that finishes first
 /// (then with the least total time) is kept.
 ///
@@ -81,7 +117,7 @@ pub fn separate<E>(
     robots: &[Timed],
     separation: f64,
     after: AfterUpload,
-    mut retime: impl FnMut(usize, &[u32]) -> Result<Timed, E>,
+    mut retime: impl FnMut(usize, &Delays) -> Result<Timed, E>,
 ) -> Result<Separated, SeparationError> {
     let mut base: Vec<usize> = (0..robots.len()).collect();
     base.sort_by(|&a, &b| {
@@ -104,7 +140,7 @@ pub fn separate<E>(
                 }
                 if best
                     .as_ref()
-                    .is_some_and(|(_, _, s)| s.waits.iter().flatten().all(|&w| w == 0))
+                    .is_some_and(|(_, _, s)| s.delays.iter().all(Delays::is_none))
                 {
                     break; // Nothing had to wait: no order does better.
                 }
@@ -116,7 +152,7 @@ pub fn separate<E>(
         (Some((_, _, separated)), _) => Ok(separated),
         (None, Some(error)) => Err(error),
         (None, None) => Ok(Separated {
-            waits: Vec::new(),
+            delays: Vec::new(),
             robots: Vec::new(),
             order: Vec::new(),
         }),
@@ -160,12 +196,12 @@ fn separate_in_order<E>(
     separation: f64,
     after: AfterUpload,
     order: &[usize],
-    retime: &mut impl FnMut(usize, &[u32]) -> Result<Timed, E>,
+    retime: &mut impl FnMut(usize, &Delays) -> Result<Timed, E>,
 ) -> Result<Separated, SeparationError> {
     let mut current = robots.to_vec();
-    let mut waits: Vec<Vec<u32>> = robots
+    let mut delays: Vec<Delays> = robots
         .iter()
-        .map(|robot| vec![0; robot.departures.len()])
+        .map(|robot| Delays::none(robot.departures.len()))
         .collect();
     let mut fixed: Vec<usize> = Vec::new();
     for &robot in order {
@@ -192,10 +228,8 @@ fn separate_in_order<E>(
                     (next.time - delay(&robots[robot], timed)) - (conflict.time - delay_before)
                 }
             };
-            let mut best: Option<(f64, f64, Vec<u32>, Timed)> = None;
-            for circle in candidates(&current[robot], conflict.time) {
-                let mut trial = waits[robot].clone();
-                trial[circle] += 1;
+            let mut best: Option<(f64, f64, Delays, Timed)> = None;
+            for trial in trials(&delays[robot], &current[robot], conflict.time) {
                 let Ok(timed) = retime(robot, &trial) else {
                     continue;
                 };
@@ -212,23 +246,37 @@ fn separate_in_order<E>(
             let Some((_, _, trial, timed)) = best else {
                 return Err(unresolved());
             };
-            waits[robot] = trial;
+            delays[robot] = trial;
             current[robot] = timed;
         }
         fixed.push(robot);
     }
     Ok(Separated {
-        waits,
+        delays,
         robots: current,
         order: order.to_vec(),
     })
 }
 
-/// The circles `robot` may wait on to delay a conflict at `time`: those it leaves before then,
-/// latest first, at most [`CANDIDATE_CIRCLES`].
-fn candidates(robot: &Timed, time: f64) -> Vec<usize> {
+/// The delays tried against a conflict at `time`, each `current` plus one more: a waiting loop
+/// on each circle the robot leaves before then (latest first, at most [`CANDIDATE_CIRCLES`]),
+/// then each of the [`JOG_STEPS`] on the legs that leave the latest [`JOG_LEGS`] of them.
+fn trials(current: &Delays, robot: &Timed, time: f64) -> Vec<Delays> {
     let left = robot.departures.partition_point(|&t| t <= time);
-    (0..left).rev().take(CANDIDATE_CIRCLES).collect()
+    let circles = (0..left).rev();
+    let waits = circles.clone().take(CANDIDATE_CIRCLES).map(|circle| {
+        let mut trial = current.clone();
+        trial.waits[circle] += 1;
+        trial
+    });
+    let jogs = circles.take(JOG_LEGS).flat_map(|leg| {
+        JOG_STEPS.iter().map(move |step| {
+            let mut trial = current.clone();
+            trial.jogs[leg] += step;
+            trial
+        })
+    });
+    waits.chain(jogs).collect()
 }
 
 /// How much later `timed` ends than `original`, seconds.

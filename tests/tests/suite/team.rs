@@ -134,3 +134,50 @@ fn a_loop_removed_is_caught() {
     let report = verify_plan(scenario.model(), &planned);
     assert!(!report.is_viable(), "a missing loop must not verify");
 }
+
+#[test]
+fn a_jog_separates_robots_and_removing_it_is_caught() {
+    // The embedded scenario at k = 5, paper preset: one robot swerves by an S-jog (three arcs
+    // of radius Rmin) to keep clear of another at the end circle.
+    let scenario = Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("valid");
+    let planned = plan(&scenario, &PlanOptions::new(5)).expect("plans");
+    let closest = checked(&scenario, &planned);
+    assert!(closest >= 1.0 - 1e-6, "{closest}");
+    let (agent, first) = planned
+        .agents
+        .iter()
+        .enumerate()
+        .find_map(|(agent, a)| {
+            let first = a
+                .segments
+                .iter()
+                .position(|s| s.role() == SegmentRole::Jog)?;
+            Some((agent, first))
+        })
+        .expect("the fixture needs a jog");
+    let jog = &planned.agents[agent].segments[first..first + 3];
+    assert!(jog.iter().all(|s| matches!(
+        s,
+        SegmentRecord::Arc { radius, .. } if (*radius - scenario.r_min()).abs() < 1e-9
+    )));
+    // Driving the chord instead, on the same clock, is too short for the time it takes.
+    let mut shortcut = planned.clone();
+    let start = datamule::record::record_segment(&jog[0])
+        .start_pose()
+        .position;
+    let end = datamule::record::record_segment(&jog[2])
+        .end_pose()
+        .position;
+    let chord = SegmentRecord::Line {
+        role: SegmentRole::Travel,
+        from: start.to_array(),
+        to: end.to_array(),
+        start_time: jog[0].start_time(),
+        end_time: jog[2].end_time(),
+    };
+    shortcut.agents[agent]
+        .segments
+        .splice(first..first + 3, [chord]);
+    let report = verify_plan(scenario.model(), &shortcut);
+    assert!(!report.is_viable(), "a jog removed must not verify");
+}

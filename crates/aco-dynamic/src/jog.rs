@@ -1,0 +1,187 @@
+//! Delaying a robot by a chosen amount on a leg: an S-jog on one of the alternative's lines
+//! ([`datamule_geometry::jogged_line`]), clear of every hull and inside the field. Not in the
+//! paper: its only delay is a whole waiting loop, which moves the phase at the next circle by
+//! a fixed step.
+
+use datamule_geometry::{HullIndex, Rect, Rotation, Segment, jogged_line};
+use serde::{Deserialize, Serialize};
+
+use crate::{Alternative, BOUNDARY_TOLERANCE};
+
+/// The jog of a lengthened [`Alternative`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Jog {
+    /// Index in [`Alternative::segments`] of the jog's first arc; its three arcs follow each
+    /// other.
+    pub first_arc: usize,
+    /// The length the jog adds, metres.
+    pub extra: f64,
+}
+
+impl Jog {
+    /// Whether segment `index` of the alternative is one of the jog's arcs.
+    pub fn holds(&self, index: usize) -> bool {
+        (self.first_arc..self.first_arc + 3).contains(&index)
+    }
+}
+
+/// Where on a line a jog is tried, as shares of the room left beside its footprint: the
+/// middle first.
+const PLACES: [f64; 5] = [0.5, 0.25, 0.75, 0.0, 1.0];
+
+impl Alternative {
+    /// This alternative made `extra` metres longer by an S-jog of arcs of radius `radius` on
+    /// one of its lines (the longest first; along it the middle, then either side; swerving
+    /// left, then right), the first placement whose arcs enter no hull of `hulls` and stay
+    /// inside `boundary`. Same departure and arrival; `None` when no placement is free or
+    /// `extra` is beyond one jog ([`datamule_geometry::MAX_JOG_TURN`]). An alternative that
+    /// already has a jog is not lengthened again: lengthen the original.
+    ///
+    /// ```
+    /// use datamule_aco_dynamic::Alternative;
+    /// use datamule_geometry::{HullIndex, Line, Segment};
+    /// use glam::DVec2;
+    /// let line = Line { from: DVec2::ZERO, to: DVec2::new(40.0, 0.0) };
+    /// let direct = Alternative {
+    ///     segments: vec![Segment::Line(line)], length: 40.0, depart_angle: 0.0,
+    ///     arrive_angle: 0.0, passes: Vec::new(), jog: None,
+    /// };
+    /// let longer = direct.lengthened(2.0, 4.0, &HullIndex::new(Vec::new()), None).unwrap();
+    /// assert!((longer.length - 42.0).abs() < 1e-9);
+    /// assert_eq!(longer.jog.unwrap().extra, 2.0);
+    /// ```
+    pub fn lengthened(
+        &self,
+        extra: f64,
+        radius: f64,
+        hulls: &HullIndex,
+        boundary: Option<&Rect>,
+    ) -> Option<Alternative> {
+        if self.jog.is_some() {
+            return None;
+        }
+        let mut lines: Vec<(usize, datamule_geometry::Line)> = self
+            .segments
+            .iter()
+            .enumerate()
+            .filter_map(|(index, segment)| match segment {
+                Segment::Line(line) => Some((index, *line)),
+                Segment::Arc(_) => None,
+            })
+            .collect();
+        lines.sort_by(|a, b| b.1.length().total_cmp(&a.1.length()).then(a.0.cmp(&b.0)));
+        let free = |piece: &Segment| {
+            hulls.is_clear(piece)
+                && boundary.is_none_or(|field| field.excursion(piece) <= BOUNDARY_TOLERANCE)
+        };
+        let turn = datamule_geometry::jog_turn(radius, extra)?;
+        let footprint = datamule_geometry::jog_footprint(radius, turn);
+        for (index, line) in lines {
+            let room = line.length() - footprint;
+            if room < 0.0 {
+                continue;
+            }
+            for share in PLACES {
+                for first in [Rotation::CounterClockwise, Rotation::Clockwise] {
+                    let at = 0.5 * footprint + share * room;
+                    let Some(pieces) = jogged_line(&line, extra, radius, first, at) else {
+                        continue;
+                    };
+                    let arcs: Vec<&Segment> = pieces
+                        .iter()
+                        .filter(|piece| matches!(piece, Segment::Arc(_)))
+                        .collect();
+                    if arcs.len() != 3 || !arcs.iter().all(|arc| free(arc)) {
+                        continue;
+                    }
+                    let first_arc = index
+                        + pieces
+                            .iter()
+                            .take_while(|p| matches!(p, Segment::Line(_)))
+                            .count();
+                    let mut segments = self.segments[..index].to_vec();
+                    segments.extend(pieces);
+                    segments.extend_from_slice(&self.segments[index + 1..]);
+                    return Some(Alternative {
+                        length: segments.iter().map(Segment::length).sum(),
+                        segments,
+                        depart_angle: self.depart_angle,
+                        arrive_angle: self.arrive_angle,
+                        passes: self.passes.clone(),
+                        jog: Some(Jog { first_arc, extra }),
+                    });
+                }
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use datamule_geometry::{Line, Path, safety_hull};
+    use glam::DVec2;
+
+    fn straight(length: f64) -> Alternative {
+        let line = Line {
+            from: DVec2::ZERO,
+            to: DVec2::new(length, 0.0),
+        };
+        Alternative {
+            segments: vec![Segment::Line(line)],
+            length,
+            depart_angle: 0.0,
+            arrive_angle: 0.0,
+            passes: Vec::new(),
+            jog: None,
+        }
+    }
+
+    #[test]
+    fn a_jog_swerves_away_from_a_hull_beside_the_line() {
+        // An obstacle just left of the line's middle: the jog goes right, or along the line
+        // where there is room.
+        let obstacle = [
+            DVec2::new(18.0, 2.0),
+            DVec2::new(22.0, 2.0),
+            DVec2::new(20.0, 5.0),
+        ];
+        let hulls = HullIndex::new(vec![safety_hull(&obstacle, 0.5, 4.0).unwrap()]);
+        let longer = straight(40.0).lengthened(2.0, 4.0, &hulls, None).unwrap();
+        let path = Path::new(longer.segments.clone());
+        assert!((path.length() - 42.0).abs() < 1e-9);
+        assert!(path.max_position_gap() < 1e-9 && path.max_heading_gap() < 1e-9);
+        assert!(longer.segments.iter().all(|piece| hulls.is_clear(piece)));
+        let jog = longer.jog.unwrap();
+        assert!(
+            (0..longer.segments.len())
+                .filter(|&i| jog.holds(i))
+                .all(|i| matches!(longer.segments[i], Segment::Arc(_)))
+        );
+    }
+
+    #[test]
+    fn no_jog_outside_the_field_or_without_room() {
+        let hulls = HullIndex::new(Vec::new());
+        // The line runs along the field's lower edge: only a left swerve stays inside.
+        let field = Rect::new(DVec2::new(-1.0, 0.0), DVec2::new(41.0, 20.0));
+        let longer = straight(40.0)
+            .lengthened(2.0, 4.0, &hulls, Some(&field))
+            .unwrap();
+        assert!(
+            longer
+                .segments
+                .iter()
+                .all(|p| field.excursion(p) <= BOUNDARY_TOLERANCE)
+        );
+        let flat = Rect::new(DVec2::new(-1.0, -0.5), DVec2::new(41.0, 0.5));
+        assert!(
+            straight(40.0)
+                .lengthened(2.0, 4.0, &hulls, Some(&flat))
+                .is_none()
+        );
+        assert!(straight(5.0).lengthened(2.0, 4.0, &hulls, None).is_none());
+        assert!(longer.lengthened(1.0, 4.0, &hulls, None).is_none());
+    }
+}
