@@ -70,6 +70,7 @@ pub mod scenario;
 mod search;
 mod selection;
 mod separation;
+mod tune;
 
 pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
 // The algorithm crates, re-exported so users of the facade need only one dependency.

@@ -173,7 +173,7 @@ fn paper_plan(
     let clustering = cluster_nodes(&problem, &params).map_err(PlanError::Cluster)?;
     let n_prime = problem.n_nodes();
     let team = team_problem(scenario, k);
-    plan_agents(scenario, clustering, progress, |agent, route| {
+    plan_agents(scenario, clustering, progress, false, |agent, route| {
         let params = dynamic_params(
             scenario,
             Preset::Paper,
@@ -244,7 +244,7 @@ fn improved_plan(
                 .map(|r| r.nodes.clone())
                 .collect();
             let clustering = euclidean_clustering(scenario, k, &routes)?;
-            plan_agents(scenario, clustering, progress, |agent, route| {
+            plan_agents(scenario, clustering, progress, true, |agent, route| {
                 let params = dynamic_params(
                     scenario,
                     Preset::Improved,
@@ -285,10 +285,13 @@ fn euclidean_clustering(
 /// agent order; a route with a node no waiting loop makes readable is re-sequenced
 /// ([`crate::resequence`]), and then the clustering's lengths and cost are those of the routes
 /// driven.
+/// With `finish_sooner` (the improved preset) each sub-path then takes the delays that make it
+/// finish earlier ([`crate::tune`]); last the team is separated.
 fn plan_agents(
     scenario: &Scenario,
     mut clustering: Clustering,
     progress: &(dyn Fn(Progress) + Sync),
+    finish_sooner: bool,
     plan_route: impl Fn(usize, &[usize]) -> Result<SubPath, DynamicError> + Sync,
 ) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     use rayon::prelude::*;
@@ -327,16 +330,22 @@ fn plan_agents(
         .collect();
     let robot = scenario.robot();
     let boundary = scenario.field().boundary_rect();
+    let room = crate::separation::JogRoom {
+        hulls: team.hulls.index(),
+        boundary: boundary.as_ref(),
+        radius: scenario.r_min(),
+    };
+    let planned = if finish_sooner {
+        crate::tune::finish_all_sooner(scenario, &problems, planned, room)
+    } else {
+        planned
+    };
     let separated = crate::separation::separate_sub_paths(
         &problems,
         planned,
         robot.min_separation,
         robot.after_upload,
-        crate::separation::JogRoom {
-            hulls: team.hulls.index(),
-            boundary: boundary.as_ref(),
-            radius: scenario.r_min(),
-        },
+        room,
     )?;
     let agents = separated
         .iter()

@@ -65,7 +65,7 @@ pub(crate) fn separate_sub_paths(
 
 /// `sub_path` driven with `delays`' waiting loops on top of its own and its legs lengthened by
 /// `delays`' jogs.
-fn delayed(
+pub(crate) fn delayed(
     problem: &SubPathProblem,
     sub_path: &SubPath,
     delays: &Delays,
