@@ -19,9 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(30);
     println!(
-        "field  n  obst  k   optimum  paper  improved   gap_paper  gap_improved  gap_unseparated  solved  assign  t_exact"
+        "field  n  obst  k   optimum  paper  improved   gap_paper  gap_improved  gap_no_delays  gap_unseparated  solved  assign  t_exact"
     );
-    let mut gaps: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut gaps: [Vec<f64>; 4] = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     let mut exact_seconds = 0.0;
     for field in 0..fields {
         let (n, obstacles, k) = (6 + field % 3, 1 + field % 3, 2 + field % 2);
@@ -52,31 +52,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // The improved preset without the separation's waiting loops (which the optimum omits).
         let options = PlanOptions::new(k).seed(seed).preset(Preset::Improved);
         let free = datamule::plan(&unseparated, &options)?.metrics.full_time;
-        gaps[2].push(free / optimum.full_time - 1.0);
+        gaps[3].push(free / optimum.full_time - 1.0);
+        // The improved preset without delays for speed: inside the optimum's model.
+        let inside = datamule::plan(&scenario, &options.delays_for_speed(false))?;
+        gaps[2].push(inside.metrics.full_time / optimum.full_time - 1.0);
         // `*`: the improved preset returned the paper preset's plan (it did not dominate it).
         let fallback = if plans[0] == plans[1] { "*" } else { " " };
         println!(
-            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>15.2}% {:>6} {:>7} {:>7.2}s",
+            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>13.2}% {:>15.2}% {:>6} {:>7} {:>7.2}s",
             optimum.full_time,
             times[0],
             times[1],
             100.0 * gaps[0].last().expect("pushed"),
             100.0 * gaps[1].last().expect("pushed"),
             100.0 * gaps[2].last().expect("pushed"),
+            100.0 * gaps[3].last().expect("pushed"),
             optimum.solved,
             optimum.assignments,
             elapsed
         );
     }
-    for (name, gaps) in ["paper", "improved", "improved without separation"]
-        .iter()
-        .zip(&gaps)
+    for (name, gaps) in [
+        "paper",
+        "improved",
+        "improved, no delays for speed",
+        "improved without separation",
+    ]
+    .iter()
+    .zip(&gaps)
     {
         let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
         let worst = gaps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let best = gaps.iter().copied().fold(f64::INFINITY, f64::min);
         println!(
-            "{name:<28} gap mean {:.2} %, worst {:.2} %, best {:.2} %",
+            "{name:<30} gap mean {:.2} %, worst {:.2} %, best {:.2} %",
             100.0 * mean,
             100.0 * worst,
             100.0 * best

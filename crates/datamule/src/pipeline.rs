@@ -46,6 +46,10 @@ pub struct PlanOptions {
     pub seed: u64,
     /// The parameter preset (default [`Preset::Paper`]).
     pub preset: Preset,
+    /// Whether the improved preset may add waiting loops and S-jogs that make a robot finish
+    /// sooner ([`crate::tune`], default `true`; the paper preset never does). The exact optimum's
+    /// model has no such delays: `false` keeps the plans inside it.
+    pub delays_for_speed: bool,
 }
 
 /// How far a planning run has got, for progress bars.
@@ -79,6 +83,7 @@ impl PlanOptions {
             k,
             seed: 0,
             preset: Preset::Paper,
+            delays_for_speed: true,
         }
     }
 
@@ -91,6 +96,12 @@ impl PlanOptions {
     /// Sets the preset (default [`Preset::Paper`]).
     pub fn preset(mut self, preset: Preset) -> Self {
         self.preset = preset;
+        self
+    }
+
+    /// Sets [`PlanOptions::delays_for_speed`] (default `true`).
+    pub fn delays_for_speed(mut self, allowed: bool) -> Self {
+        self.delays_for_speed = allowed;
         self
     }
 }
@@ -142,6 +153,7 @@ pub fn plan_with_progress(
             k,
             options.seed,
             &crate::improve::ImproveParams::new(),
+            options.delays_for_speed,
             progress,
         )?,
     };
@@ -191,6 +203,7 @@ fn improved_plan(
     k: usize,
     seed: u64,
     improve: &crate::improve::ImproveParams,
+    delays_for_speed: bool,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(Clustering, Vec<AgentPlan>), PlanError> {
     check_counts(scenario, k)?;
@@ -244,28 +257,34 @@ fn improved_plan(
                 .map(|r| r.nodes.clone())
                 .collect();
             let clustering = euclidean_clustering(scenario, k, &routes)?;
-            plan_agents(scenario, clustering, progress, true, |agent, route| {
-                let params = dynamic_params(
-                    scenario,
-                    Preset::Improved,
-                    seed.wrapping_add(1 + agent as u64),
-                    n_prime,
-                );
-                // The route timer's choice of alternatives fits only the route it timed.
-                let timed = found.choices[agent]
-                    .as_deref()
-                    .filter(|_| route == routes[agent].as_slice())
-                    .map(|choice| (&found.alternatives, choice));
-                crate::improve::plan_route(
-                    scenario,
-                    &team,
-                    route,
-                    &params,
-                    timed,
-                    use_visibility,
-                    cap,
-                )
-            })
+            plan_agents(
+                scenario,
+                clustering,
+                progress,
+                delays_for_speed,
+                |agent, route| {
+                    let params = dynamic_params(
+                        scenario,
+                        Preset::Improved,
+                        seed.wrapping_add(1 + agent as u64),
+                        n_prime,
+                    );
+                    // The route timer's choice of alternatives fits only the route it timed.
+                    let timed = found.choices[agent]
+                        .as_deref()
+                        .filter(|_| route == routes[agent].as_slice())
+                        .map(|choice| (&found.alternatives, choice));
+                    crate::improve::plan_route(
+                        scenario,
+                        &team,
+                        route,
+                        &params,
+                        timed,
+                        use_visibility,
+                        cap,
+                    )
+                },
+            )
         })
         .collect();
     best_of(scenario, planned, paper)
@@ -603,7 +622,7 @@ mod tests {
             let paper = paper_plan(&scenario, 3, seed, &|_| {}).expect("paper plans");
             let params = crate::improve::ImproveParams::new();
             let improved =
-                improved_plan(&scenario, 3, seed, &params, &|_| {}).expect("improved plans");
+                improved_plan(&scenario, 3, seed, &params, true, &|_| {}).expect("improved plans");
             assert!(
                 crate::selection::dominates(&scenario, &improved.1, &paper.1),
                 "seed {seed}"

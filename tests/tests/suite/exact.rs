@@ -114,9 +114,14 @@ fn never_above_a_verified_plan_and_never_below_a_bound() {
             scenario = Scenario::from_file_model(model).expect("valid");
         }
         let optimum = exact_optimum(&scenario, k).expect("small enough");
+        // The optimum's model has no delays for speed (docs/exact.md): the improved preset
+        // is compared without them.
         for preset in [Preset::Paper, Preset::Improved] {
-            let plan = datamule::plan(&scenario, &PlanOptions::new(k).seed(seed).preset(preset))
-                .expect("plans");
+            let options = PlanOptions::new(k)
+                .seed(seed)
+                .preset(preset)
+                .delays_for_speed(false);
+            let plan = datamule::plan(&scenario, &options).expect("plans");
             let report = verify_plan(scenario.model(), &plan);
             assert!(report.is_viable(), "{preset:?} seed {seed}: {report}");
             assert!(

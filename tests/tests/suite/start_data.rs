@@ -81,8 +81,13 @@ fn the_bounds_and_the_optimum_hold_with_start_data() {
             optimum.full_time
         );
     }
+    // The optimum's model has no delays for speed (docs/exact.md).
     for preset in [Preset::Paper, Preset::Improved] {
-        let full = plan(&scenario, preset).metrics.full_time;
+        let options = PlanOptions::new(1).preset(preset).delays_for_speed(false);
+        let full = datamule::plan(&scenario, &options)
+            .expect("plans")
+            .metrics
+            .full_time;
         assert!(
             optimum.full_time <= full + 1e-6,
             "{} > {full}",
