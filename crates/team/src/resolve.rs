@@ -109,7 +109,8 @@ pub enum SeparationError {
 /// [`JOG_STEPS`] added to one of the [`JOG_LEGS`] legs it starts last before it; at most
 /// [`MAX_ROUNDS`] times. Every order is tried for up to [`MAX_PERMUTED`] robots (the
 /// rotations of the longest-first order beyond), and the separated team that finishes first
-/// (then with the least total time) is kept.
+/// (then with the least total time) is kept; the orders stop at the first team that finishes
+/// when it would unseparated (its latest robot is not delayed).
 ///
 /// # Errors
 /// [`SeparationError::Unresolved`] naming the robots, time and place of the last conflict.
@@ -124,6 +125,10 @@ pub fn separate<E>(
         let end = |r: usize| robots[r].trajectory.end_time();
         end(b).total_cmp(&end(a)).then(a.cmp(&b))
     });
+    let floor = robots
+        .iter()
+        .map(|robot| robot.trajectory.end_time())
+        .fold(0.0, f64::max);
     let mut best: Option<(f64, f64, Separated)> = None;
     let mut last_error = None;
     for order in orders(&base) {
@@ -140,9 +145,11 @@ pub fn separate<E>(
                 }
                 if best
                     .as_ref()
-                    .is_some_and(|(_, _, s)| s.delays.iter().all(Delays::is_none))
+                    .is_some_and(|(m, _, s)| *m <= floor || s.delays.iter().all(Delays::is_none))
                 {
-                    break; // Nothing had to wait: no order does better.
+                    // Nothing had to wait, or the team finishes when it would unseparated:
+                    // no order finishes earlier (a delay almost never speeds a robot up).
+                    break;
                 }
             }
             Err(error) => last_error = Some(error),
