@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use datamule::exact::exact_optimum;
+use datamule::exact::{exact_optimum, exact_optimum_capped};
 use datamule::generate::{GenerateParams, generate};
 use datamule::{PlanOptions, Preset, Scenario};
 
@@ -19,9 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(30);
     println!(
-        "field  n  obst  k   optimum  paper  improved   gap_paper  gap_improved  gap_no_delays  gap_unseparated  solved  assign  t_exact"
+        "field  n  obst  k   optimum  capped  paper  improved   gap_paper  gap_improved  gap_no_delays  gap_unseparated  gap_to_capped  solved  assign  t_exact"
     );
-    let mut gaps: [Vec<f64>; 4] = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+    let mut gaps: [Vec<f64>; 5] = Default::default();
     let mut exact_seconds = 0.0;
     for field in 0..fields {
         let (n, obstacles, k) = (6 + field % 3, 1 + field % 3, 2 + field % 2);
@@ -47,8 +47,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let plan = datamule::plan(&scenario, &options)?;
             times[slot] = plan.metrics.full_time;
             gaps[slot].push(times[slot] / optimum.full_time - 1.0);
-            plans.push(plan.agents);
+            plans.push(plan);
         }
+        // The optimum under the improved preset's never-worse rule: top-priority reads no
+        // later than the paper preset's plan.
+        let capped = exact_optimum_capped(&scenario, k, Some(plans[0].metrics.priority_time))
+            .map_or(f64::NAN, |optimum| optimum.full_time);
+        gaps[4].push(times[1] / capped - 1.0);
         // The improved preset without the separation's waiting loops (which the optimum omits).
         let options = PlanOptions::new(k).seed(seed).preset(Preset::Improved);
         let free = datamule::plan(&unseparated, &options)?.metrics.full_time;
@@ -57,16 +62,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let inside = datamule::plan(&scenario, &options.delays_for_speed(false))?;
         gaps[2].push(inside.metrics.full_time / optimum.full_time - 1.0);
         // `*`: the improved preset returned the paper preset's plan (it did not dominate it).
-        let fallback = if plans[0] == plans[1] { "*" } else { " " };
+        let fallback = if plans[0].agents == plans[1].agents {
+            "*"
+        } else {
+            " "
+        };
         println!(
-            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>13.2}% {:>15.2}% {:>6} {:>7} {:>7.2}s",
+            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>7.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>13.2}% {:>15.2}% {:>13.2}% {:>6} {:>7} {:>7.2}s",
             optimum.full_time,
+            capped,
             times[0],
             times[1],
             100.0 * gaps[0].last().expect("pushed"),
             100.0 * gaps[1].last().expect("pushed"),
             100.0 * gaps[2].last().expect("pushed"),
             100.0 * gaps[3].last().expect("pushed"),
+            100.0 * gaps[4].last().expect("pushed"),
             optimum.solved,
             optimum.assignments,
             elapsed
@@ -77,6 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "improved",
         "improved, no delays for speed",
         "improved without separation",
+        "improved, to the capped optimum",
     ]
     .iter()
     .zip(&gaps)

@@ -89,6 +89,22 @@ pub fn exact_params(scenario: &Scenario, k: usize) -> DynamicParams {
 /// 3. Per agent and set, the orders depth first, pruned by the relaxation; each surviving
 ///    sequence and end node is timed by the exact solver, once (memoised).
 pub fn exact_optimum(scenario: &Scenario, k: usize) -> Result<ExactOptimum, PlanError> {
+    exact_optimum_capped(scenario, k, None)
+}
+
+/// [`exact_optimum`] among the sequences whose fastest timing reads every top-priority node
+/// by `priority_cap` seconds (`None`: no cap), the improved preset's never-worse rule: the
+/// least full time of the plans that read the top-priority nodes no later than the cap (a
+/// sequence whose fastest choice of alternatives misses the cap is left out, even if a slower
+/// choice would meet it).
+///
+/// # Errors
+/// As [`exact_optimum`]; [`PlanError::SubPath`] also when no sequence meets the cap.
+pub fn exact_optimum_capped(
+    scenario: &Scenario,
+    k: usize,
+    priority_cap: Option<f64>,
+) -> Result<ExactOptimum, PlanError> {
     check_counts(scenario, k)?;
     let n = scenario.sensors().len();
     if n > MAX_EXACT_SENSORS || k > MAX_EXACT_AGENTS {
@@ -108,6 +124,7 @@ pub fn exact_optimum(scenario: &Scenario, k: usize) -> Result<ExactOptimum, Plan
         relaxation: &relaxation,
         team: team_problem(scenario, k),
         params,
+        priority_cap,
         solved: HashMap::new(),
         sets: HashMap::new(),
         first_error: None,
@@ -171,6 +188,45 @@ pub fn exact_optimum(scenario: &Scenario, k: usize) -> Result<ExactOptimum, Plan
         routes,
         solved: search.solved.len(),
         assignments: examined,
+    })
+}
+
+/// The exact optimum's team (under the priority cap, [`exact_optimum_capped`]) as one more
+/// finalist of the improved preset
+/// (`crate::improve::ImprovedClustering`, routes in the clustering's node indexing, no timed
+/// choices: the pipeline plans each route with Algorithm 5), when `scenario` is small enough
+/// for [`exact_optimum`] (at most [`MAX_EXACT_SENSORS`] sensor nodes and
+/// [`MAX_EXACT_AGENTS`] agents); `None` otherwise or when it finds no plan. The pipeline then
+/// separates it and judges it like every finalist, so the improved preset is never worse than
+/// the optimum on such fields unless separation or the never-worse rule (top-priority time)
+/// says so.
+pub fn exact_finalist(
+    scenario: &Scenario,
+    k: usize,
+    priority_cap: Option<f64>,
+) -> Option<crate::improve::ImprovedClustering> {
+    let n = scenario.sensors().len();
+    if n > MAX_EXACT_SENSORS || k > MAX_EXACT_AGENTS {
+        return None;
+    }
+    let optimum = exact_optimum_capped(scenario, k, priority_cap).ok()?;
+    let routes: Vec<Vec<usize>> = optimum
+        .routes
+        .iter()
+        .enumerate()
+        .map(|(agent, route)| {
+            std::iter::once(agent)
+                .chain(route.sensors.iter().map(|&sensor| k + sensor))
+                .chain(std::iter::once(k + n + route.end))
+                .collect()
+        })
+        .collect();
+    let problem = crate::problem::cluster_problem(scenario, k).ok()?;
+    let clustering = datamule_aco_cluster::evaluate_routes(&problem, &routes).ok()?;
+    Some(crate::improve::ImprovedClustering {
+        clustering,
+        choices: vec![None; k],
+        alternatives: exact_params(scenario, k).alternatives,
     })
 }
 
@@ -411,7 +467,10 @@ struct Search<'a> {
     relaxation: &'a Relaxation,
     team: TeamProblem<'a>,
     params: DynamicParams,
-    /// Exact `t_full` per `(agent, order, end)`; INF when the sequence cannot be planned.
+    /// The latest a sequence may read its top-priority nodes, seconds (`None`: no cap).
+    priority_cap: Option<f64>,
+    /// Exact `t_full` per `(agent, order, end)`; INF when the sequence cannot be planned (or
+    /// misses the priority cap).
     solved: HashMap<(usize, Vec<usize>, usize), f64>,
     /// Per `(agent, set)`: the best route found below the cap it was searched with, and that
     /// cap (a route `None` or at the cap means "no route below the cap").
@@ -522,8 +581,22 @@ impl Search<'_> {
             .chain(std::iter::once(self.table.ends().start + end))
             .collect();
         let problem = self.team.sub_path(&route);
+        let top = self.scenario.top_priority();
         let time = match plan_sub_path(&problem, self.team.hulls, &self.params) {
-            Ok(sub_path) => sub_path.t_full,
+            Ok(sub_path) => {
+                let read = sub_path
+                    .visits
+                    .iter()
+                    .zip(order)
+                    .filter(|(_, sensor)| Some(self.scenario.sensors()[**sensor].priority) == top)
+                    .map(|(visit, _)| visit.arrival_time + visit.download_time)
+                    .fold(0.0, f64::max);
+                if self.priority_cap.is_some_and(|cap| read > cap) {
+                    f64::INFINITY
+                } else {
+                    sub_path.t_full
+                }
+            }
             Err(error) => {
                 self.first_error.get_or_insert(error);
                 f64::INFINITY

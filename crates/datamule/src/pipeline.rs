@@ -226,7 +226,7 @@ fn improved_plan(
             routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
             priority_time: priority_time(scenario, agents),
         });
-    let finalists = crate::improve::improved_finalists(
+    let mut finalists = crate::improve::improved_finalists(
         scenario,
         k,
         seed,
@@ -235,6 +235,8 @@ fn improved_plan(
         &|permille| progress(Progress::Search { permille }),
     )?;
     let cap = reference.as_ref().map(|r| r.priority_time);
+    // Small fields: the exact optimum's team (under the cap) too.
+    finalists.extend(crate::exact::exact_finalist(scenario, k, cap));
     let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let team = team_problem(scenario, k);
     // Every finalist planned and separated (in parallel, collected in order); only the first

@@ -3,7 +3,9 @@
 
 use datamule::PlanError;
 use datamule::aco_dynamic::plan_sub_path;
-use datamule::exact::{MAX_EXACT_AGENTS, MAX_EXACT_SENSORS, exact_optimum, exact_params};
+use datamule::exact::{
+    MAX_EXACT_AGENTS, MAX_EXACT_SENSORS, exact_optimum, exact_optimum_capped, exact_params,
+};
 use datamule::generate::{GenerateParams, generate};
 use datamule::lower_bound::lower_bound;
 use datamule::model_bound::model_bound;
@@ -164,4 +166,54 @@ fn fields_beyond_the_limits_are_typed_errors() {
         })
     ));
     assert!(matches!(exact_optimum(&four, 0), Err(PlanError::NoAgents)));
+}
+
+#[test]
+fn the_capped_optimum_meets_its_cap_and_the_improved_preset_reaches_it() {
+    // The improved preset's never-worse rule caps the top-priority time at the paper preset's;
+    // on fields this small it plans the capped optimum's team among its finalists.
+    // Fields 8 and 20 of the exact-gap benchmark (docs/benchmarks.md), where the search
+    // alone stays 10 % and 8 % above the capped optimum, and two lighter ones.
+    let benchmark = |seed: u64, nodes: usize, obstacles: usize| {
+        let side = 200.0 * (nodes as f64 / 40.0).sqrt();
+        generate(
+            &GenerateParams::new(nodes, obstacles, 2)
+                .seed(seed)
+                .field_size(side),
+        )
+        .expect("generated")
+    };
+    let cases = [
+        (benchmark(108, 8, 3), 2, 108),
+        (benchmark(120, 8, 3), 2, 120),
+        (field(6, 1, 2, 31).model().clone(), 2, 31),
+        (field(7, 2, 3, 32).model().clone(), 3, 32),
+    ];
+    for (mut model, k, seed) in cases {
+        model.robot.min_separation = 0.0;
+        let scenario = Scenario::from_file_model(model).expect("valid");
+        let paper = datamule::plan(&scenario, &PlanOptions::new(k).seed(seed)).expect("plans");
+        let cap = paper.metrics.priority_time;
+        let free = exact_optimum(&scenario, k).expect("small enough");
+        let capped =
+            exact_optimum_capped(&scenario, k, Some(cap)).expect("the paper plan meets it");
+        assert!(capped.full_time >= free.full_time - 1e-9, "seed {seed}");
+        assert!(
+            capped.full_time <= paper.metrics.full_time + 1e-6,
+            "seed {seed}"
+        );
+        let options = PlanOptions::new(k)
+            .seed(seed)
+            .preset(Preset::Improved)
+            .delays_for_speed(false);
+        let improved = datamule::plan(&scenario, &options).expect("plans");
+        assert!(verify_plan(scenario.model(), &improved).is_viable());
+        assert!(improved.metrics.priority_time <= cap + 1e-9, "seed {seed}");
+        assert!(
+            improved.metrics.full_time <= capped.full_time + 1e-6,
+            "seed {seed}: improved {} above the capped optimum {}",
+            improved.metrics.full_time,
+            capped.full_time
+        );
+    }
 }
