@@ -107,8 +107,10 @@ pub struct ImproveParams {
     /// million on 1000 nodes, where one route evaluation covers a hundred circles).
     pub stays_per_node: u64,
     /// Above this many sensor nodes Algorithm 2 runs without its own local search (default
-    /// 250): beyond, it grows too fast with `n` (on 200 nodes with k = 2 it already takes a
-    /// minute, but it is what makes the plans good there: 1741 s instead of 2087 s).
+    /// 200): beyond, it grows too fast with `n` (on 200 nodes with k = 2 it already takes a
+    /// minute, but it is what makes the plans good there: 1741 s instead of 2087 s; on the
+    /// 250-node field of `docs/benchmarks.md` with k = 3 it took 270 s of 276 s and the plan
+    /// was 1588.8 s against 1494.9 s without it, in 3.8 s).
     pub colony_search_limit: usize,
     /// The visibility graph's alternatives are used only while `n · h²` (sensor nodes times
     /// the square of the number of safety hulls) is at most this (default 20 000, the paper's
@@ -151,7 +153,7 @@ impl ImproveParams {
             matrix_neighbours: 30,
             max_stays: 40_000_000,
             stays_per_node: 60_000,
-            colony_search_limit: 250,
+            colony_search_limit: 200,
             visibility_budget: 20_000,
             priority_weight: 0.0,
             euclidean_start: true,

@@ -109,15 +109,21 @@ pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
          ----------------------------------------------------------------------------------\
          -------------------------\n",
     );
+    let large = scenario.sensors().len() > TABLE_MODEL_BOUND_MAX_SENSORS;
     for plan in plans {
         let Ok(bound) = lower_bound(scenario, plan.k) else {
             continue;
         };
-        let model = model_bound(scenario, plan.k).map_or(bound.assignment, |model| model.value);
         let m = &plan.metrics;
+        let model = if large {
+            format!("{:>12} {:>6}", "-", "-")
+        } else {
+            let model = model_bound(scenario, plan.k).map_or(bound.assignment, |model| model.value);
+            format!("{model:>12.1} {:>6.2}", ratio(m.full_time, model))
+        };
         let _ = writeln!(
             text,
-            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {:>12.1} {:>6.2}",
+            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {model}",
             plan.k,
             m.full_time,
             bound.value,
@@ -126,12 +132,22 @@ pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
             bound.parts.priority,
             bound.assignment,
             ratio(m.full_time, bound.assignment),
-            model,
-            ratio(m.full_time, model),
+        );
+    }
+    if large {
+        let _ = writeln!(
+            text,
+            "(model bound left out above {TABLE_MODEL_BOUND_MAX_SENSORS} sensor nodes: it \
+             enumerates every leg of every pair of circles; datamule::model_bound::model_bound \
+             computes it)"
         );
     }
     text
 }
+
+/// Above this many sensor nodes [`bound_table`] leaves the model bound out: its leg table has
+/// `n²` legs (about 1 s on the 40-node paper field, 137 s on 250 nodes with 25 obstacles).
+pub const TABLE_MODEL_BOUND_MAX_SENSORS: usize = 100;
 
 /// [`model_bound`] on a built leg table.
 fn model_bound_on(

@@ -350,12 +350,7 @@ fn plan_agents(
         .map(|route| team.sub_path(&route.nodes))
         .collect();
     let robot = scenario.robot();
-    let boundary = scenario.field().boundary_rect();
-    let room = crate::separation::JogRoom {
-        hulls: team.hulls.index(),
-        boundary: boundary.as_ref(),
-        radius: scenario.r_min(),
-    };
+    let room = crate::separation::JogRoom::new(scenario, team.hulls.index());
     let planned = if finish_sooner {
         crate::tune::finish_all_sooner(scenario, &problems, planned, room)
     } else {

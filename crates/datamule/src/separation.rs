@@ -11,6 +11,7 @@ use datamule_team::{
     closest_approach, pair_horizon, separate,
 };
 
+use crate::Scenario;
 use crate::error::PlanError;
 use crate::record::record_segment;
 
@@ -20,9 +21,20 @@ pub(crate) struct JogRoom<'a> {
     /// The safety hulls.
     pub hulls: &'a HullIndex,
     /// The field boundary, `None` when it is switched off.
-    pub boundary: Option<&'a Rect>,
+    pub boundary: Option<Rect>,
     /// The jog's arc radius, `Rmin`.
     pub radius: f64,
+}
+
+impl<'a> JogRoom<'a> {
+    /// The room on `scenario`'s field around `hulls` (its safety hulls), with arcs of `Rmin`.
+    pub fn new(scenario: &Scenario, hulls: &'a HullIndex) -> Self {
+        Self {
+            hulls,
+            boundary: scenario.field().boundary_rect(),
+            radius: scenario.r_min(),
+        }
+    }
 }
 
 /// The sub-paths re-timed so that no two robots come closer than `separation` metres (no
@@ -82,7 +94,7 @@ pub(crate) fn delayed(
             let no_room = DynamicError::NoJogRoom { leg, extra: metres };
             let original = sub_path.legs.get(leg).ok_or(no_room.clone())?;
             jogged.legs[leg] = original
-                .lengthened(metres, room.radius, room.hulls, room.boundary)
+                .lengthened(metres, room.radius, room.hulls, room.boundary.as_ref())
                 .ok_or(no_room)?;
         }
     }

@@ -121,12 +121,8 @@ mod tests {
         let k = 3;
         let planned = plan(&scenario, &PlanOptions::new(k).preset(Preset::Paper)).expect("plans");
         let team = team_problem(&scenario, k);
-        let boundary = scenario.field().boundary_rect();
-        let room = JogRoom {
-            hulls: team.hulls.index(),
-            boundary: boundary.as_ref(),
-            radius: scenario.r_min(),
-        };
+        let room = JogRoom::new(&scenario, team.hulls.index());
+        let boundary = room.boundary;
         let mut helped = 0;
         for agent in &planned.agents {
             let mut route = vec![agent.agent];
