@@ -63,6 +63,45 @@ proptest! {
     }
 
     #[test]
+    fn a_lengthened_alternative_keeps_its_ends_and_stays_clear(
+        (from, to, hulls) in arb_leg(),
+        pick in any::<prop::sample::Index>(),
+        extra in 0.01..40.0f64,
+    ) {
+        // A jog (geometry's S-bend) on an alternative of Algorithms 3-4: the same departure and
+        // arrival poses, exactly `extra` longer, smooth, turning at Rmin only, clear of every
+        // hull (or none: no line has room).
+        let params = AlternativeParams::paper().source(AlternativeSource::Both);
+        let Ok(alternatives) = leg_alternatives(&from, &to, &hulls, &params) else {
+            return Ok(());
+        };
+        let alternative = pick.get(&alternatives);
+        let index = datamule_geometry::HullIndex::new(hulls.clone());
+        let Some(longer) = alternative.lengthened(extra, 4.0, &index, None) else {
+            return Ok(());
+        };
+        let path = Path::new(longer.segments.clone());
+        prop_assert!((path.length() - alternative.length - extra).abs() < 1e-6 * (1.0 + path.length()));
+        prop_assert!((longer.length - path.length()).abs() < 1e-9 * (1.0 + path.length()));
+        prop_assert!(path.max_position_gap() < 1e-6);
+        prop_assert!(path.max_heading_gap() < 1e-6);
+        prop_assert!(path.max_curvature() <= 1.0 / 4.0 + 1e-12);
+        for piece in &longer.segments {
+            prop_assert!(hulls.iter().all(|hull| !hull.enters(piece)));
+        }
+        let (first, last) = (longer.segments[0], *longer.segments.last().expect("pieces"));
+        prop_assert!((first.start_pose().position - from.point_at(longer.depart_angle)).length() < 1e-6);
+        prop_assert!((last.end_pose().position - to.point_at(longer.arrive_angle)).length() < 1e-6);
+        prop_assert_eq!(longer.depart_angle, alternative.depart_angle);
+        prop_assert_eq!(longer.arrive_angle, alternative.arrive_angle);
+        let jog = longer.jog.expect("a jog");
+        prop_assert_eq!(jog.extra, extra);
+        prop_assert!((0..longer.segments.len()).filter(|&i| jog.holds(i)).all(|i| matches!(
+            longer.segments[i], Segment::Arc(arc) if arc.radius == 4.0
+        )));
+    }
+
+    #[test]
     fn every_sub_path_is_viable(
         (problem, hulls) in arb_field(),
         seed in 0u64..1000,
