@@ -47,8 +47,8 @@ pub struct PlanOptions {
     /// The parameter preset (default [`Preset::Paper`]).
     pub preset: Preset,
     /// Whether the improved preset may add waiting loops and S-jogs that make a robot finish
-    /// sooner ([`crate::tune`], default `true`; the paper preset never does). The exact optimum's
-    /// model has no such delays: `false` keeps the plans inside it.
+    /// sooner (`docs/model.md`, delays for speed; default `true`; the paper preset never does).
+    /// The exact optimum's model has no such delays: `false` keeps the plans inside it.
     pub delays_for_speed: bool,
 }
 
