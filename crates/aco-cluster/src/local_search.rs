@@ -443,6 +443,11 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
             return false;
         }
         let cost_a = (self.cost_fn)(&self.buf_a);
+        let old_max = self.costs[a].max(self.costs[b]);
+        if cost_a > old_max && !is_close(cost_a, old_max) {
+            // The pair's max can only be worse, whatever route b costs: no need to time it.
+            return false;
+        }
         let cost_b = (self.cost_fn)(&self.buf_b);
         if pair_better(cost_a, cost_b, self.costs[a], self.costs[b]) {
             std::mem::swap(&mut self.routes[a], &mut self.buf_a);
