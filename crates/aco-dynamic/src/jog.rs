@@ -33,9 +33,9 @@ impl Alternative {
     /// This alternative made `extra` metres longer by an S-jog of arcs of radius `radius` on
     /// one of its lines (the longest first; along it the middle, then either side; swerving
     /// left, then right), the first placement whose arcs enter no hull of `hulls` and stay
-    /// inside `boundary`. Same departure and arrival; `None` when no placement is free or
-    /// `extra` is beyond one jog ([`datamule_geometry::MAX_JOG_TURN`]). An alternative that
-    /// already has a jog is not lengthened again: lengthen the original.
+    /// inside `boundary`. Same departure and arrival; `None` when no placement is free or the
+    /// jog's whole extra is beyond one jog ([`datamule_geometry::MAX_JOG_TURN`]). An
+    /// alternative that already has a jog gets one jog of both extras instead (placed anew).
     ///
     /// ```
     /// use datamule_aco_dynamic::Alternative;
@@ -57,8 +57,10 @@ impl Alternative {
         hulls: &HullIndex,
         boundary: Option<&Rect>,
     ) -> Option<Alternative> {
-        if self.jog.is_some() {
-            return None;
+        if let Some(jog) = self.jog {
+            return self
+                .without_jog(jog)
+                .lengthened(jog.extra + extra, radius, hulls, boundary);
         }
         let mut lines: Vec<(usize, datamule_geometry::Line)> = self
             .segments
@@ -114,6 +116,43 @@ impl Alternative {
             }
         }
         None
+    }
+}
+
+impl Alternative {
+    /// This alternative with `jog`'s three arcs (and the two parts of the line around them)
+    /// replaced by the line they were cut from.
+    fn without_jog(&self, jog: Jog) -> Alternative {
+        let arcs = jog.first_arc..jog.first_arc + 3;
+        let line_at = |index: Option<usize>| match index.and_then(|i| self.segments.get(i)) {
+            Some(Segment::Line(line)) => Some(*line),
+            _ => None,
+        };
+        // Two lines never meet in an alternative of Algorithms 3-4, so a line right before or
+        // after the arcs is a part of the jogged line.
+        let before = line_at(jog.first_arc.checked_sub(1));
+        let after = line_at(Some(arcs.end));
+        let from = before.map_or_else(
+            || self.segments[arcs.start].start_pose().position,
+            |line| line.from,
+        );
+        let to = after.map_or_else(
+            || self.segments[arcs.end - 1].end_pose().position,
+            |line| line.to,
+        );
+        let first = arcs.start - usize::from(before.is_some());
+        let last = arcs.end + usize::from(after.is_some());
+        let mut segments = self.segments[..first].to_vec();
+        segments.push(Segment::Line(datamule_geometry::Line { from, to }));
+        segments.extend_from_slice(&self.segments[last..]);
+        Alternative {
+            length: self.length - jog.extra,
+            segments,
+            depart_angle: self.depart_angle,
+            arrive_angle: self.arrive_angle,
+            passes: self.passes.clone(),
+            jog: None,
+        }
     }
 }
 
@@ -182,6 +221,49 @@ mod tests {
                 .is_none()
         );
         assert!(straight(5.0).lengthened(2.0, 4.0, &hulls, None).is_none());
-        assert!(longer.lengthened(1.0, 4.0, &hulls, None).is_none());
+    }
+
+    #[test]
+    fn lengthening_a_jogged_alternative_makes_one_jog_of_both() {
+        let hulls = HullIndex::new(Vec::new());
+        let once = straight(40.0).lengthened(2.0, 4.0, &hulls, None).unwrap();
+        // The same jog with no line left before or after its arcs.
+        let arcs: Vec<Segment> = once
+            .segments
+            .iter()
+            .copied()
+            .filter(|s| matches!(s, Segment::Arc(_)))
+            .collect();
+        let bare = Alternative {
+            length: arcs.iter().map(Segment::length).sum(),
+            segments: arcs,
+            jog: Some(Jog {
+                first_arc: 0,
+                extra: 2.0,
+            }),
+            ..straight(0.0)
+        };
+        for (jogged, length) in [(&once, 40.0), (&bare, bare.length - 2.0)] {
+            let back = jogged.without_jog(jogged.jog.unwrap());
+            assert_eq!(back.segments.len(), 1);
+            let Segment::Line(line) = back.segments[0] else {
+                panic!("a line");
+            };
+            let start = jogged.segments[0].start_pose().position;
+            assert!((line.from - start).length() < 1e-9);
+            assert!((line.length() - length).abs() < 1e-9);
+            assert!((back.length - length).abs() < 1e-9);
+        }
+        let twice = once.lengthened(1.0, 4.0, &hulls, None).unwrap();
+        assert_eq!(twice.jog.unwrap().extra, 3.0);
+        assert!((twice.length - 43.0).abs() < 1e-9);
+        let path = Path::new(twice.segments.clone());
+        assert!((path.length() - twice.length).abs() < 1e-9);
+        assert!(path.max_position_gap() < 1e-9 && path.max_heading_gap() < 1e-9);
+        let arcs = twice
+            .segments
+            .iter()
+            .filter(|s| matches!(s, Segment::Arc(_)));
+        assert_eq!(arcs.count(), 3);
     }
 }
