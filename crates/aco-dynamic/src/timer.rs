@@ -183,7 +183,7 @@ impl<'a> RouteTimer<'a> {
         let speed = self.problem.speed;
         let weight = self.priority_weight;
         let cap = self.priority_cap;
-        self.time(route).map_or(f64::INFINITY, |t| {
+        self.timed(route, false).map_or(f64::INFINITY, |t| {
             let late = cap.map_or(0.0, |cap| (t.top_completion - cap).max(0.0));
             t.t_full + t.priority / speed + weight * t.top_completion + PRIORITY_CAP_PENALTY * late
         })
@@ -209,6 +209,12 @@ impl<'a> RouteTimer<'a> {
     /// Times `route` (`[start, sensors..., end]` in the team indexing); `None`
     /// when a leg cannot be driven or every choice reaches a node out of range.
     pub fn time(&mut self, route: &[usize]) -> Option<RouteTime> {
+        self.timed(route, true)
+    }
+
+    /// [`RouteTimer::time`]; without `every_completion` only the top-priority reads are timed
+    /// (all [`RouteTimer::cost`] needs) and [`RouteTime::completions`] is left empty.
+    fn timed(&mut self, route: &[usize], every_completion: bool) -> Option<RouteTime> {
         if route.len() < 2 {
             return None;
         }
@@ -324,21 +330,27 @@ impl<'a> RouteTimer<'a> {
         // Arrivals and completions along the chosen chain.
         let mut weighted = 0.0;
         let mut top_completion: f64 = 0.0;
-        let mut completions = Vec::with_capacity(legs - 1);
+        let mut completions = Vec::with_capacity(if every_completion { legs - 1 } else { 0 });
         for m in 1..legs {
             let index = problem.sensor(route[m])?;
             let sensor = &problem.sensors[index];
             let time = arrival[(m - 1) * keep + choice[m - 1]];
-            let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             weighted += time * sensor.priority_weight;
+            let top = Some(sensor.priority) == self.top_priority;
+            if !(every_completion || top) {
+                continue;
+            }
+            let angle = leg(m - 1)[choice[m - 1]].arrive_angle;
             let (_, _, download) = self.sensor_zones[index]
                 .contact(&problem.rates, sensor.stop.data_bytes, angle, time)
                 .ok()?;
             let completion = time + download;
-            if Some(sensor.priority) == self.top_priority {
+            if top {
                 top_completion = top_completion.max(completion);
             }
-            completions.push(completion);
+            if every_completion {
+                completions.push(completion);
+            }
         }
         let t_full = best.0;
         let prefix = Prefix {
