@@ -192,6 +192,12 @@ fn paths_layer(plan: &PlanFile, frame: &Frame) -> String {
             agent.agent + 1
         );
         svg.push_str(&loop_labels(agent.agent, &segments, frame));
+        svg.push_str(&jog_labels(
+            agent,
+            &segments,
+            frame,
+            plan.scenario.robot.speed,
+        ));
         if let (Some(first), Some(last)) = (segments.first(), segments.last()) {
             let start = frame.point(first.start_pose().position);
             let end = frame.point(last.end_pose().position);
@@ -232,6 +238,46 @@ fn loop_labels(agent: usize, segments: &[Segment], frame: &Frame) -> String {
             palette_colour(agent),
             agent + 1,
         );
+    }
+    svg
+}
+
+/// A label `jog` (with a tooltip giving the delay) beside every S-jog of `agent`: three arcs of
+/// role `jog` in a row, which swerve off a travel line and back to delay the robot.
+fn jog_labels(
+    agent: &datamule::AgentPlan,
+    segments: &[Segment],
+    frame: &Frame,
+    speed: f64,
+) -> String {
+    let mut svg = String::new();
+    let roles: Vec<datamule::SegmentRole> = agent.segments.iter().map(|s| s.role()).collect();
+    let mut index = 0;
+    while index + 3 <= segments.len() {
+        if !roles[index..index + 3]
+            .iter()
+            .all(|role| *role == datamule::SegmentRole::Jog)
+        {
+            index += 1;
+            continue;
+        }
+        let jog = &segments[index..index + 3];
+        let start = jog[0].start_pose().position;
+        let end = jog[2].end_pose().position;
+        let extra = jog.iter().map(Segment::length).sum::<f64>() - (end - start).length();
+        let middle = jog[1].pose_at(jog[1].length() / 2.0).position;
+        let at = frame.point(middle);
+        let _ = writeln!(
+            svg,
+            r#"<text class="jog" data-agent="{}" x="{:.2}" y="{:.2}" font-size="9" text-anchor="middle" fill="{}">jog<title>agent {}: S-jog, {extra:.2} m longer ({:.2} s later)</title></text>"#,
+            agent.agent + 1,
+            at.x,
+            at.y - 4.0,
+            palette_colour(agent.agent),
+            agent.agent + 1,
+            extra / speed,
+        );
+        index += 3;
     }
     svg
 }
@@ -444,6 +490,23 @@ fn wrap_words(text: &str, width: usize, max_lines: usize) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::wrap_words;
+
+    #[test]
+    fn every_jog_gets_a_label_with_its_delay() {
+        // The embedded scenario at k = 5 (paper preset) has one robot swerve by a jog.
+        let scenario = datamule::Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("valid");
+        let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(5)).expect("plans");
+        let arcs = plan
+            .agents
+            .iter()
+            .flat_map(|agent| &agent.segments)
+            .filter(|segment| segment.role() == datamule::SegmentRole::Jog)
+            .count();
+        assert!(arcs >= 3 && arcs % 3 == 0, "{arcs}");
+        let svg = super::plan_svg(&scenario, &plan);
+        assert_eq!(svg.matches(r#"<text class="jog""#).count(), arcs / 3);
+        assert!(svg.contains(" m longer ("), "{svg}");
+    }
 
     #[test]
     fn wraps_names_at_spaces_within_the_width() {
