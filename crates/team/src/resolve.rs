@@ -65,7 +65,7 @@ impl Delays {
 pub struct Separated {
     /// `delays[robot]`: its waiting loops and jogs.
     pub delays: Vec<Delays>,
-    /// The robots with those waits.
+    /// The robots with those delays.
     pub robots: Vec<Timed>,
     /// The order in which the robots were fixed (the first is never delayed).
     pub order: Vec<usize>,
