@@ -40,16 +40,10 @@ fn run(model: &ScenarioFile, k: usize, separation: f64, preset: Preset) -> Resul
     if !report.is_viable() {
         eprintln!("k = {k}: not viable: {report}");
     }
-    let arcs = planned
-        .agents
-        .iter()
-        .flat_map(|agent| &agent.segments)
-        .filter(|segment| segment.role() == datamule::SegmentRole::Jog)
-        .count();
     Ok(Run {
         full_time: planned.metrics.full_time,
         closest: planned.metrics.min_separation.unwrap_or(f64::INFINITY),
-        jogs: arcs / 3,
+        jogs: planned.jogs(),
         viable: report.is_viable(),
     })
 }

@@ -45,7 +45,7 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
             Some(distance) => format!(
                 "robots at least {distance:.2} m apart, {} m wanted{}",
                 plan.scenario.robot.min_separation,
-                match jogs(plan) {
+                match plan.jogs() {
                     0 => String::new(),
                     1 => "; 1 jog".to_string(),
                     n => format!("; {n} jogs"),
@@ -61,17 +61,6 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
         );
     }
     text
-}
-
-/// How many S-jogs the plan's robots drive (three arcs of role `jog` each).
-fn jogs(plan: &PlanFile) -> usize {
-    let arcs = plan
-        .agents
-        .iter()
-        .flat_map(|agent| &agent.segments)
-        .filter(|segment| segment.role() == datamule::SegmentRole::Jog)
-        .count();
-    arcs / 3
 }
 
 /// The metrics as CSV, one row per plan:

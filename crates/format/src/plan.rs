@@ -223,6 +223,17 @@ pub enum PlanFileError {
 }
 
 impl PlanFile {
+    /// How many S-jogs the plan's robots drive: three arcs of role [`SegmentRole::Jog`] each.
+    pub fn jogs(&self) -> usize {
+        let arcs = self
+            .agents
+            .iter()
+            .flat_map(|agent| &agent.segments)
+            .filter(|segment| segment.role() == SegmentRole::Jog)
+            .count();
+        arcs / 3
+    }
+
     /// Parses plan JSON (a leading UTF-8 byte-order mark is skipped) and checks `format` and
     /// `version`. `origin` names the text in errors.
     ///

@@ -496,15 +496,9 @@ mod tests {
         // The embedded scenario at k = 5 (paper preset) has one robot swerve by a jog.
         let scenario = datamule::Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("valid");
         let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(5)).expect("plans");
-        let arcs = plan
-            .agents
-            .iter()
-            .flat_map(|agent| &agent.segments)
-            .filter(|segment| segment.role() == datamule::SegmentRole::Jog)
-            .count();
-        assert!(arcs >= 3 && arcs % 3 == 0, "{arcs}");
+        assert!(plan.jogs() >= 1);
         let svg = super::plan_svg(&scenario, &plan);
-        assert_eq!(svg.matches(r#"<text class="jog""#).count(), arcs / 3);
+        assert_eq!(svg.matches(r#"<text class="jog""#).count(), plan.jogs());
         assert!(svg.contains(" m longer ("), "{svg}");
     }
 
