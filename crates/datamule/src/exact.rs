@@ -214,12 +214,7 @@ pub fn exact_finalist(
         .routes
         .iter()
         .enumerate()
-        .map(|(agent, route)| {
-            std::iter::once(agent)
-                .chain(route.sensors.iter().map(|&sensor| k + sensor))
-                .chain(std::iter::once(k + n + route.end))
-                .collect()
-        })
+        .map(|(agent, route)| team_route(agent, &route.sensors, k + n + route.end, k))
         .collect();
     let problem = crate::problem::cluster_problem(scenario, k).ok()?;
     let clustering = datamule_aco_cluster::evaluate_routes(&problem, &routes).ok()?;
@@ -228,6 +223,15 @@ pub fn exact_finalist(
         choices: vec![None; k],
         alternatives: exact_params(scenario, k).alternatives,
     })
+}
+
+/// Agent `agent`'s route `[start, sensors..., end]` in the clustering's node indexing (starts
+/// `0..k`, sensor `i` at `k + i`, `end` already a node index).
+fn team_route(agent: usize, sensors: &[usize], end: usize, k: usize) -> Vec<usize> {
+    std::iter::once(agent)
+        .chain(sensors.iter().map(|&sensor| k + sensor))
+        .chain(std::iter::once(end))
+        .collect()
 }
 
 /// The sensor sets (bit masks) of the `k` agents for assignment number `code` (base `k`
@@ -575,11 +579,7 @@ impl Search<'_> {
         if let Some(&time) = self.solved.get(&key) {
             return time;
         }
-        let k = self.table.k();
-        let route: Vec<usize> = std::iter::once(agent)
-            .chain(order.iter().map(|&i| k + i))
-            .chain(std::iter::once(self.table.ends().start + end))
-            .collect();
+        let route = team_route(agent, order, self.table.ends().start + end, self.table.k());
         let problem = self.team.sub_path(&route);
         let top = self.scenario.top_priority();
         let time = match plan_sub_path(&problem, self.team.hulls, &self.params) {
