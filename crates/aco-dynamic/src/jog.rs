@@ -3,7 +3,7 @@
 //! paper: its only delay is a whole waiting loop, which moves the phase at the next circle by
 //! a fixed step.
 
-use datamule_geometry::{HullIndex, Rect, Rotation, Segment, jogged_line};
+use datamule_geometry::{HullIndex, Rect, Rotation, Segment, jogged_line_turning};
 use serde::{Deserialize, Serialize};
 
 use crate::{Alternative, BOUNDARY_TOLERANCE};
@@ -86,7 +86,7 @@ impl Alternative {
             for share in PLACES {
                 for first in [Rotation::CounterClockwise, Rotation::Clockwise] {
                     let at = 0.5 * footprint + share * room;
-                    let Some(pieces) = jogged_line(&line, extra, radius, first, at) else {
+                    let Some(pieces) = jogged_line_turning(&line, turn, radius, first, at) else {
                         continue;
                     };
                     let arcs: Vec<&Segment> = pieces

@@ -82,7 +82,18 @@ pub fn jogged_line(
     first: Rotation,
     at: f64,
 ) -> Option<Vec<Segment>> {
-    let turn = jog_turn(radius, extra)?;
+    jogged_line_turning(line, jog_turn(radius, extra)?, radius, first, at)
+}
+
+/// [`jogged_line`] for the jog of first turn `turn` ([`jog_turn`] of the extra), for callers
+/// that try many placements of one jog.
+pub fn jogged_line_turning(
+    line: &Line,
+    turn: f64,
+    radius: f64,
+    first: Rotation,
+    at: f64,
+) -> Option<Vec<Segment>> {
     let length = line.length();
     let half = 0.5 * jog_footprint(radius, turn);
     if !(at - half >= 0.0 && at + half <= length) {
