@@ -8,6 +8,12 @@ plan *ARGS:
 test:
     cargo test --workspace
 
+# Every property test with a random seed and more cases (CI uses the fixed seed of
+# .cargo/config.toml); run it before a submission.
+soak CASES="256":
+    seed=$(od -An -N4 -tu4 /dev/urandom | tr -d ' '); echo "PROPTEST_RNG_SEED=$seed"; \
+    PROPTEST_RNG_SEED=$seed PROPTEST_CASES={{CASES}} cargo test --workspace --release
+
 # Benchmarks (criterion).
 bench:
     cargo bench --workspace

@@ -30,6 +30,10 @@ use crate::{Arc, Line, Rotation, Segment, heading_of};
 /// radius `r`) and needs `4 r sin 0.9 π ≈ 1.24 r` of line.
 pub const MAX_JOG_TURN: f64 = 0.9 * PI;
 
+/// Line left beside a jog shorter than this (metres) is dropped: a piece a few ulps long has a
+/// heading set by rounding. Dropping it moves the path's end by at most this much.
+pub const JOG_SLIVER: f64 = 1e-9;
+
 /// The length a jog of first turn `turn` (radians, `0 ≤ turn ≤ π`) on arcs of radius `radius`
 /// adds to a line: `4 r (θ − sin θ)`.
 pub fn jog_extra(radius: f64, turn: f64) -> f64 {
@@ -72,7 +76,7 @@ pub fn jog_turn(radius: f64, extra: f64) -> Option<f64> {
 
 /// `line` made `extra` metres longer by a jog whose arcs have radius `radius`, the first
 /// turning `first`, centred `at` metres from `line.from`: the line up to the jog, its three
-/// arcs, the line on (pieces of zero length dropped). Same start and end poses as `line`.
+/// arcs, the line on (pieces no longer than [`JOG_SLIVER`] dropped). Same start and end poses as `line`.
 ///
 /// `None` when no such jog exists ([`jog_turn`]) or it does not fit between the ends.
 pub fn jogged_line(
@@ -96,13 +100,14 @@ pub fn jogged_line_turning(
 ) -> Option<Vec<Segment>> {
     let length = line.length();
     let half = 0.5 * jog_footprint(radius, turn);
-    if !(at - half >= 0.0 && at + half <= length) {
+    // A jog flush with an end may overrun it by rounding: up to a sliver is allowed.
+    if !(at - half >= -JOG_SLIVER && at + half <= length + JOG_SLIVER) {
         return None;
     }
     let heading = heading_of(line.to - line.from);
     let along = DVec2::from_angle(heading);
-    let enter = line.from + along * (at - half);
-    let leave = line.from + along * (at + half);
+    let enter = line.from + along * (at - half).max(0.0);
+    let leave = line.from + along * (at + half).min(length);
     let sign = first.sign();
     let arcs = [sign * turn, -sign * 2.0 * turn, sign * turn];
     let mut pieces = Vec::with_capacity(5);
@@ -124,7 +129,7 @@ pub fn jogged_line_turning(
         from: leave,
         to: line.to,
     }));
-    pieces.retain(|piece| piece.length() > 0.0);
+    pieces.retain(|piece| piece.length() > JOG_SLIVER);
     Some(pieces)
 }
 
@@ -205,5 +210,40 @@ mod tests {
         // 1 m on radius 4 needs about 10.5 m of line.
         assert!(jogged_line(&line, 1.0, 4.0, Rotation::Clockwise, 5.0).is_none());
         assert!(jogged_line(&line, 0.1, 4.0, Rotation::Clockwise, 5.0).is_some());
+    }
+}
+
+#[cfg(test)]
+mod flush_tests {
+    use super::*;
+    use crate::Path;
+
+    /// A jog flush with either end of its line leaves no sliver of line behind: a line a few
+    /// ulps long has a heading set by rounding, which would break the heading's continuity.
+    #[test]
+    fn a_jog_flush_with_an_end_leaves_no_sliver() {
+        let mut flush_ends = 0;
+        for step in 0..400 {
+            let heading = f64::from(step) * 0.0157;
+            let from = DVec2::new(-3.2 + f64::from(step) * 0.11, 7.9);
+            let length = 20.0 + f64::from(step) * 0.137;
+            let line = Line {
+                from,
+                to: from + DVec2::from_angle(heading) * length,
+            };
+            let length = line.length();
+            let turn = jog_turn(4.0, 0.5 + f64::from(step % 37)).unwrap();
+            let footprint = jog_footprint(4.0, turn);
+            for at in [0.5 * footprint, 0.5 * footprint + (length - footprint)] {
+                let pieces =
+                    jogged_line_turning(&line, turn, 4.0, Rotation::Clockwise, at).expect("fits");
+                flush_ends += 1;
+                assert!(pieces.iter().all(|piece| piece.length() > JOG_SLIVER));
+                let path = Path::new(pieces);
+                assert!(path.max_heading_gap() < 1e-9, "step {step} at {at}");
+                assert!(path.max_position_gap() < 1e-9);
+            }
+        }
+        assert_eq!(flush_ends, 800);
     }
 }

@@ -100,7 +100,9 @@ pub use hull::{
     POINT_MERGE_TOLERANCE, SafetyHull, TOUCH_TOLERANCE, WRAP_ANGLE_TOLERANCE, convex_hull_ccw,
     safety_hull, safety_hulls, tangent_circle_hull, tangent_hull_circle, tangent_hull_hull,
 };
-pub use jog::{MAX_JOG_TURN, jog_extra, jog_footprint, jog_turn, jogged_line, jogged_line_turning};
+pub use jog::{
+    JOG_SLIVER, MAX_JOG_TURN, jog_extra, jog_footprint, jog_turn, jogged_line, jogged_line_turning,
+};
 pub use pairs::meeting_pairs;
 pub use path::{Arc, Line, Path, Segment};
 pub use rect::Rect;
