@@ -163,6 +163,12 @@ struct Search<'a, F> {
     active: Vec<bool>,
     /// Routes changed since their last intra-route search.
     dirty: Vec<bool>,
+    /// Moves applied so far: the clock of `changed_at` and `checked_at`.
+    moves: u64,
+    /// Per route, the move that last changed it.
+    changed_at: Vec<u64>,
+    /// Per node, the move count when its two-route moves were last found to bring nothing.
+    checked_at: Vec<u64>,
     route_of: Vec<usize>,
     pos_of: Vec<usize>,
     buf_a: Vec<usize>,
@@ -175,6 +181,9 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         let mut search = Self {
             active: vec![true; neighbours.len()],
             dirty: vec![true; routes.len()],
+            moves: 0,
+            changed_at: vec![0; routes.len()],
+            checked_at: vec![0; neighbours.len()],
             route_of: vec![NOT_INTERIOR; neighbours.len()],
             pos_of: vec![0; neighbours.len()],
             routes,
@@ -193,6 +202,7 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
     fn index_route(&mut self, r: usize) {
         let route = &self.routes[r];
         self.dirty[r] = true;
+        self.changed_at[r] = self.moves;
         for (pos, &node) in route.iter().enumerate().take(route.len() - 1).skip(1) {
             if node < self.route_of.len() {
                 self.route_of[node] = r;
@@ -204,22 +214,41 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
 
     /// Sweeps with don't-look bits until quiet, then re-checks everything; stops when a sweep with
     /// every node active finds nothing (a true local optimum of the neighbourhood).
+    ///
+    /// A re-check skips what cannot have changed, exactly: a route not changed since its last
+    /// intra-route search found nothing, and a node none of whose moves' routes (its own, its
+    /// neighbours') changed since its two-route moves were last found to bring nothing. Both
+    /// would find nothing again (costs depend on the routes only), so the search takes the same
+    /// moves as re-checking them, with fewer cost evaluations.
     fn run(&mut self) {
         if self.routes.iter().any(|r| r.len() < 3) {
             return;
         }
-        loop {
-            self.active.fill(true);
-            self.dirty.fill(true);
-            if !self.sweep() {
-                return;
-            }
+        self.active.fill(true);
+        self.dirty.fill(true);
+        let mut recheck = false;
+        while self.sweep(recheck) {
+            recheck = true;
         }
     }
 
+    /// Whether a route of a move of node `u` changed since `u` was last checked (true for a
+    /// node never checked).
+    fn stale(&self, u: usize) -> bool {
+        let checked = self.checked_at[u];
+        let changed = |node: usize| {
+            let r = self.route_of[node];
+            r != NOT_INTERIOR && self.changed_at[r] > checked
+        };
+        changed(u) || self.neighbours[u].iter().any(|&w| changed(w))
+    }
+
     /// Applies improving moves while any node is active; returns whether any move was applied.
-    fn sweep(&mut self) -> bool {
+    /// A `recheck` sweep's first pass also takes every [`Self::stale`] node (where re-checking
+    /// every node and route would find something, it finds the same).
+    fn sweep(&mut self, recheck: bool) -> bool {
         let mut any = false;
+        let mut first_pass = true;
         loop {
             let mut improved = false;
             for r in 0..self.routes.len() {
@@ -231,15 +260,19 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
                 }
             }
             for u in 0..self.neighbours.len() {
-                if self.route_of[u] == NOT_INTERIOR || !self.active[u] {
+                if self.route_of[u] == NOT_INTERIOR
+                    || !(self.active[u] || (recheck && first_pass && self.stale(u)))
+                {
                     continue;
                 }
                 if self.inter(u) {
                     improved = true;
                 } else {
                     self.active[u] = false;
+                    self.checked_at[u] = self.moves;
                 }
             }
+            first_pass = false;
             if !improved {
                 return any;
             }
@@ -328,6 +361,7 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         if is_better(cost, self.costs[r]) {
             std::mem::swap(&mut self.routes[r], &mut self.buf_a);
             self.costs[r] = cost;
+            self.moves += 1;
             self.index_route(r);
             true
         } else {
@@ -454,6 +488,7 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
             std::mem::swap(&mut self.routes[b], &mut self.buf_b);
             self.costs[a] = cost_a;
             self.costs[b] = cost_b;
+            self.moves += 1;
             self.index_route(a);
             self.index_route(b);
             true

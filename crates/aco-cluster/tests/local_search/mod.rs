@@ -51,6 +51,46 @@ proptest! {
     }
 }
 
+/// Each node's `count` nearest other cities (node 0 is the depot, never a neighbour).
+fn nearest_neighbours(points: &[[f64; 2]], count: usize) -> Vec<Vec<usize>> {
+    let distance =
+        |a: usize, b: usize| (points[a][0] - points[b][0]).hypot(points[a][1] - points[b][1]);
+    (0..points.len())
+        .map(|i| {
+            let mut others: Vec<usize> = (1..points.len()).filter(|&j| j != i).collect();
+            others.sort_by(|&a, &b| distance(i, a).total_cmp(&distance(i, b)));
+            others.truncate(count);
+            others
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(datamule_testkit::proptest_config(64))]
+
+    /// What the search returns is a local optimum of its whole neighbourhood: a second search,
+    /// which starts by trying every move of every node, changes nothing. The search's re-checks
+    /// skip nodes and routes none of whose moves can have changed; a wrong skip would leave a
+    /// move for the second search to find.
+    #[test]
+    fn the_result_is_a_local_optimum_of_every_move(points in proptest::collection::vec((0.0f64..100.0, 0.0f64..100.0), 6..40), k in 2usize..6, count in 2usize..6) {
+        let points: Vec<[f64; 2]> = points.into_iter().map(|(x, y)| [x, y]).collect();
+        let n = points.len();
+        prop_assume!(2 * k < n);
+        let mut routes: Vec<Vec<usize>> = vec![vec![0]; k];
+        for city in 1..n {
+            routes[city % k].push(city);
+        }
+        for r in routes.iter_mut() { r.push(0); }
+        let neighbours = nearest_neighbours(&points, count);
+        let cost = euclid(&points);
+        improve_routes(&mut routes, &neighbours, &cost);
+        let mut again = routes.clone();
+        improve_routes(&mut again, &neighbours, &cost);
+        prop_assert_eq!(again, routes);
+    }
+}
+
 #[test]
 fn balances_two_routes_on_a_symmetric_star() {
     // Depot at the origin, four cities at distance 1 on the axes: the optimum gives each of two
