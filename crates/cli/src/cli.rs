@@ -169,8 +169,8 @@ struct GenerateArgs {
 enum PresetArg {
     /// The paper's values (section 5).
     Paper,
-    /// Tuned values beyond the paper: shorter plans, but planning takes far longer (about 40
-    /// times the paper preset on the paper scenario).
+    /// Tuned values beyond the paper: shorter plans, but planning takes far longer (about 20
+    /// times the paper preset's CPU on the paper scenario, on both cores).
     Improved,
 }
 
