@@ -60,7 +60,7 @@ pub use colony::{
 };
 pub use cost::{Clustering, Route, evaluate_routes, priority_filter};
 pub use error::{ClusterError, MtspError};
-pub use local_search::{improve, improve_routes, neighbour_lists};
+pub use local_search::{Screen, improve, improve_routes, improve_routes_screened, neighbour_lists};
 pub use params::{BestDeposit, ChoiceRule, ClusterParams, LocalSearchMode, PriorityModel};
 pub use problem::{ClusterProblem, DistanceMatrix, SensorNode};
 

@@ -53,7 +53,49 @@ pub fn improve_routes<F>(routes: &mut [Vec<usize>], neighbours: &[Vec<usize>], r
 where
     F: FnMut(&[usize]) -> f64,
 {
-    let mut search = Search::new(routes, neighbours, route_cost);
+    improve_routes_screened(routes, neighbours, route_cost, None)
+}
+
+/// A cheap estimate that spares a costly route cost the moves it would surely reject:
+/// [`improve_routes_screened`] computes a move's cost only when, for every route it changes,
+/// the route's cost plus the estimate's change (`estimate(new) − estimate(old)`) exceeds what
+/// the move must beat (the route's cost, or the pair's larger cost) by at most `margin`.
+///
+/// The screen is a heuristic: a move it skips might have been accepted (where the estimate
+/// errs by more than `margin`), so the search's path changes. With an infinite `margin` it
+/// skips nothing.
+#[derive(Clone, Copy)]
+pub struct Screen<'e> {
+    /// The estimate of a route's cost, in the cost's units (for example a matrix length over
+    /// the speed).
+    pub estimate: &'e (dyn Fn(&[usize]) -> f64 + Sync),
+    /// How much worse than what it must beat a move may look and still be costed.
+    pub margin: f64,
+}
+
+/// [`improve_routes`] with an optional [`Screen`]: with `None` they are the same search.
+///
+/// # Examples
+///
+/// ```
+/// use datamule_aco_cluster::{Screen, improve_routes_screened};
+/// let cost = |r: &[usize]| r.windows(2).map(|p| (p[0] as f64 - p[1] as f64).abs()).sum::<f64>();
+/// let neighbours = vec![(0..5).collect::<Vec<usize>>(); 5];
+/// let mut routes = vec![vec![0, 4, 1, 3, 0], vec![0, 2, 0]];
+/// // The cost is its own exact estimate: the screen only skips moves that cannot win.
+/// let screen = Screen { estimate: &cost, margin: 0.0 };
+/// assert_eq!(improve_routes_screened(&mut routes, &neighbours, cost, Some(screen)), 8.0);
+/// ```
+pub fn improve_routes_screened<F>(
+    routes: &mut [Vec<usize>],
+    neighbours: &[Vec<usize>],
+    route_cost: F,
+    screen: Option<Screen<'_>>,
+) -> f64
+where
+    F: FnMut(&[usize]) -> f64,
+{
+    let mut search = Search::new(routes, neighbours, route_cost, screen);
     search.run();
     search
         .costs
@@ -159,6 +201,12 @@ struct Search<'a, F> {
     neighbours: &'a [Vec<usize>],
     cost_fn: F,
     costs: Vec<f64>,
+    screen: Option<Screen<'a>>,
+    /// Per route, the screen's estimate (empty without a screen).
+    estimates: Vec<f64>,
+    /// The screen's estimates of `buf_a` and `buf_b`.
+    estimate_a: f64,
+    estimate_b: f64,
     /// Don't-look bits: a node is re-examined only after its route changed.
     active: Vec<bool>,
     /// Routes changed since their last intra-route search.
@@ -176,9 +224,21 @@ struct Search<'a, F> {
 }
 
 impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
-    fn new(routes: &'a mut [Vec<usize>], neighbours: &'a [Vec<usize>], mut cost_fn: F) -> Self {
+    fn new(
+        routes: &'a mut [Vec<usize>],
+        neighbours: &'a [Vec<usize>],
+        mut cost_fn: F,
+        screen: Option<Screen<'a>>,
+    ) -> Self {
         let costs = routes.iter().map(|r| cost_fn(r)).collect();
+        let estimates = screen.map_or_else(Vec::new, |screen| {
+            routes.iter().map(|r| (screen.estimate)(r)).collect()
+        });
         let mut search = Self {
+            screen,
+            estimates,
+            estimate_a: 0.0,
+            estimate_b: 0.0,
             active: vec![true; neighbours.len()],
             dirty: vec![true; routes.len()],
             moves: 0,
@@ -356,11 +416,35 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         }
     }
 
+    /// Whether the [`Screen`] lets the move to `buf_a` (for route `a`) and, with `b`, `buf_b`
+    /// be costed, when it must beat `to_beat`; keeps the estimates for [`Self::accept`].
+    fn screened_in(&mut self, a: usize, b: Option<usize>, to_beat: f64) -> bool {
+        let Some(screen) = self.screen else {
+            return true;
+        };
+        self.estimate_a = (screen.estimate)(&self.buf_a);
+        let looks = |cost: f64, new: f64, old: f64| cost + (new - old) <= to_beat + screen.margin;
+        if !looks(self.costs[a], self.estimate_a, self.estimates[a]) {
+            return false;
+        }
+        let Some(b) = b else {
+            return true;
+        };
+        self.estimate_b = (screen.estimate)(&self.buf_b);
+        looks(self.costs[b], self.estimate_b, self.estimates[b])
+    }
+
     fn try_single(&mut self, r: usize) -> bool {
+        if !self.screened_in(r, None, self.costs[r]) {
+            return false;
+        }
         let cost = (self.cost_fn)(&self.buf_a);
         if is_better(cost, self.costs[r]) {
             std::mem::swap(&mut self.routes[r], &mut self.buf_a);
             self.costs[r] = cost;
+            if self.screen.is_some() {
+                self.estimates[r] = self.estimate_a;
+            }
             self.moves += 1;
             self.index_route(r);
             true
@@ -476,8 +560,11 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         if self.buf_a.len() < 3 || self.buf_b.len() < 3 {
             return false;
         }
-        let cost_a = (self.cost_fn)(&self.buf_a);
         let old_max = self.costs[a].max(self.costs[b]);
+        if !self.screened_in(a, Some(b), old_max) {
+            return false;
+        }
+        let cost_a = (self.cost_fn)(&self.buf_a);
         if cost_a > old_max && !is_close(cost_a, old_max) {
             // The pair's max can only be worse, whatever route b costs: no need to time it.
             return false;
@@ -488,6 +575,10 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
             std::mem::swap(&mut self.routes[b], &mut self.buf_b);
             self.costs[a] = cost_a;
             self.costs[b] = cost_b;
+            if self.screen.is_some() {
+                self.estimates[a] = self.estimate_a;
+                self.estimates[b] = self.estimate_b;
+            }
             self.moves += 1;
             self.index_route(a);
             self.index_route(b);

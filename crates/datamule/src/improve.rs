@@ -23,7 +23,9 @@
 //!    swap, cross-exchange, 2-opt*) for the min-max of `t_full + D/v`, the paper's priority
 //!    term `D = Σ t_i P^F_i / t_full` kept, then iterated (perturb, search again:
 //!    [`datamule_aco_cluster::iterated`]); every end
-//!    node is tried per route.
+//!    node is tried per route. A move is timed only when the matrix's estimate says it may win
+//!    ([`ImproveParams::screen_loops`], [`datamule_aco_cluster::Screen`]); a last search from
+//!    the best team runs without that screen.
 //!
 //! The local search starts from three clusterings: Algorithm 2 on [`cost_matrix`], Algorithm 2
 //! on the paper's Euclidean matrix, and the [`Reference`] (the paper preset's own sequences for
@@ -48,9 +50,9 @@
 //! This module only wires those pieces together. Everything is deterministic: seeded
 //! colonies, ordered maps, budgets counted in computed stays, never in seconds.
 
-use datamule_aco_cluster::iterated::matrix_descent;
+use datamule_aco_cluster::iterated::{matrix_descent, matrix_route_cost};
 use datamule_aco_cluster::{
-    Clustering, DistanceMatrix, LocalSearchMode, Route, cluster_nodes, neighbour_lists,
+    Clustering, DistanceMatrix, LocalSearchMode, Route, Screen, cluster_nodes, neighbour_lists,
 };
 use datamule_aco_dynamic::{
     AlternativeParams, AlternativeSource, DynamicError, DynamicParams, RouteTimer, SubPath,
@@ -142,6 +144,15 @@ pub struct ImproveParams {
     /// paper preset's priority exponent 2, one team fell back to the reference at k = 4 and 5
     /// (`docs/benchmarks.md`, issue 14).
     pub finalists: usize,
+    /// The screen of the local search, in loops of the robot's tightest circle (`2π/u_M`
+    /// seconds each; default 1.5, 9.4 s for the paper's robot): a move is timed only if, by
+    /// the matrix's estimate ([`cost_matrix`]), the routes it changes come within this much of
+    /// what the move must beat ([`datamule_aco_cluster::Screen`]); the last search, from the
+    /// best team, has none. A phase can shift a stay by about a loop, so the estimate errs by
+    /// that much. Infinite: no screen. On the embedded scenario and 4 generated fields
+    /// (k = 2..5, 36 plans) it halves the search's CPU and shortens the plans by 0.8 % on
+    /// average (`docs/benchmarks.md`, issue 14).
+    pub screen_loops: f64,
 }
 
 impl ImproveParams {
@@ -160,6 +171,7 @@ impl ImproveParams {
             perturbations: 60,
             reference_work_limit: 2e9,
             finalists: 8,
+            screen_loops: 1.5,
         }
     }
 
@@ -200,6 +212,16 @@ impl ImproveParams {
     /// Sets how many teams the search hands on (at least 1).
     pub fn finalists(mut self, teams: usize) -> Self {
         self.finalists = teams.max(1);
+        self
+    }
+
+    /// Sets the screen, in loops (not a number: infinite, no screen).
+    pub fn screen_loops(mut self, loops: f64) -> Self {
+        self.screen_loops = if loops.is_nan() {
+            f64::INFINITY
+        } else {
+            loops.max(0.0)
+        };
         self
     }
 
@@ -321,10 +343,18 @@ pub fn improved_finalists(
             Ok(other.routes.into_iter().map(|r| r.nodes).collect())
         }
     };
+    // The screen's estimate: the matrix length of the route over the speed, seconds.
+    let speed = scenario.robot().speed;
+    let estimate = |route: &[usize]| matrix_route_cost(problem.distances(), route) / speed;
+    let margin = params.screen_loops * std::f64::consts::TAU / scenario.robot().max_turn_rate;
     let settings = crate::search::Settings {
         budget,
         perturbations: params.perturbations,
         seed,
+        screen: margin.is_finite().then_some(Screen {
+            estimate: &estimate,
+            margin,
+        }),
         // Without a reference there is no never-worse rule to meet: the best team alone.
         finalists: if reference.is_some() {
             params.finalists
@@ -340,7 +370,6 @@ pub fn improved_finalists(
         &settings,
         progress,
     )?;
-    let speed = scenario.robot().speed;
     Ok(teams
         .into_iter()
         .map(|routes| finish(&mut timer, routes, speed))

@@ -60,7 +60,7 @@ pub enum Progress {
     /// The improved preset: the paper preset's plan (its reference) is about to be made.
     Reference,
     /// The improved preset's search on the route timer has spent `permille` thousandths of its
-    /// stay budget (rising; it may stop before 1000).
+    /// stay budget (rising; 1000 when the search ends, which may be before the budget is spent).
     Search {
         /// Share of the budget spent, 0 to 1000.
         permille: u32,

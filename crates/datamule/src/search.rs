@@ -9,8 +9,8 @@
 //! teams seen, best first, which the pipeline plans and separates before choosing
 //! ([`crate::improve`]).
 
-use datamule_aco_cluster::improve_routes;
 use datamule_aco_cluster::iterated::{lexicographic_less, perturb, sorted_costs};
+use datamule_aco_cluster::{Screen, improve_routes_screened};
 use datamule_aco_dynamic::RouteTimer;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -30,7 +30,7 @@ pub const ROUND_BATCH: usize = 2;
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
 
 /// What bounds and seeds one [`iterated_search`].
-pub(crate) struct Settings {
+pub(crate) struct Settings<'a> {
     /// Stays each start may compute, and all the perturbation rounds together.
     pub budget: u64,
     /// Perturbation rounds at most.
@@ -39,10 +39,15 @@ pub(crate) struct Settings {
     pub seed: u64,
     /// How many distinct teams to keep (at least 1).
     pub finalists: usize,
+    /// The searches' [`Screen`] (seconds), `None` for none; the last search, from the best
+    /// team, runs without it.
+    pub screen: Option<Screen<'a>>,
 }
 
 /// Searches from every start (made from `starts` by `routes_of`, in parallel), then perturbs
-/// and searches again; returns the [`Finalists`]' teams, best first (at least one).
+/// and searches again, then searches once more from the best team without the screen (so no
+/// move the screen skipped is left there); returns the [`Finalists`]' teams, best first (at
+/// least one).
 ///
 /// # Errors
 /// The first start (in order) that `routes_of` fails to make.
@@ -51,7 +56,7 @@ pub(crate) fn iterated_search<'a, S: Send>(
     starts: Vec<S>,
     routes_of: impl Fn(S) -> Result<Vec<Vec<usize>>, PlanError> + Sync,
     neighbours: &[Vec<usize>],
-    settings: &Settings,
+    settings: &Settings<'_>,
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<Vec<Vec<Vec<usize>>>, PlanError> {
     let budget = settings.budget;
@@ -62,9 +67,13 @@ pub(crate) fn iterated_search<'a, S: Send>(
         .into_par_iter()
         .map(|start| {
             let routes = routes_of(start)?;
-            Ok(search_from(
-                timer, &known, routes, neighbours, budget, &reporter,
-            ))
+            let search = Search {
+                neighbours,
+                limit: budget,
+                reporter: &reporter,
+                screen: settings.screen,
+            };
+            Ok(search.from(timer, &known, routes))
         })
         .collect();
     let searched = searched.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -86,7 +95,13 @@ pub(crate) fn iterated_search<'a, S: Send>(
                 let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ PERTURBATION_SEED);
                 rng.set_stream(round as u64);
                 perturb(&mut candidate, &key.1, neighbours, &mut rng);
-                search_from(timer, &known, candidate, neighbours, limit, &reporter)
+                let search = Search {
+                    neighbours,
+                    limit,
+                    reporter: &reporter,
+                    screen: settings.screen,
+                };
+                search.from(timer, &known, candidate)
             })
             .collect();
         for candidate in &searched {
@@ -95,6 +110,22 @@ pub(crate) fn iterated_search<'a, S: Send>(
         absorb_all(timer, &mut known, searched);
         round += batch;
     }
+    if settings.screen.is_some() {
+        // Whatever the rounds left of the budget, and a tenth of it at least.
+        let (routes, _) = finalists
+            .best()
+            .expect("the first start is always searched");
+        let search = Search {
+            neighbours,
+            limit: budget.saturating_sub(timer.stays()).max(budget / 10),
+            reporter: &reporter,
+            screen: None,
+        };
+        let polished = search.from(timer, &known, routes);
+        finalists.offer(&polished.routes, &polished.key);
+        absorb_all(timer, &mut known, vec![polished]);
+    }
+    reporter.finish();
     Ok(finalists
         .teams
         .into_iter()
@@ -192,16 +223,40 @@ fn route_key(route: &[usize]) -> u128 {
     (u128::from(a) << 64) | u128::from(b ^ route.len() as u64)
 }
 
-/// Local search from `routes` under a fork of `timer` that may compute `limit` stays (after
-/// which every new candidate is rejected), reading `known` costs first.
+/// One local search: its neighbour lists, the stays its fork of the timer may compute (after
+/// which every new candidate is rejected), where it reports them, and its screen.
+struct Search<'s> {
+    neighbours: &'s [Vec<usize>],
+    limit: u64,
+    reporter: &'s Reporter<'s>,
+    screen: Option<Screen<'s>>,
+}
+
+impl Search<'_> {
+    /// Local search from `routes` under a fork of `timer`, reading `known` costs first.
+    fn from<'a>(
+        &self,
+        timer: &RouteTimer<'a>,
+        known: &KnownCosts,
+        routes: Vec<Vec<usize>>,
+    ) -> Searched<'a> {
+        search_from(timer, known, routes, self)
+    }
+}
+
+/// [`Search::from`].
 fn search_from<'a>(
     timer: &RouteTimer<'a>,
     known: &KnownCosts,
     mut routes: Vec<Vec<usize>>,
-    neighbours: &[Vec<usize>],
-    limit: u64,
-    reporter: &Reporter<'_>,
+    search: &Search<'_>,
 ) -> Searched<'a> {
+    let Search {
+        neighbours,
+        limit,
+        reporter,
+        screen,
+    } = *search;
     let mut fork = timer.fork();
     let mut costs = RouteCosts::default();
     let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
@@ -218,9 +273,12 @@ fn search_from<'a>(
         costs.insert(key, cost);
         cost
     };
-    improve_routes(&mut routes, neighbours, |route| {
-        cost(route, &mut fork, true)
-    });
+    improve_routes_screened(
+        &mut routes,
+        neighbours,
+        |route| cost(route, &mut fork, true),
+        screen,
+    );
     let key = sorted_costs(&routes, |route| cost(route, &mut fork, false));
     Searched {
         routes,
@@ -254,7 +312,16 @@ impl<'p> Reporter<'p> {
     /// Counts `stays` more and reports a new permille.
     fn spent(&self, stays: u64) {
         let spent = self.spent.fetch_add(stays, Ordering::Relaxed) + stays;
-        let permille = (spent.min(self.budget) * 1000 / self.budget) as u32;
+        self.report((spent.min(self.budget) * 1000 / self.budget) as u32);
+    }
+
+    /// Reports 1000: the search has ended, whatever it spent.
+    fn finish(&self) {
+        self.report(1000);
+    }
+
+    /// Reports `permille` if it is higher than the last report.
+    fn report(&self, permille: u32) {
         if permille <= self.last.load(Ordering::Relaxed) {
             return;
         }

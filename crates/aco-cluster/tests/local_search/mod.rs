@@ -1,6 +1,6 @@
 //! The min-max local search with a custom cost closure.
 
-use datamule_aco_cluster::improve_routes;
+use datamule_aco_cluster::{Screen, improve_routes, improve_routes_screened};
 use proptest::prelude::*;
 
 fn euclid(points: &[[f64; 2]]) -> impl Fn(&[usize]) -> f64 + '_ {
@@ -88,6 +88,42 @@ proptest! {
         let mut again = routes.clone();
         improve_routes(&mut again, &neighbours, &cost);
         prop_assert_eq!(again, routes);
+    }
+}
+
+proptest! {
+    #![proptest_config(datamule_testkit::proptest_config(64))]
+
+    /// A screen whose estimate is the cost itself skips only moves that could not win, so the
+    /// search ends where the unscreened one does, with fewer cost evaluations; an infinite
+    /// margin skips nothing; a screen that lets nothing through changes nothing.
+    #[test]
+    fn a_screen_skips_only_what_its_estimate_rules_out(points in proptest::collection::vec((0.0f64..100.0, 0.0f64..100.0), 6..30), k in 2usize..5) {
+        let points: Vec<[f64; 2]> = points.into_iter().map(|(x, y)| [x, y]).collect();
+        let n = points.len();
+        prop_assume!(2 * k < n);
+        let mut start: Vec<Vec<usize>> = vec![vec![0]; k];
+        for city in 1..n {
+            start[city % k].push(city);
+        }
+        for r in start.iter_mut() { r.push(0); }
+        let neighbours = nearest_neighbours(&points, 5);
+        let cost = euclid(&points);
+        let run = |screen: Option<Screen<'_>>| {
+            let mut calls = 0;
+            let mut routes = start.clone();
+            let counted = |route: &[usize]| { calls += 1; cost(route) };
+            improve_routes_screened(&mut routes, &neighbours, counted, screen);
+            (routes, calls)
+        };
+        let (plain, plain_calls) = run(None);
+        let (exact, exact_calls) = run(Some(Screen { estimate: &cost, margin: 0.0 }));
+        prop_assert_eq!(&exact, &plain);
+        prop_assert!(exact_calls <= plain_calls);
+        let (open, open_calls) = run(Some(Screen { estimate: &cost, margin: f64::INFINITY }));
+        prop_assert_eq!((&open, open_calls), (&plain, plain_calls));
+        let (shut, shut_calls) = run(Some(Screen { estimate: &|_: &[usize]| 0.0, margin: -1.0 }));
+        prop_assert_eq!((shut, shut_calls), (start.clone(), k));
     }
 }
 
