@@ -103,7 +103,9 @@ pub struct ImproveParams {
     /// Circle stays the timer may compute during the local search (default 40 million, about
     /// 5 s on one core on the paper field); afterwards every new candidate is rejected, so the
     /// search stops deterministically whatever the machine. A route evaluation recomputes only
-    /// the legs after the prefix it shares with the start's previous route.
+    /// the legs after the prefix it shares with the start's previous route. The last,
+    /// unscreened search ([`ImproveParams::screen_loops`]) may use what is left, and a tenth of
+    /// the budget at least.
     pub max_stays: u64,
     /// The budget grows to `stays_per_node · n` stays on large fields (default 60 000: 60
     /// million on 1000 nodes, where one route evaluation covers a hundred circles).
