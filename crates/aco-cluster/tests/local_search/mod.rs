@@ -51,6 +51,18 @@ proptest! {
     }
 }
 
+/// `k` routes from the depot 0 and back, cities `1..n` dealt in turn.
+fn dealt(n: usize, k: usize) -> Vec<Vec<usize>> {
+    let mut routes = vec![vec![0]; k];
+    for city in 1..n {
+        routes[city % k].push(city);
+    }
+    for route in &mut routes {
+        route.push(0);
+    }
+    routes
+}
+
 /// Each node's `count` nearest other cities (node 0 is the depot, never a neighbour).
 fn nearest_neighbours(points: &[[f64; 2]], count: usize) -> Vec<Vec<usize>> {
     let distance =
@@ -77,11 +89,7 @@ proptest! {
         let points: Vec<[f64; 2]> = points.into_iter().map(|(x, y)| [x, y]).collect();
         let n = points.len();
         prop_assume!(2 * k < n);
-        let mut routes: Vec<Vec<usize>> = vec![vec![0]; k];
-        for city in 1..n {
-            routes[city % k].push(city);
-        }
-        for r in routes.iter_mut() { r.push(0); }
+        let mut routes = dealt(n, k);
         let neighbours = nearest_neighbours(&points, count);
         let cost = euclid(&points);
         improve_routes(&mut routes, &neighbours, &cost);
@@ -102,11 +110,7 @@ proptest! {
         let points: Vec<[f64; 2]> = points.into_iter().map(|(x, y)| [x, y]).collect();
         let n = points.len();
         prop_assume!(2 * k < n);
-        let mut start: Vec<Vec<usize>> = vec![vec![0]; k];
-        for city in 1..n {
-            start[city % k].push(city);
-        }
-        for r in start.iter_mut() { r.push(0); }
+        let start = dealt(n, k);
         let neighbours = nearest_neighbours(&points, 5);
         let cost = euclid(&points);
         let run = |screen: Option<Screen<'_>>| {
