@@ -238,53 +238,43 @@ impl Search<'_> {
         &self,
         timer: &RouteTimer<'a>,
         known: &KnownCosts,
-        routes: Vec<Vec<usize>>,
+        mut routes: Vec<Vec<usize>>,
     ) -> Searched<'a> {
-        search_from(timer, known, routes, self)
-    }
-}
-
-/// [`Search::from`].
-fn search_from<'a>(
-    timer: &RouteTimer<'a>,
-    known: &KnownCosts,
-    mut routes: Vec<Vec<usize>>,
-    search: &Search<'_>,
-) -> Searched<'a> {
-    let Search {
-        neighbours,
-        limit,
-        reporter,
-        screen,
-    } = *search;
-    let mut fork = timer.fork();
-    let mut costs = RouteCosts::default();
-    let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
-        let key = route_key(route);
-        if let Some(&cost) = known.get(&key).or_else(|| costs.get(&key)) {
-            return cost;
+        let Search {
+            neighbours,
+            limit,
+            reporter,
+            screen,
+        } = *self;
+        let mut fork = timer.fork();
+        let mut costs = RouteCosts::default();
+        let mut cost = |route: &[usize], fork: &mut RouteTimer<'a>, limited: bool| {
+            let key = route_key(route);
+            if let Some(&cost) = known.get(&key).or_else(|| costs.get(&key)) {
+                return cost;
+            }
+            if limited && fork.stays() >= limit {
+                return f64::INFINITY;
+            }
+            let before = fork.stays();
+            let cost = fork.cost(route);
+            reporter.spent(fork.stays() - before);
+            costs.insert(key, cost);
+            cost
+        };
+        improve_routes_screened(
+            &mut routes,
+            neighbours,
+            |route| cost(route, &mut fork, true),
+            screen,
+        );
+        let key = sorted_costs(&routes, |route| cost(route, &mut fork, false));
+        Searched {
+            routes,
+            key,
+            timer: fork,
+            costs,
         }
-        if limited && fork.stays() >= limit {
-            return f64::INFINITY;
-        }
-        let before = fork.stays();
-        let cost = fork.cost(route);
-        reporter.spent(fork.stays() - before);
-        costs.insert(key, cost);
-        cost
-    };
-    improve_routes_screened(
-        &mut routes,
-        neighbours,
-        |route| cost(route, &mut fork, true),
-        screen,
-    );
-    let key = sorted_costs(&routes, |route| cost(route, &mut fork, false));
-    Searched {
-        routes,
-        key,
-        timer: fork,
-        costs,
     }
 }
 
