@@ -417,7 +417,7 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
     }
 
     /// Whether the [`Screen`] lets the move to `buf_a` (for route `a`) and, with `b`, `buf_b`
-    /// be costed, when it must beat `to_beat`; keeps the estimates for [`Self::accept`].
+    /// be costed, when it must beat `to_beat`; keeps their estimates for [`Self::accept`].
     fn screened_in(&mut self, a: usize, b: Option<usize>, to_beat: f64) -> bool {
         let Some(screen) = self.screen else {
             return true;
@@ -434,6 +434,15 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         looks(self.costs[b], self.estimate_b, self.estimates[b])
     }
 
+    /// Records route `r`, just changed by a move, with its `cost` and the screen's `estimate`.
+    fn accept(&mut self, r: usize, cost: f64, estimate: f64) {
+        self.costs[r] = cost;
+        if let Some(kept) = self.estimates.get_mut(r) {
+            *kept = estimate;
+        }
+        self.index_route(r);
+    }
+
     fn try_single(&mut self, r: usize) -> bool {
         if !self.screened_in(r, None, self.costs[r]) {
             return false;
@@ -441,12 +450,8 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         let cost = (self.cost_fn)(&self.buf_a);
         if is_better(cost, self.costs[r]) {
             std::mem::swap(&mut self.routes[r], &mut self.buf_a);
-            self.costs[r] = cost;
-            if self.screen.is_some() {
-                self.estimates[r] = self.estimate_a;
-            }
             self.moves += 1;
-            self.index_route(r);
+            self.accept(r, cost, self.estimate_a);
             true
         } else {
             false
@@ -573,15 +578,9 @@ impl<'a, F: FnMut(&[usize]) -> f64> Search<'a, F> {
         if pair_better(cost_a, cost_b, self.costs[a], self.costs[b]) {
             std::mem::swap(&mut self.routes[a], &mut self.buf_a);
             std::mem::swap(&mut self.routes[b], &mut self.buf_b);
-            self.costs[a] = cost_a;
-            self.costs[b] = cost_b;
-            if self.screen.is_some() {
-                self.estimates[a] = self.estimate_a;
-                self.estimates[b] = self.estimate_b;
-            }
             self.moves += 1;
-            self.index_route(a);
-            self.index_route(b);
+            self.accept(a, cost_a, self.estimate_a);
+            self.accept(b, cost_b, self.estimate_b);
             true
         } else {
             false

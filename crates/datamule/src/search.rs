@@ -39,8 +39,8 @@ pub(crate) struct Settings<'a> {
     pub seed: u64,
     /// How many distinct teams to keep (at least 1).
     pub finalists: usize,
-    /// The searches' [`Screen`] (seconds), `None` for none; the last search, from the best
-    /// team, runs without it.
+    /// The searches' [`Screen`] (its margin in seconds), `None` for none; the last search,
+    /// from the best team, runs without it.
     pub screen: Option<Screen<'a>>,
 }
 

@@ -76,7 +76,8 @@ pub fn jog_turn(radius: f64, extra: f64) -> Option<f64> {
 
 /// `line` made `extra` metres longer by a jog whose arcs have radius `radius`, the first
 /// turning `first`, centred `at` metres from `line.from`: the line up to the jog, its three
-/// arcs, the line on (pieces no longer than [`JOG_SLIVER`] dropped). Same start and end poses as `line`.
+/// arcs, the line on (pieces no longer than [`JOG_SLIVER`] dropped). Same start and end poses
+/// as `line`.
 ///
 /// `None` when no such jog exists ([`jog_turn`]) or it does not fit between the ends.
 pub fn jogged_line(
@@ -211,12 +212,6 @@ mod tests {
         assert!(jogged_line(&line, 1.0, 4.0, Rotation::Clockwise, 5.0).is_none());
         assert!(jogged_line(&line, 0.1, 4.0, Rotation::Clockwise, 5.0).is_some());
     }
-}
-
-#[cfg(test)]
-mod flush_tests {
-    use super::*;
-    use crate::Path;
 
     /// A jog flush with either end of its line leaves no sliver of line behind: a line a few
     /// ulps long has a heading set by rounding, which would break the heading's continuity.
