@@ -3,6 +3,7 @@
 use datamule_colony::{paper_rule, roulette_subtracting};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
 
 use crate::cost::{Clustering, clustering_from_routes, route_cost, sensor_filter};
 use crate::error::ClusterError;
@@ -132,6 +133,9 @@ struct Team {
     cost: f64,
 }
 
+/// The local search's result per team it was given, by the team's routes.
+type SearchedTeams = HashMap<Vec<Vec<usize>>, Team>;
+
 struct Colony<'p> {
     problem: &'p ClusterProblem,
     params: &'p ClusterParams,
@@ -241,6 +245,7 @@ impl<'p> Colony<'p> {
         let mut best_routes: Vec<Vec<usize>> = Vec::new();
         let mut best_cost = f64::INFINITY;
         let mut since_improvement = 0;
+        let mut searched = SearchedTeams::new();
         for _cycle in 0..params.cycles {
             if !best_routes.is_empty() && stop() {
                 break;
@@ -249,25 +254,14 @@ impl<'p> Colony<'p> {
                 self.build_team(rng, &mut team.routes);
                 team.cost = self.team_cost(&team.routes);
                 if params.local_search == LocalSearchMode::EveryTeam {
-                    team.cost = improve_with_neighbours(
-                        self.problem,
-                        &mut team.routes,
-                        &self.neighbours,
-                        &mut self.scratch,
-                    );
+                    self.improve(team, &mut searched);
                 }
             }
             let cycle_best = (0..n_teams)
                 .min_by(|&a, &b| teams[a].cost.total_cmp(&teams[b].cost))
                 .unwrap_or(0);
             if params.local_search == LocalSearchMode::CycleBest {
-                let team = &mut teams[cycle_best];
-                team.cost = improve_with_neighbours(
-                    self.problem,
-                    &mut team.routes,
-                    &self.neighbours,
-                    &mut self.scratch,
-                );
+                self.improve(&mut teams[cycle_best], &mut searched);
             }
             if teams[cycle_best].cost < best_cost {
                 best_cost = teams[cycle_best].cost;
@@ -304,6 +298,31 @@ impl<'p> Colony<'p> {
             }
         }
         best_routes
+    }
+
+    /// Improves `team` by the min-max local search, or, when the same routes were searched
+    /// before, takes that search's result (the search is a function of the routes alone: the
+    /// colonies converge, and most cycles' best teams repeat an earlier one).
+    fn improve(&mut self, team: &mut Team, searched: &mut SearchedTeams) {
+        if let Some(known) = searched.get(&team.routes) {
+            team.routes.clone_from(&known.routes);
+            team.cost = known.cost;
+            return;
+        }
+        let built = team.routes.clone();
+        team.cost = improve_with_neighbours(
+            self.problem,
+            &mut team.routes,
+            &self.neighbours,
+            &mut self.scratch,
+        );
+        searched.insert(
+            built,
+            Team {
+                routes: team.routes.clone(),
+                cost: team.cost,
+            },
+        );
     }
 
     fn team_cost(&self, routes: &[Vec<usize>]) -> f64 {
@@ -558,6 +577,39 @@ mod tests {
             4.0,
         )
         .unwrap()
+    }
+
+    /// A team searched before takes that search's result: the same routes and cost as a fresh
+    /// search of the built team, and the memo does not hand back the built team itself.
+    #[test]
+    fn a_repeated_team_takes_the_earlier_search() {
+        let problem = line_problem(3, 12, 2);
+        let params = ClusterParams::improved();
+        let mut colony = Colony::new(&problem, &params);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut searched = SearchedTeams::new();
+        let mut improved_any = false;
+        for _ in 0..20 {
+            let mut built = vec![Vec::new(); 3];
+            colony.build_team(&mut rng, &mut built);
+            let mut fresh = built.clone();
+            let fresh_cost =
+                improve_with_neighbours(&problem, &mut fresh, &colony.neighbours, &mut Vec::new());
+            improved_any |= fresh != built;
+            for _ in 0..2 {
+                let mut team = Team {
+                    routes: built.clone(),
+                    cost: f64::INFINITY,
+                };
+                colony.improve(&mut team, &mut searched);
+                assert_eq!(team.routes, fresh);
+                assert_eq!(team.cost.to_bits(), fresh_cost.to_bits());
+            }
+        }
+        assert!(
+            improved_any,
+            "the search changed no built team: the test shows nothing"
+        );
     }
 
     /// Every team built (not only the returned best) obeys the End rules: no route ends without a
