@@ -71,6 +71,7 @@ mod error;
 mod exact;
 mod fast_stay;
 mod jog;
+mod leg_cache;
 mod link;
 mod matrix;
 mod params;
@@ -89,11 +90,13 @@ pub use aco::{MAX_LOCAL_SEARCH_PASSES, MIN_HEURISTIC_LENGTH};
 pub use alternatives::{Alternative, BOUNDARY_TOLERANCE, Pass, leg_alternatives};
 pub use error::{DynamicError, NoAlternativeReason};
 pub use jog::Jog;
+pub use leg_cache::LegCache;
 pub use matrix::{PHASE_SAMPLES, expected_download, leg_cost_matrix};
 pub use params::{AlternativeParams, AlternativeSource, DEFAULT_MAX_STAYS, DynamicParams, Solver};
 pub use plan::{
     Decision, PathPart, RELATIVE_TOLERANCE, SubPath, TimedSegment, VisitReport, plan_sub_path,
-    plan_sub_path_with_rng, retime_sub_path, time_sub_path,
+    plan_sub_path_with_legs, plan_sub_path_with_rng, retime_sub_path, time_sub_path,
+    time_sub_path_with_legs,
 };
 pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::aco::{Solution, solve_aco};
 use crate::alternatives::{alternatives_between, check_hulls};
 use crate::exact::{ExactOutcome, solve_exact};
+use crate::leg_cache::LegCache;
 use crate::route::MIN_SEGMENT_LENGTH;
 use crate::shared::{HullSet, SharedHulls};
 use crate::waiting::add_wait_before;
@@ -212,8 +213,60 @@ pub fn plan_sub_path_with_rng<H: HullSet + ?Sized>(
     hulls: &H,
     params: &DynamicParams,
 ) -> Result<SubPath, DynamicError> {
+    plan_with_legs(rng, problem, &hulls.shared_hulls(), params, None)
+}
+
+/// [`plan_sub_path_with_rng`] with the legs' alternatives from `legs` (asked for once per leg
+/// over every sub-path planned with the cache; when `legs` was made with other parameters
+/// than `params.alternatives`, it is not used). The same sub-path, bit for bit.
+///
+/// # Errors
+/// As [`plan_sub_path`].
+///
+/// # Examples
+/// ```
+/// use datamule_aco_dynamic::{plan_sub_path, plan_sub_path_with_legs, DynamicParams, EndStop, LegCache, SensorStop, StartStop, SubPathProblem};
+/// use datamule_geometry::{DirectedCircle, Rotation};
+/// use datamule_timing::NodeMotion;
+/// use datamule_transmission::{RateModel, PAPER_NODE_DATA};
+/// use glam::DVec2;
+/// use rand::SeedableRng;
+/// let v = 4.0;
+/// let circle = |x: f64, rotation| DirectedCircle::new(DVec2::new(x, 0.0), 4.0, rotation);
+/// let problem = SubPathProblem::new(
+///     v,
+///     RateModel::paper(4.0)?,
+///     StartStop::new("S", circle(0.0, Rotation::CounterClockwise)?, 0.0),
+///     vec![SensorStop { id: "N".into(), motion: NodeMotion::new(circle(40.0, Rotation::Clockwise)?, 0.0, v)?, data_bytes: PAPER_NODE_DATA }],
+///     EndStop { id: "E".into(), motion: NodeMotion::new(circle(80.0, Rotation::CounterClockwise)?, 1.0, v)? },
+/// );
+/// let params = DynamicParams::new();
+/// let legs = LegCache::new(params.alternatives);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(params.seed);
+/// let cached = plan_sub_path_with_legs(&mut rng, &problem, &[], &params, &legs)?;
+/// assert_eq!(cached, plan_sub_path(&problem, &[], &params)?);
+/// assert_eq!(legs.len(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn plan_sub_path_with_legs<H: HullSet + ?Sized>(
+    rng: &mut impl RngCore,
+    problem: &SubPathProblem,
+    hulls: &H,
+    params: &DynamicParams,
+    legs: &LegCache,
+) -> Result<SubPath, DynamicError> {
+    plan_with_legs(rng, problem, &hulls.shared_hulls(), params, Some(legs))
+}
+
+fn plan_with_legs(
+    rng: &mut impl RngCore,
+    problem: &SubPathProblem,
+    hulls: &SharedHulls,
+    params: &DynamicParams,
+    cache: Option<&LegCache>,
+) -> Result<SubPath, DynamicError> {
     params.validate()?;
-    let legs = prepare(problem, &hulls.shared_hulls(), &params.alternatives)?;
+    let legs = prepare(problem, hulls, &params.alternatives, cache)?;
     let mut problem = problem.clone();
     loop {
         match choose(rng, &problem, &legs, params) {
@@ -304,8 +357,38 @@ pub fn time_sub_path<H: HullSet + ?Sized>(
     alternatives: &AlternativeParams,
     choice: &[usize],
 ) -> Result<SubPath, DynamicError> {
+    time_with_legs(problem, &hulls.shared_hulls(), alternatives, choice, None)
+}
+
+/// [`time_sub_path`] for alternatives enumerated with `legs`' parameters, read from `legs`
+/// ([`plan_sub_path_with_legs`]). The same sub-path, bit for bit.
+///
+/// # Errors
+/// As [`time_sub_path`].
+pub fn time_sub_path_with_legs<H: HullSet + ?Sized>(
+    problem: &SubPathProblem,
+    hulls: &H,
+    legs: &LegCache,
+    choice: &[usize],
+) -> Result<SubPath, DynamicError> {
+    time_with_legs(
+        problem,
+        &hulls.shared_hulls(),
+        legs.params(),
+        choice,
+        Some(legs),
+    )
+}
+
+fn time_with_legs(
+    problem: &SubPathProblem,
+    hulls: &SharedHulls,
+    alternatives: &AlternativeParams,
+    choice: &[usize],
+    cache: Option<&LegCache>,
+) -> Result<SubPath, DynamicError> {
     alternatives.validate()?;
-    let legs = prepare(problem, &hulls.shared_hulls(), alternatives)?;
+    let legs = prepare(problem, hulls, alternatives, cache)?;
     if choice.len() != legs.len() {
         return Err(DynamicError::InvalidChoice {
             leg: choice.len().min(legs.len()),
@@ -393,20 +476,23 @@ fn prepare(
     problem: &SubPathProblem,
     hulls: &SharedHulls,
     params: &AlternativeParams,
+    cache: Option<&LegCache>,
 ) -> Result<Vec<Vec<Alternative>>, DynamicError> {
+    let cache = cache.filter(|cache| cache.params() == params);
     validate(problem, hulls)?;
     let ids = problem.ids();
     let circles = problem.circles();
     let mut legs = Vec::with_capacity(circles.len() - 1);
     for (leg, pair) in circles.windows(2).enumerate() {
-        let alternatives =
-            alternatives_between(&pair[0], &pair[1], hulls, params).map_err(|reason| {
-                DynamicError::NoAlternative {
-                    from: ids[leg].to_owned(),
-                    to: ids[leg + 1].to_owned(),
-                    reason,
-                }
-            })?;
+        let alternatives = match cache {
+            Some(cache) => cache.alternatives(&pair[0], &pair[1], hulls),
+            None => alternatives_between(&pair[0], &pair[1], hulls, params),
+        };
+        let alternatives = alternatives.map_err(|reason| DynamicError::NoAlternative {
+            from: ids[leg].to_owned(),
+            to: ids[leg + 1].to_owned(),
+            reason,
+        })?;
         legs.push(alternatives);
     }
     Ok(legs)

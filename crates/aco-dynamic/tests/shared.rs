@@ -3,11 +3,14 @@
 //! fresh caches, whatever the order in which legs fill the shared caches, and from any thread.
 
 use datamule_aco_dynamic::{
-    AlternativeParams, AlternativeSource, DynamicParams, SharedHulls, leg_alternatives,
-    plan_sub_path, time_sub_path,
+    AlternativeParams, AlternativeSource, DynamicParams, LegCache, SharedHulls, SubPathProblem,
+    leg_alternatives, plan_sub_path, plan_sub_path_with_legs, time_sub_path,
+    time_sub_path_with_legs,
 };
 use datamule_geometry::{DirectedCircle, HullIndex, SafetyHull};
 use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 use crate::generators::{arb_crowded_field, config};
 
@@ -113,4 +116,60 @@ proptest! {
             text_of(time_sub_path(&problem, &linear(&hulls), &params.alternatives, &choice)),
         );
     }
+
+    #[test]
+    fn a_leg_cache_changes_no_sub_path(
+        (problem, hulls) in arb_crowded_field(),
+        seed in 0u64..1000,
+    ) {
+        let params = DynamicParams::new().seed(seed).alternatives(
+            AlternativeParams::paper().source(AlternativeSource::Both).max_alternatives(4),
+        );
+        let shared = SharedHulls::new(hulls.clone());
+        // The problem, the same without its last sensor (sharing all legs but the last two), and
+        // the problem again.
+        let mut shorter = problem.clone();
+        shorter.stops.pop();
+        let problems = [&problem, &shorter, &problem];
+        let legs = LegCache::new(params.alternatives);
+        for planned in problems {
+            let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+            prop_assert_eq!(
+                text_of(plan_sub_path_with_legs(&mut rng, planned, &shared, &params, &legs)),
+                text_of(plan_sub_path(planned, &shared, &params)),
+            );
+            let choice = vec![0; planned.circles().len() - 1];
+            prop_assert_eq!(
+                text_of(time_sub_path_with_legs(planned, &shared, &legs, &choice)),
+                text_of(time_sub_path(planned, &shared, &params.alternatives, &choice)),
+            );
+        }
+        // One entry per distinct leg: the repeated legs were read back, not enumerated again.
+        prop_assert_eq!(legs.len(), distinct_legs(&[&problem, &shorter]));
+        // A cache made for other parameters is not used.
+        let other = LegCache::new(params.alternatives.max_alternatives(2));
+        let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+        prop_assert_eq!(
+            text_of(plan_sub_path_with_legs(&mut rng, &problem, &shared, &params, &other)),
+            text_of(plan_sub_path(&problem, &shared, &params)),
+        );
+        prop_assert!(other.is_empty());
+    }
+}
+
+/// How many distinct legs (pairs of consecutive circles) the problems hold.
+fn distinct_legs(problems: &[&SubPathProblem]) -> usize {
+    let mut legs: Vec<String> = problems
+        .iter()
+        .flat_map(|problem| {
+            let circles = problem.circles();
+            circles
+                .windows(2)
+                .map(|pair| serde_json::to_string(pair).expect("serialisable"))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    legs.sort();
+    legs.dedup();
+    legs.len()
 }

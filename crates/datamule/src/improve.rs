@@ -55,9 +55,11 @@ use datamule_aco_cluster::{
     Clustering, DistanceMatrix, LocalSearchMode, Route, Screen, cluster_nodes, neighbour_lists,
 };
 use datamule_aco_dynamic::{
-    AlternativeParams, AlternativeSource, DynamicError, DynamicParams, RouteTimer, SubPath,
-    TeamProblem, leg_cost_matrix, plan_sub_path, time_sub_path,
+    AlternativeParams, AlternativeSource, DynamicError, DynamicParams, LegCache, RouteTimer,
+    SubPath, TeamProblem, leg_cost_matrix, plan_sub_path_with_legs, time_sub_path_with_legs,
 };
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 use crate::error::PlanError;
 use crate::params::{cluster_params, dynamic_params};
@@ -449,13 +451,37 @@ pub struct ImprovedClustering {
     pub alternatives: AlternativeParams,
 }
 
+/// The leg caches ([`LegCache`]) of one improved plan: the alternatives of Algorithms 3-5 and
+/// those of the route timer, shared by every route [`plan_route`] plans for it.
+#[derive(Debug)]
+pub struct RouteLegs {
+    planned: LegCache,
+    timed: LegCache,
+}
+
+impl RouteLegs {
+    /// Caches for Algorithms 3-5's alternatives `params`, with the visibility graph only if
+    /// `use_visibility` (see [`uses_visibility`]; else the tree of blocking obstacles), and for
+    /// the `timed` alternatives that the route timer's choices index
+    /// ([`ImprovedClustering::alternatives`]).
+    pub fn new(params: &AlternativeParams, use_visibility: bool, timed: AlternativeParams) -> Self {
+        let planned = if use_visibility {
+            *params
+        } else {
+            params.source(AlternativeSource::Tree)
+        };
+        RouteLegs {
+            planned: LegCache::new(planned),
+            timed: LegCache::new(timed),
+        }
+    }
+}
+
 /// Plans one route (`[start, sensors..., end]` in the node indexing of `team`, which
-/// [`team_problem`] builds from `scenario`) with
-/// Algorithms 3-5 under `params` and, if `timed` gives the timer's alternative parameters and
-/// choice for it, also walks that choice; returns the sub-path with the smaller `t_full` (the
-/// colony's on ties), but one that reads the route's top-priority nodes by `priority_cap`
-/// first if only one of them does. The colony enumerates legs with the tree of blocking
-/// obstacles only unless `use_visibility` (see [`uses_visibility`]).
+/// [`team_problem`] builds from `scenario`) with Algorithms 3-5 under `params` (with the
+/// alternatives of `legs`) and, if `timed` gives the timer's choice for it, also walks that
+/// choice; returns the sub-path with the smaller `t_full` (the colony's on ties), but one that
+/// reads the route's top-priority nodes by `priority_cap` first if only one of them does.
 ///
 /// # Errors
 /// As [`datamule_aco_dynamic::plan_sub_path`], when the colony fails and there is no timed
@@ -465,19 +491,16 @@ pub fn plan_route(
     team: &TeamProblem<'_>,
     route: &[usize],
     params: &DynamicParams,
-    timed: Option<(&AlternativeParams, &[usize])>,
-    use_visibility: bool,
+    timed: Option<&[usize]>,
+    legs: &RouteLegs,
     priority_cap: Option<f64>,
 ) -> Result<SubPath, DynamicError> {
     let problem = team.sub_path(route);
-    let mut params = *params;
-    if !use_visibility {
-        params = params.alternatives(params.alternatives.source(AlternativeSource::Tree));
-    }
-    let planned = plan_sub_path(&problem, team.hulls, &params);
-    let timed = timed.and_then(|(alternatives, choice)| {
-        time_sub_path(&problem, team.hulls, alternatives, choice).ok()
-    });
+    let params = params.alternatives(*legs.planned.params());
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let planned = plan_sub_path_with_legs(&mut rng, &problem, team.hulls, &params, &legs.planned);
+    let timed = timed
+        .and_then(|choice| time_sub_path_with_legs(&problem, team.hulls, &legs.timed, choice).ok());
     let on_time = |sub_path: &SubPath| {
         let top = top_priority_completion(
             scenario,
@@ -555,11 +578,12 @@ mod tests {
                 assert_eq!(*route.nodes.last().expect("non-empty"), 12);
                 // The estimate is the timer's time of the route: the planned route is no slower.
                 let params = dynamic_params(&scenario, Preset::Improved, seed, 13);
-                let choice = improved.choices[agent].as_deref().expect("timed");
-                let timed = Some((&improved.alternatives, choice));
+                let choice = improved.choices[agent].as_deref();
+                assert!(choice.is_some(), "timed");
+                let legs = RouteLegs::new(&params.alternatives, true, improved.alternatives);
                 let team = team_problem(&scenario, 3);
                 let planned =
-                    plan_route(&scenario, &team, &route.nodes, &params, timed, true, None)
+                    plan_route(&scenario, &team, &route.nodes, &params, choice, &legs, None)
                         .expect("plans");
                 let estimate = route.length / scenario.robot().speed;
                 assert!(

@@ -237,8 +237,14 @@ fn improved_plan(
     let cap = reference.as_ref().map(|r| r.priority_time);
     // Small fields: the exact optimum's team (under the cap) too.
     finalists.extend(crate::exact::exact_finalist(scenario, k, cap));
-    let use_visibility = crate::improve::uses_visibility(scenario, improve);
     let team = team_problem(scenario, k);
+    // Only the search's finalists carry the timer's choices; they come first and share one
+    // timer's alternatives.
+    let legs = crate::improve::RouteLegs::new(
+        &dynamic_params(scenario, Preset::Improved, seed, n_prime).alternatives,
+        crate::improve::uses_visibility(scenario, improve),
+        finalists[0].alternatives,
+    );
     // Every finalist planned and separated (in parallel, collected in order); only the first
     // reports its sub-paths.
     use rayon::prelude::*;
@@ -274,17 +280,8 @@ fn improved_plan(
                     // The route timer's choice of alternatives fits only the route it timed.
                     let timed = found.choices[agent]
                         .as_deref()
-                        .filter(|_| route == routes[agent].as_slice())
-                        .map(|choice| (&found.alternatives, choice));
-                    crate::improve::plan_route(
-                        scenario,
-                        &team,
-                        route,
-                        &params,
-                        timed,
-                        use_visibility,
-                        cap,
-                    )
+                        .filter(|_| route == routes[agent].as_slice());
+                    crate::improve::plan_route(scenario, &team, route, &params, timed, &legs, cap)
                 },
             )
         })
