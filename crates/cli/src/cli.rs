@@ -169,8 +169,8 @@ struct GenerateArgs {
 enum PresetArg {
     /// The paper's values (section 5).
     Paper,
-    /// Tuned values beyond the paper: shorter plans, but planning takes far longer (about 11
-    /// times the paper preset's CPU on the paper scenario, on both cores).
+    /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 5 times
+    /// the paper preset's CPU on the paper scenario, on both cores).
     Improved,
 }
 

@@ -140,13 +140,14 @@ pub struct ImproveParams {
     /// about 10 s: up to about 200 sensor nodes with the paper's parameters); beyond, the
     /// improved preset runs without the never-worse guarantee.
     pub reference_work_limit: f64,
-    /// How many of the best distinct teams the search hands on (default 8): the pipeline plans
+    /// How many of the best distinct teams the search hands on (default 2): the pipeline plans
     /// and separates each and keeps the best separated plan that is at least as good as the
     /// [`Reference`], since the search's cap acts on the timer's unseparated times (without a
-    /// reference, the best team only). On the embedded scenario (k = 2..5) one team gives
-    /// 350.6 / 268.5 / 198.8 / 182.7 s and 8 give 350.6 / 262.2 / 198.8 / 180.5 s; before the
-    /// paper preset's priority exponent 2, one team fell back to the reference at k = 4 and 5
-    /// (`docs/benchmarks.md`, issue 14).
+    /// reference, the best team only). Each finalist costs about 0.3 s of CPU per k on the
+    /// embedded scenario. On the embedded scenario (seeds 0-4) and 4 generated fields,
+    /// k = 2..5 (36 plans), the geometric-mean full time is 229.58 s with 8 finalists,
+    /// 229.64 s with 2 or 3 and 230.97 s with 1, and the embedded scenario's plans are the
+    /// same for 1 to 8 (`docs/benchmarks.md`, issue 14).
     pub finalists: usize,
     /// The screen of the local search, in loops of the robot's tightest circle (`2π/u_M`
     /// seconds each; default 1.5, 9.4 s for the paper's robot): a move is timed only if, by
@@ -174,7 +175,7 @@ impl ImproveParams {
             euclidean_start: true,
             perturbations: 60,
             reference_work_limit: 2e9,
-            finalists: 8,
+            finalists: 2,
             screen_loops: 1.5,
         }
     }
