@@ -140,15 +140,21 @@ pub struct ImproveParams {
     /// about 10 s: up to about 200 sensor nodes with the paper's parameters); beyond, the
     /// improved preset runs without the never-worse guarantee.
     pub reference_work_limit: f64,
-    /// How many of the best distinct teams the search hands on (default 2): the pipeline plans
-    /// and separates each and keeps the best separated plan that is at least as good as the
-    /// [`Reference`], since the search's cap acts on the timer's unseparated times (without a
-    /// reference, the best team only). Each finalist costs about 0.3 s of CPU per k on the
-    /// embedded scenario. On the embedded scenario (seeds 0-4) and 4 generated fields,
-    /// k = 2..5 (36 plans), the geometric-mean full time is 229.58 s with 8 finalists,
-    /// 229.64 s with 2 or 3 and 230.97 s with 1, and the embedded scenario's plans are the
-    /// same for 1 to 8 (`docs/benchmarks.md`, issue 14).
+    /// How many of the search's best distinct teams are always planned (default 2): the
+    /// pipeline plans and separates each and keeps the best separated plan that is at least as
+    /// good as the [`Reference`], since the search's cap acts on the timer's unseparated times
+    /// (without a reference, the best team only). Each finalist costs about 0.3 s of CPU per k
+    /// on the embedded scenario. On the embedded scenario (seeds 0-4) and 4 generated fields,
+    /// k = 2..5 (36 plans), the geometric-mean full time is 229.58 s with 8 finalists always
+    /// planned, 229.64 s with 2 or 3 and 230.97 s with 1, and the embedded scenario's plans
+    /// are the same for 1 to 8; where separation delays, more of them pay
+    /// ([`ImproveParams::finalists_when_delayed`]; `docs/benchmarks.md`, issue 14).
     pub finalists: usize,
+    /// How many of the search's teams are planned when the first [`ImproveParams::finalists`]
+    /// leave room (default 8): when separation delays the chosen plan's finish, or none is as
+    /// good as the [`Reference`], the search's next teams up to this many are planned and
+    /// separated too, and the best of all is kept.
+    pub finalists_when_delayed: usize,
     /// The screen of the local search, in loops of the robot's tightest circle (`2π/u_M`
     /// seconds each; default 1.5, 9.4 s for the paper's robot): a move is timed only if, by
     /// the matrix's estimate ([`cost_matrix`]), the routes it changes come within this much of
@@ -176,6 +182,7 @@ impl ImproveParams {
             perturbations: 60,
             reference_work_limit: 2e9,
             finalists: 2,
+            finalists_when_delayed: 8,
             screen_loops: 1.5,
         }
     }
@@ -285,8 +292,9 @@ pub fn improved_clustering(
     Ok(finalists.swap_remove(0))
 }
 
-/// [`improved_clustering`]'s finalists: the [`ImproveParams::finalists`] best distinct teams
-/// the search found (at least one), best first by the search's key, so the first is
+/// [`improved_clustering`]'s finalists: the best distinct teams the search found, as many as
+/// the larger of [`ImproveParams::finalists`] and [`ImproveParams::finalists_when_delayed`]
+/// (at least one; one without a reference), best first by the search's key, so the first is
 /// [`improved_clustering`]'s; `progress` is told the share of the stay budget spent, in
 /// permille (0 to 1000, rising; called at most once per permille, from the searching threads).
 ///
@@ -362,7 +370,7 @@ pub fn improved_finalists(
         }),
         // Without a reference there is no never-worse rule to meet: the best team alone.
         finalists: if reference.is_some() {
-            params.finalists
+            params.finalists.max(params.finalists_when_delayed)
         } else {
             1
         },
@@ -631,7 +639,8 @@ mod tests {
     #[test]
     fn finalists_are_distinct_teams_best_first() {
         let scenario = scenario(12, 3, 3, 7);
-        let params = ImproveParams::new().max_stays(300_000).finalists(3);
+        let mut params = ImproveParams::new().max_stays(300_000).finalists(2);
+        params.finalists_when_delayed = 3;
         let alone = improved_finalists(&scenario, 3, 7, &params, None, &|_| {}).expect("plans");
         assert_eq!(alone.len(), 1, "without a reference, the best team only");
         // A reference that caps nothing: the search's key is the plain route costs.

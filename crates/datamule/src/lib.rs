@@ -47,8 +47,10 @@
 #![forbid(unsafe_code)]
 
 /// Why a plan could not be made.
+mod agents;
 pub mod error;
 pub mod exact;
+mod finalists;
 /// Random valid scenarios in the paper's style.
 pub mod generate;
 pub mod improve;
@@ -61,6 +63,7 @@ pub mod params;
 pub mod pipeline;
 /// The algorithms' inputs built from a scenario (clustering and team problems).
 pub mod problem;
+mod progress;
 /// Between plan-file segment records and geometry segments.
 pub mod record;
 /// Robots kept apart by waiting loops.

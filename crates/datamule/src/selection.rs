@@ -18,35 +18,47 @@ pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
 /// finalist failed and there is no paper plan.
 pub(crate) fn best_of(
     scenario: &Scenario,
-    finalists: Vec<Result<Planned, PlanError>>,
+    mut finalists: Vec<Result<Planned, PlanError>>,
     paper: Option<Planned>,
 ) -> Result<Planned, PlanError> {
-    let mut first_error = None;
-    let mut best: Option<((f64, f64), Planned)> = None;
-    let bar = paper.as_ref().map(|paper| times(scenario, &paper.1));
-    for finalist in finalists {
-        match finalist {
-            Err(error) => {
-                first_error.get_or_insert(error);
-            }
-            Ok(plan) => {
-                let times = times(scenario, &plan.1);
-                if bar.is_some_and(|bar| !no_worse(times, bar)) {
-                    continue;
-                }
-                if best.as_ref().is_none_or(|(best, _)| times < *best) {
-                    best = Some((times, plan));
-                }
-            }
+    let chosen = best_index(
+        scenario,
+        finalists
+            .iter()
+            .map(|finalist| finalist.as_ref().ok().map(|plan| plan.1.as_slice())),
+        paper.as_ref().map(|paper| paper.1.as_slice()),
+    );
+    match (chosen, paper) {
+        (Some(index), _) => finalists.swap_remove(index),
+        (None, Some(paper)) => Ok(paper),
+        (None, None) => finalists
+            .into_iter()
+            .find_map(Result::err)
+            // No finalists at all (the search always hands on one).
+            .map_or(Err(PlanError::NoAgents), Err),
+    }
+}
+
+/// The index of the finalist [`best_of`] chooses among `finalists` (the agents' plans, `None`
+/// for one that failed), `None` when it chooses the paper preset's plan or there is none.
+pub(crate) fn best_index<'a>(
+    scenario: &Scenario,
+    finalists: impl IntoIterator<Item = Option<&'a [AgentPlan]>>,
+    paper: Option<&[AgentPlan]>,
+) -> Option<usize> {
+    let bar = paper.map(|paper| times(scenario, paper));
+    let mut best: Option<((f64, f64), usize)> = None;
+    for (index, agents) in finalists.into_iter().enumerate() {
+        let Some(agents) = agents else { continue };
+        let times = times(scenario, agents);
+        if bar.is_some_and(|bar| !no_worse(times, bar)) {
+            continue;
+        }
+        if best.is_none_or(|(best, _)| times < best) {
+            best = Some((times, index));
         }
     }
-    match (best, paper, first_error) {
-        (Some((_, plan)), _, _) => Ok(plan),
-        (None, Some(paper), _) => Ok(paper),
-        (None, None, Some(error)) => Err(error),
-        // No finalists at all (the search always hands on one).
-        (None, None, None) => Err(PlanError::NoAgents),
-    }
+    best.map(|(_, index)| index)
 }
 
 /// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up

@@ -1,0 +1,268 @@
+//! The improved preset's plan: the search's finalists planned with Algorithms 3-5, separated,
+//! and chosen by the never-worse rule ([`best_of`]).
+//!
+//! The first [`ImproveParams::finalists`] teams (and, on small fields, the exact optimum's
+//! team) are planned in parallel. The rest of the search's teams, up to
+//! [`ImproveParams::finalists_when_delayed`], are planned too only when those first ones leave
+//! something to win: when the robots' separation delays the chosen plan's finish, or when none
+//! is as good as the paper preset's plan. Where separation costs nothing, the search's order is
+//! the plans' order and a later team rarely wins; where it delays, a team the search ranked
+//! lower is often the better separated plan.
+
+use datamule_aco_cluster::{Clustering, evaluate_routes};
+use datamule_format::Preset;
+use rayon::prelude::*;
+
+use crate::agents::{Separated, check_cluster_work, cluster_work, paper_plan, plan_agents};
+use crate::error::PlanError;
+use crate::improve::{ImproveParams, ImprovedClustering, Reference, RouteLegs};
+use crate::params::{cluster_params, dynamic_params};
+use crate::problem::{check_counts, cluster_problem, team_problem};
+use crate::progress::Progress;
+use crate::scenario::Scenario;
+use crate::selection::{Planned, best_index, best_of, full_time, priority_time};
+
+/// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`]: the
+/// search's finalists planned and separated, chosen by [`best_of`].
+pub(crate) fn improved_plan(
+    scenario: &Scenario,
+    k: usize,
+    seed: u64,
+    improve: &ImproveParams,
+    delays_for_speed: bool,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Planned, PlanError> {
+    check_counts(scenario, k)?;
+    progress(Progress::Clustering);
+    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
+    let params = cluster_params(scenario.solver(), Preset::Improved, seed);
+    check_cluster_work(&params, n_prime, scenario.sensors().len())?;
+    // The reference: the paper preset's plan, when it is cheap enough.
+    let paper_params = cluster_params(scenario.solver(), Preset::Paper, seed);
+    let paper = (cluster_work(&paper_params, n_prime, scenario.sensors().len())
+        <= improve.reference_work_limit)
+        .then(|| {
+            progress(Progress::Reference);
+            paper_plan(scenario, k, seed, &|_| {}).ok()
+        })
+        .flatten();
+    let reference = paper.as_ref().map(|(clustering, agents)| Reference {
+        routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
+        priority_time: priority_time(scenario, agents),
+    });
+    let mut teams = crate::improve::improved_finalists(
+        scenario,
+        k,
+        seed,
+        improve,
+        reference.as_ref(),
+        &|permille| progress(Progress::Search { permille }),
+    )?;
+    let cap = reference.as_ref().map(|r| r.priority_time);
+    // The first finalists, then small fields' exact optimum's team (under the cap), then the
+    // rest of the search's teams.
+    let rest = teams.split_off(improve.finalists.clamp(1, teams.len()));
+    teams.extend(crate::exact::exact_finalist(scenario, k, cap));
+    let first = teams.len();
+    teams.extend(rest);
+    let team = team_problem(scenario, k);
+    // Only the search's teams carry the timer's choices, and the first team is one: all index
+    // the alternatives of the one route timer.
+    let legs = RouteLegs::new(
+        &dynamic_params(scenario, Preset::Improved, seed, n_prime).alternatives,
+        crate::improve::uses_visibility(scenario, improve),
+        teams[0].alternatives,
+    );
+    // One finalist planned and separated; only the first reports its sub-paths.
+    let silent = |_: Progress| {};
+    let plan_one = |index: usize, found: &ImprovedClustering| -> Result<Separated, PlanError> {
+        let progress: &(dyn Fn(Progress) + Sync) = if index == 0 { progress } else { &silent };
+        // The improved routes carry the route timer's estimate (`t_full · v`) and cost in
+        // seconds; the plan records Algorithm 2's Euclidean estimate and `J` for them, as the
+        // paper preset does, so `estimated_time` and `cluster_cost` mean the same under both
+        // presets.
+        let routes: Vec<Vec<usize>> = found
+            .clustering
+            .routes
+            .iter()
+            .map(|r| r.nodes.clone())
+            .collect();
+        let clustering = euclidean_clustering(scenario, k, &routes)?;
+        plan_agents(
+            scenario,
+            clustering,
+            progress,
+            delays_for_speed,
+            |agent, route| {
+                let params = dynamic_params(
+                    scenario,
+                    Preset::Improved,
+                    seed.wrapping_add(1 + agent as u64),
+                    n_prime,
+                );
+                // The route timer's choice of alternatives fits only the route it timed.
+                let timed = found.choices[agent]
+                    .as_deref()
+                    .filter(|_| route == routes[agent].as_slice());
+                crate::improve::plan_route(scenario, &team, route, &params, timed, &legs, cap)
+            },
+        )
+    };
+    // In parallel, collected in order.
+    let plan_all = |range: std::ops::Range<usize>| -> Vec<Result<Separated, PlanError>> {
+        teams[range.clone()]
+            .par_iter()
+            .zip(range)
+            .map(|(found, index)| plan_one(index, found))
+            .collect()
+    };
+    let mut planned = plan_all(0..first);
+    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref()) {
+        planned.extend(plan_all(first..teams.len()));
+    }
+    let planned = planned
+        .into_iter()
+        .map(|separated| separated.map(|separated| separated.planned))
+        .collect();
+    best_of(scenario, planned, paper)
+}
+
+/// Whether planning more finalists may win something: the plan [`best_of`] would choose among
+/// `planned` finishes later than before its robots were separated, or it is not one of them.
+fn leaves_room(
+    scenario: &Scenario,
+    planned: &[Result<Separated, PlanError>],
+    paper: Option<&Planned>,
+) -> bool {
+    let chosen = best_index(
+        scenario,
+        planned.iter().map(|separated| {
+            separated
+                .as_ref()
+                .ok()
+                .map(|separated| separated.planned.1.as_slice())
+        }),
+        paper.map(|paper| paper.1.as_slice()),
+    );
+    match chosen.map(|index| &planned[index]) {
+        Some(Ok(separated)) => {
+            full_time(&separated.planned.1) > separated.unseparated * (1.0 + 1e-9)
+        }
+        _ => true,
+    }
+}
+
+/// Algorithm 2's Euclidean lengths `L_s`, priority terms and `J` (Eqs. 10-11) of `routes`.
+fn euclidean_clustering(
+    scenario: &Scenario,
+    k: usize,
+    routes: &[Vec<usize>],
+) -> Result<Clustering, PlanError> {
+    let problem = cluster_problem(scenario, k)?;
+    evaluate_routes(&problem, routes).map_err(PlanError::Cluster)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{GenerateParams, generate};
+    use datamule_format::AgentPlan;
+
+    fn small_scenario(seed: u64) -> Scenario {
+        let mut file = generate(&GenerateParams::new(10, 4, 3).seed(seed).field_size(150.0))
+            .expect("generated");
+        file.solver.cluster.cycles = Some(20);
+        file.solver.dynamic.cycles = Some(5);
+        Scenario::from_file_model(file).expect("valid")
+    }
+
+    #[test]
+    fn improved_is_never_worse_than_paper_in_full_or_top_priority_time() {
+        for seed in 0..6 {
+            let scenario = small_scenario(seed);
+            let paper = paper_plan(&scenario, 3, seed, &|_| {}).expect("paper plans");
+            let params = crate::improve::ImproveParams::new();
+            let improved =
+                improved_plan(&scenario, 3, seed, &params, true, &|_| {}).expect("improved plans");
+            assert!(
+                crate::selection::dominates(&scenario, &improved.1, &paper.1),
+                "seed {seed}"
+            );
+            if improved.1 == paper.1 {
+                continue;
+            }
+            // The selection: a plan that does not dominate the reference gives way to it.
+            let swapped = best_of(&scenario, vec![Ok(paper.clone())], Some(improved.clone()));
+            assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
+            let failed = vec![Err(PlanError::NoAgents)];
+            let chosen = best_of(&scenario, failed, Some(paper.clone()));
+            assert_eq!(chosen.expect("a plan").1, paper.1);
+            // Of finalists that both dominate it, the one with the lesser (full, top-priority)
+            // time, the earlier on ties.
+            let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
+            let both = vec![Ok(paper.clone()), Ok(improved.clone())];
+            let chosen = best_of(&scenario, both, Some(paper.clone())).expect("a plan");
+            let expected = if times(&improved.1) < times(&paper.1) {
+                &improved.1
+            } else {
+                &paper.1
+            };
+            assert_eq!(&chosen.1, expected, "seed {seed}");
+        }
+    }
+
+    /// More finalists are planned exactly when the chosen plan was delayed by separation or
+    /// there is no finalist to choose.
+    #[test]
+    fn more_finalists_only_when_separation_delays_or_none_qualifies() {
+        let scenario = small_scenario(2);
+        let plan = paper_plan(&scenario, 3, 2, &|_| {}).expect("paper plans");
+        let full = full_time(&plan.1);
+        let separated = |unseparated: f64| Separated {
+            planned: plan.clone(),
+            unseparated,
+        };
+        assert!(!leaves_room(&scenario, &[Ok(separated(full))], None));
+        assert!(!leaves_room(&scenario, &[Ok(separated(full))], Some(&plan)));
+        assert!(leaves_room(&scenario, &[Ok(separated(full - 1.0))], None));
+        assert!(leaves_room(&scenario, &[Err(PlanError::NoAgents)], None));
+        // A reference that the finalist does not match in full time: none qualifies.
+        let mut better = plan.clone();
+        for agent in &mut better.1 {
+            agent.t_full -= 1.0;
+        }
+        assert!(leaves_room(
+            &scenario,
+            &[Ok(separated(full))],
+            Some(&better)
+        ));
+        // The chosen one decides, not the first.
+        let delayed = Separated {
+            planned: better.clone(),
+            unseparated: full - 2.0,
+        };
+        assert!(leaves_room(
+            &scenario,
+            &[Ok(separated(full)), Ok(delayed)],
+            None
+        ));
+    }
+
+    /// Planning the search's further teams never gives a worse plan, and with one finalist
+    /// and no further ones the plan is the first team's.
+    #[test]
+    fn further_finalists_never_worsen_the_plan() {
+        for seed in [1, 4] {
+            let scenario = small_scenario(seed);
+            let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
+            let plan = |finalists: usize, when_delayed: usize| {
+                let mut params = ImproveParams::new().finalists(finalists);
+                params.finalists_when_delayed = when_delayed;
+                improved_plan(&scenario, 3, seed, &params, true, &|_| {}).expect("plans")
+            };
+            let alone = plan(1, 1);
+            let more = plan(1, 8);
+            assert!(times(&more.1) <= times(&alone.1), "seed {seed}");
+        }
+    }
+}
