@@ -3,12 +3,12 @@
 //! each leg's alternatives once.
 
 use std::collections::HashMap;
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use datamule_geometry::{DirectedCircle, Rotation};
+use datamule_geometry::DirectedCircle;
 
 use crate::alternatives::{Alternative, alternatives_between};
-use crate::shared::SharedHulls;
+use crate::shared::{CircleKey, SharedHulls, circle_key};
 use crate::{AlternativeParams, NoAlternativeReason};
 
 /// The alternatives ([`crate::leg_alternatives`]) of the legs asked for so far, for one field's
@@ -31,11 +31,14 @@ use crate::{AlternativeParams, NoAlternativeReason};
 #[derive(Debug)]
 pub struct LegCache {
     params: AlternativeParams,
-    legs: Mutex<HashMap<LegKey, Result<Vec<Alternative>, NoAlternativeReason>>>,
+    legs: Mutex<LegTable>,
 }
 
-/// A leg's two circles: per circle the bits of its centre and radius, and its rotation.
-type LegKey = [(u64, u64, u64, bool); 2];
+/// A leg's alternatives, or why it has none, by the leg.
+type LegTable = HashMap<LegKey, Result<Vec<Alternative>, NoAlternativeReason>>;
+
+/// A leg's two circles.
+type LegKey = [CircleKey; 2];
 
 impl LegCache {
     /// An empty cache for legs enumerated with `params`.
@@ -79,20 +82,8 @@ impl LegCache {
         alternatives
     }
 
-    fn lock(
-        &self,
-    ) -> std::sync::MutexGuard<'_, HashMap<LegKey, Result<Vec<Alternative>, NoAlternativeReason>>>
-    {
+    fn lock(&self) -> MutexGuard<'_, LegTable> {
         // An entry is inserted whole, so a panic elsewhere cannot leave one half-written.
         self.legs.lock().unwrap_or_else(PoisonError::into_inner)
     }
-}
-
-fn circle_key(circle: &DirectedCircle) -> (u64, u64, u64, bool) {
-    (
-        circle.center.x.to_bits(),
-        circle.center.y.to_bits(),
-        circle.radius.to_bits(),
-        circle.rotation == Rotation::Clockwise,
-    )
 }

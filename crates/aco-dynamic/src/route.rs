@@ -9,8 +9,9 @@ use datamule_geometry::{
 };
 
 use crate::link::{Link, Waypoint, link_of, wrap_length_between};
-use crate::shared::SharedHulls;
+use crate::shared::{CircleLinks, SharedHulls, hull_key};
 use crate::{Alternative, Pass};
+use std::sync::Arc;
 
 /// Segments shorter than this (metres) are dropped from alternatives and sub-paths.
 pub const MIN_SEGMENT_LENGTH: f64 = 1e-12;
@@ -21,6 +22,9 @@ pub(crate) struct Field<'a> {
     pub shared: &'a SharedHulls,
     pub from: DirectedCircle,
     pub to: DirectedCircle,
+    /// The field-wide caches of the links and wraps next to each circle alone.
+    from_links: Arc<CircleLinks>,
+    to_links: Arc<CircleLinks>,
     /// Links from a circle, indexed by `2 · key(y) + circle` (circle 0 for `From`, 1 for `To`).
     links_from_circle: RefCell<Vec<Option<Option<Link>>>>,
     /// Links from a hull to a circle, indexed by `2 · key(x) + circle`.
@@ -36,6 +40,8 @@ impl<'a> Field<'a> {
             shared,
             from,
             to,
+            from_links: shared.circle_links(&from),
+            to_links: shared.circle_links(&to),
             links_from_circle: RefCell::new(vec![None; 2 * n_waypoints]),
             links_to_circle: RefCell::new(vec![None; 2 * n_waypoints]),
             wraps: RefCell::new(BTreeMap::new()),
@@ -70,10 +76,18 @@ impl<'a> Field<'a> {
             (Waypoint::Hull(a, rotation_a), Waypoint::Hull(b, rotation_b)) => {
                 return self.shared.hull_link((a, rotation_a), (b, rotation_b));
             }
+            // A link between one circle and a hull: cached with the circle, for every leg.
+            (Waypoint::From, Waypoint::Hull(hull, rotation)) => {
+                return *self.from_links.to_hull[hull_key(hull, rotation)]
+                    .get_or_init(|| self.compute_link(x, y));
+            }
+            (Waypoint::Hull(hull, rotation), Waypoint::To) => {
+                return *self.to_links.from_hull[hull_key(hull, rotation)]
+                    .get_or_init(|| self.compute_link(x, y));
+            }
             (Waypoint::From, _) => (&self.links_from_circle, 2 * self.key(y)),
             (Waypoint::To, _) => (&self.links_from_circle, 2 * self.key(y) + 1),
             (_, Waypoint::From) => (&self.links_to_circle, 2 * self.key(x)),
-            (_, Waypoint::To) => (&self.links_to_circle, 2 * self.key(x) + 1),
         };
         if let Some(link) = cache.borrow()[key] {
             return link;
@@ -108,14 +122,41 @@ impl<'a> Field<'a> {
                 .shared
                 .hull_wrap_length(hull_before, hull_middle, hull_after);
         }
+        let compute = || {
+            self.connect(before, middle).and_then(|arrive| {
+                let leave = self.connect(middle, after)?;
+                wrap_length_between(self.shared.index(), hull_middle, &arrive, &leave)
+            })
+        };
+        // Next to one circle and between hulls otherwise: cached with the circle.
+        let middle_key = hull_key(hull_middle.0, hull_middle.1);
+        match (
+            before,
+            SharedHulls::as_hull(before),
+            SharedHulls::as_hull(after),
+            after,
+        ) {
+            (Waypoint::From, _, Some(hull_after), _) => {
+                return *self.from_links.wraps_after.get_or_init(
+                    middle_key,
+                    hull_key(hull_after.0, hull_after.1),
+                    compute,
+                );
+            }
+            (_, Some(hull_before), _, Waypoint::To) => {
+                return *self.to_links.wraps_before.get_or_init(
+                    hull_key(hull_before.0, hull_before.1),
+                    middle_key,
+                    compute,
+                );
+            }
+            _ => {}
+        }
         let key = (self.key(before), self.key(middle), self.key(after));
         if let Some(length) = self.wraps.borrow().get(&key) {
             return *length;
         }
-        let length = self.connect(before, middle).and_then(|arrive| {
-            let leave = self.connect(middle, after)?;
-            wrap_length_between(self.shared.index(), hull_middle, &arrive, &leave)
-        });
+        let length = compute();
         self.wraps.borrow_mut().insert(key, length);
         length
     }
@@ -234,5 +275,104 @@ pub(crate) fn hull_of(waypoint: Waypoint) -> Option<usize> {
     match waypoint {
         Waypoint::Hull(hull, _) => Some(hull),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use datamule_geometry::safety_hull;
+    use glam::DVec2;
+
+    /// Everything a [`Field`] caches per circle for one leg, as exact bits: the links from
+    /// `From` and to `To` for every hull waypoint, and the wraps next to either circle; through
+    /// the caches, or (`direct`) computed from the tangents without them.
+    fn values(field: &Field<'_>, direct: bool) -> Vec<Option<[u64; 8]>> {
+        let bits = |link: Option<Link>| {
+            link.map(|link| {
+                [
+                    link.line.from.x.to_bits(),
+                    link.line.from.y.to_bits(),
+                    link.line.to.x.to_bits(),
+                    link.line.to.y.to_bits(),
+                    link.from_angle.to_bits(),
+                    link.to_angle.to_bits(),
+                    (link.from_corner * 2 + link.to_corner) as u64,
+                    u64::from(link.free),
+                ]
+            })
+        };
+        let link = |x, y| {
+            if direct {
+                field.compute_link(x, y)
+            } else {
+                field.connect(x, y)
+            }
+        };
+        let wrap = |before, middle, after| {
+            let length = if direct {
+                let hull = SharedHulls::as_hull(middle).expect("a hull");
+                field.compute_link(before, middle).and_then(|arrive| {
+                    let leave = field.compute_link(middle, after)?;
+                    wrap_length_between(field.shared.index(), hull, &arrive, &leave)
+                })
+            } else {
+                field.wrap_length(before, middle, after)
+            };
+            length.map(|length| [length.to_bits(), 0, 0, 0, 0, 0, 0, 0])
+        };
+        let hulls: Vec<Waypoint> = field.hull_waypoints().collect();
+        let mut values = Vec::new();
+        for &m in &hulls {
+            values.push(bits(link(Waypoint::From, m)));
+            values.push(bits(link(m, Waypoint::To)));
+            values.push(wrap(Waypoint::From, m, Waypoint::To));
+            for &other in &hulls {
+                values.push(wrap(Waypoint::From, m, other));
+                values.push(wrap(other, m, Waypoint::To));
+            }
+        }
+        values
+    }
+
+    /// The circle caches shared by every leg on a field give, bit for bit, what the tangents
+    /// give without them, whichever legs asked first: the cache keys tell every hull waypoint,
+    /// rotation and circle apart.
+    #[test]
+    fn circle_caches_match_fresh_fields() {
+        let square = |x: f64, y: f64| {
+            let corners = [(0.0, 0.0), (6.0, 0.0), (6.0, 6.0), (0.0, 6.0)];
+            let points: Vec<DVec2> = corners
+                .iter()
+                .map(|&(dx, dy)| DVec2::new(x + dx, y + dy))
+                .collect();
+            safety_hull(&points, 2.0, 4.0).expect("valid obstacle")
+        };
+        let hulls = vec![square(20.0, 0.0), square(30.0, 14.0), square(12.0, 24.0)];
+        let circle = |x: f64, y: f64, rotation| {
+            DirectedCircle::new(DVec2::new(x, y), 4.0, rotation).expect("valid circle")
+        };
+        let circles = [
+            circle(0.0, 0.0, Rotation::CounterClockwise),
+            circle(50.0, 5.0, Rotation::Clockwise),
+            circle(40.0, 40.0, Rotation::CounterClockwise),
+            circle(0.0, 40.0, Rotation::Clockwise),
+            // The first circle turning the other way: its own cache entry.
+            circle(0.0, 0.0, Rotation::Clockwise),
+        ];
+        let shared = SharedHulls::new(hulls.clone());
+        let mut found = 0;
+        for from in 0..circles.len() {
+            for to in (0..circles.len()).rev().filter(|&to| to != from) {
+                let cached = Field::new(circles[from], circles[to], &shared);
+                let expected = values(&cached, true);
+                found += expected.iter().flatten().count();
+                assert_eq!(values(&cached, false), expected, "leg {from} -> {to}");
+            }
+        }
+        assert!(
+            found > 500,
+            "too few links and wraps exist to test anything: {found}"
+        );
     }
 }

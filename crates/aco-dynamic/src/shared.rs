@@ -1,24 +1,30 @@
 //! The per-field part of leg enumeration, built once and shared by every leg and thread: the
-//! hull index and the hull–hull tangents and wraps, which do not depend on a leg's circles.
+//! hull index, the hull–hull tangents and wraps, which do not depend on a leg's circles, and per
+//! circle the tangents and wraps between it and the hulls, which depend on that circle alone.
 
 use std::borrow::Cow;
+use std::collections::HashMap;
 use std::fmt;
 use std::ops::Deref;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
 
-use datamule_geometry::{HullIndex, Rotation, SafetyHull, Segment, tangent_hull_hull};
+use datamule_geometry::{
+    DirectedCircle, HullIndex, Rotation, SafetyHull, Segment, tangent_hull_hull,
+};
 
 use crate::link::{Link, Waypoint, link_of, wrap_length_between};
 
 /// Safety hulls indexed once for many legs: a [`HullIndex`] (a bounding-volume hierarchy over
-/// the hull boxes) and a cache of the hull–hull supporting tangents and of the wraps between
-/// them, filled lazily and shared by every leg planned on the field.
+/// the hull boxes) and caches of the hull–hull supporting tangents and of the wraps between
+/// them, and per circle (bit for bit) of its tangents to and from the hulls and the wraps next
+/// to them, filled lazily and shared by every leg planned on the field.
 ///
 /// Pass it wherever the planners take hulls ([`crate::leg_alternatives`],
 /// [`crate::plan_sub_path`], [`crate::time_sub_path`]): the results are bit-identical to
 /// passing the plain slice, only faster when many legs share the field. It is `Send + Sync`
 /// (each cache entry is a [`OnceLock`], computed by whichever thread needs it first; every
-/// entry is a pure function of the hulls, so the order of evaluation changes nothing), and it
+/// entry is a pure function of the hulls and its circle, so the order of evaluation changes
+/// nothing), and it
 /// dereferences to the hull slice.
 ///
 /// # Examples
@@ -40,13 +46,54 @@ use crate::link::{Link, Waypoint, link_of, wrap_length_between};
 /// );
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Clone)]
 pub struct SharedHulls {
     index: HullIndex,
     /// Hull–hull links, by the two hull waypoints' keys ([`hull_key`]).
     links: LazyGrid<Option<Link>>,
     /// Hull–hull–hull wrap lengths: by the middle waypoint's key, then before × after.
     wraps: Box<[OnceLock<LazyGrid<Option<f64>>>]>,
+    /// Per circle (by [`circle_key`]) the links between it and the hulls and the wraps next to
+    /// them: a circle starts or ends many legs.
+    circles: Mutex<HashMap<CircleKey, Arc<CircleLinks>>>,
+}
+
+impl Clone for SharedHulls {
+    fn clone(&self) -> Self {
+        Self {
+            index: self.index.clone(),
+            links: self.links.clone(),
+            wraps: self.wraps.clone(),
+            circles: Mutex::new(self.lock_circles().clone()),
+        }
+    }
+}
+
+/// A circle's bits: its centre and radius, and whether it turns clockwise.
+pub(crate) type CircleKey = (u64, u64, u64, bool);
+
+/// The key of `circle` in the caches: equal circles, bit for bit, share it.
+pub(crate) fn circle_key(circle: &DirectedCircle) -> CircleKey {
+    (
+        circle.center.x.to_bits(),
+        circle.center.y.to_bits(),
+        circle.radius.to_bits(),
+        circle.rotation == Rotation::Clockwise,
+    )
+}
+
+/// One circle's links with the hulls and the wraps next to them, each computed on first use
+/// (by the hull waypoints' keys, [`hull_key`]).
+pub(crate) struct CircleLinks {
+    /// The link from the circle to a hull waypoint.
+    pub to_hull: Box<[OnceLock<Option<Link>>]>,
+    /// The link from a hull waypoint to the circle.
+    pub from_hull: Box<[OnceLock<Option<Link>>]>,
+    /// The wrap around `middle` after the link from the circle, before the link to `after`:
+    /// by middle × after.
+    pub wraps_after: LazyGrid<Option<f64>>,
+    /// The wrap around `middle` after the link from `before`, before the link to the circle:
+    /// by before × middle.
+    pub wraps_before: LazyGrid<Option<f64>>,
 }
 
 /// A hull slice given to a planner is indexed with a tree from this many hulls on (below, its
@@ -76,7 +123,30 @@ impl SharedHulls {
             index,
             links: LazyGrid::new(n_keys, n_keys),
             wraps: (0..n_keys).map(|_| OnceLock::new()).collect(),
+            circles: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// The cached links and wraps of `circle` (empty on its first use).
+    pub(crate) fn circle_links(&self, circle: &DirectedCircle) -> Arc<CircleLinks> {
+        let n_keys = 2 * self.hulls().len();
+        Arc::clone(
+            self.lock_circles()
+                .entry(circle_key(circle))
+                .or_insert_with(|| {
+                    Arc::new(CircleLinks {
+                        to_hull: (0..n_keys).map(|_| OnceLock::new()).collect(),
+                        from_hull: (0..n_keys).map(|_| OnceLock::new()).collect(),
+                        wraps_after: LazyGrid::new(n_keys, n_keys),
+                        wraps_before: LazyGrid::new(n_keys, n_keys),
+                    })
+                }),
+        )
+    }
+
+    fn lock_circles(&self) -> MutexGuard<'_, HashMap<CircleKey, Arc<CircleLinks>>> {
+        // An entry is inserted whole, so a panic elsewhere cannot leave one half-written.
+        self.circles.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
     /// The hull index (the hulls, the hierarchy over their boxes, their neighbours).
@@ -135,7 +205,7 @@ impl SharedHulls {
 pub(crate) type Hw = (usize, Rotation);
 
 /// The key of a hull waypoint in the caches: `2 · hull`, plus one for clockwise.
-fn hull_key(hull: usize, rotation: Rotation) -> usize {
+pub(crate) fn hull_key(hull: usize, rotation: Rotation) -> usize {
     match rotation {
         Rotation::CounterClockwise => 2 * hull,
         Rotation::Clockwise => 2 * hull + 1,
@@ -224,7 +294,7 @@ mod sealed {
 /// A `rows × columns` table whose rows are allocated, and whose entries are computed, on first
 /// use (each entry once, by whichever thread asks first).
 #[derive(Clone)]
-struct LazyGrid<T> {
+pub(crate) struct LazyGrid<T> {
     columns: usize,
     rows: Box<[OnceLock<LazyRow<T>>]>,
 }
@@ -241,7 +311,7 @@ impl<T> LazyGrid<T> {
     }
 
     /// The entry at `(row, column)`, computed with `init` if it is the first request.
-    fn get_or_init(&self, row: usize, column: usize, init: impl FnOnce() -> T) -> &T {
+    pub(crate) fn get_or_init(&self, row: usize, column: usize, init: impl FnOnce() -> T) -> &T {
         let cells =
             self.rows[row].get_or_init(|| (0..self.columns).map(|_| OnceLock::new()).collect());
         cells[column].get_or_init(init)
