@@ -169,7 +169,7 @@ struct GenerateArgs {
 enum PresetArg {
     /// The paper's values (section 5).
     Paper,
-    /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 5 times
+    /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 4 times
     /// the paper preset's CPU on the paper scenario, on both cores).
     Improved,
 }
