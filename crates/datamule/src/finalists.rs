@@ -5,7 +5,8 @@
 //! team) are planned in parallel. The rest of the search's teams, up to
 //! [`ImproveParams::finalists_when_delayed`], are planned too only when those first ones leave
 //! something to win: when the robots' separation delays the chosen plan's finish, or when none
-//! is as good as the paper preset's plan. Where separation costs nothing, the search's order is
+//! is as good as the paper preset's plan; and always on fields small enough for the exact
+//! optimum, where each costs milliseconds. Where separation costs nothing, the search's order is
 //! the plans' order and a later team rarely wins; where it delays, a team the search ranked
 //! lower is often the better separated plan.
 
@@ -60,11 +61,15 @@ pub(crate) fn improved_plan(
     )?;
     let cap = reference.as_ref().map(|r| r.priority_time);
     // The first finalists, then small fields' exact optimum's team (under the cap), then the
-    // rest of the search's teams.
+    // rest of the search's teams. On those small fields every finalist costs milliseconds, so
+    // all are planned.
     let rest = teams.split_off(improve.finalists.clamp(1, teams.len()));
-    teams.extend(crate::exact::exact_finalist(scenario, k, cap));
+    let exact = crate::exact::exact_finalist(scenario, k, cap);
+    let small = exact.is_some();
+    teams.extend(exact);
     let first = teams.len();
     teams.extend(rest);
+    let first = if small { teams.len() } else { first };
     let team = team_problem(scenario, k);
     // Only the search's teams carry the timer's choices, and the first team is one: all index
     // the alternatives of the one route timer.
@@ -246,6 +251,28 @@ mod tests {
             &[Ok(separated(full)), Ok(delayed)],
             None
         ));
+    }
+
+    /// On a field small enough for the exact optimum every finalist is planned: the plan is
+    /// the one of 8 finalists always planned. (On this field, the exact-gap benchmark's field
+    /// 15, the first two alone give a longer plan.)
+    #[test]
+    fn small_fields_plan_every_finalist() {
+        let (n, obstacles, k, seed) = (6, 1, 3, 115);
+        let side = 200.0 * (n as f64 / 40.0).sqrt();
+        let model = generate(
+            &GenerateParams::new(n, obstacles, k)
+                .seed(seed)
+                .field_size(side),
+        )
+        .expect("generated");
+        let scenario = Scenario::from_file_model(model).expect("valid");
+        let plan = |params: &ImproveParams| {
+            improved_plan(&scenario, k, seed, params, true, &|_| {}).expect("plans")
+        };
+        let default = plan(&ImproveParams::new());
+        let all = plan(&ImproveParams::new().finalists(8));
+        assert_eq!(default.1, all.1);
     }
 
     /// Planning the search's further teams never gives a worse plan, and with one finalist
