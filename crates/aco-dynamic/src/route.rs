@@ -130,22 +130,17 @@ impl<'a> Field<'a> {
         };
         // Next to one circle and between hulls otherwise: cached with the circle.
         let middle_key = hull_key(hull_middle.0, hull_middle.1);
-        match (
-            before,
-            SharedHulls::as_hull(before),
-            SharedHulls::as_hull(after),
-            after,
-        ) {
-            (Waypoint::From, _, Some(hull_after), _) => {
+        match (before, after) {
+            (Waypoint::From, Waypoint::Hull(hull, rotation)) => {
                 return *self.from_links.wraps_after.get_or_init(
                     middle_key,
-                    hull_key(hull_after.0, hull_after.1),
+                    hull_key(hull, rotation),
                     compute,
                 );
             }
-            (_, Some(hull_before), _, Waypoint::To) => {
+            (Waypoint::Hull(hull, rotation), Waypoint::To) => {
                 return *self.to_links.wraps_before.get_or_init(
-                    hull_key(hull_before.0, hull_before.1),
+                    hull_key(hull, rotation),
                     middle_key,
                     compute,
                 );
