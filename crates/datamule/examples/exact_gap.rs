@@ -9,6 +9,7 @@
 use std::time::Instant;
 
 use datamule::exact::{exact_optimum, exact_optimum_capped};
+use datamule::format::NeverWorseIn;
 use datamule::generate::{GenerateParams, generate};
 use datamule::{PlanOptions, Preset, Scenario};
 
@@ -19,9 +20,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(30);
     println!(
-        "field  n  obst  k   optimum  capped  paper  improved   gap_paper  gap_improved  gap_no_delays  gap_unseparated  gap_to_capped  solved  assign  t_exact"
+        "field  n  obst  k   optimum  capped  paper  improved   gap_paper  gap_improved  gap_no_delays  gap_unseparated  gap_to_capped  gap_full_time_rule  solved  assign  t_exact"
     );
-    let mut gaps: [Vec<f64>; 5] = Default::default();
+    let mut gaps: [Vec<f64>; 6] = Default::default();
     let mut exact_seconds = 0.0;
     for field in 0..fields {
         let (n, obstacles, k) = (6 + field % 3, 1 + field % 3, 2 + field % 2);
@@ -34,8 +35,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
         let mut unseparated = model.clone();
         unseparated.robot.min_separation = 0.0;
+        let mut full_time_rule = model.clone();
+        full_time_rule.solver.never_worse_in = Some(NeverWorseIn::FullTime);
         let scenario = Scenario::from_file_model(model)?;
         let unseparated = Scenario::from_file_model(unseparated)?;
+        let full_time_rule = Scenario::from_file_model(full_time_rule)?;
         let clock = Instant::now();
         let optimum = exact_optimum(&scenario, k)?;
         let elapsed = clock.elapsed().as_secs_f64();
@@ -61,6 +65,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // The improved preset without delays for speed: inside the optimum's model.
         let inside = datamule::plan(&scenario, &options.delays_for_speed(false))?;
         gaps[2].push(inside.metrics.full_time / optimum.full_time - 1.0);
+        // The improved preset never worse in full time only: the optimum's own objective.
+        let traded = datamule::plan(&full_time_rule, &options)?.metrics.full_time;
+        gaps[5].push(traded / optimum.full_time - 1.0);
         // `*`: the improved preset returned the paper preset's plan (it did not dominate it).
         let fallback = if plans[0].agents == plans[1].agents {
             "*"
@@ -68,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             " "
         };
         println!(
-            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>7.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>13.2}% {:>15.2}% {:>13.2}% {:>6} {:>7} {:>7.2}s",
+            "{field:>5} {n:>2} {obstacles:>5} {k:>2} {:>9.1} {:>7.1} {:>6.1} {:>9.1} {:>10.2}% {:>12.2}%{fallback} {:>13.2}% {:>15.2}% {:>13.2}% {:>18.2}% {:>6} {:>7} {:>7.2}s",
             optimum.full_time,
             capped,
             times[0],
@@ -78,6 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             100.0 * gaps[2].last().expect("pushed"),
             100.0 * gaps[3].last().expect("pushed"),
             100.0 * gaps[4].last().expect("pushed"),
+            100.0 * gaps[5].last().expect("pushed"),
             optimum.solved,
             optimum.assignments,
             elapsed
@@ -89,6 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "improved, no delays for speed",
         "improved without separation",
         "improved, to the capped optimum",
+        "improved, never worse in full time only",
     ]
     .iter()
     .zip(&gaps)
@@ -97,7 +106,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let worst = gaps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let best = gaps.iter().copied().fold(f64::INFINITY, f64::min);
         println!(
-            "{name:<30} gap mean {:.2} %, worst {:.2} %, best {:.2} %",
+            "{name:<40} gap mean {:.2} %, worst {:.2} %, best {:.2} %",
             100.0 * mean,
             100.0 * worst,
             100.0 * best

@@ -11,7 +11,7 @@
 //! lower is often the better separated plan.
 
 use datamule_aco_cluster::{Clustering, evaluate_routes};
-use datamule_format::Preset;
+use datamule_format::{NeverWorseIn, Preset};
 use rayon::prelude::*;
 
 use crate::agents::{Separated, check_cluster_work, cluster_work, paper_plan, plan_agents};
@@ -47,9 +47,11 @@ pub(crate) fn improved_plan(
             paper_plan(scenario, k, seed, &|_| {}).ok()
         })
         .flatten();
+    let rule = scenario.solver().never_worse_in.unwrap_or_default();
     let reference = paper.as_ref().map(|(clustering, agents)| Reference {
         routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
-        priority_time: priority_time(scenario, agents),
+        priority_time: (rule == NeverWorseIn::FullAndPriority)
+            .then(|| priority_time(scenario, agents)),
     });
     let mut teams = crate::improve::improved_finalists(
         scenario,
@@ -59,7 +61,7 @@ pub(crate) fn improved_plan(
         reference.as_ref(),
         &|permille| progress(Progress::Search { permille }),
     )?;
-    let cap = reference.as_ref().map(|r| r.priority_time);
+    let cap = reference.as_ref().and_then(|r| r.priority_time);
     // The first finalists, then small fields' exact optimum's team (under the cap), then the
     // rest of the search's teams. On those small fields every finalist costs milliseconds, so
     // all are planned.
@@ -122,14 +124,14 @@ pub(crate) fn improved_plan(
             .collect()
     };
     let mut planned = plan_all(0..first);
-    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref()) {
+    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref(), rule) {
         planned.extend(plan_all(first..teams.len()));
     }
     let planned = planned
         .into_iter()
         .map(|separated| separated.map(|separated| separated.planned))
         .collect();
-    best_of(scenario, planned, paper)
+    best_of(scenario, planned, paper, rule)
 }
 
 /// Whether planning more finalists may win something: the plan [`best_of`] would choose among
@@ -138,6 +140,7 @@ fn leaves_room(
     scenario: &Scenario,
     planned: &[Result<Separated, PlanError>],
     paper: Option<&Planned>,
+    rule: NeverWorseIn,
 ) -> bool {
     let chosen = best_index(
         scenario,
@@ -148,6 +151,7 @@ fn leaves_room(
                 .map(|separated| separated.planned.1.as_slice())
         }),
         paper.map(|paper| paper.1.as_slice()),
+        rule,
     );
     match chosen.map(|index| &planned[index]) {
         Some(Ok(separated)) => {
@@ -197,16 +201,32 @@ mod tests {
                 continue;
             }
             // The selection: a plan that does not dominate the reference gives way to it.
-            let swapped = best_of(&scenario, vec![Ok(paper.clone())], Some(improved.clone()));
+            let swapped = best_of(
+                &scenario,
+                vec![Ok(paper.clone())],
+                Some(improved.clone()),
+                NeverWorseIn::FullAndPriority,
+            );
             assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
             let failed = vec![Err(PlanError::NoAgents)];
-            let chosen = best_of(&scenario, failed, Some(paper.clone()));
+            let chosen = best_of(
+                &scenario,
+                failed,
+                Some(paper.clone()),
+                NeverWorseIn::FullAndPriority,
+            );
             assert_eq!(chosen.expect("a plan").1, paper.1);
             // Of finalists that both dominate it, the one with the lesser (full, top-priority)
             // time, the earlier on ties.
             let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
             let both = vec![Ok(paper.clone()), Ok(improved.clone())];
-            let chosen = best_of(&scenario, both, Some(paper.clone())).expect("a plan");
+            let chosen = best_of(
+                &scenario,
+                both,
+                Some(paper.clone()),
+                NeverWorseIn::FullAndPriority,
+            )
+            .expect("a plan");
             let expected = if times(&improved.1) < times(&paper.1) {
                 &improved.1
             } else {
@@ -227,10 +247,30 @@ mod tests {
             planned: plan.clone(),
             unseparated,
         };
-        assert!(!leaves_room(&scenario, &[Ok(separated(full))], None));
-        assert!(!leaves_room(&scenario, &[Ok(separated(full))], Some(&plan)));
-        assert!(leaves_room(&scenario, &[Ok(separated(full - 1.0))], None));
-        assert!(leaves_room(&scenario, &[Err(PlanError::NoAgents)], None));
+        assert!(!leaves_room(
+            &scenario,
+            &[Ok(separated(full))],
+            None,
+            NeverWorseIn::FullAndPriority
+        ));
+        assert!(!leaves_room(
+            &scenario,
+            &[Ok(separated(full))],
+            Some(&plan),
+            NeverWorseIn::FullAndPriority
+        ));
+        assert!(leaves_room(
+            &scenario,
+            &[Ok(separated(full - 1.0))],
+            None,
+            NeverWorseIn::FullAndPriority
+        ));
+        assert!(leaves_room(
+            &scenario,
+            &[Err(PlanError::NoAgents)],
+            None,
+            NeverWorseIn::FullAndPriority
+        ));
         // A reference that the finalist does not match in full time: none qualifies.
         let mut better = plan.clone();
         for agent in &mut better.1 {
@@ -239,7 +279,8 @@ mod tests {
         assert!(leaves_room(
             &scenario,
             &[Ok(separated(full))],
-            Some(&better)
+            Some(&better),
+            NeverWorseIn::FullAndPriority
         ));
         // The chosen one decides, not the first.
         let delayed = Separated {
@@ -249,7 +290,8 @@ mod tests {
         assert!(leaves_room(
             &scenario,
             &[Ok(separated(full)), Ok(delayed)],
-            None
+            None,
+            NeverWorseIn::FullAndPriority
         ));
     }
 
@@ -273,6 +315,38 @@ mod tests {
         let default = plan(&ImproveParams::new());
         let all = plan(&ImproveParams::new().finalists(8));
         assert_eq!(default.1, all.1);
+    }
+
+    /// Field 1 of the exact-gap benchmark: the optimum reads the top-priority nodes later than
+    /// the paper preset's plan. The default rule keeps them as early and so stays above every
+    /// plan that does not; under `full_time` the plan comes within 1 % of the optimum.
+    #[test]
+    fn the_full_time_rule_trades_top_priority_time_for_the_optimum() {
+        let (n, obstacles, k, seed) = (7, 2, 3, 101);
+        let side = 200.0 * (n as f64 / 40.0).sqrt();
+        let model = generate(
+            &GenerateParams::new(n, obstacles, k)
+                .seed(seed)
+                .field_size(side),
+        )
+        .expect("generated");
+        let mut full_only = model.clone();
+        full_only.solver.never_worse_in = Some(NeverWorseIn::FullTime);
+        let scenario = Scenario::from_file_model(model).expect("valid");
+        let full_only = Scenario::from_file_model(full_only).expect("valid");
+        let optimum = crate::exact::exact_optimum(&scenario, k).expect("optimum");
+        let paper = paper_plan(&scenario, k, seed, &|_| {}).expect("paper plans");
+        let plan = |scenario: &Scenario| {
+            let params = ImproveParams::new();
+            improved_plan(scenario, k, seed, &params, true, &|_| {}).expect("plans")
+        };
+        let (default, traded) = (plan(&scenario), plan(&full_only));
+        let paper_priority = priority_time(&scenario, &paper.1);
+        assert!(priority_time(&scenario, &default.1) <= paper_priority * (1.0 + 1e-9));
+        assert!(full_time(&default.1) > optimum.full_time * 1.03);
+        assert!(full_time(&traded.1) <= optimum.full_time * 1.01);
+        assert!(full_time(&traded.1) <= full_time(&paper.1));
+        assert!(priority_time(&full_only, &traded.1) > paper_priority);
     }
 
     /// Planning the search's further teams never gives a worse plan, and with one finalist

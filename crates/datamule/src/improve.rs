@@ -72,15 +72,16 @@ use datamule_format::Preset;
 /// What the improved preset must not be worse than: the paper preset's plan for the same
 /// scenario, `k` and seed (the pipeline computes it).
 ///
-/// Its routes are one more start of the local search, and its top-priority time caps the
-/// search's: a route whose last top-priority node is read after `priority_time` pays
+/// Its routes are one more start of the local search, and its top-priority time, if given,
+/// caps the search's: a route whose last top-priority node is read after `priority_time` pays
 /// [`datamule_aco_dynamic::PRIORITY_CAP_PENALTY`] per second late.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
     /// The reference's routes in the clustering's node indexing.
     pub routes: Vec<Vec<usize>>,
-    /// When the reference has read every top-priority node, seconds.
-    pub priority_time: f64,
+    /// When the reference has read every top-priority node, seconds; `None` when the plan
+    /// need not be as early ([`datamule_format::NeverWorseIn::FullTime`]): no cap.
+    pub priority_time: Option<f64>,
 }
 
 /// Parameters of the improvement.
@@ -316,7 +317,7 @@ pub fn improved_finalists(
     }
     let mut timer = RouteTimer::new(&team, alternatives, params.timer_alternatives)
         .with_priority_weight(params.priority_weight)
-        .with_priority_cap(reference.map(|r| r.priority_time));
+        .with_priority_cap(reference.and_then(|r| r.priority_time));
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
     let problem = cluster_problem_on(scenario, k, matrix)?;
     let mut colony = cluster_params(scenario.solver(), Preset::Improved, seed);
@@ -651,7 +652,7 @@ mod tests {
                 .iter()
                 .map(|r| r.nodes.clone())
                 .collect(),
-            priority_time: f64::INFINITY,
+            priority_time: None,
         };
         let finalists =
             improved_finalists(&scenario, 3, 7, &params, Some(&reference), &|_| {}).expect("plans");

@@ -1,9 +1,10 @@
 //! Which plan the improved preset returns: of its planned and separated finalists, the best
 //! one that is at least as good as the paper preset's plan in both full time and top-priority
-//! time, else the paper preset's plan (the never-worse rule, `docs/model.md`).
+//! time (or in full time alone, [`NeverWorseIn::FullTime`]), else the paper preset's plan (the
+//! never-worse rule, `docs/model.md`).
 
 use datamule_aco_cluster::Clustering;
-use datamule_format::AgentPlan;
+use datamule_format::{AgentPlan, NeverWorseIn};
 
 use crate::error::PlanError;
 use crate::problem::top_priority_completion;
@@ -12,14 +13,15 @@ use crate::scenario::Scenario;
 /// A planned team: Algorithm 2's view of its routes and the agents' plans.
 pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
 
-/// Of the planned finalists no worse than the paper preset's plan in both times ([`no_worse`]; all
-/// when there is none), the one with the least full time, then top-priority time (the earlier
-/// on ties); the paper preset's plan when none does; the first finalist's error when every
-/// finalist failed and there is no paper plan.
+/// Of the planned finalists no worse than the paper preset's plan in what `rule` names
+/// ([`no_worse`]; all when there is no paper plan), the one with the least full time, then
+/// top-priority time (the earlier on ties); the paper preset's plan when none is; the first
+/// finalist's error when every finalist failed and there is no paper plan.
 pub(crate) fn best_of(
     scenario: &Scenario,
     mut finalists: Vec<Result<Planned, PlanError>>,
     paper: Option<Planned>,
+    rule: NeverWorseIn,
 ) -> Result<Planned, PlanError> {
     let chosen = best_index(
         scenario,
@@ -27,6 +29,7 @@ pub(crate) fn best_of(
             .iter()
             .map(|finalist| finalist.as_ref().ok().map(|plan| plan.1.as_slice())),
         paper.as_ref().map(|paper| paper.1.as_slice()),
+        rule,
     );
     match (chosen, paper) {
         (Some(index), _) => finalists.swap_remove(index),
@@ -45,13 +48,14 @@ pub(crate) fn best_index<'a>(
     scenario: &Scenario,
     finalists: impl IntoIterator<Item = Option<&'a [AgentPlan]>>,
     paper: Option<&[AgentPlan]>,
+    rule: NeverWorseIn,
 ) -> Option<usize> {
     let bar = paper.map(|paper| times(scenario, paper));
     let mut best: Option<((f64, f64), usize)> = None;
     for (index, agents) in finalists.into_iter().enumerate() {
         let Some(agents) = agents else { continue };
         let times = times(scenario, agents);
-        if bar.is_some_and(|bar| !no_worse(times, bar)) {
+        if bar.is_some_and(|bar| !no_worse(times, bar, rule)) {
             continue;
         }
         if best.is_none_or(|(best, _)| times < best) {
@@ -65,7 +69,11 @@ pub(crate) fn best_index<'a>(
 /// to a relative `1e-9`).
 #[cfg(test)]
 pub(crate) fn dominates(scenario: &Scenario, ours: &[AgentPlan], theirs: &[AgentPlan]) -> bool {
-    no_worse(times(scenario, ours), times(scenario, theirs))
+    no_worse(
+        times(scenario, ours),
+        times(scenario, theirs),
+        NeverWorseIn::FullAndPriority,
+    )
 }
 
 /// `(full time, top-priority time)` of a plan, seconds.
@@ -73,10 +81,11 @@ fn times(scenario: &Scenario, agents: &[AgentPlan]) -> (f64, f64) {
     (full_time(agents), priority_time(scenario, agents))
 }
 
-/// Whether times `ours` are at most `theirs` in both parts (up to a relative `1e-9`).
-fn no_worse(ours: (f64, f64), theirs: (f64, f64)) -> bool {
+/// Whether times `ours` are at most `theirs` (up to a relative `1e-9`) in both parts, or in
+/// the full time alone under [`NeverWorseIn::FullTime`].
+fn no_worse(ours: (f64, f64), theirs: (f64, f64), rule: NeverWorseIn) -> bool {
     let at_most = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
-    at_most(ours.0, theirs.0) && at_most(ours.1, theirs.1)
+    at_most(ours.0, theirs.0) && (rule == NeverWorseIn::FullTime || at_most(ours.1, theirs.1))
 }
 
 /// When every top-priority node has been read (the latest end of their downloads), seconds.
@@ -93,4 +102,25 @@ pub(crate) fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
 /// The plan's full collection time: the latest agent's `t_full`, seconds.
 pub(crate) fn full_time(agents: &[AgentPlan]) -> f64 {
     agents.iter().map(|a| a.t_full).fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rule_names_what_may_not_be_worse() {
+        let paper = (100.0, 50.0);
+        // Shorter but later on the top-priority nodes: only the full-time rule takes it.
+        let later = (90.0, 60.0);
+        assert!(!no_worse(later, paper, NeverWorseIn::FullAndPriority));
+        assert!(no_worse(later, paper, NeverWorseIn::FullTime));
+        // Longer is refused by both; equal (to 1e-9) is taken by both.
+        let longer = (101.0, 40.0);
+        assert!(!no_worse(longer, paper, NeverWorseIn::FullAndPriority));
+        assert!(!no_worse(longer, paper, NeverWorseIn::FullTime));
+        let equal = (100.0 * (1.0 + 1e-10), 50.0);
+        assert!(no_worse(equal, paper, NeverWorseIn::FullAndPriority));
+        assert!(no_worse(equal, paper, NeverWorseIn::FullTime));
+    }
 }

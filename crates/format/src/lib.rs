@@ -55,7 +55,7 @@ pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
     AfterUpload, AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE,
     DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SEED, DEFAULT_SPEED, DEFAULT_ZONES,
-    DynamicOverrides, FieldSpec, Format, ObstacleSpec, Preset, PriorityModelChoice,
+    DynamicOverrides, FieldSpec, Format, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice,
     RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
 };
 

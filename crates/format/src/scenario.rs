@@ -171,6 +171,26 @@ pub struct SolverSpec {
     pub cluster: ClusterOverrides,
     /// Overrides of the dynamic-graph colony (Algorithm 5).
     pub dynamic: DynamicOverrides,
+    /// What the improved preset's plan is never worse in than the paper preset's plan for the
+    /// same seed (unset: [`NeverWorseIn::FullAndPriority`]); the paper preset ignores it. Not
+    /// written when unset, so files and plans without it stay as they were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub never_worse_in: Option<NeverWorseIn>,
+}
+
+/// What the improved preset's plan is never worse in than the paper preset's plan for the same
+/// seed (`docs/model.md`, presets).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum NeverWorseIn {
+    /// Both the full collection time and the top-priority time (the default): the search caps
+    /// every route's top-priority completion at the paper preset's.
+    #[default]
+    FullAndPriority,
+    /// The full collection time only: the search minimises it without the top-priority cap,
+    /// so urgent nodes may be read later than the paper preset reads them.
+    FullTime,
 }
 
 /// Overrides of Algorithm 2's parameters; each `None` keeps the preset's value.

@@ -174,6 +174,7 @@ prop_compose! {
                     ants: Some(2),
                     ..DynamicOverrides::default()
                 },
+                ..SolverSpec::default()
             },
             seed,
             geo: None,

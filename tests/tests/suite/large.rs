@@ -88,6 +88,7 @@ pub fn grid_scenario(n: usize) -> ScenarioFile {
                 ants: Some(1),
                 ..DynamicOverrides::default()
             },
+            ..SolverSpec::default()
         },
         seed: 1,
         geo: None,
