@@ -77,19 +77,29 @@ pub fn lexicographic_less(a: &[f64], b: &[f64]) -> bool {
     false
 }
 
-/// A random kick: a segment of one to three nodes leaves the costliest route for the route of
-/// one of its first node's neighbours (after that neighbour), and two random nodes of two other
-/// routes swap. Every route keeps at least one interior node. `costs` are the routes' costs
-/// (the second part of [`sorted_costs`]), `neighbours` as [`crate::neighbour_lists`].
+/// How much a random kick of [`perturb`] changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kick {
+    /// A segment of one to three nodes leaves the costliest route for the route of one of its
+    /// first node's neighbours (after that neighbour).
+    Segment,
+    /// The segment move, and two random nodes of two random routes swap (with three routes or
+    /// more): a larger kick, which the local search repairs less often.
+    SegmentAndSwap,
+}
+
+/// A random kick of the given size ([`Kick`]). Every route keeps at least one interior node.
+/// `costs` are the routes' costs (the second part of [`sorted_costs`]), `neighbours` as
+/// [`crate::neighbour_lists`].
 ///
 /// # Examples
 /// ```
-/// use datamule_aco_cluster::iterated::perturb;
+/// use datamule_aco_cluster::iterated::{Kick, perturb};
 /// use rand::SeedableRng;
 /// let mut routes = vec![vec![0, 3, 4, 5, 6, 9], vec![1, 7, 9], vec![2, 8, 9]];
 /// let neighbours = vec![vec![]; 10];
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-/// perturb(&mut routes, &[4.0, 1.0, 1.0], &neighbours, &mut rng);
+/// perturb(&mut routes, &[4.0, 1.0, 1.0], &neighbours, Kick::SegmentAndSwap, &mut rng);
 /// let mut interior: Vec<usize> = routes.iter().flat_map(|r| r[1..r.len() - 1].to_vec()).collect();
 /// interior.sort_unstable();
 /// assert_eq!(interior, vec![3, 4, 5, 6, 7, 8]);
@@ -99,6 +109,7 @@ pub fn perturb(
     routes: &mut [Vec<usize>],
     costs: &[f64],
     neighbours: &[Vec<usize>],
+    kick: Kick,
     rng: &mut impl Rng,
 ) {
     let Some(worst) = (0..routes.len()).max_by(|&a, &b| costs[a].total_cmp(&costs[b])) else {
@@ -127,7 +138,7 @@ pub fn perturb(
         let at = position + 1;
         routes[route].splice(at..at, segment);
     }
-    if routes.len() > 2 {
+    if kick == Kick::SegmentAndSwap && routes.len() > 2 {
         let a = rng.random_range(0..routes.len());
         let mut b = rng.random_range(0..routes.len() - 1);
         if b >= a {
@@ -235,7 +246,13 @@ mod tests {
         for _ in 0..50 {
             let before = routes.clone();
             let (_, costs) = sorted_costs(&routes, |r| matrix_route_cost(&matrix, r));
-            perturb(&mut routes, &costs, &neighbours, &mut rng);
+            perturb(
+                &mut routes,
+                &costs,
+                &neighbours,
+                Kick::SegmentAndSwap,
+                &mut rng,
+            );
             assert_eq!(interior(&routes), (k..k + n).collect::<Vec<_>>());
             assert!(routes.iter().all(|r| r.len() >= 3), "{routes:?}");
             for (agent, route) in routes.iter().enumerate() {
@@ -244,6 +261,38 @@ mod tests {
             changed += usize::from(routes != before);
         }
         assert!(changed > 40, "only {changed} kicks changed the routes");
+    }
+
+    /// A segment kick changes the costliest route and one other; the larger kick, with its
+    /// swap, often changes a third.
+    #[test]
+    fn a_segment_kick_changes_only_the_costliest_route_and_one_other() {
+        let (k, n) = (4, 16);
+        let matrix = matrix(k, n, 7);
+        let neighbours = nearest(&matrix, 5);
+        let routes = round_robin(k, n);
+        let (_, costs) = sorted_costs(&routes, |r| matrix_route_cost(&matrix, r));
+        let worst = (0..k).max_by(|&a, &b| costs[a].total_cmp(&costs[b]));
+        let changed = |kick: Kick, seed: u64| {
+            let mut kicked = routes.clone();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            perturb(&mut kicked, &costs, &neighbours, kick, &mut rng);
+            assert_eq!(interior(&kicked), (k..k + n).collect::<Vec<_>>());
+            (0..k)
+                .filter(|&r| kicked[r] != routes[r])
+                .collect::<Vec<_>>()
+        };
+        let mut three = 0;
+        for seed in 0..40 {
+            let small = changed(Kick::Segment, seed);
+            assert_eq!(small.len(), 2, "seed {seed}: {small:?}");
+            assert!(small.contains(&worst.expect("routes")), "seed {seed}");
+            three += usize::from(changed(Kick::SegmentAndSwap, seed).len() > 2);
+        }
+        assert!(
+            three > 10,
+            "only {three} larger kicks changed a third route"
+        );
     }
 
     #[test]

@@ -134,7 +134,8 @@ pub struct ImproveParams {
     /// [`ImproveParams::colony_search_limit`] nodes).
     pub euclidean_start: bool,
     /// Rounds of the iterated local search: perturb the best routes, search again, keep the
-    /// better (default 60; the stay budget usually ends the search first).
+    /// better (default 70; 60 until session 9). With the screen the rounds end the search, not
+    /// the stay budget: on the embedded scenario they use 3-4 million of its 40 million stays.
     pub perturbations: usize,
     /// The paper preset's plan is computed as the [`Reference`] only while its Algorithm 2
     /// work (cycles × teams × sensor nodes × candidates) is at most this (default 2·10^9,
@@ -180,7 +181,7 @@ impl ImproveParams {
             visibility_budget: 20_000,
             priority_weight: 0.0,
             euclidean_start: true,
-            perturbations: 60,
+            perturbations: 70,
             reference_work_limit: 2e9,
             finalists: 2,
             finalists_when_delayed: 8,

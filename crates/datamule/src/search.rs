@@ -3,13 +3,13 @@
 //!
 //! The starts are searched in parallel, then the perturbation rounds
 //! ([`ROUND_BATCH`] at a time, each from the same best routes with its own
-//! random stream), each search on a fork of the timer with its own stay count, reduced in a
+//! random stream, the larger and the smaller kick in turn), each search on a fork of the timer with its own stay count, reduced in a
 //! fixed order (ties keep the earlier). Route costs computed by earlier searches are reused
 //! ([`KnownCosts`]). What comes out is not one team but the [`Finalists`]: the few best distinct
 //! teams seen, best first, which the pipeline plans and separates before choosing
 //! ([`crate::improve`]).
 
-use datamule_aco_cluster::iterated::{lexicographic_less, perturb, sorted_costs};
+use datamule_aco_cluster::iterated::{Kick, lexicographic_less, perturb, sorted_costs};
 use datamule_aco_cluster::{Screen, improve_routes_screened};
 use datamule_aco_dynamic::RouteTimer;
 use rand::SeedableRng;
@@ -28,6 +28,21 @@ pub const ROUND_BATCH: usize = 2;
 
 /// Mixed into the seed of the perturbations so they do not replay the colony's draws.
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
+
+/// The kick of perturbation round `round`: the rounds of a batch alternate between the larger
+/// kick and the segment move alone ([`Kick`]). After the larger kick the screened search
+/// lands 5-20 % above the best team on the embedded scenario; the smaller one it repairs more
+/// often and faster. Mixed, at 60 rounds the 36 benchmark plans are 0.2 % shorter (geometric
+/// mean) for 13 % less CPU than with the larger kick alone, and at 70 rounds (the default)
+/// 0.4 % shorter for 5 % less; the smaller kick alone does as well on that mean but makes the
+/// embedded scenario's plans 1.1-1.4 % longer at k = 4 and 5 (`docs/benchmarks.md`, issue 14).
+fn kick(round: usize) -> Kick {
+    if round.is_multiple_of(2) {
+        Kick::SegmentAndSwap
+    } else {
+        Kick::Segment
+    }
+}
 
 /// What bounds and seeds one [`iterated_search`].
 pub(crate) struct Settings<'a> {
@@ -94,7 +109,7 @@ pub(crate) fn iterated_search<'a, S: Send>(
                 let mut candidate = routes.clone();
                 let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ PERTURBATION_SEED);
                 rng.set_stream(round as u64);
-                perturb(&mut candidate, &key.1, neighbours, &mut rng);
+                perturb(&mut candidate, &key.1, neighbours, kick(round), &mut rng);
                 let search = Search {
                     neighbours,
                     limit,
