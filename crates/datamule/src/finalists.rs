@@ -349,6 +349,36 @@ mod tests {
         assert!(priority_time(&full_only, &traded.1) > paper_priority);
     }
 
+    /// The scenario's `solver.effort` reaches the search: on this field four times the rounds
+    /// find a shorter plan (more effort usually helps, not always: the longer search takes
+    /// another path), and the plan still is never worse than the paper preset's.
+    #[test]
+    fn more_effort_searches_longer() {
+        let model =
+            generate(&GenerateParams::new(14, 4, 5).seed(7).field_size(120.0)).expect("generated");
+        let mut more = model.clone();
+        more.solver.effort = Some(4);
+        let plan = |model: &datamule_format::ScenarioFile| {
+            let scenario = Scenario::from_file_model(model.clone()).expect("valid");
+            let options = crate::PlanOptions::new(3).seed(7).preset(Preset::Improved);
+            crate::plan(&scenario, &options).expect("plans")
+        };
+        let (once, four) = (plan(&model), plan(&more));
+        assert!(
+            four.metrics.full_time < once.metrics.full_time - 1.0,
+            "{} against {}",
+            four.metrics.full_time,
+            once.metrics.full_time
+        );
+        let scenario = Scenario::from_file_model(model).expect("valid");
+        let paper = paper_plan(&scenario, 3, 7, &|_| {}).expect("paper plans");
+        assert!(crate::selection::dominates(
+            &scenario,
+            &four.agents,
+            &paper.1
+        ));
+    }
+
     /// Planning the search's further teams never gives a worse plan, and with one finalist
     /// and no further ones the plan is the first team's.
     #[test]

@@ -119,7 +119,7 @@ pub fn plan_with_progress(
             scenario,
             k,
             options.seed,
-            &crate::improve::ImproveParams::new(),
+            &crate::improve::ImproveParams::new().effort(scenario.solver().effort.unwrap_or(1)),
             options.delays_for_speed,
             progress,
         )?,

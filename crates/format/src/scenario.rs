@@ -176,6 +176,12 @@ pub struct SolverSpec {
     /// written when unset, so files and plans without it stay as they were.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub never_worse_in: Option<NeverWorseIn>,
+    /// The improved preset's search effort, 1 to 1000 (unset: 1): its perturbation rounds and
+    /// its stay budget are this many times the defaults, so planning takes up to about this
+    /// many times as long for shorter plans (`docs/benchmarks.md`); the paper preset ignores
+    /// it. Not written when unset.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effort: Option<u32>,
 }
 
 /// What the improved preset's plan is never worse in than the paper preset's plan for the same

@@ -345,6 +345,12 @@ impl Checks<'_> {
                 at_least_one,
                 ">= 1",
             ),
+            (
+                "effort",
+                solver.effort.map(f64::from),
+                |v| (1.0..=1000.0).contains(&v),
+                "1 to 1000",
+            ),
         ];
         for (field, value, ok, expected) in ranges {
             if let Some(value) = value
@@ -529,7 +535,7 @@ mod tests {
     fn solver_overrides_are_range_checked() {
         let text = SMALL.replace(
             "cluster: (cycles: 10)",
-            "cluster: (cycles: 0, rho: 1.5, priority_exponent: Some(-2.0)), dynamic: (q0: -0.1)",
+            "cluster: (cycles: 0, rho: 1.5, priority_exponent: Some(-2.0)), dynamic: (q0: -0.1), effort: Some(0)",
         );
         let problems = invalid(&text);
         let fields: Vec<&str> = problems
@@ -545,9 +551,19 @@ mod tests {
                 "cluster.cycles",
                 "cluster.rho",
                 "cluster.priority_exponent",
-                "dynamic.q0"
+                "dynamic.q0",
+                "effort"
             ]
         );
+        // The largest effort is allowed, one more is not.
+        let at = |effort: u32| {
+            SMALL.replace(
+                "cluster: (cycles: 10)",
+                &format!("cluster: (cycles: 10), effort: Some({effort})"),
+            )
+        };
+        assert_eq!(problems_of(&at(1000)), vec![]);
+        assert_eq!(invalid(&at(1001)).len(), 1);
     }
 
     #[test]
