@@ -3,7 +3,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use datamule::PlanFile;
+use datamule::format::NeverWorseIn;
+use datamule::{PlanFile, Preset};
 
 /// The summary printed by `datamule plan`: a times table (per k: Algorithm 2's estimate, the
 /// planned full collection time, the top-priority collection time) and the zone histogram
@@ -22,9 +23,19 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
             Some(name) => writeln!(text, "Scenario \"{name}\" ({origin})"),
             None => writeln!(text, "Scenario {origin}"),
         };
+        // The improved preset's settings, when the scenario sets them.
+        let mut settings = String::new();
+        if first.preset == Preset::Improved {
+            if let Some(effort) = first.scenario.solver.effort {
+                let _ = write!(settings, ", effort {effort}");
+            }
+            if first.scenario.solver.never_worse_in == Some(NeverWorseIn::FullTime) {
+                settings.push_str(", never worse in full time only");
+            }
+        }
         let _ = writeln!(
             text,
-            "{} sensor nodes, {} obstacles; preset {}, seed {}",
+            "{} sensor nodes, {} obstacles; preset {}{settings}, seed {}",
             first.scenario.sensors.len(),
             first.scenario.obstacles.len(),
             first.preset,
