@@ -295,19 +295,24 @@ mod tests {
         ));
     }
 
+    /// Field `field` of the exact-gap benchmark (`examples/exact_gap.rs`): the scenario, its
+    /// `k` and seed.
+    fn exact_gap_field(field: usize) -> (datamule_format::ScenarioFile, usize, u64) {
+        let (n, obstacles, k) = (6 + field % 3, 1 + field % 3, 2 + field % 2);
+        let seed = 100 + field as u64;
+        let side = 200.0 * (n as f64 / 40.0).sqrt();
+        let params = GenerateParams::new(n, obstacles, k)
+            .seed(seed)
+            .field_size(side);
+        (generate(&params).expect("generated"), k, seed)
+    }
+
     /// On a field small enough for the exact optimum every finalist is planned: the plan is
     /// the one of 8 finalists always planned. (On this field, the exact-gap benchmark's field
     /// 15, the first two alone give a longer plan.)
     #[test]
     fn small_fields_plan_every_finalist() {
-        let (n, obstacles, k, seed) = (6, 1, 3, 115);
-        let side = 200.0 * (n as f64 / 40.0).sqrt();
-        let model = generate(
-            &GenerateParams::new(n, obstacles, k)
-                .seed(seed)
-                .field_size(side),
-        )
-        .expect("generated");
+        let (model, k, seed) = exact_gap_field(15);
         let scenario = Scenario::from_file_model(model).expect("valid");
         let plan = |params: &ImproveParams| {
             improved_plan(&scenario, k, seed, params, true, &|_| {}).expect("plans")
@@ -322,14 +327,7 @@ mod tests {
     /// plan that does not; under `full_time` the plan comes within 1 % of the optimum.
     #[test]
     fn the_full_time_rule_trades_top_priority_time_for_the_optimum() {
-        let (n, obstacles, k, seed) = (7, 2, 3, 101);
-        let side = 200.0 * (n as f64 / 40.0).sqrt();
-        let model = generate(
-            &GenerateParams::new(n, obstacles, k)
-                .seed(seed)
-                .field_size(side),
-        )
-        .expect("generated");
+        let (model, k, seed) = exact_gap_field(1);
         let mut full_only = model.clone();
         full_only.solver.never_worse_in = Some(NeverWorseIn::FullTime);
         let scenario = Scenario::from_file_model(model).expect("valid");
