@@ -106,6 +106,19 @@ def test_invalid_scenario_raises_with_the_rust_message(small):
     assert node in str(caught.value)
 
 
+def test_improved_settings_travel_in_the_scenario_and_are_checked(small):
+    tuned = copy.deepcopy(small)
+    tuned["solver"]["effort"] = 2
+    tuned["solver"]["never_worse_in"] = "full_time"
+    plan = datamule.plan(tuned, k=2, preset="improved", seed=2)
+    assert datamule.verify(plan) == []
+    assert plan["scenario"]["solver"]["effort"] == 2
+    assert plan["scenario"]["solver"]["never_worse_in"] == "full_time"
+    tuned["solver"]["effort"] = 0
+    with pytest.raises(datamule.DatamuleError, match=r"effort = 0 is out of range"):
+        datamule.plan(tuned, k=2, preset="improved")
+
+
 def test_bad_text_names_line_and_column():
     with pytest.raises(datamule.DatamuleError, match=r"<text>:2:\d+"):
         datamule.plan("(\n  field: nonsense,\n)")
