@@ -21,7 +21,7 @@ use crate::params::{cluster_params, dynamic_params};
 use crate::problem::{check_counts, cluster_problem, team_problem};
 use crate::progress::Progress;
 use crate::scenario::Scenario;
-use crate::selection::{Planned, best_index, best_of, full_time, priority_time};
+use crate::selection::{Planned, best_index, best_of, full_time, priority_time, rule};
 
 /// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`]: the
 /// search's finalists planned and separated, chosen by [`best_of`].
@@ -47,10 +47,9 @@ pub(crate) fn improved_plan(
             paper_plan(scenario, k, seed, &|_| {}).ok()
         })
         .flatten();
-    let rule = scenario.solver().never_worse_in.unwrap_or_default();
     let reference = paper.as_ref().map(|(clustering, agents)| Reference {
         routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
-        priority_time: (rule == NeverWorseIn::FullAndPriority)
+        priority_time: (rule(scenario) == NeverWorseIn::FullAndPriority)
             .then(|| priority_time(scenario, agents)),
     });
     let mut teams = crate::improve::improved_finalists(
@@ -124,14 +123,14 @@ pub(crate) fn improved_plan(
             .collect()
     };
     let mut planned = plan_all(0..first);
-    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref(), rule) {
+    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref()) {
         planned.extend(plan_all(first..teams.len()));
     }
     let planned = planned
         .into_iter()
         .map(|separated| separated.map(|separated| separated.planned))
         .collect();
-    best_of(scenario, planned, paper, rule)
+    best_of(scenario, planned, paper)
 }
 
 /// Whether planning more finalists may win something: the plan [`best_of`] would choose among
@@ -140,7 +139,6 @@ fn leaves_room(
     scenario: &Scenario,
     planned: &[Result<Separated, PlanError>],
     paper: Option<&Planned>,
-    rule: NeverWorseIn,
 ) -> bool {
     let chosen = best_index(
         scenario,
@@ -151,7 +149,6 @@ fn leaves_room(
                 .map(|separated| separated.planned.1.as_slice())
         }),
         paper.map(|paper| paper.1.as_slice()),
-        rule,
     );
     match chosen.map(|index| &planned[index]) {
         Some(Ok(separated)) => {
@@ -201,32 +198,16 @@ mod tests {
                 continue;
             }
             // The selection: a plan that does not dominate the reference gives way to it.
-            let swapped = best_of(
-                &scenario,
-                vec![Ok(paper.clone())],
-                Some(improved.clone()),
-                NeverWorseIn::FullAndPriority,
-            );
+            let swapped = best_of(&scenario, vec![Ok(paper.clone())], Some(improved.clone()));
             assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
             let failed = vec![Err(PlanError::NoAgents)];
-            let chosen = best_of(
-                &scenario,
-                failed,
-                Some(paper.clone()),
-                NeverWorseIn::FullAndPriority,
-            );
+            let chosen = best_of(&scenario, failed, Some(paper.clone()));
             assert_eq!(chosen.expect("a plan").1, paper.1);
             // Of finalists that both dominate it, the one with the lesser (full, top-priority)
             // time, the earlier on ties.
             let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
             let both = vec![Ok(paper.clone()), Ok(improved.clone())];
-            let chosen = best_of(
-                &scenario,
-                both,
-                Some(paper.clone()),
-                NeverWorseIn::FullAndPriority,
-            )
-            .expect("a plan");
+            let chosen = best_of(&scenario, both, Some(paper.clone())).expect("a plan");
             let expected = if times(&improved.1) < times(&paper.1) {
                 &improved.1
             } else {
@@ -247,30 +228,10 @@ mod tests {
             planned: plan.clone(),
             unseparated,
         };
-        assert!(!leaves_room(
-            &scenario,
-            &[Ok(separated(full))],
-            None,
-            NeverWorseIn::FullAndPriority
-        ));
-        assert!(!leaves_room(
-            &scenario,
-            &[Ok(separated(full))],
-            Some(&plan),
-            NeverWorseIn::FullAndPriority
-        ));
-        assert!(leaves_room(
-            &scenario,
-            &[Ok(separated(full - 1.0))],
-            None,
-            NeverWorseIn::FullAndPriority
-        ));
-        assert!(leaves_room(
-            &scenario,
-            &[Err(PlanError::NoAgents)],
-            None,
-            NeverWorseIn::FullAndPriority
-        ));
+        assert!(!leaves_room(&scenario, &[Ok(separated(full))], None));
+        assert!(!leaves_room(&scenario, &[Ok(separated(full))], Some(&plan)));
+        assert!(leaves_room(&scenario, &[Ok(separated(full - 1.0))], None));
+        assert!(leaves_room(&scenario, &[Err(PlanError::NoAgents)], None));
         // A reference that the finalist does not match in full time: none qualifies.
         let mut better = plan.clone();
         for agent in &mut better.1 {
@@ -279,8 +240,7 @@ mod tests {
         assert!(leaves_room(
             &scenario,
             &[Ok(separated(full))],
-            Some(&better),
-            NeverWorseIn::FullAndPriority
+            Some(&better)
         ));
         // The chosen one decides, not the first.
         let delayed = Separated {
@@ -290,8 +250,7 @@ mod tests {
         assert!(leaves_room(
             &scenario,
             &[Ok(separated(full)), Ok(delayed)],
-            None,
-            NeverWorseIn::FullAndPriority
+            None
         ));
     }
 

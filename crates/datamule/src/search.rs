@@ -1,10 +1,10 @@
 //! The improved preset's local search under the route timer, in parallel (rayon), with the same
 //! result for every thread count.
 //!
-//! The starts are searched in parallel, then the perturbation rounds
-//! ([`ROUND_BATCH`] at a time, each from the same best routes with its own
-//! random stream, the larger and the smaller kick in turn), each search on a fork of the timer with its own stay count, reduced in a
-//! fixed order (ties keep the earlier). Route costs computed by earlier searches are reused
+//! The starts are searched in parallel, then the perturbation rounds ([`ROUND_BATCH`] at a
+//! time, each from the same best routes with its own random stream, the larger and the
+//! smaller kick in turn), each search on a fork of the timer with its own stay count, reduced
+//! in a fixed order (ties keep the earlier). Route costs computed by earlier searches are reused
 //! ([`KnownCosts`]). What comes out is not one team but the [`Finalists`]: the few best distinct
 //! teams seen, best first, which the pipeline plans and separates before choosing
 //! ([`crate::improve`]).

@@ -13,15 +13,14 @@ use crate::scenario::Scenario;
 /// A planned team: Algorithm 2's view of its routes and the agents' plans.
 pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
 
-/// Of the planned finalists no worse than the paper preset's plan in what `rule` names
-/// ([`no_worse`]; all when there is no paper plan), the one with the least full time, then
+/// Of the planned finalists no worse than the paper preset's plan in what the scenario's
+/// [`rule`] names ([`no_worse`]; all when there is no paper plan), the one with the least full time, then
 /// top-priority time (the earlier on ties); the paper preset's plan when none is; the first
 /// finalist's error when every finalist failed and there is no paper plan.
 pub(crate) fn best_of(
     scenario: &Scenario,
     mut finalists: Vec<Result<Planned, PlanError>>,
     paper: Option<Planned>,
-    rule: NeverWorseIn,
 ) -> Result<Planned, PlanError> {
     let chosen = best_index(
         scenario,
@@ -29,7 +28,6 @@ pub(crate) fn best_of(
             .iter()
             .map(|finalist| finalist.as_ref().ok().map(|plan| plan.1.as_slice())),
         paper.as_ref().map(|paper| paper.1.as_slice()),
-        rule,
     );
     match (chosen, paper) {
         (Some(index), _) => finalists.swap_remove(index),
@@ -48,8 +46,8 @@ pub(crate) fn best_index<'a>(
     scenario: &Scenario,
     finalists: impl IntoIterator<Item = Option<&'a [AgentPlan]>>,
     paper: Option<&[AgentPlan]>,
-    rule: NeverWorseIn,
 ) -> Option<usize> {
+    let rule = rule(scenario);
     let bar = paper.map(|paper| times(scenario, paper));
     let mut best: Option<((f64, f64), usize)> = None;
     for (index, agents) in finalists.into_iter().enumerate() {
@@ -63,6 +61,12 @@ pub(crate) fn best_index<'a>(
         }
     }
     best.map(|(_, index)| index)
+}
+
+/// What the improved preset's plan must not be worse in than the paper preset's: the
+/// scenario's `solver.never_worse_in`, both times unless it says otherwise.
+pub(crate) fn rule(scenario: &Scenario) -> NeverWorseIn {
+    scenario.solver().never_worse_in.unwrap_or_default()
 }
 
 /// Whether `ours` is at least as good as `theirs` in both full time and top-priority time (up
