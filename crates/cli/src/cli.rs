@@ -19,7 +19,7 @@ use crate::input::{embedded_scenario, read_plan};
 use crate::report;
 use datamule::PlanFile;
 use datamule::generate::{GenerateParams, generate};
-use datamule::pipeline::{PlanOptions, Progress, plan_with_progress};
+use datamule::plan::{PlanOptions, Progress, plan_with_progress};
 use datamule::{Format, Preset, Scenario};
 
 /// The paper's scenario (`scenarios/paper.ron`), embedded as the default of `plan`.
@@ -340,10 +340,7 @@ fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
         write_outputs(&scenario, plan, args, &dir, dt)?;
     }
     let summary = report::summary_tables(&origin, &plans, &dir);
-    let summary = format!(
-        "{summary}\n{}",
-        datamule::model_bound::bound_table(&scenario, &plans)
-    );
+    let summary = format!("{summary}\n{}", report::bound_table(&scenario, &plans));
     write_file(&dir.join("summary.txt"), &summary)?;
     write_file(
         &dir.join("metrics.csv"),

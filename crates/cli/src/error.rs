@@ -2,7 +2,7 @@
 //! message `main` prints.
 
 use datamule::generate::GenerateError;
-use datamule::pipeline::PlanError;
+use datamule::plan::PlanError;
 use datamule::{ScenarioError, ScenarioProblem};
 
 /// Exit code of a successful run.

@@ -3,8 +3,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use datamule::bounds::{lower_bound, model_bound, ratio};
 use datamule::format::NeverWorseIn;
-use datamule::{PlanFile, Preset};
+use datamule::{PlanFile, Preset, Scenario};
 
 /// The summary printed by `datamule plan`: a times table (per k: Algorithm 2's estimate, the
 /// planned full collection time, the top-priority collection time) and the zone histogram
@@ -210,6 +211,60 @@ fn aligned(headers: &[String], rows: &[Vec<String>]) -> String {
     text
 }
 
+/// The table `datamule plan` prints after the paper's tables: per plan, the full collection
+/// time, the lower bound and their ratio, the top-priority time against its bound, then the
+/// assignment bound and the model bound ([`model_bound`], valid for plans made of the model's
+/// legs and stays) with their ratios.
+pub fn bound_table(scenario: &Scenario, plans: &[PlanFile]) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::from(
+        "Lower bound on the full collection time (docs/lower-bound.md; the model bound holds for \
+         plans made of the model's legs and stays)\n\
+         k  planned t_full  lower bound  ratio  top-priority  its bound  assignment  ratio  \
+         model bound  ratio\n\
+         ----------------------------------------------------------------------------------\
+         -------------------------\n",
+    );
+    let large = scenario.sensors().len() > TABLE_MODEL_BOUND_MAX_SENSORS;
+    for plan in plans {
+        let Ok(bound) = lower_bound(scenario, plan.k) else {
+            continue;
+        };
+        let m = &plan.metrics;
+        let model = if large {
+            format!("{:>12} {:>6}", "-", "-")
+        } else {
+            let model = model_bound(scenario, plan.k).map_or(bound.assignment, |model| model.value);
+            format!("{model:>12.1} {:>6.2}", ratio(m.full_time, model))
+        };
+        let _ = writeln!(
+            text,
+            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {model}",
+            plan.k,
+            m.full_time,
+            bound.value,
+            bound.ratio(m.full_time),
+            m.priority_time,
+            bound.parts.priority,
+            bound.assignment,
+            ratio(m.full_time, bound.assignment),
+        );
+    }
+    if large {
+        let _ = writeln!(
+            text,
+            "(model bound left out above {TABLE_MODEL_BOUND_MAX_SENSORS} sensor nodes: it \
+             enumerates every leg of every pair of circles; datamule::bounds::model::model_bound \
+             computes it)"
+        );
+    }
+    text
+}
+
+/// Above this many sensor nodes [`bound_table`] leaves the model bound out: its leg table has
+/// `n²` legs (about 1 s on the 40-node paper field, 137 s on 250 nodes with 25 obstacles).
+pub const TABLE_MODEL_BOUND_MAX_SENSORS: usize = 100;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -227,5 +282,45 @@ mod tests {
         assert_eq!(lines[1], "----------");
         assert_eq!(lines[2], " 2  1234.5");
         assert_eq!(lines[3], "10     7.0");
+    }
+
+    #[test]
+    fn bound_table_prints_each_plan_against_its_bound() {
+        let mut model = datamule::generate::generate(
+            &datamule::generate::GenerateParams::new(5, 1, 2)
+                .seed(7)
+                .field_size(120.0),
+        )
+        .expect("generated");
+        model.solver.cluster.cycles = Some(40);
+        model.solver.dynamic.cycles = Some(8);
+        let scenario = Scenario::from_file_model(model).expect("valid");
+        let plans: Vec<_> = (1..=2)
+            .map(|k| {
+                datamule::plan(&scenario, &datamule::PlanOptions::new(k).seed(7)).expect("plans")
+            })
+            .collect();
+        let table = bound_table(&scenario, &plans);
+        let rows: Vec<&str> = table.lines().skip(3).collect();
+        assert_eq!(rows.len(), 2);
+        for (row, plan) in rows.iter().zip(&plans) {
+            let fields: Vec<f64> = row
+                .split_whitespace()
+                .map(|f| f.parse().expect("numbers"))
+                .collect();
+            let bound = lower_bound(&scenario, plan.k).expect("bound");
+            assert_eq!(fields[0], plan.k as f64);
+            assert!((fields[1] - plan.metrics.full_time).abs() < 0.051);
+            assert!((fields[2] - bound.value).abs() < 0.051);
+            assert!((fields[3] - plan.metrics.full_time / bound.value).abs() < 0.0051);
+            assert!(fields[3] >= 1.0);
+            // The assignment bound and the model bound, each with its ratio.
+            let model = model_bound(&scenario, plan.k).expect("bound");
+            assert!((fields[6] - bound.assignment).abs() < 0.051);
+            assert!((fields[7] - plan.metrics.full_time / bound.assignment).abs() < 0.0051);
+            assert!((fields[8] - model.value).abs() < 0.051);
+            assert!((fields[9] - plan.metrics.full_time / model.value).abs() < 0.0051);
+            assert!(fields[7] >= 1.0 && fields[9] >= 1.0 && fields[9] <= fields[7]);
+        }
     }
 }

@@ -8,10 +8,12 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use datamule::PAPER_SCENARIO;
 use datamule::aco_dynamic::RouteTimer;
+use datamule::bounds::lower::lower_bound;
 use datamule::generate::{GenerateParams, generate};
-use datamule::improve::{ImproveParams, cost_matrix, improved_alternatives};
-use datamule::lower_bound::lower_bound;
-use datamule::pipeline::{cluster_params, cluster_problem, dynamic_params};
+use datamule::plan::improved::cost_matrix;
+use datamule::preset::{ImproveParams, improved_alternatives};
+use datamule::preset::{cluster_params, dynamic_params};
+use datamule::problem::cluster_problem;
 use datamule::problem::team_problem;
 use datamule::{PlanOptions, Preset, Scenario, plan};
 use datamule_aco_cluster::cluster_nodes;
@@ -89,7 +91,10 @@ fn bench_stages(c: &mut Criterion) {
     let circles = sub_problem.circles();
     for (name, alternatives) in [
         ("tree", AlternativeParams::paper()),
-        ("both", improved_alternatives(&scenario, seed, k)),
+        (
+            "both",
+            improved_alternatives(&scenario, seed, k, &ImproveParams::new()),
+        ),
     ] {
         group.bench_function(format!("leg alternatives, whole route ({name})"), |b| {
             b.iter(|| {
@@ -99,7 +104,7 @@ fn bench_stages(c: &mut Criterion) {
             })
         });
     }
-    let alternatives = improved_alternatives(&scenario, seed, k);
+    let alternatives = improved_alternatives(&scenario, seed, k, &ImproveParams::new());
     group.bench_function("improved: obstacle-aware matrix", |b| {
         b.iter(|| {
             let mut timer = RouteTimer::new(&team, alternatives, 2);

@@ -10,7 +10,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use datamule::PAPER_SCENARIO;
 use datamule::aco_dynamic::RouteTimer;
-use datamule::improve::{ImproveParams, cost_matrix, improved_alternatives};
+use datamule::plan::improved::cost_matrix;
+use datamule::preset::{ImproveParams, improved_alternatives};
 use datamule::problem::team_problem;
 use datamule::{PlanOptions, Preset, Scenario, plan};
 
@@ -23,7 +24,7 @@ fn bench_timer(c: &mut Criterion) {
     let scenario = paper();
     let k = 3;
     let team = team_problem(&scenario, k);
-    let alternatives = improved_alternatives(&scenario, scenario.seed(), k);
+    let alternatives = improved_alternatives(&scenario, scenario.seed(), k, &ImproveParams::new());
     let mut timer = RouteTimer::new(&team, alternatives, 2);
     cost_matrix(&scenario, k, &mut timer, &ImproveParams::new()).expect("matrix");
     // Start 0, sensors k..k + 14, the first end.

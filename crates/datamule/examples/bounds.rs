@@ -5,8 +5,8 @@
 
 use std::time::Instant;
 
-use datamule::lower_bound::{lower_bound, ratio};
-use datamule::model_bound::model_bound;
+use datamule::bounds::lower::{lower_bound, ratio};
+use datamule::bounds::model::model_bound;
 use datamule::{PAPER_SCENARIO, PlanOptions, Preset, Scenario};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

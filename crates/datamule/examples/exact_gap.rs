@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use datamule::exact::{exact_optimum, exact_optimum_capped};
+use datamule::bounds::exact::{exact_optimum, exact_optimum_capped};
 use datamule::format::NeverWorseIn;
 use datamule::generate::{GenerateParams, generate};
 use datamule::{PlanOptions, Preset, Scenario};

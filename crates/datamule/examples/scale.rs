@@ -20,8 +20,8 @@ use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
+use datamule::bounds::lower::lower_bound;
 use datamule::generate::{GenerateParams, generate};
-use datamule::lower_bound::lower_bound;
 use datamule::{PlanError, PlanOptions, Preset, Progress, Scenario, plan_with_progress};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

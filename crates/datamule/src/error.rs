@@ -57,10 +57,10 @@ pub enum PlanError {
         sensors: usize,
         /// Estimated candidate evaluations: cycles × teams × n × candidate-list size.
         work: f64,
-        /// [`crate::pipeline::CLUSTER_WORK_LIMIT`].
+        /// [`crate::plan::CLUSTER_WORK_LIMIT`].
         limit: f64,
     },
-    /// The exact optimum ([`crate::exact::exact_optimum`]) is exhaustive and refuses fields
+    /// The exact optimum ([`crate::bounds::exact::exact_optimum`]) is exhaustive and refuses fields
     /// beyond its limits: use at most `max_sensors` sensor nodes and `max_agents` agents.
     #[error(
         "the exact optimum takes at most {max_sensors} sensor nodes and {max_agents} agents, \
@@ -71,9 +71,9 @@ pub enum PlanError {
         sensors: usize,
         /// Agents requested.
         k: usize,
-        /// [`crate::exact::MAX_EXACT_SENSORS`].
+        /// [`crate::bounds::exact::MAX_EXACT_SENSORS`].
         max_sensors: usize,
-        /// [`crate::exact::MAX_EXACT_AGENTS`].
+        /// [`crate::bounds::exact::MAX_EXACT_AGENTS`].
         max_agents: usize,
     },
     /// Algorithm 2 failed (bad parameters).

@@ -2,8 +2,8 @@
 //!
 //! The generator places the obstacles first, then the end node in the lower-left corner, the
 //! start nodes and the sensor nodes by rejection sampling: every circle lies inside the field,
-//! keeps [`CIRCLE_GAP`](crate::generate::CIRCLE_GAP) from every other circle (so every direction-correct tangent exists,
-//! whatever the rotations) and [`HULL_GAP`](crate::generate::HULL_GAP) from every safety hull. The result is validated
+//! keeps [`CIRCLE_GAP`] from every other circle (so every direction-correct tangent exists,
+//! whatever the rotations) and [`HULL_GAP`] from every safety hull. The result is validated
 //! before it is returned. The same parameters and seed give the same scenario.
 
 use std::f64::consts::TAU;

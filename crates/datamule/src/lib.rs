@@ -6,11 +6,12 @@
 //! - [`Scenario`]: a validated scenario, read from RON or JSON ([`Scenario::from_ron_str`],
 //!   [`Scenario::from_path`]); [`ScenarioFile`] is the serde input model, and validation
 //!   reports every [`ScenarioProblem`] at once (paper §2, Assumption 1, Definition 2).
-//! - [`plan`] / [`plan_with_progress`]: Algorithm 1 (§3): Algorithm 2 clusters and orders the
+//! - [`plan()`] / [`plan_with_progress`]: Algorithm 1 (§3): Algorithm 2 clusters and orders the
 //!   nodes, Algorithms 3-5 plan every sub-path; [`PlanOptions`] picks `k`, seed and [`Preset`].
 //! - [`PlanFile`]: the plan JSON schema (`datamule-plan`, version 1), with the paper's three
 //!   measurements (§4) and Algorithm 2's estimate (Fig. 2) in [`Metrics`].
-//! - [`lower_bound`]: a bound on the collection time.
+//! - [`bounds`]: provable lower bounds on the collection time ([`bounds::lower_bound`],
+//!   [`bounds::model_bound`]) and the exact optimum of small fields ([`bounds::exact_optimum`]).
 //! - [`generate::generate`]: random valid scenarios in the paper's style (§5).
 //!
 //! The file formats are in `datamule-format` (re-exported as [`format`](mod@format)), the independent
@@ -46,36 +47,16 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
-/// Why a plan could not be made.
-mod agents;
+pub mod bounds;
 pub mod error;
-pub mod exact;
-mod finalists;
-/// Random valid scenarios in the paper's style.
 pub mod generate;
-pub mod improve;
-pub mod legs;
-pub mod lower_bound;
-pub mod model_bound;
-/// The algorithms' parameters for a scenario.
-pub mod params;
-/// Algorithm 1: scenario to plan, with the paper's measurements.
-pub mod pipeline;
-/// The algorithms' inputs built from a scenario (clustering and team problems).
+pub mod plan;
+pub mod preset;
 pub mod problem;
-mod progress;
-/// Between plan-file segment records and geometry segments.
 pub mod record;
-/// Robots kept apart by waiting loops.
-mod resequence;
-/// Scenario files and their validation.
 pub mod scenario;
-mod search;
-mod selection;
-mod separation;
-mod tune;
 
-pub use pipeline::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
+pub use plan::{PlanError, PlanOptions, Progress, plan, plan_with_progress};
 // The algorithm crates, re-exported so users of the facade need only one dependency.
 pub use datamule_aco_cluster as aco_cluster;
 pub use datamule_aco_dynamic as aco_dynamic;

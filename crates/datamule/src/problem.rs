@@ -30,6 +30,13 @@ pub fn check_counts(scenario: &Scenario, k: usize) -> Result<(), PlanError> {
     Ok(())
 }
 
+/// `n'`, the number of nodes of the field for `k` agents: the first `k` start nodes, every
+/// sensor node and every end node (the size of the clustering's node indexing,
+/// [`cluster_problem`]).
+pub fn node_count(scenario: &Scenario, k: usize) -> usize {
+    k + scenario.sensors().len() + scenario.end_nodes().len()
+}
+
 /// The clustering problem of Algorithm 2 for the first `k` start nodes.
 ///
 /// Node indexing (as `datamule-aco-cluster` documents): start nodes `0..k`, sensor `i` is node

@@ -1,5 +1,5 @@
-//! Between the plan file's [`SegmentRecord`](datamule_format::SegmentRecord) (plain arrays, in `datamule-format`) and the
-//! geometry crate's [`Segment`](datamule_geometry::Segment).
+//! Between the plan file's `SegmentRecord` (plain arrays, in `datamule-format`) and the
+//! geometry crate's `Segment`.
 //!
 //! ```
 //! use datamule::record::{record_segment, segment_record};

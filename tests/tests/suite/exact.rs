@@ -3,12 +3,12 @@
 
 use datamule::PlanError;
 use datamule::aco_dynamic::plan_sub_path;
-use datamule::exact::{
+use datamule::bounds::exact::{
     MAX_EXACT_AGENTS, MAX_EXACT_SENSORS, exact_optimum, exact_optimum_capped, exact_params,
 };
+use datamule::bounds::lower_bound;
+use datamule::bounds::model_bound;
 use datamule::generate::{GenerateParams, generate};
-use datamule::lower_bound::lower_bound;
-use datamule::model_bound::model_bound;
 use datamule::problem::team_problem;
 use datamule::{PlanOptions, Preset, Scenario};
 use datamule_verify::verify_plan;

@@ -2,9 +2,9 @@
 //! takes at least the bound (full collection time and top-priority time), and the bound is not
 //! vacuous.
 
+use datamule::bounds::lower::{LowerBoundError, lower_bound};
+use datamule::bounds::model_bound;
 use datamule::generate::{GenerateParams, generate};
-use datamule::lower_bound::{LowerBoundError, lower_bound};
-use datamule::model_bound::model_bound;
 use datamule::{PlanOptions, Preset, Scenario};
 use datamule_verify::verify_plan;
 use proptest::prelude::*;
@@ -146,34 +146,4 @@ fn bad_agent_counts_are_typed_errors() {
         lower_bound(&scenario, 3),
         Err(LowerBoundError::NotEnoughStarts { k: 3, starts: 2 })
     );
-}
-
-#[test]
-fn bound_table_prints_each_plan_against_its_bound() {
-    let scenario = small_scenario(5, 1, 2, 7, false);
-    let plans: Vec<_> = (1..=2)
-        .map(|k| datamule::plan(&scenario, &PlanOptions::new(k).seed(7)).expect("plans"))
-        .collect();
-    let table = datamule::model_bound::bound_table(&scenario, &plans);
-    let rows: Vec<&str> = table.lines().skip(3).collect();
-    assert_eq!(rows.len(), 2);
-    for (row, plan) in rows.iter().zip(&plans) {
-        let fields: Vec<f64> = row
-            .split_whitespace()
-            .map(|f| f.parse().expect("numbers"))
-            .collect();
-        let bound = lower_bound(&scenario, plan.k).expect("bound");
-        assert_eq!(fields[0], plan.k as f64);
-        assert!((fields[1] - plan.metrics.full_time).abs() < 0.051);
-        assert!((fields[2] - bound.value).abs() < 0.051);
-        assert!((fields[3] - plan.metrics.full_time / bound.value).abs() < 0.0051);
-        assert!(fields[3] >= 1.0);
-        // The assignment bound and the model bound, each with its ratio.
-        let model = model_bound(&scenario, plan.k).expect("bound");
-        assert!((fields[6] - bound.assignment).abs() < 0.051);
-        assert!((fields[7] - plan.metrics.full_time / bound.assignment).abs() < 0.0051);
-        assert!((fields[8] - model.value).abs() < 0.051);
-        assert!((fields[9] - plan.metrics.full_time / model.value).abs() < 0.0051);
-        assert!(fields[7] >= 1.0 && fields[9] >= 1.0 && fields[9] <= fields[7]);
-    }
 }

@@ -2,10 +2,10 @@
 //! hold data. The robot reads it on the start circle at the rate of their fixed distance before
 //! it leaves, the plan records the read, the verifier re-derives it, and the bounds hold.
 
-use datamule::exact::exact_optimum;
+use datamule::bounds::exact::exact_optimum;
+use datamule::bounds::lower_bound;
+use datamule::bounds::model_bound;
 use datamule::format::{PlanFile, ScenarioError, ScenarioFile, ScenarioProblem, SegmentRole};
-use datamule::lower_bound::lower_bound;
-use datamule::model_bound::model_bound;
 use datamule::{PlanOptions, Preset, Scenario};
 use datamule_verify::{Violation, verify_plan};
 

@@ -6,9 +6,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use datamule::bounds::lower_bound;
 use datamule::generate::{GenerateParams, generate};
-use datamule::lower_bound::lower_bound;
-use datamule::pipeline::{PlanOptions, plan};
+use datamule::plan::{PlanOptions, plan};
 use datamule::{Preset, Scenario};
 
 use super::{Shard, SweepError, SweepRecord};

@@ -1,5 +1,5 @@
 //! The validated [`Scenario`]: a [`ScenarioFile`] checked value by value and converted into the
-//! algorithm crates' domain types (geometry `DirectedCircle`, transmission [`RateModel`](datamule_transmission::RateModel),
+//! algorithm crates' domain types (geometry `DirectedCircle`, transmission `RateModel`,
 //! timing `NodeMotion`). Every problem found is reported, each naming where it is (see
 //! `ScenarioProblem` and `Subject`).
 //!
@@ -8,9 +8,7 @@
 //! radians, bytes.
 
 /// Conversion of a validated model into the algorithm crates' domain types.
-mod build;
-/// Solver overrides laid over a preset's parameters through serde.
-pub(crate) mod overrides;
+pub(crate) mod build;
 /// The geometric checks, after the format crate's field-level ones.
 mod validate;
 

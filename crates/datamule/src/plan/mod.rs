@@ -1,24 +1,36 @@
-//! Algorithm 1 as one call: a scenario and a number of agents in, a [`PlanFile`] out.
+//! Algorithm 1 as one call ([`plan()`]): a scenario and a number of agents in, a [`PlanFile`]
+//! out. The CLI, the Python package and the sweeps call it; everything below is internal.
 //!
-//! 1. Algorithm 2 (`datamule-aco-cluster`) clusters the sensor nodes into `k` visiting sequences
-//!    on the Euclidean distances between circle centres (paper §3.1).
-//! 2. Algorithms 3-5 (`datamule-aco-dynamic`) turn every sequence into a timed, smooth,
-//!    collision-free sub-path around the safety hulls (paper §3.2).
-//! 3. The paper's measurements (§4) are taken: the full collection time, the time by which every
-//!    top-priority node has been read, and the visits per transmission zone.
+//! The flow, one file a step:
+//! 1. `context`: the plan call's inputs, built once (problems, hulls, preset parameters).
+//! 2. The preset's plan: `paper` (Algorithm 2 on the Euclidean matrix, Algorithms 3-5 per
+//!    route) or [`improved`] (the search under the route timer, its finalists planned and the
+//!    never-worse rule applied); both plan their teams through `agents`, which plans every
+//!    route, re-sequences (`resequence`), delays for speed (`tune`, the improved preset),
+//!    separates the robots (`separation`) and records the agents.
+//! 3. `metrics`: the paper's measurements (§4). `work` refuses Algorithm 2 runs that would
+//!    not finish; `progress` tells a progress bar how far a run has got.
 
-use datamule_aco_cluster::Clustering;
+pub(crate) mod agents;
+pub(crate) mod context;
+pub mod improved;
+pub(crate) mod metrics;
+pub(crate) mod paper;
+mod progress;
+pub(crate) mod resequence;
+pub(crate) mod separation;
+pub(crate) mod tune;
+pub(crate) mod work;
+
 use datamule_format::Preset;
-use datamule_format::{AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, VisitRecord};
+use datamule_format::{PLAN_FORMAT, PLAN_VERSION, PlanFile};
 
 use crate::scenario::Scenario;
-use crate::selection::{full_time, priority_time};
+use context::PlanContext;
 
-pub use crate::agents::CLUSTER_WORK_LIMIT;
 pub use crate::error::PlanError;
-pub use crate::params::{cluster_params, dynamic_params};
-pub use crate::problem::cluster_problem;
-pub use crate::progress::Progress;
+pub use progress::Progress;
+pub use work::CLUSTER_WORK_LIMIT;
 
 /// What to plan: the number of agents, the seed and the preset.
 ///
@@ -81,102 +93,49 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanFile, Plan
     plan_with_progress(scenario, options, &|_| {})
 }
 
-/// [`plan`], reporting progress to `progress` (called from the worker threads that plan the
+/// [`plan()`], reporting progress to `progress` (called from the worker threads that plan the
 /// agents' sub-paths, hence `Sync`).
 ///
 /// # Errors
-/// As [`plan`].
+/// As [`plan()`].
 ///
 /// # Algorithm
 /// 1. Build the clustering problem: start nodes `0..k`, sensors `k..k+n`, end nodes after,
 ///    Euclidean distances between circle centres, `v` and `r1` from the scenario.
-/// 2. Run Algorithm 2 with [`cluster_params`].
+/// 2. Run Algorithm 2 with [`crate::preset::cluster_params`].
 /// 3. For each route, build the sub-path problem (start circle and angle, sensor stops with
 ///    their motion and data, the chosen end node) and run Algorithms 3-5 with
-///    [`dynamic_params`] (agent `l` seeded with `seed + 1 + l`). The agents are independent,
+///    [`crate::preset::dynamic_params`] (agent `l` seeded with `seed + 1 + l`). The agents are independent,
 ///    so they are planned in parallel (rayon); each has its own seed and the results are
 ///    collected in agent order, so the plan does not depend on the number of threads.
 /// 4. Record segments, visits and `t_full`; take the metrics.
 ///
-/// With [`Preset::Improved`], steps 1-3 are [`crate::improve::improved_clustering`]
-/// (obstacle-aware matrix, time-dependent local search) and [`crate::improve::plan_route`]
-/// (per agent, the better of the colony's and the local search's choice of alternatives),
-/// with the paper preset's plan for the same seed as a reference: its sequences are one start
-/// of the local search, its top-priority time caps the search's; the search's finalists
-/// ([`crate::improve::improved_finalists`]; the first two, and the rest only when separation
-/// delays the chosen plan or none qualifies) are each planned and separated, and the one with
-/// the least full time among those at least as good as the reference in both full time and
-/// top-priority time is returned, else the paper preset's plan (see [`crate::improve`]).
+/// With [`Preset::Improved`], steps 1-3 are the improved preset's ([`improved`]): the search
+/// under the route timer, started from the paper preset's plan for the same seed among others,
+/// whose finalists are planned and separated, and the best one no worse than the paper
+/// preset's plan is returned, else the paper preset's plan.
 pub fn plan_with_progress(
     scenario: &Scenario,
     options: &PlanOptions,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<PlanFile, PlanError> {
-    let k = options.k;
-    let (clustering, agents) = match options.preset {
-        Preset::Paper => crate::agents::paper_plan(scenario, k, options.seed, progress)?,
-        Preset::Improved => crate::finalists::improved_plan(
-            scenario,
-            k,
-            options.seed,
-            &crate::improve::ImproveParams::new().effort(scenario.solver().effort.unwrap_or(1)),
-            options.delays_for_speed,
-            progress,
-        )?,
+    let context = PlanContext::new(scenario, options)?;
+    let planned = match options.preset {
+        Preset::Paper => paper::paper_plan(&context, progress)?,
+        Preset::Improved => improved::improved_plan(&context, progress)?,
     };
-    let metrics = metrics(scenario, &clustering, &agents);
+    let metrics = metrics::metrics(scenario, &planned.clustering, &planned.agents);
     progress(Progress::Done);
     Ok(PlanFile {
         format: PLAN_FORMAT.to_string(),
         version: PLAN_VERSION,
         scenario: scenario.model().clone(),
-        k,
+        k: options.k,
         seed: options.seed,
         preset: options.preset,
-        agents,
+        agents: planned.agents,
         metrics,
     })
-}
-
-fn metrics(scenario: &Scenario, clustering: &Clustering, agents: &[AgentPlan]) -> Metrics {
-    let speed = scenario.robot().speed;
-    let full_time = full_time(agents);
-    let top_priority = scenario.top_priority().unwrap_or(1);
-    let priority_time = priority_time(scenario, agents);
-    let zones = usize::from(scenario.rate().zones());
-    let zone_counts = count_zones(zones, agents.iter().flat_map(|a| &a.visits));
-    let start_zone_counts =
-        count_zones(zones, agents.iter().filter_map(|a| a.start_visit.as_ref()));
-    let end_zone_counts = count_zones(zones, agents.iter().map(|a| &a.end_visit));
-    let estimated_time = clustering
-        .routes
-        .iter()
-        .map(|r| r.length / speed)
-        .fold(0.0, f64::max);
-    Metrics {
-        full_time,
-        top_priority,
-        priority_time,
-        zone_counts,
-        start_zone_counts,
-        end_zone_counts,
-        estimated_time,
-        cluster_cost: clustering.cost,
-        min_separation: crate::separation::min_separation(agents, scenario.robot().after_upload),
-    }
-}
-
-/// Visits per zone: entry `z - 1` counts zone `z`; visits without a zone are not counted.
-fn count_zones<'a>(zones: usize, visits: impl IntoIterator<Item = &'a VisitRecord>) -> Vec<u32> {
-    let mut counts = vec![0u32; zones];
-    for visit in visits {
-        if visit.zone >= 1
-            && let Some(count) = counts.get_mut(usize::from(visit.zone) - 1)
-        {
-            *count += 1;
-        }
-    }
-    counts
 }
 
 #[cfg(test)]
@@ -217,8 +176,7 @@ mod tests {
 
     #[test]
     fn priority_time_is_the_last_top_priority_download() {
-        let scenario =
-            Scenario::from_ron_str(include_str!("../../../scenarios/paper.ron")).expect("valid");
+        let scenario = Scenario::from_ron_str(crate::PAPER_SCENARIO).expect("valid");
         let plan = plan(&scenario, &PlanOptions::new(2)).expect("plans");
         let top = scenario.top_priority().expect("sensors");
         let mut latest: f64 = 0.0;

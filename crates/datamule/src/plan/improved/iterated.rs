@@ -5,11 +5,11 @@
 //! time, each from the same best routes with its own random stream, the larger and the
 //! smaller kick in turn), each search on a fork of the timer with its own stay count, reduced
 //! in a fixed order (ties keep the earlier). Route costs computed by earlier searches are reused
-//! ([`KnownCosts`]). What comes out is not one team but the [`Finalists`]: the few best distinct
+//! ([`KnownCosts`]). What comes out is not one team but the [`BestTeams`]: the few best distinct
 //! teams seen, best first, which the pipeline plans and separates before choosing
-//! ([`crate::improve`]).
+//! ([`super::search`]).
 
-use datamule_aco_cluster::iterated::{Kick, lexicographic_less, perturb, sorted_costs};
+use datamule_aco_cluster::iterated::{lexicographic_less, perturb, sorted_costs};
 use datamule_aco_cluster::{Screen, improve_routes_screened};
 use datamule_aco_dynamic::RouteTimer;
 use rand::SeedableRng;
@@ -21,28 +21,10 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::PlanError;
-
-/// Perturbation rounds searched in parallel at a time (fixed, whatever the thread count, so
-/// the plan does not depend on it).
-pub const ROUND_BATCH: usize = 2;
+use crate::preset::{ROUND_BATCH, kick};
 
 /// Mixed into the seed of the perturbations so they do not replay the colony's draws.
 const PERTURBATION_SEED: u64 = 0x1e50_a7c0_ffee_d00d;
-
-/// The kick of perturbation round `round`: the rounds of a batch alternate between the larger
-/// kick and the segment move alone ([`Kick`]). After the larger kick the screened search
-/// lands 5-20 % above the best team on the embedded scenario; the smaller one it repairs more
-/// often and faster. Mixed, at 60 rounds the 36 benchmark plans are 0.2 % shorter (geometric
-/// mean) for 13 % less CPU than with the larger kick alone, and at 70 rounds (the default)
-/// 0.4 % shorter for 5 % less; the smaller kick alone does as well on that mean but makes the
-/// embedded scenario's plans 1.1-1.4 % longer at k = 4 and 5 (`docs/benchmarks.md`, issue 14).
-fn kick(round: usize) -> Kick {
-    if round.is_multiple_of(2) {
-        Kick::SegmentAndSwap
-    } else {
-        Kick::Segment
-    }
-}
 
 /// What bounds and seeds one [`iterated_search`].
 pub(crate) struct Settings<'a> {
@@ -61,7 +43,7 @@ pub(crate) struct Settings<'a> {
 
 /// Searches from every start (made from `starts` by `routes_of`, in parallel), then perturbs
 /// and searches again, then searches once more from the best team without the screen (so no
-/// move the screen skipped is left there); returns the [`Finalists`]' teams, best first (at
+/// move the screen skipped is left there); returns the [`BestTeams`]' teams, best first (at
 /// least one).
 ///
 /// # Errors
@@ -77,12 +59,12 @@ pub(crate) fn iterated_search<'a, S: Send>(
     let budget = settings.budget;
     let reporter = Reporter::new(budget, timer.stays(), progress);
     let mut known = KnownCosts::default();
-    let mut finalists = Finalists::new(settings.finalists);
+    let mut finalists = BestTeams::new(settings.finalists);
     let searched: Vec<Result<Searched<'_>, PlanError>> = starts
         .into_par_iter()
         .map(|start| {
             let routes = routes_of(start)?;
-            let search = Search {
+            let search = LocalSearch {
                 neighbours,
                 limit: budget,
                 reporter: &reporter,
@@ -110,7 +92,7 @@ pub(crate) fn iterated_search<'a, S: Send>(
                 let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ PERTURBATION_SEED);
                 rng.set_stream(round as u64);
                 perturb(&mut candidate, &key.1, neighbours, kick(round), &mut rng);
-                let search = Search {
+                let search = LocalSearch {
                     neighbours,
                     limit,
                     reporter: &reporter,
@@ -130,7 +112,7 @@ pub(crate) fn iterated_search<'a, S: Send>(
         let (routes, _) = finalists
             .best()
             .expect("the first start is always searched");
-        let search = Search {
+        let search = LocalSearch {
             neighbours,
             limit: budget.saturating_sub(timer.stays()).max(budget / 10),
             reporter: &reporter,
@@ -153,14 +135,14 @@ type CostKey = (Vec<f64>, Vec<f64>);
 
 /// The best distinct teams seen, by [`lexicographic_less`] on their keys, the earlier one first
 /// on ties; at most `keep` of them.
-struct Finalists {
+struct BestTeams {
     keep: usize,
     teams: Vec<(Vec<Vec<usize>>, CostKey)>,
 }
 
-impl Finalists {
+impl BestTeams {
     fn new(keep: usize) -> Self {
-        Finalists {
+        BestTeams {
             keep: keep.max(1),
             teams: Vec::new(),
         }
@@ -240,14 +222,14 @@ fn route_key(route: &[usize]) -> u128 {
 
 /// One local search: its neighbour lists, the stays its fork of the timer may compute (after
 /// which every new candidate is rejected), where it reports them, and its screen.
-struct Search<'s> {
+struct LocalSearch<'s> {
     neighbours: &'s [Vec<usize>],
     limit: u64,
     reporter: &'s Reporter<'s>,
     screen: Option<Screen<'s>>,
 }
 
-impl Search<'_> {
+impl LocalSearch<'_> {
     /// Local search from `routes` under a fork of `timer`, reading `known` costs first.
     fn from<'a>(
         &self,
@@ -255,7 +237,7 @@ impl Search<'_> {
         known: &KnownCosts,
         mut routes: Vec<Vec<usize>>,
     ) -> Searched<'a> {
-        let Search {
+        let LocalSearch {
             neighbours,
             limit,
             reporter,
@@ -364,14 +346,14 @@ mod tests {
     }
 
     #[test]
-    fn finalists_keep_the_best_distinct_teams_in_order() {
+    fn best_teams_keep_the_best_distinct_teams_in_order() {
         let (a, b, c, d) = (
             vec![vec![0, 1]],
             vec![vec![0, 2]],
             vec![vec![0, 3]],
             vec![vec![0, 4]],
         );
-        let mut finalists = Finalists::new(2);
+        let mut finalists = BestTeams::new(2);
         finalists.offer(&a, &key(&[5.0]));
         finalists.offer(&b, &key(&[3.0]));
         // A team already kept is not kept twice.
@@ -382,7 +364,7 @@ mod tests {
         let teams: Vec<_> = finalists.teams.iter().map(|(t, _)| t.clone()).collect();
         assert_eq!(teams, vec![b.clone(), c]);
         assert_eq!(finalists.best().map(|(t, _)| t), Some(b));
-        assert_eq!(Finalists::new(0).keep, 1);
+        assert_eq!(BestTeams::new(0).keep, 1);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The model bound: a lower bound on the full collection time of every plan made of the
 //! model's legs and stays (beyond the paper).
 //!
-//! [`crate::lower_bound::lower_bound`] holds for every viable plan, whatever its legs; this one
+//! [`crate::bounds::lower::lower_bound`] holds for every viable plan, whatever its legs; this one
 //! holds for the plans the planner can make: every leg is an alternative `P_ij` of
 //! Algorithms 3-4 (either preset's enumeration: the paper's tree, or the tree and the visibility
 //! graph together), every stay on a circle runs from the incoming leg's arrival angle to the
@@ -14,8 +14,8 @@
 //! use datamule::generate::{generate, GenerateParams};
 //! let model = generate(&GenerateParams::new(6, 2, 2).seed(1).field_size(90.0))?;
 //! let scenario = datamule::Scenario::from_file_model(model)?;
-//! let plain = datamule::lower_bound::lower_bound(&scenario, 2)?;
-//! let bound = datamule::model_bound::model_bound(&scenario, 2)?;
+//! let plain = datamule::bounds::lower::lower_bound(&scenario, 2)?;
+//! let bound = datamule::bounds::model::model_bound(&scenario, 2)?;
 //! // Legs are no shorter than the gaps, stays no shorter than the downloads.
 //! assert!(bound.shared_work >= plain.parts.assignment_work);
 //! assert!(bound.value >= plain.assignment);
@@ -28,9 +28,9 @@
 use datamule_format::Preset;
 use serde::{Deserialize, Serialize};
 
-use crate::legs::{LegEnds, LegTable, download_length, start_read_length, stay_length};
-use crate::lower_bound::{LowerBoundError, lower_bound, min_cost_assignment, ratio};
-use crate::params::dynamic_params;
+use crate::bounds::legs::{LegEnds, LegTable, download_length, start_read_length, stay_length};
+use crate::bounds::lower::{LowerBoundError, lower_bound, min_cost_assignment};
+use crate::preset::dynamic_params;
 use crate::scenario::Scenario;
 
 /// The model bound on the full collection time of every plan of `k` agents made of the model's
@@ -39,7 +39,7 @@ use crate::scenario::Scenario;
 pub struct ModelBound {
     /// The bound, seconds: the largest of `plain`, `single_node` and `shared_work`.
     pub value: f64,
-    /// The plain assignment bound ([`crate::lower_bound::LowerBound::assignment`]), valid for
+    /// The plain assignment bound ([`crate::bounds::lower::LowerBound::assignment`]), valid for
     /// every plan, seconds.
     pub plain: f64,
     /// The slowest single node: `max_i [reach_i/v + s_i/v + home_i/v + g_i/r1]`, with `s_i` the
@@ -82,79 +82,12 @@ pub fn model_bound(scenario: &Scenario, k: usize) -> Result<ModelBound, LowerBou
     Ok(model_bound_on(scenario, &table, plain.assignment, &plain))
 }
 
-/// The table `datamule plan` prints after the paper's tables: per plan, the full collection
-/// time, the lower bound and their ratio, the top-priority time against its bound, then the
-/// assignment bound and the model bound ([`model_bound`], valid for plans made of the model's
-/// legs and stays) with their ratios.
-///
-/// # Examples
-/// ```
-/// let scenario = datamule::Scenario::from_ron_str(r#"(
-///     field: (width: 100.0, height: 100.0),
-///     agents: [(id: "S1", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],
-///     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
-///     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw)],
-/// )"#)?;
-/// let text = datamule::model_bound::bound_table(&scenario, &[]);
-/// assert!(text.starts_with("Lower bound"));
-/// # Ok::<(), datamule::ScenarioError>(())
-/// ```
-pub fn bound_table(scenario: &Scenario, plans: &[crate::PlanFile]) -> String {
-    use std::fmt::Write as _;
-    let mut text = String::from(
-        "Lower bound on the full collection time (docs/lower-bound.md; the model bound holds for \
-         plans made of the model's legs and stays)\n\
-         k  planned t_full  lower bound  ratio  top-priority  its bound  assignment  ratio  \
-         model bound  ratio\n\
-         ----------------------------------------------------------------------------------\
-         -------------------------\n",
-    );
-    let large = scenario.sensors().len() > TABLE_MODEL_BOUND_MAX_SENSORS;
-    for plan in plans {
-        let Ok(bound) = lower_bound(scenario, plan.k) else {
-            continue;
-        };
-        let m = &plan.metrics;
-        let model = if large {
-            format!("{:>12} {:>6}", "-", "-")
-        } else {
-            let model = model_bound(scenario, plan.k).map_or(bound.assignment, |model| model.value);
-            format!("{model:>12.1} {:>6.2}", ratio(m.full_time, model))
-        };
-        let _ = writeln!(
-            text,
-            "{:<2} {:>15.1} {:>12.1} {:>6.2} {:>13.1} {:>10.1} {:>11.1} {:>6.2} {model}",
-            plan.k,
-            m.full_time,
-            bound.value,
-            bound.ratio(m.full_time),
-            m.priority_time,
-            bound.parts.priority,
-            bound.assignment,
-            ratio(m.full_time, bound.assignment),
-        );
-    }
-    if large {
-        let _ = writeln!(
-            text,
-            "(model bound left out above {TABLE_MODEL_BOUND_MAX_SENSORS} sensor nodes: it \
-             enumerates every leg of every pair of circles; datamule::model_bound::model_bound \
-             computes it)"
-        );
-    }
-    text
-}
-
-/// Above this many sensor nodes [`bound_table`] leaves the model bound out: its leg table has
-/// `n²` legs (about 1 s on the 40-node paper field, 137 s on 250 nodes with 25 obstacles).
-pub const TABLE_MODEL_BOUND_MAX_SENSORS: usize = 100;
-
 /// [`model_bound`] on a built leg table.
 fn model_bound_on(
     scenario: &Scenario,
     table: &LegTable,
     plain_value: f64,
-    plain: &crate::lower_bound::LowerBound,
+    plain: &crate::bounds::lower::LowerBound,
 ) -> ModelBound {
     let (k, n) = (table.k(), table.sensors());
     let speed = scenario.robot().speed;

@@ -9,16 +9,8 @@ use datamule_geometry::{MAX_JOG_TURN, jog_extra};
 use datamule_team::Delays;
 
 use crate::Scenario;
-use crate::separation::{JogRoom, delayed};
-
-/// At most this many delays are added per robot.
-pub const TUNE_ROUNDS: usize = 3;
-
-/// The latest this many circles are tried for one more waiting loop, and their legs for a jog.
-pub const TUNE_CIRCLES: usize = 2;
-
-/// The jog lengths tried on a leg: every multiple of this, metres, up to the longest jog.
-pub const JOG_STEP: f64 = 0.25;
+use crate::plan::separation::{JogRoom, delayed};
+use crate::preset::{JOG_STEP, TUNE_CIRCLES, TUNE_ROUNDS};
 
 /// Every sub-path (of `problems`, in order) made to finish as early as [`finish_sooner`]
 /// finds, each after its last top-priority read; in parallel.
@@ -107,7 +99,7 @@ pub(crate) fn finish_sooner(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::dynamic_params;
+    use crate::preset::dynamic_params;
     use crate::problem::team_problem;
     use crate::{PAPER_SCENARIO, PlanOptions, Preset, plan};
     use datamule_aco_dynamic::plan_sub_path;

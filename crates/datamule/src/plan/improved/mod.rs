@@ -1,58 +1,86 @@
-//! The improved preset's plan: the search's finalists planned with Algorithms 3-5, separated,
-//! and chosen by the never-worse rule ([`best_of`]).
+//! The improved preset (beyond the paper): who calls it: [`crate::plan::plan`] for
+//! [`Preset::Improved`]; what it owns, one file a step:
 //!
-//! The first [`ImproveParams::finalists`] teams (and, on small fields, the exact optimum's
-//! team) are planned in parallel. The rest of the search's teams, up to
-//! [`ImproveParams::finalists_when_delayed`], are planned too only when those first ones leave
-//! something to win: when the robots' separation delays the chosen plan's finish, or when none
-//! is as good as the paper preset's plan; and always on fields small enough for the exact
-//! optimum, where each costs milliseconds. Where separation costs nothing, the search's order is
-//! the plans' order and a later team rarely wins; where it delays, a team the search ranked
-//! lower is often the better separated plan.
+//! 1. [`search`]: the search for teams: Algorithm 2 on an obstacle-aware matrix
+//!    ([`search::cost_matrix`]), then local search under the route timer's true time-dependent
+//!    cost from three starts (that clustering, Algorithm 2 on the Euclidean matrix, and the
+//!    paper preset's plan, whose top-priority time caps the search), iterated in parallel by
+//!    `iterated`; it hands on the best distinct teams, the *finalists*.
+//! 2. This file: the finalists (and, on fields small enough, the exact optimum's team) planned
+//!    and separated in parallel, each route by `route` (the better of Algorithm 5's and the
+//!    timer's choice of alternatives); the further finalists only when separation delays the
+//!    chosen plan or none is as good as the paper preset's plan (`leaves_room`).
+//! 3. `selection`: the never-worse rule: the best finalist at least as good as the paper
+//!    preset's plan in full and top-priority time (or full time alone,
+//!    [`NeverWorseIn::FullTime`]), else the paper preset's plan.
+//!
+//! Every number is in [`crate::preset`] ([`crate::preset::ImproveParams`]). Everything is
+//! deterministic: seeded colonies, ordered maps, budgets counted in computed stays, never in
+//! seconds; parallel work is reduced in a fixed order, so the plan is the same for every
+//! thread count.
 
-use datamule_aco_cluster::{Clustering, evaluate_routes};
+pub(crate) mod iterated;
+pub(crate) mod route;
+pub mod search;
+pub(crate) mod selection;
+
+use datamule_aco_cluster::evaluate_routes;
 use datamule_format::{NeverWorseIn, Preset};
 use rayon::prelude::*;
 
-use crate::agents::{Separated, check_cluster_work, cluster_work, paper_plan, plan_agents};
+use crate::bounds::exact::{MAX_EXACT_AGENTS, MAX_EXACT_SENSORS, exact_optimum_capped};
 use crate::error::PlanError;
-use crate::improve::{ImproveParams, ImprovedClustering, Reference, RouteLegs};
-use crate::params::{cluster_params, dynamic_params};
-use crate::problem::{check_counts, cluster_problem, team_problem};
-use crate::progress::Progress;
-use crate::scenario::Scenario;
-use crate::selection::{Planned, best_index, best_of, full_time, priority_time, rule};
+use crate::plan::agents::{Planned, PlannedTeam, plan_agents};
+use crate::plan::context::PlanContext;
+use crate::plan::metrics::{full_time, priority_time};
+use crate::plan::paper::paper_plan;
+use crate::plan::progress::Progress;
+use crate::plan::work::{check_cluster_work, cluster_work};
+use crate::preset::improved_alternatives;
+use route::{RouteLegs, plan_route};
+use selection::{best_index, best_of, rule};
+
+pub use search::{
+    ImprovedClustering, Reference, cost_matrix, improved_clustering, improved_finalists,
+};
 
 /// Steps 1-3 of Algorithm 1 with the improved preset, never worse than [`paper_plan`]: the
 /// search's finalists planned and separated, chosen by [`best_of`].
 pub(crate) fn improved_plan(
-    scenario: &Scenario,
-    k: usize,
-    seed: u64,
-    improve: &ImproveParams,
-    delays_for_speed: bool,
+    context: &PlanContext<'_>,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Planned, PlanError> {
-    check_counts(scenario, k)?;
+    let PlanContext {
+        scenario,
+        k,
+        seed,
+        n_prime,
+        improve,
+        ..
+    } = context;
+    let (k, seed) = (*k, *seed);
     progress(Progress::Clustering);
-    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
-    let params = cluster_params(scenario.solver(), Preset::Improved, seed);
-    check_cluster_work(&params, n_prime, scenario.sensors().len())?;
+    let sensors = scenario.sensors().len();
+    check_cluster_work(&context.cluster_params(Preset::Improved), *n_prime, sensors)?;
     // The reference: the paper preset's plan, when it is cheap enough.
-    let paper_params = cluster_params(scenario.solver(), Preset::Paper, seed);
-    let paper = (cluster_work(&paper_params, n_prime, scenario.sensors().len())
-        <= improve.reference_work_limit)
+    let paper_work = cluster_work(&context.cluster_params(Preset::Paper), *n_prime, sensors);
+    let paper = (paper_work <= improve.reference_work_limit)
         .then(|| {
             progress(Progress::Reference);
-            paper_plan(scenario, k, seed, &|_| {}).ok()
+            paper_plan(context, &|_| {}).ok()
         })
         .flatten();
-    let reference = paper.as_ref().map(|(clustering, agents)| Reference {
-        routes: clustering.routes.iter().map(|r| r.nodes.clone()).collect(),
+    let reference = paper.as_ref().map(|paper| Reference {
+        routes: paper
+            .clustering
+            .routes
+            .iter()
+            .map(|r| r.nodes.clone())
+            .collect(),
         priority_time: (rule(scenario) == NeverWorseIn::FullAndPriority)
-            .then(|| priority_time(scenario, agents)),
+            .then(|| priority_time(scenario, &paper.agents)),
     });
-    let mut teams = crate::improve::improved_finalists(
+    let mut teams = improved_finalists(
         scenario,
         k,
         seed,
@@ -65,23 +93,21 @@ pub(crate) fn improved_plan(
     // rest of the search's teams. On those small fields every finalist costs milliseconds, so
     // all are planned.
     let rest = teams.split_off(improve.finalists.clamp(1, teams.len()));
-    let exact = crate::exact::exact_finalist(scenario, k, cap);
+    let exact = exact_finalist(context, cap);
     let small = exact.is_some();
     teams.extend(exact);
     let first = teams.len();
     teams.extend(rest);
     let first = if small { teams.len() } else { first };
-    let team = team_problem(scenario, k);
     // Only the search's teams carry the timer's choices, and the first team is one: all index
     // the alternatives of the one route timer.
     let legs = RouteLegs::new(
-        &dynamic_params(scenario, Preset::Improved, seed, n_prime).alternatives,
-        crate::improve::uses_visibility(scenario, improve),
+        improved_alternatives(scenario, seed, k, improve),
         teams[0].alternatives,
     );
     // One finalist planned and separated; only the first reports its sub-paths.
     let silent = |_: Progress| {};
-    let plan_one = |index: usize, found: &ImprovedClustering| -> Result<Separated, PlanError> {
+    let plan_one = |index: usize, found: &ImprovedClustering| -> Result<PlannedTeam, PlanError> {
         let progress: &(dyn Fn(Progress) + Sync) = if index == 0 { progress } else { &silent };
         // The improved routes carry the route timer's estimate (`t_full · v`) and cost in
         // seconds; the plan records Algorithm 2's Euclidean estimate and `J` for them, as the
@@ -93,29 +119,25 @@ pub(crate) fn improved_plan(
             .iter()
             .map(|r| r.nodes.clone())
             .collect();
-        let clustering = euclidean_clustering(scenario, k, &routes)?;
+        let clustering =
+            evaluate_routes(&context.euclidean, &routes).map_err(PlanError::Cluster)?;
         plan_agents(
-            scenario,
+            context,
             clustering,
             progress,
-            delays_for_speed,
+            context.delays_for_speed,
             |agent, route| {
-                let params = dynamic_params(
-                    scenario,
-                    Preset::Improved,
-                    seed.wrapping_add(1 + agent as u64),
-                    n_prime,
-                );
+                let params = context.dynamic_params(Preset::Improved, agent);
                 // The route timer's choice of alternatives fits only the route it timed.
                 let timed = found.choices[agent]
                     .as_deref()
                     .filter(|_| route == routes[agent].as_slice());
-                crate::improve::plan_route(scenario, &team, route, &params, timed, &legs, cap)
+                plan_route(scenario, &context.team, route, &params, timed, &legs, cap)
             },
         )
     };
     // In parallel, collected in order.
-    let plan_all = |range: std::ops::Range<usize>| -> Vec<Result<Separated, PlanError>> {
+    let plan_all = |range: std::ops::Range<usize>| -> Vec<Result<PlannedTeam, PlanError>> {
         teams[range.clone()]
             .par_iter()
             .zip(range)
@@ -123,56 +145,89 @@ pub(crate) fn improved_plan(
             .collect()
     };
     let mut planned = plan_all(0..first);
-    if first < teams.len() && leaves_room(scenario, &planned, paper.as_ref()) {
+    if first < teams.len() && leaves_room(context, &planned, paper.as_ref()) {
         planned.extend(plan_all(first..teams.len()));
     }
     let planned = planned
         .into_iter()
-        .map(|separated| separated.map(|separated| separated.planned))
+        .map(|team| team.map(|team| team.planned))
         .collect();
     best_of(scenario, planned, paper)
+}
+
+/// The exact optimum's team (under the priority cap, [`exact_optimum_capped`]) as one more
+/// finalist, routes in the clustering's node indexing with no timed choices (each route is
+/// planned with Algorithm 5), when the field is small enough for the exact optimum (at most
+/// [`MAX_EXACT_SENSORS`] sensor nodes and [`MAX_EXACT_AGENTS`] agents); `None` otherwise or
+/// when it finds no plan. It is then separated and judged like every finalist, so the improved
+/// preset is never worse than the optimum on such fields unless separation or the never-worse
+/// rule (top-priority time) says so.
+fn exact_finalist(
+    context: &PlanContext<'_>,
+    priority_cap: Option<f64>,
+) -> Option<ImprovedClustering> {
+    let (scenario, k) = (context.scenario, context.k);
+    let n = scenario.sensors().len();
+    if n > MAX_EXACT_SENSORS || k > MAX_EXACT_AGENTS {
+        return None;
+    }
+    let optimum = exact_optimum_capped(scenario, k, priority_cap).ok()?;
+    let clustering = evaluate_routes(&context.euclidean, &optimum.team_routes(n)).ok()?;
+    Some(ImprovedClustering {
+        clustering,
+        choices: vec![None; k],
+        alternatives: crate::bounds::exact::exact_params(scenario, k).alternatives,
+    })
 }
 
 /// Whether planning more finalists may win something: the plan [`best_of`] would choose among
 /// `planned` finishes later than before its robots were separated, or it is not one of them.
 fn leaves_room(
-    scenario: &Scenario,
-    planned: &[Result<Separated, PlanError>],
+    context: &PlanContext<'_>,
+    planned: &[Result<PlannedTeam, PlanError>],
     paper: Option<&Planned>,
 ) -> bool {
     let chosen = best_index(
-        scenario,
+        context.scenario,
         planned.iter().map(|separated| {
             separated
                 .as_ref()
                 .ok()
-                .map(|separated| separated.planned.1.as_slice())
+                .map(|separated| separated.planned.agents.as_slice())
         }),
-        paper.map(|paper| paper.1.as_slice()),
+        paper.map(|paper| paper.agents.as_slice()),
     );
     match chosen.map(|index| &planned[index]) {
-        Some(Ok(separated)) => {
-            full_time(&separated.planned.1) > separated.unseparated * (1.0 + 1e-9)
-        }
+        Some(Ok(team)) => full_time(&team.planned.agents) > team.unseparated * (1.0 + 1e-9),
         _ => true,
     }
-}
-
-/// Algorithm 2's Euclidean lengths `L_s`, priority terms and `J` (Eqs. 10-11) of `routes`.
-fn euclidean_clustering(
-    scenario: &Scenario,
-    k: usize,
-    routes: &[Vec<usize>],
-) -> Result<Clustering, PlanError> {
-    let problem = cluster_problem(scenario, k)?;
-    evaluate_routes(&problem, routes).map_err(PlanError::Cluster)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::generate::{GenerateParams, generate};
+    use crate::plan::PlanOptions;
+    use crate::preset::ImproveParams;
+    use crate::scenario::Scenario;
     use datamule_format::AgentPlan;
+
+    /// The context of planning `k` agents on `scenario` with `seed`.
+    fn context(scenario: &Scenario, k: usize, seed: u64) -> PlanContext<'_> {
+        PlanContext::new(scenario, &PlanOptions::new(k).seed(seed)).expect("context")
+    }
+
+    /// The paper preset's plan of `k` agents.
+    fn paper(scenario: &Scenario, k: usize, seed: u64) -> Planned {
+        paper_plan(&context(scenario, k, seed), &|_| {}).expect("paper plans")
+    }
+
+    /// The improved preset's plan of `k` agents under `params`.
+    fn improved(scenario: &Scenario, k: usize, seed: u64, params: &ImproveParams) -> Planned {
+        let mut context = context(scenario, k, seed);
+        context.improve = *params;
+        improved_plan(&context, &|_| {}).expect("improved plans")
+    }
 
     fn small_scenario(seed: u64) -> Scenario {
         let mut file = generate(&GenerateParams::new(10, 4, 3).seed(seed).field_size(150.0))
@@ -186,34 +241,37 @@ mod tests {
     fn improved_is_never_worse_than_paper_in_full_or_top_priority_time() {
         for seed in 0..6 {
             let scenario = small_scenario(seed);
-            let paper = paper_plan(&scenario, 3, seed, &|_| {}).expect("paper plans");
-            let params = crate::improve::ImproveParams::new();
-            let improved =
-                improved_plan(&scenario, 3, seed, &params, true, &|_| {}).expect("improved plans");
+            let paper = paper(&scenario, 3, seed);
+            let params = ImproveParams::new();
+            let improved = improved(&scenario, 3, seed, &params);
             assert!(
-                crate::selection::dominates(&scenario, &improved.1, &paper.1),
+                selection::dominates(&scenario, &improved.agents, &paper.agents),
                 "seed {seed}"
             );
-            if improved.1 == paper.1 {
+            if improved.agents == paper.agents {
                 continue;
             }
             // The selection: a plan that does not dominate the reference gives way to it.
             let swapped = best_of(&scenario, vec![Ok(paper.clone())], Some(improved.clone()));
-            assert_eq!(swapped.expect("a plan").1, improved.1, "seed {seed}");
+            assert_eq!(
+                swapped.expect("a plan").agents,
+                improved.agents,
+                "seed {seed}"
+            );
             let failed = vec![Err(PlanError::NoAgents)];
             let chosen = best_of(&scenario, failed, Some(paper.clone()));
-            assert_eq!(chosen.expect("a plan").1, paper.1);
+            assert_eq!(chosen.expect("a plan").agents, paper.agents);
             // Of finalists that both dominate it, the one with the lesser (full, top-priority)
             // time, the earlier on ties.
             let times = |plan: &[AgentPlan]| (full_time(plan), priority_time(&scenario, plan));
             let both = vec![Ok(paper.clone()), Ok(improved.clone())];
             let chosen = best_of(&scenario, both, Some(paper.clone())).expect("a plan");
-            let expected = if times(&improved.1) < times(&paper.1) {
-                &improved.1
+            let expected = if times(&improved.agents) < times(&paper.agents) {
+                &improved.agents
             } else {
-                &paper.1
+                &paper.agents
             };
-            assert_eq!(&chosen.1, expected, "seed {seed}");
+            assert_eq!(&chosen.agents, expected, "seed {seed}");
         }
     }
 
@@ -222,33 +280,30 @@ mod tests {
     #[test]
     fn more_finalists_only_when_separation_delays_or_none_qualifies() {
         let scenario = small_scenario(2);
-        let plan = paper_plan(&scenario, 3, 2, &|_| {}).expect("paper plans");
-        let full = full_time(&plan.1);
-        let separated = |unseparated: f64| Separated {
+        let plan = paper(&scenario, 3, 2);
+        let full = full_time(&plan.agents);
+        let context = context(&scenario, 3, 2);
+        let separated = |unseparated: f64| PlannedTeam {
             planned: plan.clone(),
             unseparated,
         };
-        assert!(!leaves_room(&scenario, &[Ok(separated(full))], None));
-        assert!(!leaves_room(&scenario, &[Ok(separated(full))], Some(&plan)));
-        assert!(leaves_room(&scenario, &[Ok(separated(full - 1.0))], None));
-        assert!(leaves_room(&scenario, &[Err(PlanError::NoAgents)], None));
+        assert!(!leaves_room(&context, &[Ok(separated(full))], None));
+        assert!(!leaves_room(&context, &[Ok(separated(full))], Some(&plan)));
+        assert!(leaves_room(&context, &[Ok(separated(full - 1.0))], None));
+        assert!(leaves_room(&context, &[Err(PlanError::NoAgents)], None));
         // A reference that the finalist does not match in full time: none qualifies.
         let mut better = plan.clone();
-        for agent in &mut better.1 {
+        for agent in &mut better.agents {
             agent.t_full -= 1.0;
         }
-        assert!(leaves_room(
-            &scenario,
-            &[Ok(separated(full))],
-            Some(&better)
-        ));
+        assert!(leaves_room(&context, &[Ok(separated(full))], Some(&better)));
         // The chosen one decides, not the first.
-        let delayed = Separated {
+        let delayed = PlannedTeam {
             planned: better.clone(),
             unseparated: full - 2.0,
         };
         assert!(leaves_room(
-            &scenario,
+            &context,
             &[Ok(separated(full)), Ok(delayed)],
             None
         ));
@@ -273,12 +328,10 @@ mod tests {
     fn small_fields_plan_every_finalist() {
         let (model, k, seed) = exact_gap_field(15);
         let scenario = Scenario::from_file_model(model).expect("valid");
-        let plan = |params: &ImproveParams| {
-            improved_plan(&scenario, k, seed, params, true, &|_| {}).expect("plans")
-        };
+        let plan = |params: &ImproveParams| improved(&scenario, k, seed, params);
         let default = plan(&ImproveParams::new());
         let all = plan(&ImproveParams::new().finalists(8));
-        assert_eq!(default.1, all.1);
+        assert_eq!(default.agents, all.agents);
     }
 
     /// Field 1 of the exact-gap benchmark: the optimum reads the top-priority nodes later than
@@ -291,19 +344,16 @@ mod tests {
         full_only.solver.never_worse_in = Some(NeverWorseIn::FullTime);
         let scenario = Scenario::from_file_model(model).expect("valid");
         let full_only = Scenario::from_file_model(full_only).expect("valid");
-        let optimum = crate::exact::exact_optimum(&scenario, k).expect("optimum");
-        let paper = paper_plan(&scenario, k, seed, &|_| {}).expect("paper plans");
-        let plan = |scenario: &Scenario| {
-            let params = ImproveParams::new();
-            improved_plan(scenario, k, seed, &params, true, &|_| {}).expect("plans")
-        };
+        let optimum = crate::bounds::exact_optimum(&scenario, k).expect("optimum");
+        let paper = paper(&scenario, k, seed);
+        let plan = |scenario: &Scenario| improved(scenario, k, seed, &ImproveParams::new());
         let (default, traded) = (plan(&scenario), plan(&full_only));
-        let paper_priority = priority_time(&scenario, &paper.1);
-        assert!(priority_time(&scenario, &default.1) <= paper_priority * (1.0 + 1e-9));
-        assert!(full_time(&default.1) > optimum.full_time * 1.03);
-        assert!(full_time(&traded.1) <= optimum.full_time * 1.01);
-        assert!(full_time(&traded.1) <= full_time(&paper.1));
-        assert!(priority_time(&full_only, &traded.1) > paper_priority);
+        let paper_priority = priority_time(&scenario, &paper.agents);
+        assert!(priority_time(&scenario, &default.agents) <= paper_priority * (1.0 + 1e-9));
+        assert!(full_time(&default.agents) > optimum.full_time * 1.03);
+        assert!(full_time(&traded.agents) <= optimum.full_time * 1.01);
+        assert!(full_time(&traded.agents) <= full_time(&paper.agents));
+        assert!(priority_time(&full_only, &traded.agents) > paper_priority);
     }
 
     /// The scenario's `solver.effort` reaches the search: on this field four times the rounds
@@ -328,12 +378,8 @@ mod tests {
             once.metrics.full_time
         );
         let scenario = Scenario::from_file_model(model).expect("valid");
-        let paper = paper_plan(&scenario, 3, 7, &|_| {}).expect("paper plans");
-        assert!(crate::selection::dominates(
-            &scenario,
-            &four.agents,
-            &paper.1
-        ));
+        let paper = paper(&scenario, 3, 7);
+        assert!(selection::dominates(&scenario, &four.agents, &paper.agents));
     }
 
     /// Planning the search's further teams never gives a worse plan, and with one finalist
@@ -346,11 +392,11 @@ mod tests {
             let plan = |finalists: usize, when_delayed: usize| {
                 let mut params = ImproveParams::new().finalists(finalists);
                 params.finalists_when_delayed = when_delayed;
-                improved_plan(&scenario, 3, seed, &params, true, &|_| {}).expect("plans")
+                improved(&scenario, 3, seed, &params)
             };
             let alone = plan(1, 1);
             let more = plan(1, 8);
-            assert!(times(&more.1) <= times(&alone.1), "seed {seed}");
+            assert!(times(&more.agents) <= times(&alone.agents), "seed {seed}");
         }
     }
 }

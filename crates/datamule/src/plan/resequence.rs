@@ -109,7 +109,7 @@ mod tests {
     /// The paper's field with three zones (8 m of range): agent 2 of k = 2 meets four radius-8 m
     /// circles back to back, where no waiting loop can fix a wrong phase.
     fn three_zones() -> Scenario {
-        let text = include_str!("../../../scenarios/paper.ron").replace("zones: 7", "zones: 3");
+        let text = crate::PAPER_SCENARIO.replace("zones: 7", "zones: 3");
         Scenario::from_ron_str(&text).expect("valid")
     }
 

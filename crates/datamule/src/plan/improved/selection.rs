@@ -3,15 +3,12 @@
 //! time (or in full time alone, [`NeverWorseIn::FullTime`]), else the paper preset's plan (the
 //! never-worse rule, `docs/model.md`).
 
-use datamule_aco_cluster::Clustering;
 use datamule_format::{AgentPlan, NeverWorseIn};
 
 use crate::error::PlanError;
-use crate::problem::top_priority_completion;
+use crate::plan::agents::Planned;
+use crate::plan::metrics::{full_time, priority_time};
 use crate::scenario::Scenario;
-
-/// A planned team: Algorithm 2's view of its routes and the agents' plans.
-pub(crate) type Planned = (Clustering, Vec<AgentPlan>);
 
 /// Of the planned finalists no worse than the paper preset's plan in what the scenario's
 /// [`rule`] names ([`no_worse`]; all when there is no paper plan), the one with the least full time, then
@@ -26,8 +23,8 @@ pub(crate) fn best_of(
         scenario,
         finalists
             .iter()
-            .map(|finalist| finalist.as_ref().ok().map(|plan| plan.1.as_slice())),
-        paper.as_ref().map(|paper| paper.1.as_slice()),
+            .map(|finalist| finalist.as_ref().ok().map(|plan| plan.agents.as_slice())),
+        paper.as_ref().map(|paper| paper.agents.as_slice()),
     );
     match (chosen, paper) {
         (Some(index), _) => finalists.swap_remove(index),
@@ -90,22 +87,6 @@ fn times(scenario: &Scenario, agents: &[AgentPlan]) -> (f64, f64) {
 fn no_worse(ours: (f64, f64), theirs: (f64, f64), rule: NeverWorseIn) -> bool {
     let at_most = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
     at_most(ours.0, theirs.0) && (rule == NeverWorseIn::FullTime || at_most(ours.1, theirs.1))
-}
-
-/// When every top-priority node has been read (the latest end of their downloads), seconds.
-pub(crate) fn priority_time(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
-    top_priority_completion(
-        scenario,
-        agents
-            .iter()
-            .flat_map(|a| &a.visits)
-            .map(|visit| (visit.node.as_str(), visit.arrival + visit.download_time)),
-    )
-}
-
-/// The plan's full collection time: the latest agent's `t_full`, seconds.
-pub(crate) fn full_time(agents: &[AgentPlan]) -> f64 {
-    agents.iter().map(|a| a.t_full).fold(0.0, f64::max)
 }
 
 #[cfg(test)]

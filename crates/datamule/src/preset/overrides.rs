@@ -96,8 +96,8 @@ fn to_value<T: Serialize>(value: &T) -> Value {
 
 #[cfg(test)]
 mod tests {
-    use super::super::build::{alternative_source, solver};
     use super::*;
+    use crate::scenario::build::{alternative_source, solver};
     use datamule_aco_cluster::PriorityModel;
     use datamule_aco_dynamic::AlternativeSource;
     use datamule_format::{AlternativeChoice, PriorityModelChoice, SolverChoice};

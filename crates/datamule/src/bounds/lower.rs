@@ -27,7 +27,7 @@
 //!     end_nodes: [(id: "E1", center: (90.0, 10.0), radius: 4.0, rotation: ccw)],
 //!     sensors: [(id: "N1", center: (50.0, 50.0), radius: 5.0, rotation: cw, priority: 1)],
 //! )"#)?;
-//! let bound = datamule::lower_bound::lower_bound(&scenario, 1)?;
+//! let bound = datamule::bounds::lower::lower_bound(&scenario, 1)?;
 //! // The start pose (14, 10) is |(14, 10) - (50, 50)| - 5 from N1's circle; N1's circle is
 //! // |(50, 50) - (90, 10)| - 5 - 4 from E1's; each transfer of 0.5 MB at 250 kB/s takes 2 s.
 //! let reach = (36.0f64.hypot(40.0) - 5.0) / 4.0;
@@ -115,8 +115,8 @@ impl LowerBound {
 /// are 0.
 ///
 /// ```
-/// assert_eq!(datamule::lower_bound::ratio(3.0, 2.0), 1.5);
-/// assert_eq!(datamule::lower_bound::ratio(0.0, 0.0), 1.0);
+/// assert_eq!(datamule::bounds::lower::ratio(3.0, 2.0), 1.5);
+/// assert_eq!(datamule::bounds::lower::ratio(0.0, 0.0), 1.0);
 /// ```
 pub fn ratio(makespan: f64, bound: f64) -> f64 {
     if bound > 0.0 {
@@ -307,7 +307,7 @@ pub(crate) fn min_cost_assignment(size: usize, cost: impl Fn(usize, usize) -> f6
 ///
 /// # Examples
 /// ```
-/// use datamule::lower_bound::point_circle_distance;
+/// use datamule::bounds::lower::point_circle_distance;
 /// use datamule_geometry::{DirectedCircle, Rotation};
 /// use glam::DVec2;
 /// let circle = DirectedCircle::new(DVec2::ZERO, 5.0, Rotation::Clockwise)?;
@@ -325,7 +325,7 @@ pub fn point_circle_distance(p: DVec2, circle: &DirectedCircle) -> f64 {
 ///
 /// # Examples
 /// ```
-/// use datamule::lower_bound::circle_distance;
+/// use datamule::bounds::lower::circle_distance;
 /// use datamule_geometry::{DirectedCircle, Rotation};
 /// use glam::DVec2;
 /// let c = |x: f64, r: f64| DirectedCircle::new(DVec2::new(x, 0.0), r, Rotation::Clockwise);

@@ -15,7 +15,7 @@
 //! use datamule::generate::{generate, GenerateParams};
 //! let model = generate(&GenerateParams::new(4, 1, 2).seed(3).field_size(80.0))?;
 //! let scenario = datamule::Scenario::from_file_model(model)?;
-//! let optimum = datamule::exact::exact_optimum(&scenario, 2)?;
+//! let optimum = datamule::bounds::exact_optimum(&scenario, 2)?;
 //! let plan = datamule::plan(&scenario, &datamule::PlanOptions::new(2).seed(3))?;
 //! assert!(optimum.full_time <= plan.metrics.full_time + 1e-6);
 //! assert_eq!(optimum.routes.iter().map(|r| r.sensors.len()).sum::<usize>(), 4);
@@ -27,9 +27,9 @@ use std::collections::HashMap;
 use datamule_aco_dynamic::{DynamicParams, Solver, TeamProblem, plan_sub_path};
 use datamule_format::Preset;
 
+use crate::bounds::legs::{LegTable, download_length, start_read_length, stay_length};
 use crate::error::PlanError;
-use crate::legs::{LegTable, download_length, start_read_length, stay_length};
-use crate::params::dynamic_params;
+use crate::preset::dynamic_params;
 use crate::problem::{check_counts, team_problem};
 use crate::scenario::Scenario;
 
@@ -60,6 +60,20 @@ pub struct ExactRoute {
     pub end: usize,
     /// The route's `t_full`, seconds.
     pub t_full: f64,
+}
+
+impl ExactOptimum {
+    /// The routes `[start, sensors..., end]` in the clustering's node indexing
+    /// ([`crate::problem::cluster_problem`]: starts `0..k`, sensor `i` at `k + i`, end node `e`
+    /// at `k + n + e`), for `n` sensor nodes.
+    pub fn team_routes(&self, n: usize) -> Vec<Vec<usize>> {
+        let k = self.routes.len();
+        self.routes
+            .iter()
+            .enumerate()
+            .map(|(agent, route)| team_route(agent, &route.sensors, k + n + route.end, k))
+            .collect()
+    }
 }
 
 /// The exact sub-path solver's parameters for `scenario` with `k` agents: the improved
@@ -188,40 +202,6 @@ pub fn exact_optimum_capped(
         routes,
         solved: search.solved.len(),
         assignments: examined,
-    })
-}
-
-/// The exact optimum's team (under the priority cap, [`exact_optimum_capped`]) as one more
-/// finalist of the improved preset
-/// (`crate::improve::ImprovedClustering`, routes in the clustering's node indexing, no timed
-/// choices: the pipeline plans each route with Algorithm 5), when `scenario` is small enough
-/// for [`exact_optimum`] (at most [`MAX_EXACT_SENSORS`] sensor nodes and
-/// [`MAX_EXACT_AGENTS`] agents); `None` otherwise or when it finds no plan. The pipeline then
-/// separates it and judges it like every finalist, so the improved preset is never worse than
-/// the optimum on such fields unless separation or the never-worse rule (top-priority time)
-/// says so.
-pub fn exact_finalist(
-    scenario: &Scenario,
-    k: usize,
-    priority_cap: Option<f64>,
-) -> Option<crate::improve::ImprovedClustering> {
-    let n = scenario.sensors().len();
-    if n > MAX_EXACT_SENSORS || k > MAX_EXACT_AGENTS {
-        return None;
-    }
-    let optimum = exact_optimum_capped(scenario, k, priority_cap).ok()?;
-    let routes: Vec<Vec<usize>> = optimum
-        .routes
-        .iter()
-        .enumerate()
-        .map(|(agent, route)| team_route(agent, &route.sensors, k + n + route.end, k))
-        .collect();
-    let problem = crate::problem::cluster_problem(scenario, k).ok()?;
-    let clustering = datamule_aco_cluster::evaluate_routes(&problem, &routes).ok()?;
-    Some(crate::improve::ImprovedClustering {
-        clustering,
-        choices: vec![None; k],
-        alternatives: exact_params(scenario, k).alternatives,
     })
 }
 

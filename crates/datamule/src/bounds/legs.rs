@@ -1,6 +1,6 @@
 //! The model's legs between every pair of circles of a field, and the least time a stay on a
-//! circle can take: the ingredients of the model bound ([`crate::model_bound`]) and of the
-//! exact optimum's relaxation ([`crate::exact`]).
+//! circle can take: the ingredients of the model bound ([`crate::bounds::model`]) and of the
+//! exact optimum's relaxation ([`crate::bounds::exact`]).
 //!
 //! A leg of a plan is one of the alternatives `P_ij` that Algorithms 3-4 enumerate between two
 //! circles ([`datamule_aco_dynamic::leg_alternatives`]); a stay joins the circle at the leg's
@@ -8,7 +8,7 @@
 //! time, adding whole loops as needed (`datamule_timing::NodeMotion::visit_waiting`).
 //!
 //! ```
-//! use datamule::legs::stay_length;
+//! use datamule::bounds::legs::stay_length;
 //! use datamule_geometry::{DirectedCircle, Rotation};
 //! use glam::DVec2;
 //! use std::f64::consts::{FRAC_PI_2, PI, TAU};

@@ -3,6 +3,8 @@
 
 use super::*;
 use crate::generate::{GenerateParams, generate};
+use crate::plan::improved::route::{RouteLegs, plan_route};
+use crate::preset::dynamic_params;
 
 fn scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> Scenario {
     let mut model = generate(
@@ -37,7 +39,7 @@ fn improved_clustering_covers_every_sensor_once() {
             let params = dynamic_params(&scenario, Preset::Improved, seed, 13);
             let choice = improved.choices[agent].as_deref();
             assert!(choice.is_some(), "timed");
-            let legs = RouteLegs::new(&params.alternatives, true, improved.alternatives);
+            let legs = RouteLegs::new(params.alternatives, improved.alternatives);
             let team = team_problem(&scenario, 3);
             let planned = plan_route(&scenario, &team, &route.nodes, &params, choice, &legs, None)
                 .expect("plans");
