@@ -1,13 +1,13 @@
 //! The `mtsp` command: reads a TSPLIB `EUC_2D` file and solves it as a single-depot min-max
-//! mTSP with Algorithm 2 ([`datamule_aco_cluster::mtsp`]); `--time-limit` is a clock read here.
+//! mTSP with Algorithm 2 ([`datamule::aco_cluster::mtsp`]); `--time-limit` is a clock read here.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
-use datamule_aco_cluster::MtspError;
-use datamule_aco_cluster::mtsp::{MtspPreset, MtspSolution, mtsp_params, solve_mtsp_until};
+use datamule::aco_cluster::MtspError;
+use datamule::aco_cluster::mtsp::{MtspPreset, MtspSolution, mtsp_params, solve_mtsp_until};
 
 /// The arguments of `datamule mtsp`.
 #[derive(Debug, Args)]

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use datamule_geometry::{Pose, Segment, angle_difference};
+use datamule::geometry::{Pose, Segment, angle_difference};
 
 use datamule::{AgentPlan, SegmentRecord};
 

@@ -7,13 +7,11 @@ use std::process::Command;
 use datamule::{PlanFile, Scenario, ScenarioError, ScenarioProblem};
 use datamule_cli::cli::{CliError, run};
 
-mod common;
-
-use common::repo;
+use crate::common::repo;
 
 /// A fresh directory under the system temp dir.
 fn temp_dir(name: &str) -> PathBuf {
-    common::temp_dir("cli", name)
+    crate::common::temp_dir("cli", name)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {

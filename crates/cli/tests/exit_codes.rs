@@ -5,13 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-mod common;
-
-use common::repo;
+use crate::common::repo;
 
 /// A fresh directory under the system temp dir.
 fn temp_dir(name: &str) -> PathBuf {
-    common::temp_dir("exit", name)
+    crate::common::temp_dir("exit", name)
 }
 
 fn datamule(args: &[&str]) -> Output {

@@ -8,9 +8,7 @@ use std::process::{Command, Output};
 use datamule_format::ScenarioFile;
 use serde_json::Value;
 
-mod common;
-
-use common::repo;
+use crate::common::repo;
 
 fn datamule(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_datamule"))
@@ -38,7 +36,7 @@ fn features(path: &Path) -> Vec<Value> {
 
 #[test]
 fn import_then_plan_with_geojson_writes_the_paths_in_longitude_latitude() {
-    let dir = common::temp_dir("geojson", "farm");
+    let dir = crate::common::temp_dir("geojson", "farm");
     let imported = dir.join("farm-block.ron");
     let out = ok(&[
         "import",
@@ -131,7 +129,7 @@ fn import_then_plan_with_geojson_writes_the_paths_in_longitude_latitude() {
 
 #[test]
 fn bad_geojson_exits_1_naming_the_feature_and_a_bad_chord_error_is_a_usage_error() {
-    let dir = common::temp_dir("geojson", "bad");
+    let dir = crate::common::temp_dir("geojson", "bad");
     let bad = dir.join("bad.geojson");
     std::fs::write(
         &bad,

@@ -6,9 +6,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-mod common;
-
-use common::repo;
+use crate::common::repo;
 use datamule_testkit::outputs::{check_csv, check_html, check_svg};
 
 fn datamule(args: &[&str]) -> Output {
@@ -43,7 +41,7 @@ fn plan_files(dir: &Path) -> Vec<String> {
 
 #[test]
 fn a_tiny_dt_is_refused_naming_the_agent_the_count_and_the_cap() {
-    let dir = common::temp_dir("hostile", "tiny-dt");
+    let dir = crate::common::temp_dir("hostile", "tiny-dt");
     let output = plan(
         &repo("tests/corpus/valid.json"),
         &dir,
@@ -69,7 +67,7 @@ fn a_tiny_dt_is_refused_naming_the_agent_the_count_and_the_cap() {
 #[test]
 fn a_plan_lasting_years_gets_a_refusal_not_an_abort_and_small_figures() {
     // 1e-3 bytes/s: a stay of 5e8 s, about 1e8 loops.
-    let dir = common::temp_dir("hostile", "long-plan");
+    let dir = crate::common::temp_dir("hostile", "long-plan");
     let scenario = repo("tests/corpus/tiny_base_rate.ron");
     let output = plan(&scenario, &dir, "1", &["--trajectory"]);
     let stderr = text(&output.stderr);
@@ -101,7 +99,7 @@ fn plans_from_huge_angles_and_tiny_or_huge_robots_verify() {
         ("tiny_r_min", "1"),
         ("huge_r_min", "1,2"),
     ] {
-        let dir = common::temp_dir("hostile", name);
+        let dir = crate::common::temp_dir("hostile", name);
         let scenario = repo(&format!("tests/corpus/{name}.ron"));
         let output = plan(&scenario, &dir, agents, &["--no-svg", "--no-animation"]);
         assert_eq!(
@@ -127,7 +125,7 @@ fn plans_from_huge_angles_and_tiny_or_huge_robots_verify() {
 
 #[test]
 fn the_plan_carries_the_reduced_angles() {
-    let dir = common::temp_dir("hostile", "reduced");
+    let dir = crate::common::temp_dir("hostile", "reduced");
     let output = plan(
         &repo("tests/corpus/huge_angles.ron"),
         &dir,
@@ -146,7 +144,7 @@ fn the_plan_carries_the_reduced_angles() {
 
 #[test]
 fn hostile_ids_leave_every_output_parseable() {
-    let dir = common::temp_dir("hostile", "ids");
+    let dir = crate::common::temp_dir("hostile", "ids");
     let output = plan(
         &repo("tests/corpus/hostile_ids.ron"),
         &dir,
@@ -211,7 +209,7 @@ fn a_control_character_in_an_id_is_a_validation_error_naming_the_node() {
 
 #[test]
 fn a_byte_order_mark_is_skipped_in_scenarios_and_plans() {
-    let dir = common::temp_dir("hostile", "bom");
+    let dir = crate::common::temp_dir("hostile", "bom");
     for file in ["bom.ron", "bom.json"] {
         let output = datamule(&["validate", &repo(&format!("tests/corpus/{file}"))]);
         assert_eq!(
@@ -240,7 +238,7 @@ fn a_byte_order_mark_is_skipped_in_scenarios_and_plans() {
 
 #[test]
 fn a_sweep_whose_every_run_failed_exits_1_listing_the_failures() {
-    let dir = common::temp_dir("hostile", "sweep");
+    let dir = crate::common::temp_dir("hostile", "sweep");
     let out = dir.display().to_string();
     let output = datamule(&[
         "sweep",

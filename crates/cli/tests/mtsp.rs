@@ -1,8 +1,8 @@
 //! The `mtsp` command: the TSPLIB reader, the solver on the shipped instances and the command
 //! line through `datamule_cli::cli::run`.
 
-use datamule_aco_cluster::MtspError;
-use datamule_aco_cluster::mtsp::{MtspPreset, mtsp_params, solve_mtsp, tour_length};
+use datamule::aco_cluster::MtspError;
+use datamule::aco_cluster::mtsp::{MtspPreset, mtsp_params, solve_mtsp, tour_length};
 use datamule_cli::cli::{CliError, run};
 use datamule_cli::mtsp::{MtspCommandError, TsplibError, parse_tsplib, read_tsplib};
 

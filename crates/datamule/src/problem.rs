@@ -99,7 +99,7 @@ pub fn cluster_problem_on(
 /// use datamule::{Scenario, problem::team_problem};
 /// let scenario = Scenario::from_ron_str(datamule::PAPER_SCENARIO)?;
 /// let team = team_problem(&scenario, 2);
-/// assert_eq!(team.len(), 2 + scenario.sensors().len() + scenario.end_nodes().len());
+/// assert_eq!(team.len(), datamule::problem::node_count(&scenario, 2));
 /// assert_eq!(team.sub_path(&[0, 2, 3, team.len() - 1]).stops.len(), 2);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

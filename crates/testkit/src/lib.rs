@@ -3,7 +3,8 @@
 //! [`proptest_config`] is the one proptest configuration of the workspace: each property states
 //! how many cases it runs by default, and `PROPTEST_CASES` overrides every one of them at once
 //! (`PROPTEST_CASES=2000 cargo test --workspace` for a deep sweep, `PROPTEST_CASES=4` for a
-//! quick one). [`outputs`] checks that the CLI's figures, pages and tables parse.
+//! quick one). [`outputs`] checks that the CLI's figures, pages and tables parse;
+//! [`fixtures`] holds the small scenario the crates' tests share.
 //!
 //! ```
 //! let config = datamule_testkit::proptest_config(64);
@@ -15,6 +16,8 @@
 
 use proptest::test_runner::{Config, FileFailurePersistence};
 
+/// Scenario texts shared by the crates' tests.
+pub mod fixtures;
 /// Checks that outputs (SVG, HTML, CSV) parse.
 pub mod outputs;
 

@@ -562,5 +562,10 @@ mod tests {
             report.to_string(),
             "agent 1: empty sub-path\nnode N9: not visited by any agent"
         );
+        let empty = VerifyReport {
+            violations: Vec::new(),
+        };
+        assert!(empty.is_viable());
+        assert_eq!(empty.to_string(), "viable");
     }
 }

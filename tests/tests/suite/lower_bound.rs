@@ -99,13 +99,24 @@ fn bound_is_not_vacuous_on_the_paper_scenario() {
         "/../scenarios/paper.ron"
     )))
     .expect("the paper scenario parses");
+    // Every byte is read once and uploaded once at the base rate at best: the transfer part,
+    // computed here from the scenario's own numbers (40 nodes of 0.5 MB at 250 kB/s: 160 s).
+    let base_rate = scenario.rate().base_rate();
+    let transfer: f64 = scenario
+        .sensors()
+        .iter()
+        .map(|s| 2.0 * s.data / base_rate)
+        .sum();
+    assert!((transfer - 160.0).abs() < 1e-9, "{transfer}");
     let mut previous = f64::INFINITY;
     for k in 1..=5 {
         let bound = lower_bound(&scenario, k).expect("five start nodes");
-        // 40 nodes of 0.5 MB at 250 kB/s: 2 s to read and 2 s to upload each, shared by k.
-        assert!(bound.parts.transfer >= 159.9 && bound.parts.transfer <= 160.1);
-        assert!(bound.parts.shared_work >= bound.parts.transfer / k as f64);
-        assert!(bound.value >= bound.parts.single_node);
+        assert!((bound.parts.transfer - transfer).abs() < 1e-6, "k = {k}");
+        // Travel counts too: the shared work is more than the transfer shared by k.
+        assert!(
+            bound.parts.shared_work > transfer / k as f64 + 1.0,
+            "k = {k}"
+        );
         // More agents never raise the shared work (more starts can only shorten the travel).
         assert!(bound.parts.shared_work <= previous + 1e-9);
         previous = bound.parts.shared_work;
@@ -132,6 +143,12 @@ fn every_bound_holds_for_both_presets_on_the_paper_scenario() {
             assert!(
                 model.value <= full + SLACK,
                 "{preset:?} k = {k}: {} > {full}",
+                model.value
+            );
+            // Not vacuous: docs/benchmarks.md measures ratios of about 1.6 to the model bound.
+            assert!(
+                full <= 2.5 * model.value,
+                "{preset:?} k = {k}: {full} against {}",
                 model.value
             );
         }

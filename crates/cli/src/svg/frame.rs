@@ -8,7 +8,7 @@
 use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
-use datamule_geometry::{Arc, SafetyHull, Segment};
+use datamule::geometry::{Arc, SafetyHull, Segment};
 use glam::DVec2;
 
 /// Width of the drawing area (the field), pixels.
@@ -93,7 +93,7 @@ pub fn segments_path_data(segments: &[Segment], frame: &Frame) -> String {
 /// # Examples
 /// ```
 /// use datamule_cli::svg::full_turns;
-/// use datamule_geometry::Arc;
+/// use datamule::geometry::Arc;
 /// let arc = Arc { center: glam::DVec2::ZERO, radius: 1.0, start_angle: 0.0, sweep: -7.0 };
 /// let (turns, rest) = full_turns(&arc);
 /// assert_eq!(turns, 1.0);
@@ -324,7 +324,7 @@ mod tests {
             vec![DVec2::new(70.0, 70.0)],
         ];
         for (obstacle, d_safe) in obstacles.iter().zip([1.0, 6.0, 2.0]) {
-            let hull = datamule_geometry::safety_hull(obstacle, d_safe, 4.0).expect("hull");
+            let hull = datamule::geometry::safety_hull(obstacle, d_safe, 4.0).expect("hull");
             let d = hull_path(&hull, &f);
             // Every end point of an L or A command, mapped back to the world.
             let mut numbers = Vec::new();

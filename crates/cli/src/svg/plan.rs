@@ -5,7 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::fmt::Write as _;
 
-use datamule_geometry::{Segment, convex_hull_ccw};
+use datamule::geometry::{Segment, convex_hull_ccw};
 use glam::DVec2;
 
 use super::frame::{Frame, canvas_size, hull_path, segments_path_data};

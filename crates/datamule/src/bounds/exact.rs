@@ -79,7 +79,7 @@ impl ExactOptimum {
 /// The exact sub-path solver's parameters for `scenario` with `k` agents: the improved
 /// preset's alternatives and [`Solver::Exact`].
 pub fn exact_params(scenario: &Scenario, k: usize) -> DynamicParams {
-    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
+    let n_prime = crate::problem::node_count(scenario, k);
     dynamic_params(scenario, Preset::Improved, 0, n_prime).solver(Solver::Exact)
 }
 

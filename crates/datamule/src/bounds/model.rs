@@ -75,7 +75,7 @@ pub struct ModelBound {
 /// `O(n² a² + (n + k)³)` for `n` sensors with `a` alternatives per leg, after the legs.
 pub fn model_bound(scenario: &Scenario, k: usize) -> Result<ModelBound, LowerBoundError> {
     let plain = lower_bound(scenario, k)?;
-    let n_prime = k + scenario.sensors().len() + scenario.end_nodes().len();
+    let n_prime = crate::problem::node_count(scenario, k);
     let params = [Preset::Paper, Preset::Improved]
         .map(|preset| dynamic_params(scenario, preset, 0, n_prime).alternatives);
     let table = LegTable::new(scenario, k, &params);

@@ -6,7 +6,7 @@ use datamule_aco_dynamic::{DynamicParams, TeamProblem};
 use datamule_format::Preset;
 
 use crate::error::PlanError;
-use crate::plan::PlanOptions;
+use crate::plan::options::PlanOptions;
 use crate::preset::{ImproveParams, cluster_params, dynamic_params, improve_params};
 use crate::problem::{check_counts, cluster_problem, node_count, team_problem};
 use crate::scenario::Scenario;

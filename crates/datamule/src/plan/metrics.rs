@@ -8,6 +8,16 @@ use datamule_format::{AgentPlan, Metrics, VisitRecord};
 use crate::problem::top_priority_completion;
 use crate::scenario::Scenario;
 
+/// Two plan times within this relative difference are equal: the improved preset's comparisons
+/// (the never-worse rule, the priority cap, "did separation delay it") use it so that rounding
+/// in the last digits never decides.
+pub(crate) const RELATIVE_TIME_TIE: f64 = 1e-9;
+
+/// Whether time `a` is at most `b`, up to [`RELATIVE_TIME_TIE`].
+pub(crate) fn at_most(a: f64, b: f64) -> bool {
+    a <= b * (1.0 + RELATIVE_TIME_TIE)
+}
+
 /// The plan file's metrics of `agents`, planned from `clustering` on `scenario`.
 pub(crate) fn metrics(
     scenario: &Scenario,

@@ -4,7 +4,8 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use glam::DVec2;
 
-use super::{SafetyHull, TOUCH_TOLERANCE, core::Core};
+use super::core::{Core, outward_normal};
+use super::{SafetyHull, TOUCH_TOLERANCE};
 use crate::GeometryError;
 
 /// Relative tolerance (times `1 + largest |coordinate|`) under which two obstacle points count as
@@ -334,12 +335,6 @@ fn inward_centres(polygon: &[DVec2], shift: f64) -> Vec<DVec2> {
                 .collect()
         }
     }
-}
-
-/// The outward unit normal of the edge `from → to` of a counter-clockwise polygon.
-pub(crate) fn outward_normal(from: DVec2, to: DVec2) -> DVec2 {
-    let d = (to - from).normalize();
-    DVec2::new(d.y, -d.x)
 }
 
 fn farthest_from(points: &[DVec2], origin: DVec2) -> DVec2 {

@@ -43,9 +43,7 @@ impl<'a> Core<'a> {
             }
             _ => Core::Polygon {
                 vertices,
-                normals: edges(vertices)
-                    .map(|(a, b)| super::build::outward_normal(a, b))
-                    .collect(),
+                normals: edges(vertices).map(|(a, b)| outward_normal(a, b)).collect(),
             },
         }
     }
@@ -335,4 +333,10 @@ fn min_max_sinusoid(vertices: &[DVec2], normals: &[DVec2], arc: &Arc) -> f64 {
         }
     }
     best
+}
+
+/// The outward unit normal of the edge `from → to` of a counter-clockwise polygon.
+pub(crate) fn outward_normal(from: DVec2, to: DVec2) -> DVec2 {
+    let d = (to - from).normalize();
+    DVec2::new(d.y, -d.x)
 }

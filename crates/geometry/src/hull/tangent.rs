@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{SafetyHull, TOUCH_TOLERANCE, build::outward_normal};
+use super::core::outward_normal;
+use super::{SafetyHull, TOUCH_TOLERANCE};
 use crate::{
     DirectedCircle, GeometryError, HullTangentError, Line, Rotation, Segment, Tangent,
     tangent_directed,

@@ -32,7 +32,7 @@ use crate::bounds::exact::{MAX_EXACT_AGENTS, MAX_EXACT_SENSORS, exact_optimum_ca
 use crate::error::PlanError;
 use crate::plan::agents::{Planned, PlannedTeam, plan_agents};
 use crate::plan::context::PlanContext;
-use crate::plan::metrics::{full_time, priority_time};
+use crate::plan::metrics::{at_most, full_time, priority_time};
 use crate::plan::paper::paper_plan;
 use crate::plan::progress::Progress;
 use crate::plan::work::{check_cluster_work, cluster_work};
@@ -80,14 +80,9 @@ pub(crate) fn improved_plan(
         priority_time: (rule(scenario) == NeverWorseIn::FullAndPriority)
             .then(|| priority_time(scenario, &paper.agents)),
     });
-    let mut teams = improved_finalists(
-        scenario,
-        k,
-        seed,
-        improve,
-        reference.as_ref(),
-        &|permille| progress(Progress::Search { permille }),
-    )?;
+    let mut teams = search::finalists(context, reference.as_ref(), &|permille| {
+        progress(Progress::Search { permille })
+    })?;
     let cap = reference.as_ref().and_then(|r| r.priority_time);
     // The first finalists, then small fields' exact optimum's team (under the cap), then the
     // rest of the search's teams. On those small fields every finalist costs milliseconds, so
@@ -198,7 +193,7 @@ fn leaves_room(
         paper.map(|paper| paper.agents.as_slice()),
     );
     match chosen.map(|index| &planned[index]) {
-        Some(Ok(team)) => full_time(&team.planned.agents) > team.unseparated * (1.0 + 1e-9),
+        Some(Ok(team)) => !at_most(full_time(&team.planned.agents), team.unseparated),
         _ => true,
     }
 }

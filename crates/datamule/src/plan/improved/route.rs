@@ -8,6 +8,7 @@ use datamule_aco_dynamic::{
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::plan::metrics::at_most;
 use crate::problem::top_priority_completion;
 use crate::scenario::Scenario;
 
@@ -62,7 +63,7 @@ pub(crate) fn plan_route(
                 .iter()
                 .map(|visit| (visit.id.as_str(), visit.arrival_time + visit.download_time)),
         );
-        priority_cap.is_none_or(|cap| top <= cap * (1.0 + 1e-9))
+        priority_cap.is_none_or(|cap| at_most(top, cap))
     };
     match (planned, timed) {
         (Ok(planned), Some(timed))

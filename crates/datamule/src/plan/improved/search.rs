@@ -25,8 +25,10 @@ use datamule_aco_dynamic::{AlternativeParams, RouteTimer, leg_cost_matrix};
 use datamule_format::Preset;
 
 use crate::error::PlanError;
+use crate::plan::context::PlanContext;
+use crate::plan::options::PlanOptions;
 use crate::preset::{ImproveParams, cluster_params, improved_alternatives};
-use crate::problem::{check_counts, cluster_problem, cluster_problem_on, team_problem};
+use crate::problem::{check_counts, cluster_problem_on};
 use crate::scenario::Scenario;
 
 /// What the improved preset must not be worse than: the paper preset's plan for the same
@@ -102,10 +104,30 @@ pub fn improved_finalists(
     reference: Option<&Reference>,
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<Vec<ImprovedClustering>, PlanError> {
-    check_counts(scenario, k)?;
-    let team = team_problem(scenario, k);
+    let mut context = PlanContext::new(scenario, &PlanOptions::new(k).seed(seed))?;
+    context.improve = *params;
+    finalists(&context, reference, progress)
+}
+
+/// [`improved_finalists`] in a plan call's context (its scenario, `k`, seed, problems and
+/// [`ImproveParams`]).
+pub(crate) fn finalists(
+    context: &PlanContext<'_>,
+    reference: Option<&Reference>,
+    progress: &(dyn Fn(u32) + Sync),
+) -> Result<Vec<ImprovedClustering>, PlanError> {
+    let PlanContext {
+        scenario,
+        k,
+        seed,
+        improve: params,
+        team,
+        euclidean,
+        ..
+    } = context;
+    let (k, seed) = (*k, *seed);
     let alternatives = improved_alternatives(scenario, seed, k, params);
-    let mut timer = RouteTimer::new(&team, alternatives, params.timer_alternatives)
+    let mut timer = RouteTimer::new(team, alternatives, params.timer_alternatives)
         .with_priority_weight(params.priority_weight)
         .with_priority_cap(reference.and_then(|r| r.priority_time));
     let matrix = cost_matrix(scenario, k, &mut timer, params)?;
@@ -129,11 +151,11 @@ pub fn improved_finalists(
     );
     // The starts: Algorithm 2 on the obstacle-aware matrix, on the paper's Euclidean matrix,
     // and the reference's sequences.
-    let euclidean =
+    let euclidean_start =
         params.euclidean_start && scenario.sensors().len() <= params.colony_search_limit;
     let reference = reference.filter(|r| r.routes.len() == routes.len());
     let mut starts = vec![Start::Routes(routes)];
-    if euclidean {
+    if euclidean_start {
         starts.push(Start::Euclidean);
     }
     if let Some(reference) = reference {
@@ -142,8 +164,7 @@ pub fn improved_finalists(
     let routes_of = |start: Start| match start {
         Start::Routes(routes) => Ok(routes),
         Start::Euclidean => {
-            let euclidean = cluster_problem(scenario, k)?;
-            let other = cluster_nodes(&euclidean, &colony).map_err(PlanError::Cluster)?;
+            let other = cluster_nodes(euclidean, &colony).map_err(PlanError::Cluster)?;
             Ok(other.routes.into_iter().map(|r| r.nodes).collect())
         }
     };

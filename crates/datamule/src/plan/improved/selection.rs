@@ -7,7 +7,7 @@ use datamule_format::{AgentPlan, NeverWorseIn};
 
 use crate::error::PlanError;
 use crate::plan::agents::Planned;
-use crate::plan::metrics::{full_time, priority_time};
+use crate::plan::metrics::{at_most, full_time, priority_time};
 use crate::scenario::Scenario;
 
 /// Of the planned finalists no worse than the paper preset's plan in what the scenario's
@@ -85,7 +85,6 @@ fn times(scenario: &Scenario, agents: &[AgentPlan]) -> (f64, f64) {
 /// Whether times `ours` are at most `theirs` (up to a relative `1e-9`) in both parts, or in
 /// the full time alone under [`NeverWorseIn::FullTime`].
 fn no_worse(ours: (f64, f64), theirs: (f64, f64), rule: NeverWorseIn) -> bool {
-    let at_most = |a: f64, b: f64| a <= b * (1.0 + 1e-9);
     at_most(ours.0, theirs.0) && (rule == NeverWorseIn::FullTime || at_most(ours.1, theirs.1))
 }
 

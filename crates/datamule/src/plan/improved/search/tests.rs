@@ -5,6 +5,7 @@ use super::*;
 use crate::generate::{GenerateParams, generate};
 use crate::plan::improved::route::{RouteLegs, plan_route};
 use crate::preset::dynamic_params;
+use crate::problem::team_problem;
 
 fn scenario(nodes: usize, obstacles: usize, agents: usize, seed: u64) -> Scenario {
     let mut model = generate(
@@ -125,8 +126,17 @@ fn finalists_are_distinct_teams_best_first() {
             .all(|w| w[0].clustering.cost <= w[1].clustering.cost),
         "not best first"
     );
-    let best = improved_clustering(&scenario, 3, 7, &params, Some(&reference));
-    assert_eq!(finalists[0], best.expect("plans"));
+    // The perturbation rounds only ever hand on better teams: without them the best team is
+    // no better.
+    let unperturbed = params.perturbations(0);
+    let first =
+        improved_clustering(&scenario, 3, 7, &unperturbed, Some(&reference)).expect("plans");
+    assert!(
+        finalists[0].clustering.cost <= first.clustering.cost + 1e-9,
+        "{} > {}",
+        finalists[0].clustering.cost,
+        first.clustering.cost
+    );
 }
 
 #[test]
