@@ -65,9 +65,16 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
             ),
             None => "one robot".to_string(),
         };
+        let margin = match plan.metrics.timing_margin {
+            Some(margin) if margin >= plan.metrics.full_time => {
+                "; no start delay leaves a download short".to_string()
+            }
+            Some(margin) => format!("; a start delay over {margin:.2} s leaves a download short"),
+            None => String::new(),
+        };
         let _ = writeln!(
             text,
-            "k = {}: {} ({separation})",
+            "k = {}: {} ({separation}{margin})",
             plan.k,
             out_dir.join(format!("plan-k{}.json", plan.k)).display()
         );

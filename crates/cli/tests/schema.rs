@@ -2,7 +2,7 @@
 //! the format types (`datamule-format`, feature `schema`), are current, accept every committed
 //! scenario and every plan `datamule plan` writes, and reject what the readers reject.
 //!
-//! `DATAMULE_UPDATE_SCHEMAS=1 cargo test -p datamule-cli --test schema` rewrites them.
+//! `DATAMULE_UPDATE_SCHEMAS=1 cargo test -p datamule-cli --test lib schema` rewrites them.
 
 use std::path::{Path, PathBuf};
 
@@ -33,7 +33,7 @@ fn check_current(file: &str, text: &str) -> Value {
     let committed = std::fs::read_to_string(&path).expect("schema checked in");
     assert_eq!(
         committed, text,
-        "{file} is stale: run DATAMULE_UPDATE_SCHEMAS=1 cargo test -p datamule-cli --test schema"
+        "{file} is stale: run DATAMULE_UPDATE_SCHEMAS=1 cargo test -p datamule-cli --test lib schema"
     );
     serde_json::from_str(text).expect("schema is JSON")
 }

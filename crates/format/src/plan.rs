@@ -187,6 +187,12 @@ pub struct Metrics {
     /// its end circle after its upload), metres; absent for one robot. Not in the paper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_separation: Option<f64>,
+    /// The plan's timing margin, seconds: the largest start delay, the same for every robot,
+    /// that leaves no download short when the robots drive their paths unchanged (open
+    /// loop), at most `full_time` (`docs/model.md`, timing margin). Absent in plans written
+    /// before issue 29.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timing_margin: Option<f64>,
 }
 
 /// Why a plan file could not be read.

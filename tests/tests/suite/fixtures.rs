@@ -198,6 +198,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             estimated_time: 0.0,
             cluster_cost: 0.0,
             min_separation: None,
+            timing_margin: None,
         },
     }
 }

@@ -8,12 +8,14 @@
 //!    never-worse rule applied); both plan their teams through `agents`, which plans every
 //!    route, re-sequences (`resequence`), delays for speed (`tune`, the improved preset),
 //!    separates the robots (`separation`) and records the agents.
-//! 3. `metrics`: the paper's measurements (§4). `work` refuses Algorithm 2 runs that would
+//! 3. `metrics`: the paper's measurements (§4), and `margin`, the start delay the plan
+//!    survives open loop. `work` refuses Algorithm 2 runs that would
 //!    not finish; `progress` tells a progress bar how far a run has got.
 
 pub(crate) mod agents;
 pub(crate) mod context;
 pub mod improved;
+pub(crate) mod margin;
 pub(crate) mod metrics;
 pub(crate) mod options;
 pub(crate) mod paper;
