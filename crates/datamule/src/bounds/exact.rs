@@ -132,7 +132,7 @@ pub fn exact_optimum_capped(
     let params = exact_params(scenario, k);
     let table = LegTable::new(scenario, k, &[params.alternatives]);
     let relaxation = Relaxation::new(scenario, &table);
-    let mut search = Search {
+    let mut search = ExactSearch {
         scenario,
         table: &table,
         relaxation: &relaxation,
@@ -445,7 +445,7 @@ fn min_sum(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The search of steps 2-3 with its memo tables.
-struct Search<'a> {
+struct ExactSearch<'a> {
     scenario: &'a Scenario,
     table: &'a LegTable,
     relaxation: &'a Relaxation,
@@ -462,7 +462,7 @@ struct Search<'a> {
     first_error: Option<datamule_aco_dynamic::DynamicError>,
 }
 
-impl Search<'_> {
+impl ExactSearch<'_> {
     /// The best route of `agent` over the sensors of `set` if one is faster than `cap`.
     fn best_route(&mut self, agent: usize, set: usize, cap: f64) -> Option<ExactRoute> {
         if let Some((route, searched)) = self.sets.get(&(agent, set)) {

@@ -3,8 +3,10 @@
 //! improved preset's search ([`ImproveParams`], [`improve_params`] with the scenario's
 //! `solver.effort`), its delays for speed ([`TUNE_ROUNDS`], [`TUNE_CIRCLES`], [`JOG_STEP`]) and
 //! its perturbation schedule ([`ROUND_BATCH`], [`kick`]). [`overrides`] lays the scenario's
-//! `solver` overrides over them. Every other module reads its numbers from here, and the docs
-//! point here instead of repeating them.
+//! `solver` overrides over them. Who reads it: `plan/` (through its `PlanContext`) and
+//! `bounds/` (the exact optimum and the model bound take the improved preset's alternatives);
+//! every other module reads its numbers from here, and the docs point here instead of
+//! repeating them.
 //!
 //! Two sets of values live with their algorithm, because the algorithm crates are reused on
 //! their own and need a default: the paper's (Table 1 and §5: `ClusterParams::paper`,

@@ -5,7 +5,8 @@
 //!
 //! The file model itself, and its field-level validation, live in `datamule-format`; the
 //! geometric checks are in `validate`, the conversion in `build`. Units: metres, seconds,
-//! radians, bytes.
+//! radians, bytes. Who calls it: every front end (CLI, Python) to read a scenario; everything
+//! else in the library takes a `Scenario`.
 
 /// Conversion of a validated model into the algorithm crates' domain types.
 pub(crate) mod build;
