@@ -246,6 +246,7 @@ fn visit_record(report: &VisitReport, data: f64) -> VisitRecord {
         data,
         download_time: report.download_time,
         loops: report.loops,
+        buffer: None,
     }
 }
 

@@ -135,6 +135,7 @@ pub fn plan_with_progress(
         preset: options.preset,
         agents,
         metrics,
+        timing: None,
     })
 }
 

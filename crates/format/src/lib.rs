@@ -49,7 +49,7 @@ pub use geo::{GeoReference, ProjectionKind};
 pub use node::{CircleSpec, DEFAULT_NODE_DATA, EndSpec, RotationSpec, SensorSpec, StartSpec};
 pub use plan::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
-    SegmentRole, VisitRecord,
+    SegmentRole, TimeBuffer, TimingTolerances, VisitRecord,
 };
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{

@@ -35,6 +35,36 @@ pub struct PlanFile {
     pub agents: Vec<AgentPlan>,
     /// The paper's measurements (section 4) and Algorithm 2's estimate.
     pub metrics: Metrics,
+    /// The timing errors the plan was made to survive and the arrival residual it assumes
+    /// (absent in plans made without tolerances; the execution simulator reads `residual`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timing: Option<TimingTolerances>,
+}
+
+/// The timing errors a plan was made to survive (issue 29), in the plan's top level.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct TimingTolerances {
+    /// The largest start delay of a robot the buffers cover, seconds.
+    pub start_delay_tolerance: f64,
+    /// The largest relative speed error of a robot the buffers cover (a fraction: 0.01 is 1 %).
+    pub speed_tolerance: f64,
+    /// How far from its planned time a robot within the tolerances may still arrive at a circle
+    /// when it uses the buffers (the `resync` policy), seconds.
+    pub residual: f64,
+}
+
+/// Planned slack on the travel into a visit (issue 29): a late robot can take out up to `late`
+/// seconds (a shorter S-jog), an early robot add up to `early` seconds (a longer one).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct TimeBuffer {
+    /// Seconds the travel into the visit can be shortened by, at least 0.
+    pub late: f64,
+    /// Seconds the travel into the visit can be lengthened by, at least 0.
+    pub early: f64,
 }
 
 /// One agent's sub-path `P_l`.
@@ -154,6 +184,10 @@ pub struct VisitRecord {
     pub download_time: f64,
     /// Full loops of the circle driven while the robot waits to leave on its departure tangent.
     pub loops: u32,
+    /// The time buffer on the travel into this visit (absent: none; the `resync` policy of the
+    /// execution simulator uses it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buffer: Option<TimeBuffer>,
 }
 
 /// The paper's three measurements (section 4) and Algorithm 2's estimate (Fig. 2).

@@ -112,6 +112,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
                 data: sensor.data,
                 download_time,
                 loops: 0,
+                buffer: None,
             });
             carried += sensor.data;
             circle = next;
@@ -164,6 +165,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             data: carried,
             download_time: upload_time,
             loops: (upload_time / (TAU * next.radius / speed)).floor() as u32,
+            buffer: None,
         };
         agents.push(AgentPlan {
             agent,
@@ -199,6 +201,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             cluster_cost: 0.0,
             min_separation: None,
         },
+        timing: None,
     }
 }
 
