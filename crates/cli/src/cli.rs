@@ -76,6 +76,10 @@ enum Command {
     /// arrays.
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Sweep(crate::sweep::SweepArgs),
+    /// Execute plan files many times with robots that start late and drive a little off their
+    /// speed (Monte Carlo): data collected, visits short, mission times, separation.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
+    Simulate(crate::simulate::SimulateArgs),
     /// Check plan files (Definition 1): one line per plan, `PLAN: viable (...)` or its
     /// violations.
     ///
@@ -227,6 +231,7 @@ where
         Some(Command::Sweep(args)) => {
             crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
         }
+        Some(Command::Simulate(args)) => crate::simulate::run_simulate(&args, out),
         Some(Command::Verify { scenario, plans }) => {
             crate::check::run_verify(scenario.as_deref(), &plans, out)
         }

@@ -101,6 +101,16 @@ pub enum CliError {
     /// `sweep` failed.
     #[error(transparent)]
     Sweep(crate::sweep::SweepCommandError),
+    /// `simulate` refused a plan (a number out of range, a node its scenario does not hold,
+    /// segments that do not drive a visit): regenerate the plan or check it with `verify`.
+    #[error("{origin}")]
+    Simulate {
+        /// The plan file.
+        origin: String,
+        /// What the simulator found.
+        #[source]
+        source: datamule_simulate::SimulationError,
+    },
     /// A GeoJSON field could not be imported or a plan not exported (the message names the
     /// feature).
     #[error(transparent)]

@@ -5,6 +5,7 @@
 //!   [`report::summary_tables`] (Fig. 2, Fig. 3, Table 2): the outputs of `datamule plan`.
 //! - [`mtsp::mtsp_command`], [`mtsp::parse_tsplib`]: the min-max mTSP benchmark on TSPLIB files.
 //! - [`sweep`]: many plans over seeds, agent counts and presets, with the paper's charts.
+//! - [`simulate::run_simulate`]: Monte Carlo execution of plan files (`datamule-simulate`).
 //!
 //! The planning itself is the `datamule` library; the verifier is `datamule-verify`.
 
@@ -31,6 +32,8 @@ mod progress;
 /// The tables `datamule plan` prints.
 pub mod report;
 pub mod self_check;
+/// The `simulate` command: Monte Carlo execution of plans.
+pub mod simulate;
 /// SVG figures of plans (the paper's Fig. 4).
 pub mod svg;
 /// Sweeps over seeds, agent counts and presets, with the paper's charts.

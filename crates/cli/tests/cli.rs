@@ -436,7 +436,7 @@ fn help_documents_every_flag() {
         assert!(help.contains(flag), "{flag} missing from:\n{help}");
     }
     let top = run_ok(&["--help"]);
-    for command in ["plan", "validate", "generate", "mtsp", "verify"] {
+    for command in ["plan", "validate", "generate", "mtsp", "verify", "simulate"] {
         assert!(top.contains(command), "{command} missing from:\n{top}");
     }
     let generate = run_ok(&["generate", "--help"]);
@@ -715,4 +715,125 @@ fn every_command_defaults_to_the_paper_preset_and_seed_0() {
     )
     .expect("parses");
     assert_eq!((plan.seed, plan.preset), (0, datamule::Preset::Paper));
+}
+
+/// `simulate` on the two-ends plans: the summary printed, the JSON list and the chart written,
+/// the same bytes for the same seed.
+#[test]
+fn simulate_prints_summaries_and_writes_json_and_chart() {
+    let dir = temp_dir("simulate");
+    let root = dir.display().to_string();
+    run_ok(&[
+        "plan",
+        &repo("scenarios/two-ends.ron"),
+        "--agents",
+        "2,3",
+        "--out",
+        &root,
+        "--no-svg",
+        "--no-animation",
+    ]);
+    let plan2 = dir.join("two-ends/plan-k2.json").display().to_string();
+    let plan3 = dir.join("two-ends/plan-k3.json").display().to_string();
+    let json = dir.join("sim.json").display().to_string();
+    let chart = dir.join("sim.svg").display().to_string();
+    let args = [
+        "simulate",
+        &plan2,
+        &plan3,
+        "--runs",
+        "30",
+        "--start-delay",
+        "1",
+        "--speed-error",
+        "1",
+        "--policy",
+        "reactive",
+        "--seed",
+        "5",
+        "--json",
+        &json,
+        "--chart",
+        &chart,
+    ];
+    let printed = run_ok(&args);
+    assert!(
+        printed.contains(&format!("{plan2}: k = 2, 30 runs, policy reactive")),
+        "{printed}"
+    );
+    assert!(printed.contains("all data in 30 of 30 runs"), "{printed}");
+    assert!(
+        printed.contains("mission time: p50") && printed.contains("separation:"),
+        "{printed}"
+    );
+    let text = std::fs::read_to_string(&json).expect("json written");
+    let value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let entries = value.as_array().expect("a list");
+    assert_eq!(entries.len(), 2);
+    assert_eq!(entries[1]["k"], 3);
+    assert_eq!(entries[0]["summary"]["runs"], 30);
+    assert_eq!(entries[0]["summary"]["runs_all_data"], 30);
+    let svg = std::fs::read_to_string(&chart).expect("chart written");
+    datamule_testkit::outputs::check_svg(&svg).expect("the chart is SVG");
+    assert!(svg.contains("data collected"), "{svg}");
+    run_ok(&args);
+    assert_eq!(std::fs::read_to_string(&json).expect("again"), text);
+    // Without errors every run is the plan.
+    let exact = run_ok(&["simulate", &plan2, "--runs", "3"]);
+    assert!(exact.contains("all data in 3 of 3 runs; 0 of"), "{exact}");
+}
+
+#[test]
+fn simulate_rejects_bad_arguments_and_plans() {
+    let dir = temp_dir("simulate-errors");
+    let root = dir.display().to_string();
+    run_ok(&[
+        "plan",
+        &repo("scenarios/fig1.ron"),
+        "--out",
+        &root,
+        "--no-svg",
+        "--no-animation",
+    ]);
+    let plan = dir.join("fig1/plan-k1.json").display().to_string();
+    for (args, expected) in [
+        (vec!["--runs", "0"], "--runs must be at least 1"),
+        (
+            vec!["--start-delay=-1"],
+            "--start-delay must be a number of seconds at least 0",
+        ),
+        (
+            vec!["--speed-error", "100"],
+            "--speed-error must be a percentage",
+        ),
+        (
+            vec!["--node-speed-error", "nan"],
+            "--node-speed-error must be a percentage",
+        ),
+    ] {
+        let mut full = vec!["simulate", plan.as_str()];
+        full.extend(args);
+        let error = run_err(&full);
+        assert_eq!(error.exit_code(), 2, "{full:?}: {error}");
+        assert!(error.message().contains(expected), "{}", error.message());
+    }
+    // A scenario where a plan belongs, a missing file, a plan naming a node its scenario lacks.
+    let error = run_err(&["simulate", &repo("scenarios/fig1.ron")]);
+    assert_eq!(error.exit_code(), 2, "{error}");
+    let error = run_err(&["simulate", &dir.join("missing.json").display().to_string()]);
+    assert_eq!(error.exit_code(), 3, "{error}");
+    let mut bad: PlanFile =
+        PlanFile::from_json_str(&std::fs::read_to_string(&plan).expect("plan"), "plan")
+            .expect("plan");
+    bad.agents[0].visits[0].node = "N99".into();
+    let bad_path = write(&dir, "bad.json", &bad.to_json_string());
+    let error = run_err(&["simulate", &bad_path]);
+    assert_eq!(error.exit_code(), 1, "{error}");
+    assert!(
+        error
+            .message()
+            .contains("sensor node `N99` is not in the plan's scenario"),
+        "{}",
+        error.message()
+    );
 }
