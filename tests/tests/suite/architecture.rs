@@ -70,6 +70,59 @@ fn the_verifier_depends_on_no_planner_crate() {
     }
 }
 
+/// The crates named in the normal dependency tables of a manifest: [`dependency_names`] with
+/// the `[dev-dependencies]` and `[build-dependencies]` tables left out.
+fn normal_dependency_names(manifest: &str) -> Vec<String> {
+    let mut kept = String::new();
+    let mut keep = true;
+    for line in manifest.lines() {
+        let trimmed = line.trim();
+        if trimmed.starts_with('[') {
+            keep =
+                !(trimmed.contains("dev-dependencies") || trimmed.contains("build-dependencies"));
+        }
+        if keep {
+            kept.push_str(line);
+            kept.push('\n');
+        }
+    }
+    dependency_names(&kept)
+}
+
+/// The simulator has an execution model of its own: among datamule crates it depends on the
+/// format crate only (the planner `datamule` is a dev-dependency of its tests, which plan the
+/// embedded scenario themselves).
+#[test]
+fn the_simulator_depends_on_the_format_crate_only() {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/simulate/Cargo.toml");
+    let text = std::fs::read_to_string(&manifest).expect("the simulator's manifest");
+    let names = normal_dependency_names(&text);
+    let ours: Vec<&String> = names
+        .iter()
+        .filter(|name| name.starts_with("datamule"))
+        .collect();
+    assert_eq!(
+        ours,
+        ["datamule-format"],
+        "crates/simulate/Cargo.toml: {names:?}"
+    );
+    for planner in PLANNER_CRATES
+        .iter()
+        .chain(&["datamule-verify", "datamule-team"])
+    {
+        assert!(
+            !names.iter().any(|name| name == planner),
+            "{planner}: {names:?}"
+        );
+    }
+    // The test-only dependency on the planner is allowed, and seen.
+    assert!(
+        dependency_names(&text)
+            .iter()
+            .any(|name| name == "datamule")
+    );
+}
+
 #[test]
 fn dependency_names_reads_every_kind_of_table() {
     let manifest = r#"
@@ -318,6 +371,7 @@ fn no_algorithm_crate_reads_a_clock_or_does_file_io() {
         "aco-cluster",
         "aco-dynamic",
         "team",
+        "simulate",
     ] {
         let src = root().join("crates").join(name).join("src");
         for file in rust_files(&src) {
