@@ -182,6 +182,45 @@ fn verify(
     Ok(report.violations.iter().map(ToString::to_string).collect())
 }
 
+/// Runs `plan` `runs` times with robots that start up to `start_delay` s late and drive up to
+/// `speed_error` % off their speed (nodes `node_speed_error` %), under `policy` (`open`,
+/// `reactive`, `resync`), and returns the summary as the Python value of its JSON (the
+/// `summary` of an entry of `datamule simulate --json`).
+#[pyfunction]
+#[pyo3(signature = (plan, runs=200, start_delay=0.0, speed_error=0.0, node_speed_error=0.0, policy="open", seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn simulate(
+    py: Python<'_>,
+    plan: &Bound<'_, PyAny>,
+    runs: usize,
+    start_delay: f64,
+    speed_error: f64,
+    node_speed_error: f64,
+    policy: &str,
+    seed: u64,
+) -> PyResult<Py<PyAny>> {
+    use datamule_simulate::{Policy, SimulationParams};
+    let plan = read_plan(py, plan)?;
+    let policy = [Policy::Open, Policy::Reactive, Policy::Resync]
+        .into_iter()
+        .find(|choice| choice.name() == policy)
+        .ok_or_else(|| {
+            DatamuleError::new_err(format!(
+                "unknown policy `{policy}` (open, reactive or resync)"
+            ))
+        })?;
+    let params = SimulationParams::new(runs)
+        .start_delay(start_delay)
+        .speed_error(speed_error / 100.0)
+        .node_speed_error(node_speed_error / 100.0)
+        .policy(policy)
+        .seed(seed);
+    let simulation = py
+        .detach(|| datamule_simulate::simulate(&plan, &params))
+        .map_err(|e| bad(&e))?;
+    from_json(py, &simulation.summary_json())
+}
+
 /// A random valid scenario in the paper's style (`datamule generate`), as the Python value of its
 /// scenario JSON.
 #[pyfunction]
@@ -223,5 +262,6 @@ fn _datamule(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify, m)?)?;
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(load_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
     Ok(())
 }

@@ -157,3 +157,17 @@ def test_the_documented_examples_run(doc, monkeypatch, capsys):
     for block in blocks:
         exec(compile(block, doc, "exec"), {})
     assert capsys.readouterr().out.strip(), f"{doc}'s example printed nothing"
+
+
+def test_simulate_reproduces_the_plan_without_errors_and_is_deterministic(small_plan):
+    exact = datamule.simulate(small_plan, runs=3)
+    assert exact["runs"] == 3 and exact["runs_all_data"] == 3 and exact["visits_short"] == 0
+    assert abs(exact["mission_time"]["max"] - small_plan["metrics"]["full_time"]) < 1e-6
+    late = dict(runs=40, start_delay=1.0, speed_error=1.0, seed=3)
+    reactive = datamule.simulate(small_plan, policy="reactive", **late)
+    assert reactive["runs_all_data"] == 40
+    assert datamule.simulate(small_plan, policy="reactive", **late) == reactive
+    with pytest.raises(datamule.DatamuleError, match="unknown policy"):
+        datamule.simulate(small_plan, policy="hopeful")
+    with pytest.raises(datamule.DatamuleError, match="number of runs must be at least 1"):
+        datamule.simulate(small_plan, runs=0)

@@ -21,6 +21,7 @@ from ._datamule import (
     generate,
     load_scenario,
     plan,
+    simulate,
     verify,
 )
 
@@ -31,5 +32,6 @@ __all__ = [
     "generate",
     "load_scenario",
     "plan",
+    "simulate",
     "verify",
 ]

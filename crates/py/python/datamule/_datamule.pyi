@@ -26,6 +26,21 @@ def plan(
 def verify(plan: Plan, scenario: Scenario = None) -> list[str]:
     """The violations of Definition 1 (empty: the plan is viable)."""
 
+def simulate(
+    plan: Plan,
+    runs: int = 200,
+    start_delay: float = 0.0,
+    speed_error: float = 0.0,
+    node_speed_error: float = 0.0,
+    policy: str = "open",
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Monte Carlo execution of a plan: the summary (runs_all_data, visits_short, mission_time, ...).
+
+    ``speed_error`` and ``node_speed_error`` are percentages; ``policy`` is ``"open"``,
+    ``"reactive"`` or ``"resync"``.
+    """
+
 def generate(
     nodes: int = 40,
     obstacles: int = 15,
