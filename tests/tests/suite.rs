@@ -17,5 +17,6 @@ mod suite {
     pub mod properties;
     pub mod start_data;
     pub mod team;
+    pub mod timing_margin;
     pub mod verifier_agreement;
 }

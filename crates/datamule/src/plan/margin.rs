@@ -148,6 +148,7 @@ mod tests {
             data,
             download_time: data / 250_000.0,
             loops: 0,
+            buffer: None,
         }
     }
 

@@ -87,6 +87,7 @@ pub fn plan_with_progress(
         preset: options.preset,
         agents: planned.agents,
         metrics,
+        timing: None,
     })
 }
 
