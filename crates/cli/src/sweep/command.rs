@@ -117,13 +117,16 @@ pub fn parse_counts(text: &str) -> Result<Vec<usize>, SweepCommandError> {
 }
 
 /// A comma-separated list with inclusive ranges `A..B`, order kept, duplicates dropped; `None`
-/// for anything else (or an empty list).
+/// for anything else (an empty list, or an empty item as in `1,,2`: issue 26).
 fn parse_list<T>(text: &str) -> Option<Vec<T>>
 where
     T: std::str::FromStr + Copy + Ord + TryInto<u64> + TryFrom<u64>,
 {
     let mut values = Vec::new();
-    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+    for part in text.split(',').map(str::trim) {
+        if part.is_empty() {
+            return None;
+        }
         if let Some((a, b)) = part.split_once("..") {
             let a: u64 = a.trim().parse::<T>().ok()?.try_into().ok()?;
             let b: u64 = b.trim().parse::<T>().ok()?.try_into().ok()?;

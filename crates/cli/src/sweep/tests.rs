@@ -174,6 +174,17 @@ fn seeds_parse_as_lists_and_ranges() {
     }
 }
 
+/// Issue 26: an empty item is a typo, not a list separator to skip.
+#[test]
+fn lists_with_an_empty_item_are_errors_issue_26() {
+    for bad in ["1,,2", ",2", "2,", " , "] {
+        assert!(parse_seeds(bad).is_err(), "{bad}");
+        let error = crate::sweep::parse_counts(bad).unwrap_err().to_string();
+        assert!(error.contains(&format!("`{bad}`")), "{error}");
+    }
+    assert_eq!(crate::sweep::parse_counts(" 2 , 4 ").ok(), Some(vec![2, 4]));
+}
+
 #[test]
 fn bad_shards_are_errors() {
     for text in ["", "1", "a/2", "2/2", "0/0", "-1/2"] {
