@@ -442,7 +442,7 @@ fn write_outputs(
 }
 
 fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|source| CliError::Write {
+    crate::atomic::write_atomic(path, text).map_err(|source| CliError::Write {
         path: path.display().to_string(),
         source,
     })

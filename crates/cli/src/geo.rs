@@ -85,7 +85,7 @@ impl GeoJsonArgs {
         };
         let text = datamule_geojson::plan_geojson(plan, &options).map_err(CliError::GeoJson)?;
         let path = dir.join(format!("{stem}.geojson"));
-        std::fs::write(&path, text).map_err(|source| CliError::Write {
+        crate::atomic::write_atomic(&path, text).map_err(|source| CliError::Write {
             path: path.display().to_string(),
             source,
         })?;
@@ -151,7 +151,7 @@ pub(crate) fn run_import(args: &ImportArgs, out: &mut impl Write) -> Result<(), 
             model.to_ron_string()
         ),
     };
-    std::fs::write(&path, text).map_err(|source| CliError::Write {
+    crate::atomic::write_atomic(&path, text).map_err(|source| CliError::Write {
         path: path.display().to_string(),
         source,
     })?;

@@ -11,6 +11,8 @@
 
 /// The HTML animation of a plan.
 pub mod animation;
+/// Output files written whole or not at all.
+pub mod atomic;
 /// The SVG writer of the charts, and the palette of every figure.
 pub mod chart;
 /// `validate` and `verify` over many files.

@@ -317,7 +317,7 @@ fn chart(args: &SimulateArgs, ks: &[usize], summaries: &[SimulationSummary]) -> 
 
 /// Writes an output file as every command does: the whole text at once, a failure naming it.
 fn write_output(path: &Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|source| CliError::Write {
+    crate::atomic::write_atomic(path, text).map_err(|source| CliError::Write {
         path: path.display().to_string(),
         source,
     })

@@ -616,3 +616,31 @@ fn the_readme_lists_every_crate() {
         );
     }
 }
+
+/// Issue 26: the CLI writes every output file through `atomic` (beside, then renamed), so a
+/// killed run never leaves a truncated file; nothing else in it creates or writes a file.
+#[test]
+fn the_cli_writes_files_only_through_atomic_writes() {
+    let src = root().join("crates/cli/src");
+    for file in rust_files(&src) {
+        if file.ends_with("atomic.rs") {
+            continue;
+        }
+        let code = code_of(&fs::read_to_string(&file).expect("readable source"));
+        let plain_create = code
+            .match_indices("File::create(")
+            .any(|(at, _)| !code[..at].ends_with("Atomic"));
+        assert!(
+            !plain_create,
+            "{} creates a file: use crate::atomic",
+            file.display()
+        );
+        for banned in ["fs::write(", "OpenOptions"] {
+            assert!(
+                !code.contains(banned),
+                "{} writes a file with {banned}: use crate::atomic",
+                file.display()
+            );
+        }
+    }
+}

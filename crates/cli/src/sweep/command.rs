@@ -162,7 +162,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     } else if args.charts.is_empty() {
         let spec = sweep_spec(args)?;
         let path = args.out.join(spec.shard.file_name());
-        let mut file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
+        let mut file = crate::atomic::AtomicFile::create(&path).map_err(io(&path))?;
         // A sweep takes minutes: a bar of runs done on a terminal, nothing otherwise.
         let bar = crate::progress::progress_bar(0);
         if let Some(bar) = &bar {
@@ -185,7 +185,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         if let Some(bar) = bar {
             bar.finish_and_clear();
         }
-        file.flush().map_err(io(&path))?;
+        file.commit().map_err(io(&path))?;
         writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io(&path))?;
         refuse_all_failed(&records)?;
         if spec.shard != Shard::WHOLE {
@@ -219,7 +219,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     let comparison = comparison_table(&records);
     if !comparison.is_empty() {
         let path = args.out.join("comparison.md");
-        std::fs::write(&path, comparison).map_err(io(&path))?;
+        crate::atomic::write_atomic(&path, comparison).map_err(io(&path))?;
         writeln!(out, "{}", path.display()).map_err(io(&path))?;
     }
     for (name, svg) in [
@@ -227,7 +227,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
         ("fig3.svg", fig3_svg(&records)),
     ] {
         let path = args.out.join(name);
-        std::fs::write(&path, svg).map_err(io(&path))?;
+        crate::atomic::write_atomic(&path, svg).map_err(io(&path))?;
         writeln!(out, "{}", path.display()).map_err(io(&path))?;
     }
     write_summary(&records, out).map_err(io(&args.out))?;
@@ -282,7 +282,7 @@ fn merge_command(
         path: path.display().to_string(),
         source,
     };
-    std::fs::write(&path, &merged).map_err(io)?;
+    crate::atomic::write_atomic(&path, &merged).map_err(io)?;
     writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io)?;
     Ok(records)
 }
