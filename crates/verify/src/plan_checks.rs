@@ -76,6 +76,16 @@ pub fn verify_plan_with(
         options,
         &mut violations,
     );
+    if let Some(claimed) = plan.metrics.timing_margin {
+        crate::checks::margin::check_timing_margin(
+            &model,
+            &plan_model,
+            &outcomes,
+            claimed,
+            options,
+            &mut violations,
+        );
+    }
     VerifyReport { violations }
 }
 

@@ -313,6 +313,24 @@ pub enum Violation {
         /// The value re-derived from the geometry.
         expected: f64,
     },
+    /// The plan claims a timing margin (`metrics.timing_margin`) that a smaller start delay
+    /// already breaks: every robot late by `delay` seconds, driving its path unchanged, leaves
+    /// the node with part of its data (issue 29).
+    #[error(
+        "agent {agent_number} node {node}: a start delay of {delay:.3} s leaves the download short, \
+         but the plan claims a timing margin of {claimed:.3} s",
+        agent_number = .agent + 1
+    )]
+    TimingMarginOverstated {
+        /// Agent index.
+        agent: usize,
+        /// Node id.
+        node: String,
+        /// The least delay found that leaves the download short, seconds.
+        delay: f64,
+        /// The plan's claimed margin, seconds.
+        claimed: f64,
+    },
     /// A reported metric disagrees with the plan.
     #[error("metric {metric}: reported {reported:.6}, expected {expected:.6}")]
     MetricMismatch {

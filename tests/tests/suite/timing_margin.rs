@@ -5,6 +5,7 @@
 
 use datamule::{PlanOptions, Preset, Scenario};
 use datamule_simulate::{Policy, RunNoise, run_once};
+use datamule_verify::{Violation, verify_plan_self};
 
 /// Both presets' plans of the embedded scenario for k = 2..5 agree with the simulator at their
 /// margin: just under it nothing is short, just over it something is.
@@ -41,5 +42,47 @@ fn the_simulator_finds_a_short_download_just_past_the_margin_and_none_before() {
                 );
             }
         }
+    }
+}
+
+/// The verifier checks the claim on its own model: the planner's margins pass, a margin raised
+/// past the first delay that breaks a download is reported with that delay, and a margin
+/// beyond the mission is a metric mismatch.
+#[test]
+fn the_verifier_rejects_an_overstated_timing_margin() {
+    let scenario = Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("the paper scenario");
+    for k in [2, 4] {
+        let plan = datamule::plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
+            .expect("plans");
+        let report = verify_plan_self(&plan);
+        assert!(report.is_viable(), "k = {k}: {report}");
+        let margin = plan.metrics.timing_margin.expect("recorded");
+        assert!(margin < plan.metrics.full_time, "k = {k}: a margin to test");
+        let mut overstated = plan.clone();
+        overstated.metrics.timing_margin = Some(margin + 0.05);
+        let report = verify_plan_self(&overstated);
+        let found: Vec<f64> = report
+            .violations
+            .iter()
+            .filter_map(|v| match v {
+                Violation::TimingMarginOverstated { delay, .. } => Some(*delay),
+                _ => None,
+            })
+            .collect();
+        assert!(!found.is_empty(), "k = {k}: {report}");
+        // The delay it names is the planner's margin: the first border a download cannot
+        // cross.
+        let least = found.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!((least - margin).abs() < 1e-6, "k = {k}: {least} against {margin}");
+        let mut beyond = plan.clone();
+        beyond.metrics.timing_margin = Some(plan.metrics.full_time * 2.0);
+        let report = verify_plan_self(&beyond);
+        assert!(
+            report.violations.iter().any(|v| matches!(
+                v,
+                Violation::MetricMismatch { metric, .. } if metric == "timing_margin"
+            )),
+            "k = {k}: {report}"
+        );
     }
 }

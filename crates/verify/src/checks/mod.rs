@@ -5,6 +5,8 @@
 
 /// Condition 3: the stays on the nodes' circles and the transfers integrated over them.
 pub mod contact;
+/// The claimed timing margin against delays that break it (issue 29).
+pub mod margin;
 /// The field boundary and robot separation.
 pub mod team;
 
