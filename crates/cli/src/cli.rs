@@ -76,6 +76,10 @@ enum Command {
     /// arrays.
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Sweep(crate::sweep::SweepArgs),
+    /// Export a plan for the robots: MAVLink missions (QGroundControl .plan, QGC WPL 110
+    /// waypoints), ROS 2 MCAP or CSV waypoints (see docs/export.md).
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
+    Export(crate::export::ExportArgs),
     /// Check plan files (Definition 1): one line per plan, `PLAN: viable (...)` or its
     /// violations.
     ///
@@ -227,6 +231,7 @@ where
         Some(Command::Sweep(args)) => {
             crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
         }
+        Some(Command::Export(args)) => crate::export::run_export(&args, out),
         Some(Command::Verify { scenario, plans }) => {
             crate::check::run_verify(scenario.as_deref(), &plans, out)
         }

@@ -105,6 +105,9 @@ pub enum CliError {
     /// feature).
     #[error(transparent)]
     GeoJson(datamule_geojson::GeoJsonError),
+    /// A plan could not be exported (the message names the option, or the robot and segment).
+    #[error(transparent)]
+    Export(datamule_export::ExportError),
     /// `verify` or `validate` checked several files and some failed (each is reported on its
     /// own line of standard output).
     #[error("{}", checked_message(*.failed, *.unreadable, *.total, .noun))]
@@ -125,6 +128,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         use crate::mtsp::{MtspCommandError, TsplibError};
         use crate::sweep::SweepCommandError;
+        use datamule_export::ExportError;
         match self {
             CliError::Usage(_)
             | CliError::Sweep(SweepCommandError::Usage(_))
@@ -142,7 +146,12 @@ impl CliError {
             ) => EXIT_IO,
             CliError::Checked { unreadable, .. } if *unreadable > 0 => EXIT_IO,
             CliError::Generate(_)
-            | CliError::GeoJson(datamule_geojson::GeoJsonError::Option { .. }) => EXIT_USAGE,
+            | CliError::GeoJson(datamule_geojson::GeoJsonError::Option { .. })
+            | CliError::Export(
+                ExportError::Option { .. }
+                | ExportError::NoGeoReference { .. }
+                | ExportError::TooManySamples { .. },
+            ) => EXIT_USAGE,
             _ => EXIT_INVALID,
         }
     }

@@ -20,6 +20,8 @@ pub mod cli;
 pub mod error;
 /// Escaping of ids and names for XML, HTML script blocks and CSV.
 pub mod escape;
+/// The `export` command: plans as MAVLink missions, ROS 2 MCAP and CSV.
+pub mod export;
 /// `import` and the `--geojson` output.
 pub mod geo;
 /// Reading scenario and plan files.

@@ -1,11 +1,14 @@
 //! The built binary for each class of error: one `error:` message on standard error and the
 //! exit code `--help` documents (1 not valid or not viable, 2 usage, 3 input/output); `verify`
-//! and `validate` over many files; a closed standard output never panics (issue 15).
+//! and `validate` over many files; a closed standard output never panics (issue 15); `export`
+//! (its own module).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 mod common;
+/// `datamule export`'s formats and errors.
+mod export;
 
 use common::repo;
 
