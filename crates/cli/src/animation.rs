@@ -222,6 +222,13 @@ const SCRIPT: &str = r#"(function () {
   const rate = document.getElementById('rate');
   const done = document.getElementById('done');
   let t = 0, playing = true, last = null;
+  // `#t=SECONDS` or `#t=end` opens the page paused at that time (a link to a moment; the
+  // browser test, contrib/browser/test.sh).
+  const start = /^#t=(end|[0-9]+(?:[.][0-9]+)?)$/.exec(location.hash);
+  if (start) {
+    t = start[1] === 'end' ? data.t_end : Math.min(Number(start[1]), data.t_end);
+    playing = false; play.textContent = 'play';
+  }
   const draw = () => {
     const read = new Set();
     data.nodes.forEach((n, i) => {
@@ -263,6 +270,7 @@ const SCRIPT: &str = r#"(function () {
   };
   play.addEventListener('click', () => { playing = !playing; play.textContent = playing ? 'pause' : 'play'; });
   slider.addEventListener('input', () => { t = data.t_end * slider.value / 1000; draw(); });
+  draw();
   requestAnimationFrame(frame);
 })();
 "#;
