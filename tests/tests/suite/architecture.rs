@@ -318,6 +318,8 @@ fn no_algorithm_crate_reads_a_clock_or_does_file_io() {
         "aco-cluster",
         "aco-dynamic",
         "team",
+        // Not an algorithm, but it returns file names and bytes: the CLI writes them.
+        "export",
     ] {
         let src = root().join("crates").join(name).join("src");
         for file in rust_files(&src) {
