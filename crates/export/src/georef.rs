@@ -1,7 +1,7 @@
 //! Field metres → latitude/longitude for the MAVLink formats
 //! ([`geo_projection`](crate::georef::geo_projection)): the scenario's own transverse Mercator
 //! (fields `datamule import`ed from longitude/latitude) or one about `--origin`, both
-//! `datamule_geojson`'s [`LocalProjection`].
+//! `datamule_geojson`'s [`LocalProjection`](datamule_geojson::LocalProjection).
 
 use datamule_format::{ProjectionKind, ScenarioFile};
 use datamule_geojson::LocalProjection;
