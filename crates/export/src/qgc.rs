@@ -7,8 +7,8 @@ use serde_json::{Value, json};
 
 use crate::mission::{MAV_FRAME_GLOBAL_RELATIVE_ALT, MissionItem};
 
-/// `MAV_AUTOPILOT_ARDUPILOTMEGA`: the `firmwareType` written (ArduPilot keeps the loiter
-/// items' "heading required" exit, `docs/export.md`).
+/// `MAV_AUTOPILOT_ARDUPILOTMEGA`: the `firmwareType` written (change it in QGroundControl for
+/// another autopilot; the items stay valid MAVLink, `docs/export.md`).
 pub const FIRMWARE_ARDUPILOT: u8 = 3;
 /// `MAV_TYPE_FIXED_WING`: the `vehicleType` written (the Dubins car's usual real vehicle).
 pub const VEHICLE_FIXED_WING: u8 = 1;
