@@ -80,6 +80,10 @@ enum Command {
     /// speed (Monte Carlo): data collected, visits short, mission times, separation.
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Simulate(crate::simulate::SimulateArgs),
+    /// Export a plan for the robots: MAVLink missions (QGroundControl .plan, QGC WPL 110
+    /// waypoints), ROS 2 MCAP or CSV waypoints (see docs/export.md).
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
+    Export(crate::export::ExportArgs),
     /// Check plan files (Definition 1): one line per plan, `PLAN: viable (...)` or its
     /// violations.
     ///
@@ -232,6 +236,7 @@ where
             crate::sweep::sweep_command(&args, out).map_err(CliError::Sweep)
         }
         Some(Command::Simulate(args)) => crate::simulate::run_simulate(&args, out),
+        Some(Command::Export(args)) => crate::export::run_export(&args, out),
         Some(Command::Verify { scenario, plans }) => {
             crate::check::run_verify(scenario.as_deref(), &plans, out)
         }

@@ -52,8 +52,8 @@ fn the_simulator_finds_a_short_download_just_past_the_margin_and_none_before() {
 fn the_verifier_rejects_an_overstated_timing_margin() {
     let scenario = Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("the paper scenario");
     for k in [2, 4] {
-        let plan = datamule::plan(&scenario, &PlanOptions::new(k).seed(scenario.seed()))
-            .expect("plans");
+        let plan =
+            datamule::plan(&scenario, &PlanOptions::new(k).seed(scenario.seed())).expect("plans");
         let report = verify_plan_self(&plan);
         assert!(report.is_viable(), "k = {k}: {report}");
         let margin = plan.metrics.timing_margin.expect("recorded");
@@ -73,7 +73,10 @@ fn the_verifier_rejects_an_overstated_timing_margin() {
         // The delay it names is the planner's margin: the first border a download cannot
         // cross.
         let least = found.iter().copied().fold(f64::INFINITY, f64::min);
-        assert!((least - margin).abs() < 1e-6, "k = {k}: {least} against {margin}");
+        assert!(
+            (least - margin).abs() < 1e-6,
+            "k = {k}: {least} against {margin}"
+        );
         let mut beyond = plan.clone();
         beyond.metrics.timing_margin = Some(plan.metrics.full_time * 2.0);
         let report = verify_plan_self(&beyond);
