@@ -26,7 +26,7 @@ pub const CSV_HEADER: &str = "agent,t,x,y,heading,turn_rate,role,node";
 /// ```
 /// use datamule_format::{AgentPlan, SegmentRecord, SegmentRole, VisitRecord};
 /// let visit = VisitRecord { node: "E1".into(), arrival: 2.0, leave: 2.0, arrival_angle: 0.0,
-///     distance: 0.0, zone: 1, rate: 1.0, data: 0.0, download_time: 0.0, loops: 0 };
+///     distance: 0.0, zone: 1, rate: 1.0, data: 0.0, download_time: 0.0, loops: 0, buffer: None };
 /// let agent = AgentPlan {
 ///     agent: 0, start: "S1".into(), end: "E1".into(), sequence: vec![], estimated_time: 2.0,
 ///     segments: vec![SegmentRecord::Line { role: SegmentRole::Travel, from: [0.0, 0.0],

@@ -20,7 +20,7 @@
 //! let scenario = datamule_format::ScenarioFile::from_ron_str(
 //!     "(field: (width: 50.0, height: 50.0), agents: [], end_nodes: [], sensors: [])", "<ron>")?;
 //! let end = VisitRecord { node: "E1".into(), arrival: 2.0, leave: 2.0, arrival_angle: 0.0,
-//!     distance: 0.0, zone: 1, rate: 1.0, data: 0.0, download_time: 0.0, loops: 0 };
+//!     distance: 0.0, zone: 1, rate: 1.0, data: 0.0, download_time: 0.0, loops: 0, buffer: None };
 //! let agent = AgentPlan {
 //!     agent: 0, start: "S1".into(), end: "E1".into(), sequence: vec![], estimated_time: 2.0,
 //!     segments: vec![SegmentRecord::Line { role: SegmentRole::Travel, from: [0.0, 0.0],
@@ -29,9 +29,11 @@
 //! };
 //! let metrics = datamule_format::Metrics { full_time: 2.0, top_priority: 1,
 //!     priority_time: 0.0, zone_counts: vec![], start_zone_counts: vec![],
-//!     end_zone_counts: vec![], estimated_time: 2.0, cluster_cost: 8.0, min_separation: None };
+//!     end_zone_counts: vec![], estimated_time: 2.0, cluster_cost: 8.0, min_separation: None,
+//!     timing_margin: None };
 //! let plan = datamule_format::PlanFile { format: "datamule-plan".into(), version: 1, scenario,
-//!     k: 1, seed: 0, preset: datamule_format::Preset::Paper, agents: vec![agent], metrics };
+//!     k: 1, seed: 0, preset: datamule_format::Preset::Paper, agents: vec![agent], metrics,
+//!     timing: None };
 //! // Without a geographic reference the MAVLink formats need an origin.
 //! assert!(export_plan(&plan, "plan-k1", Format::Waypoints, &ExportOptions::default()).is_err());
 //! let origin = Some(datamule_export::georef::LatLon { lat: 52.0, lon: 5.0 });

@@ -221,6 +221,52 @@ fn simulate(
     from_json(py, &simulation.summary_json())
 }
 
+/// The files of `plan` in `format` (`qgc-plan`, `waypoints`, `mcap`, `csv`, as `datamule
+/// export --format`), named after `stem`, as a dict of file name to bytes; robots are
+/// numbered from 1 in the names. `origin` is `(lat, lon)` of the field's corner `(0, 0)` for
+/// plans whose scenario has no geographic reference (`docs/export.md`).
+#[pyfunction]
+#[pyo3(signature = (plan, format, stem="plan", origin=None, altitude=datamule_export::DEFAULT_ALTITUDE, dt=datamule_export::DEFAULT_DT))]
+fn export(
+    py: Python<'_>,
+    plan: &Bound<'_, PyAny>,
+    format: &str,
+    stem: &str,
+    origin: Option<(f64, f64)>,
+    altitude: f64,
+    dt: f64,
+) -> PyResult<Py<PyAny>> {
+    use datamule_export::{ExportOptions, Format, georef::LatLon};
+    let plan = read_plan(py, plan)?;
+    let format = [
+        Format::QgcPlan,
+        Format::Waypoints,
+        Format::Mcap,
+        Format::Csv,
+    ]
+    .into_iter()
+    .find(|choice| choice.name() == format)
+    .ok_or_else(|| {
+        DatamuleError::new_err(format!(
+            "unknown format `{format}` (qgc-plan, waypoints, mcap or csv)"
+        ))
+    })?;
+    let options = ExportOptions {
+        origin: origin.map(|(lat, lon)| LatLon { lat, lon }),
+        altitude,
+        dt,
+        ..ExportOptions::default()
+    };
+    let files = py
+        .detach(|| datamule_export::export_plan(&plan, stem, format, &options))
+        .map_err(|e| bad(&e))?;
+    let dict = pyo3::types::PyDict::new(py);
+    for file in files {
+        dict.set_item(file.name, pyo3::types::PyBytes::new(py, &file.bytes))?;
+    }
+    Ok(dict.into_any().unbind())
+}
+
 /// A random valid scenario in the paper's style (`datamule generate`), as the Python value of its
 /// scenario JSON.
 #[pyfunction]
@@ -263,5 +309,6 @@ fn _datamule(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(load_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(export, m)?)?;
     Ok(())
 }

@@ -171,3 +171,18 @@ def test_simulate_reproduces_the_plan_without_errors_and_is_deterministic(small_
         datamule.simulate(small_plan, policy="hopeful")
     with pytest.raises(datamule.DatamuleError, match="number of runs must be at least 1"):
         datamule.simulate(small_plan, runs=0)
+
+
+def test_export_gives_the_cli_formats_as_bytes(small_plan):
+    files = datamule.export(small_plan, "waypoints", stem="small", origin=(51.98, 5.66))
+    assert sorted(files) == ["small-robot1.waypoints", "small-robot2.waypoints"]
+    lines = files["small-robot1.waypoints"].decode().splitlines()
+    assert lines[0] == "QGC WPL 110" and len(lines) > 3
+    plans = datamule.export(small_plan, "qgc-plan", stem="small", origin=(51.98, 5.66))
+    assert sorted(plans) == ["small-robot1.plan", "small-robot2.plan"]
+    assert json.loads(plans["small-robot1.plan"])["fileType"] == "Plan"
+    # Without a geographic reference or an origin, a clear error.
+    with pytest.raises(datamule.DatamuleError, match="origin"):
+        datamule.export(small_plan, "waypoints")
+    with pytest.raises(datamule.DatamuleError, match="unknown format"):
+        datamule.export(small_plan, "kml", origin=(0.0, 0.0))

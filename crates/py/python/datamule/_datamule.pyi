@@ -41,6 +41,20 @@ def simulate(
     ``"reactive"`` or ``"resync"``.
     """
 
+def export(
+    plan: Plan,
+    format: str,
+    stem: str = "plan",
+    origin: tuple[float, float] | None = None,
+    altitude: float = 30.0,
+    dt: float = 0.5,
+) -> dict[str, bytes]:
+    """The files of ``datamule export --format FORMAT``: file name to contents.
+
+    ``format`` is ``"qgc-plan"``, ``"waypoints"``, ``"mcap"`` or ``"csv"``; ``origin`` is the
+    ``(lat, lon)`` of the field's corner for plans without a geographic reference.
+    """
+
 def generate(
     nodes: int = 40,
     obstacles: int = 15,
