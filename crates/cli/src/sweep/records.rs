@@ -27,7 +27,7 @@ pub struct SweepRecord {
     pub estimated_time: Option<f64>,
     /// Sensor-node visits per transmission zone.
     pub zone_counts: Vec<u32>,
-    /// The lower bound on the full collection time ([`datamule::lower_bound`]), seconds.
+    /// The lower bound on the full collection time ([`datamule::bounds::lower_bound`]), seconds.
     pub lower_bound: Option<f64>,
     /// `full_time / lower_bound`.
     pub ratio: Option<f64>,
