@@ -49,6 +49,18 @@ impl AtomicFile {
             .file_name()
             .map(|name| name.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // A run killed mid-write left its own temporary file: clear those first.
+        let prefix = format!(".{name}.");
+        if let Some(dir) = path.parent().filter(|dir| !dir.as_os_str().is_empty())
+            && let Ok(entries) = std::fs::read_dir(dir)
+        {
+            for entry in entries.flatten() {
+                let stale = entry.file_name().to_string_lossy().into_owned();
+                if stale.starts_with(&prefix) && stale.ends_with(".partial") {
+                    let _ = std::fs::remove_file(entry.path());
+                }
+            }
+        }
         let temporary = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
         let file = File::create(&temporary)?;
         Ok(AtomicFile {

@@ -219,3 +219,154 @@ fn plan_prints_the_lower_bound_ratio() {
     assert!(fields[9] >= 1.0 && fields[9] <= fields[7], "{row}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The visible files of `dir` (not the hidden journal or partial files), by name, with their
+/// bytes.
+fn outputs(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .expect("a folder")
+        .map(|entry| entry.expect("an entry").path())
+        .filter(|path| {
+            path.file_name()
+                .is_some_and(|name| !name.to_string_lossy().starts_with('.'))
+        })
+        .map(|path| {
+            let name = path
+                .file_name()
+                .expect("named")
+                .to_string_lossy()
+                .into_owned();
+            (name, std::fs::read(&path).expect("readable"))
+        })
+        .collect()
+}
+
+/// Issue 26: a sweep killed with SIGKILL at chosen moments and resumed each time ends with the
+/// outputs of an uninterrupted sweep, byte for byte; between the kills no visible output file
+/// is ever a truncated one (each is absent or the whole file).
+#[test]
+fn a_killed_sweep_resumes_to_the_bytes_of_an_uninterrupted_one_issue_26() {
+    let dir = scratch("killed");
+    let (whole, resumed) = (dir.join("whole"), dir.join("resumed"));
+    let sweep = [
+        "sweep",
+        "--generate",
+        "30,6",
+        "--field",
+        "180",
+        "--seeds",
+        "1..8",
+        "--agents",
+        "2..4",
+        "--no-timing",
+    ];
+    let datamule = env!("CARGO_BIN_EXE_datamule");
+    let status = std::process::Command::new(datamule)
+        .args(sweep)
+        .args(["--out", whole.to_str().expect("utf-8")])
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("runs");
+    assert!(status.success());
+    let expected = outputs(&whole);
+    assert_eq!(expected.len(), 3, "{:?}", expected.keys());
+    // Kill moments in milliseconds, fixed so the test is repeatable; each resumed run finishes
+    // what the killed ones left.
+    let mut kills = 0;
+    let mut finished = false;
+    let mut said = String::new();
+    for delay in [
+        300, 150, 700, 60, 1100, 450, 900, 200, 1500, 2500, 4000, 8000, 16000,
+    ] {
+        let log = dir.join(format!("log-{kills}.txt"));
+        let mut child = std::process::Command::new(datamule)
+            .args(sweep)
+            .args(["--out", resumed.to_str().expect("utf-8"), "--resume"])
+            .stdout(std::fs::File::create(&log).expect("a log"))
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("starts");
+        std::thread::sleep(std::time::Duration::from_millis(delay));
+        let status = child.try_wait().expect("waits");
+        if status.is_none() {
+            child.kill().expect("killed");
+            child.wait().expect("reaped");
+            kills += 1;
+        }
+        said.push_str(&std::fs::read_to_string(&log).expect("the log"));
+        if let Some(status) = status {
+            assert!(status.success(), "a resumed sweep failed: {status}");
+            finished = true;
+            break;
+        }
+        for (name, bytes) in outputs(&resumed) {
+            assert_eq!(
+                Some(&bytes),
+                expected.get(&name),
+                "{name} after {kills} kills is not the whole file"
+            );
+        }
+    }
+    assert!(finished, "the sweep never finished: {said}");
+    assert!(
+        kills >= 2,
+        "the sweep finished before it could be killed twice"
+    );
+    // A resume after a kill read the finished runs back from the journal.
+    let reused: Vec<usize> = said
+        .lines()
+        .filter_map(|line| line.strip_prefix("resuming: "))
+        .filter_map(|rest| rest.split_whitespace().next()?.parse().ok())
+        .collect();
+    assert!(reused.iter().any(|&runs| runs > 0), "{said}");
+    assert_eq!(outputs(&resumed), expected);
+    // The journal is gone once the outputs are written, and so are the killed runs' partial
+    // files.
+    let hidden: Vec<String> = std::fs::read_dir(&resumed)
+        .expect("a folder")
+        .map(|entry| {
+            entry
+                .expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .filter(|name| name.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+    std::fs::remove_dir_all(&dir).expect("removed");
+}
+
+/// Resuming with other arguments than the journal's sweep is refused with a clear error.
+#[test]
+fn resuming_another_sweep_is_refused_issue_26() {
+    let dir = scratch("other");
+    std::fs::write(
+        dir.join(".sweep.jsonl.journal"),
+        "{\"Sweep\":\"another sweep\"}\n",
+    )
+    .expect("written");
+    let mut out = Vec::new();
+    let error = datamule_cli::cli::run(
+        [
+            "sweep",
+            "--generate",
+            "8,1",
+            "--field",
+            "100",
+            "--seeds",
+            "1",
+            "--agents",
+            "2",
+            "--no-timing",
+            "--resume",
+            "--out",
+            dir.to_str().expect("utf-8"),
+        ],
+        &mut out,
+    )
+    .expect_err("refused");
+    let message = datamule::error::error_chain(&error);
+    assert!(message.contains("journal of another sweep"), "{message}");
+    std::fs::remove_dir_all(&dir).expect("removed");
+}

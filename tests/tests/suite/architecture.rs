@@ -625,7 +625,9 @@ fn the_readme_lists_every_crate() {
 fn the_cli_writes_files_only_through_atomic_writes() {
     let src = root().join("crates/cli/src");
     for file in rust_files(&src) {
-        if file.ends_with("atomic.rs") {
+        // The sweep's journal is appended run by run and read back whatever a kill cut: it is
+        // no output file.
+        if file.ends_with("atomic.rs") || file.ends_with("sweep/journal.rs") {
             continue;
         }
         let code = code_of(&fs::read_to_string(&file).expect("readable source"));

@@ -7,7 +7,7 @@ use datamule::{Preset, Scenario};
 use super::charts::{preset_label, presets_of};
 use super::{
     ScenarioSource, Shard, SweepError, SweepRecord, SweepSpec, comparison_table, fig2_svg,
-    fig3_svg, merge_shards, read_records, run_sweep_with_progress, spread,
+    fig3_svg, merge_shards, read_records, spread,
 };
 
 /// `datamule sweep`: the arguments.
@@ -55,6 +55,11 @@ pub struct SweepArgs {
     /// Record 0 instead of wall-clock seconds (byte-identical outputs).
     #[arg(long)]
     pub no_timing: bool,
+    /// Resume a sweep that was stopped (killed, a machine lost): the runs it finished are read
+    /// back from its journal (`DIR/.sweep.jsonl.journal`) and only the others are planned;
+    /// with `--no-timing` the outputs are byte-identical to an uninterrupted sweep's.
+    #[arg(long, conflicts_with_all = ["charts", "merge"])]
+    pub resume: bool,
     /// Draw `fig2.svg` and `fig3.svg` from these JSON-lines files (e.g. every shard's output)
     /// instead of running a sweep.
     #[arg(long, value_name = "FILE", num_args = 1..)]
@@ -162,15 +167,29 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
     } else if args.charts.is_empty() {
         let spec = sweep_spec(args)?;
         let path = args.out.join(spec.shard.file_name());
+        let journal_path = args
+            .out
+            .join(format!(".{}.journal", spec.shard.file_name()));
+        let journal = super::journal::Journal::open(&journal_path, &spec.key(), args.resume)?;
+        if !journal.is_empty() {
+            writeln!(
+                out,
+                "resuming: {} runs already done ({})",
+                journal.len(),
+                journal_path.display()
+            )
+            .map_err(io(&journal_path))?;
+        }
         let mut file = crate::atomic::AtomicFile::create(&path).map_err(io(&path))?;
         // A sweep takes minutes: a bar of runs done on a terminal, nothing otherwise.
         let bar = crate::progress::progress_bar(0);
         if let Some(bar) = &bar {
             bar.set_message("runs planned");
         }
-        let records = run_sweep_with_progress(
+        let records = super::runs::run_sweep_journaled(
             &spec,
             &mut file,
+            Some(&journal),
             &|total| {
                 if let Some(bar) = &bar {
                     bar.set_length(total as u64);
@@ -186,6 +205,7 @@ pub fn sweep_command(args: &SweepArgs, out: &mut impl Write) -> Result<(), Sweep
             bar.finish_and_clear();
         }
         file.commit().map_err(io(&path))?;
+        journal.finish();
         writeln!(out, "{}: {} runs", path.display(), records.len()).map_err(io(&path))?;
         refuse_all_failed(&records)?;
         if spec.shard != Shard::WHOLE {

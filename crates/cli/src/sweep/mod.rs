@@ -23,6 +23,8 @@
 pub mod charts;
 /// `datamule sweep`: arguments and command.
 pub mod command;
+/// The journal that lets a killed sweep resume.
+pub mod journal;
 /// Records, their spread and the preset comparison.
 pub mod records;
 /// The runs of a sweep and running them.

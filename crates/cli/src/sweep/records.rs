@@ -70,6 +70,17 @@ pub enum SweepError {
     /// Writing a record failed.
     #[error("cannot write the sweep output")]
     Write(#[source] std::io::Error),
+    /// `--resume` found the journal of another sweep (other scenarios, seeds, agent counts,
+    /// presets, shard or timing): run without `--resume` to start again, or resume with the
+    /// arguments of that sweep.
+    #[error(
+        "{path}: the journal of another sweep (other arguments); run without --resume to start \
+         again"
+    )]
+    Journal {
+        /// The journal file.
+        path: String,
+    },
     /// A file given to `--merge` is not named like a shard's output.
     #[error("{name}: not a shard's output: `sweep --shard I/N` writes sweep-I-of-N.jsonl")]
     ShardFileName {

@@ -11,6 +11,7 @@ use datamule::generate::{GenerateParams, generate};
 use datamule::plan::{PlanOptions, plan};
 use datamule::{Preset, Scenario};
 
+use super::journal::Journal;
 use super::{Shard, SweepError, SweepRecord};
 
 /// Where the scenarios of a sweep come from.
@@ -45,6 +46,35 @@ pub struct SweepSpec {
     pub shard: Shard,
     /// Record wall-clock seconds per run (`false`: 0, for byte-identical outputs).
     pub timing: bool,
+}
+
+impl SweepSpec {
+    /// A text that tells this sweep from any other (scenarios, by label and content, seeds,
+    /// agent counts, presets, shard and timing): the key of its [`Journal`].
+    pub fn key(&self) -> String {
+        use std::hash::{Hash, Hasher};
+        let scenarios = match &self.scenarios {
+            ScenarioSource::Fixed(list) => list
+                .iter()
+                .map(|(label, scenario)| {
+                    // SipHash with fixed keys: the same text on every run and machine.
+                    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+                    scenario.model().to_json_string().hash(&mut hasher);
+                    format!("{label}:{:016x}", hasher.finish())
+                })
+                .collect::<Vec<_>>()
+                .join(","),
+            ScenarioSource::Generated {
+                nodes,
+                obstacles,
+                field,
+            } => format!("generated {nodes},{obstacles} field {field}"),
+        };
+        format!(
+            "scenarios {scenarios}; seeds {:?}; agents {:?}; presets {:?}; shard {}; timing {}",
+            self.seeds, self.agents, self.presets, self.shard, self.timing
+        )
+    }
 }
 
 /// One run of the sweep, before it runs.
@@ -108,15 +138,29 @@ pub fn run_sweep_with_progress(
     start: &dyn Fn(usize),
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepRecord>, SweepError> {
+    run_sweep_journaled(spec, out, None, start, done)
+}
+
+/// [`run_sweep_with_progress`] with a [`Journal`]: runs it already holds are taken from it,
+/// every other finished run is appended to it, so a killed sweep resumes where it was.
+///
+/// # Errors
+/// As [`run_sweep`], and [`SweepError::Write`] when the journal cannot be written.
+pub fn run_sweep_journaled(
+    spec: &SweepSpec,
+    out: &mut impl Write,
+    journal: Option<&Journal>,
+    start: &dyn Fn(usize),
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRecord>, SweepError> {
     if spec.seeds.is_empty() || spec.agents.is_empty() || spec.presets.is_empty() {
         return Err(SweepError::Empty);
     }
     let max_k = spec.agents.iter().copied().max().unwrap_or(1);
-    let mine: Vec<RunSpec> = runs(spec)
+    let mine: Vec<(usize, RunSpec)> = runs(spec)
         .into_iter()
         .enumerate()
         .filter(|(position, _)| spec.shard.keeps(*position))
-        .map(|(_, run)| run)
         .collect();
     start(mine.len());
     // Generated scenarios first (one per seed this shard needs), in seed order.
@@ -127,7 +171,7 @@ pub fn run_sweep_with_progress(
         field,
     } = &spec.scenarios
     {
-        for run in &mine {
+        for (_, run) in &mine {
             if let std::collections::btree_map::Entry::Vacant(entry) = generated.entry(run.seed) {
                 let model = generate(
                     &GenerateParams::new(*nodes, *obstacles, max_k)
@@ -156,12 +200,22 @@ pub fn run_sweep_with_progress(
     };
     let records: Vec<SweepRecord> = mine
         .par_iter()
-        .filter_map(|run| {
+        .map(|(position, run)| {
+            if let Some(record) = journal.and_then(|journal| journal.done(*position)) {
+                done();
+                return Ok(Some(record.clone()));
+            }
             let record = scenario_of(run)
                 .map(|(label, scenario)| run_one(label, scenario, *run, spec.timing));
+            if let (Some(journal), Some(record)) = (journal, &record) {
+                journal.append(*position, record)?;
+            }
             done();
-            record
+            Ok(record)
         })
+        .collect::<Result<Vec<_>, SweepError>>()?
+        .into_iter()
+        .flatten()
         .collect();
     for record in &records {
         let line = serde_json::to_string(record).map_err(|e| SweepError::Write(e.into()))?;
