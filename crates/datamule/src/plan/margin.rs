@@ -24,7 +24,7 @@ use crate::scenario::Scenario;
 const DATA_TOLERANCE: f64 = 1e-9;
 
 /// The timing margin of `agents` on `scenario`, seconds (see the module doc): the least delay
-/// at which a download becomes short, at most the plan's full time.
+/// at which a download becomes short, at most the plan's `full_time`.
 ///
 /// # Examples
 /// ```
@@ -34,8 +34,7 @@ const DATA_TOLERANCE: f64 = 1e-9;
 /// assert!((0.0..=plan.metrics.full_time).contains(&margin));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub(crate) fn timing_margin(scenario: &Scenario, agents: &[AgentPlan]) -> f64 {
-    let full_time = agents.iter().map(|a| a.t_full).fold(0.0, f64::max);
+pub(crate) fn timing_margin(scenario: &Scenario, agents: &[AgentPlan], full_time: f64) -> f64 {
     let rates = scenario.rate();
     let mut margin = full_time;
     for agent in agents {
@@ -152,18 +151,21 @@ mod tests {
         }
     }
 
+    /// A circle of radius 8 m at 1 rad/s, counter-clockwise, the robot on the node.
+    const ON_THE_NODE: Orbit = Orbit {
+        radius: 8.0,
+        angular_speed: 1.0,
+        sign: 1.0,
+        phase: 0.0,
+    };
+
     /// Paper zones (`Rmin` 4 m: zone 1 up to 4 m at 250 kB/s, zone 2 up to 6 m, ...) on a
     /// circle of radius 8 m at 1 rad/s: a robot on the node (phase 0) with a stay exactly as
     /// long as zone 1's download fails when the chord passes 4 m, at phase 2 asin(1/4).
     #[test]
     fn a_tight_stay_fails_where_the_chord_leaves_its_zone() {
         let rates = RateModel::paper(4.0).expect("paper rates");
-        let orbit = Orbit {
-            radius: 8.0,
-            angular_speed: 1.0,
-            sign: 1.0,
-            phase: 0.0,
-        };
+        let orbit = ON_THE_NODE;
         let margin = orbit.margin(&rates, &visit(2.0, 500_000.0)).expect("fails");
         let expected = 2.0 * (4.0_f64 / 16.0).asin();
         assert!(
@@ -190,12 +192,7 @@ mod tests {
     #[test]
     fn slack_in_the_stay_moves_the_margin_to_a_later_border() {
         let rates = RateModel::paper(4.0).expect("paper rates");
-        let orbit = Orbit {
-            radius: 8.0,
-            angular_speed: 1.0,
-            sign: 1.0,
-            phase: 0.0,
-        };
+        let orbit = ON_THE_NODE;
         let slowest = rates.rate(rates.max_distance()).expect("rate");
         assert_eq!(
             orbit.margin(&rates, &visit(500_000.0 / slowest, 500_000.0)),

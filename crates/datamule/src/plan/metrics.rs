@@ -48,7 +48,7 @@ pub(crate) fn metrics(
         estimated_time,
         cluster_cost: clustering.cost,
         min_separation: super::separation::min_separation(agents, scenario.robot().after_upload),
-        timing_margin: Some(super::margin::timing_margin(scenario, agents)),
+        timing_margin: Some(super::margin::timing_margin(scenario, agents, full_time)),
     }
 }
 
