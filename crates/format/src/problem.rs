@@ -202,6 +202,18 @@ pub enum ScenarioProblem {
         /// The obstacle (always [`Subject::Obstacle`]).
         obstacle: Subject,
     },
+    /// A value is out of its range: use one in the stated range.
+    #[error("{subject}: {field} = {value} is out of range (expected {expected})")]
+    OutOfRange {
+        /// Where the value is.
+        subject: Subject,
+        /// Which field.
+        field: &'static str,
+        /// The value read.
+        value: f64,
+        /// The allowed range.
+        expected: &'static str,
+    },
     /// A solver override is out of range: use a value in the stated range.
     #[error("{subject}: {field} = {value} is out of range (expected {expected})")]
     SolverOutOfRange {

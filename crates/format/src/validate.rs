@@ -10,7 +10,8 @@
 use crate::node::CircleSpec;
 use crate::problem::{ScenarioProblem, Subject};
 use crate::scenario::{
-    FieldSpec, ObstacleSpec, RADIUS_TOLERANCE, RobotSpec, ScenarioFile, SolverSpec,
+    FieldSpec, MAX_SPEED_TOLERANCE, ObstacleSpec, RADIUS_TOLERANCE, RobotSpec, ScenarioFile,
+    SolverSpec,
 };
 
 impl ScenarioFile {
@@ -126,6 +127,24 @@ impl Checks<'_> {
             "min_separation",
             model.robot.min_separation,
         );
+        self.non_negative(
+            &Subject::Robot,
+            "start_delay_tolerance",
+            model.robot.start_delay_tolerance,
+        );
+        if self.non_negative(&Subject::Robot, "speed_tolerance", model.robot.speed_tolerance)
+            && model.robot.speed_tolerance >= MAX_SPEED_TOLERANCE
+        {
+            self.problems.push(ScenarioProblem::OutOfRange {
+                subject: Subject::Robot,
+                field: "speed_tolerance",
+                value: model.robot.speed_tolerance,
+                expected: "a fraction below 0.5 (0.01 is 1 %)",
+            });
+        }
+        if let Some(residual) = model.robot.timing_residual {
+            self.non_negative(&Subject::Robot, "timing_residual", residual);
+        }
         self.positive(&Subject::Rate, "base_rate", model.rate.base_rate);
         if model.rate.zones == 0 {
             self.problems.push(ScenarioProblem::NoZones {
@@ -528,6 +547,33 @@ mod tests {
                 agents: 3,
                 sensors: 2
             }]
+        );
+    }
+
+    #[test]
+    fn timing_tolerances_are_range_checked() {
+        let robot = |fields: &str| {
+            SMALL.replace(
+                "field: (width: 100.0, height: 100.0),",
+                &format!("field: (width: 100.0, height: 100.0), robot: ({fields}),"),
+            )
+        };
+        let text = robot("start_delay_tolerance: 1.0, speed_tolerance: 0.01");
+        assert_eq!(problems_of(&text), Vec::new());
+        let problems = invalid(&robot(
+            "start_delay_tolerance: -1.0, speed_tolerance: 0.5, timing_residual: Some(-0.1)",
+        ));
+        let fields: Vec<&str> = problems
+            .iter()
+            .map(|problem| match problem {
+                ScenarioProblem::Negative { field, .. }
+                | ScenarioProblem::OutOfRange { field, .. } => *field,
+                other => panic!("unexpected {other:?}"),
+            })
+            .collect();
+        assert_eq!(
+            fields,
+            ["start_delay_tolerance", "speed_tolerance", "timing_residual"]
         );
     }
 

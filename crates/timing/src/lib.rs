@@ -19,6 +19,8 @@
 //! - [`NodeMotion::finish`]: the end circle (upload; the path ends when the upload completes).
 //! - [`Visit::arc`]: the on-circle [`datamule_geometry::Arc`] the robot drives;
 //!   [`Visit::robot_position_at`] where it is during the stay.
+//! - [`StayTolerance`], [`NodeMotion::worst_phase_distance`]: stays that survive a late or
+//!   early arrival and a speed error (issue 29).
 //! - [`LOOP_TOLERANCE`], [`ANGLE_TOLERANCE`]: the named tolerances against spurious loops.
 //! - [`TimingError`]: typed errors for every bad input.
 //!
@@ -67,11 +69,14 @@
 pub mod error;
 /// A node moving on its data collection circle.
 pub mod motion;
+/// Stays that survive timing error.
+pub mod tolerance;
 /// A robot's stay on a circle.
 pub mod visit;
 
 pub use error::TimingError;
 pub use motion::NodeMotion;
+pub use tolerance::StayTolerance;
 pub use visit::{ANGLE_TOLERANCE, LOOP_TOLERANCE, Visit, VisitKind};
 
 /// The example in the crate's README, run as a doctest.
