@@ -125,7 +125,8 @@ impl Search<'_, '_> {
                 Err(WalkError::Fatal(error)) => return Err(error),
             };
             self.choice[leg] = index;
-            let arrival = arrival_after(&stay, alternative.length, speed);
+            let estimate = self.walker.problem().buffer_estimate;
+            let arrival = arrival_after(&stay, alternative.length, speed, estimate);
             if leg + 1 == legs.len() {
                 match self.walker.end_stay(alternative.arrive_angle, arrival) {
                     Ok(end) => {

@@ -11,7 +11,7 @@
 
 use std::f64::consts::TAU;
 
-use datamule_timing::{ANGLE_TOLERANCE, LOOP_TOLERANCE, NodeMotion};
+use datamule_timing::{ANGLE_TOLERANCE, LOOP_TOLERANCE, NodeMotion, StayTolerance};
 use datamule_transmission::RateModel;
 
 use crate::walk::{StayError, contact, end_stay, sensor_stay};
@@ -128,6 +128,7 @@ impl PhaseZones {
     pub fn sensor_departure(
         &self,
         rates: &RateModel,
+        tolerance: StayTolerance,
         bytes: f64,
         arrival_angle: f64,
         arrival_time: f64,
@@ -136,6 +137,7 @@ impl PhaseZones {
         let exact = || {
             sensor_stay(
                 rates,
+                tolerance,
                 &self.motion,
                 bytes,
                 arrival_angle,
@@ -145,7 +147,7 @@ impl PhaseZones {
             )
             .map(|stay| stay.visit.departure_time)
         };
-        if !(arrival_time.is_finite() && depart_angle.is_finite()) {
+        if !(tolerance.is_exact() && arrival_time.is_finite() && depart_angle.is_finite()) {
             return exact();
         }
         let Ok((_, _, download_time)) = self.contact(rates, bytes, arrival_angle, arrival_time)
@@ -177,15 +179,23 @@ impl PhaseZones {
     pub fn end_departure(
         &self,
         rates: &RateModel,
+        tolerance: StayTolerance,
         bytes: f64,
         arrival_angle: f64,
         arrival_time: f64,
     ) -> Result<f64, StayError> {
         let exact = || {
-            end_stay(rates, &self.motion, bytes, arrival_angle, arrival_time)
-                .map(|stay| stay.visit.departure_time)
+            end_stay(
+                rates,
+                tolerance,
+                &self.motion,
+                bytes,
+                arrival_angle,
+                arrival_time,
+            )
+            .map(|stay| stay.visit.departure_time)
         };
-        if !arrival_time.is_finite() {
+        if !(tolerance.is_exact() && arrival_time.is_finite()) {
             return exact();
         }
         let Ok((_, _, upload_time)) = self.contact(rates, bytes, arrival_angle, arrival_time)
@@ -253,11 +263,25 @@ mod tests {
                     for (time, side) in [(0.0, 1.0), (123.25, -1.0), (1999.0, 1.0)] {
                         let node = motion.angle_at(time).expect("finite");
                         let angle = node + side * (zone.threshold + offset);
-                        let fast =
-                            table.sensor_departure(&rates, PAPER_NODE_DATA, angle, time, 2.0);
-                        let exact =
-                            sensor_stay(&rates, &motion, PAPER_NODE_DATA, angle, time, 2.0, 0)
-                                .map(|stay| stay.visit.departure_time);
+                        let fast = table.sensor_departure(
+                            &rates,
+                            StayTolerance::EXACT,
+                            PAPER_NODE_DATA,
+                            angle,
+                            time,
+                            2.0,
+                        );
+                        let exact = sensor_stay(
+                            &rates,
+                            StayTolerance::EXACT,
+                            &motion,
+                            PAPER_NODE_DATA,
+                            angle,
+                            time,
+                            2.0,
+                            0,
+                        )
+                        .map(|stay| stay.visit.departure_time);
                         assert_eq!(
                             bits(fast),
                             bits(exact),
@@ -285,12 +309,12 @@ mod tests {
             let motion = motion(radius, clockwise, initial);
             let table = PhaseZones::new(&rates, &motion);
             let bytes = PAPER_NODE_DATA * scale;
-            let fast = table.sensor_departure(&rates, bytes, arrival_angle, arrival_time, depart_angle);
-            let exact = sensor_stay(&rates, &motion, bytes, arrival_angle, arrival_time, depart_angle, 0)
+            let fast = table.sensor_departure(&rates, StayTolerance::EXACT, bytes, arrival_angle, arrival_time, depart_angle);
+            let exact = sensor_stay(&rates, StayTolerance::EXACT, &motion, bytes, arrival_angle, arrival_time, depart_angle, 0)
                 .map(|stay| stay.visit.departure_time);
             prop_assert_eq!(bits(fast), bits(exact));
-            let fast = table.end_departure(&rates, 4.0 * bytes, arrival_angle, arrival_time);
-            let exact = end_stay(&rates, &motion, 4.0 * bytes, arrival_angle, arrival_time)
+            let fast = table.end_departure(&rates, StayTolerance::EXACT, 4.0 * bytes, arrival_angle, arrival_time);
+            let exact = end_stay(&rates, StayTolerance::EXACT, &motion, 4.0 * bytes, arrival_angle, arrival_time)
                 .map(|stay| stay.visit.departure_time);
             prop_assert_eq!(bits(fast), bits(exact));
             let fast = table.contact(&rates, bytes, arrival_angle, arrival_time).ok();

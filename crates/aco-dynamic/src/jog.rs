@@ -120,6 +120,89 @@ impl Alternative {
 }
 
 impl Alternative {
+    /// This alternative's jog grown in place by `more` metres: the same line, the same centre
+    /// point, the same side, arcs of radius `radius` (a time buffer's room for an early robot,
+    /// `docs/model.md`, Time buffers). `None` when it has no jog, the grown jog does not fit
+    /// on its line or beyond one jog, or an arc enters a hull of `hulls` or leaves `boundary`.
+    ///
+    /// ```
+    /// use datamule_aco_dynamic::Alternative;
+    /// use datamule_geometry::{HullIndex, Line, Segment};
+    /// use glam::DVec2;
+    /// let line = Line { from: DVec2::ZERO, to: DVec2::new(40.0, 0.0) };
+    /// let direct = Alternative {
+    ///     segments: vec![Segment::Line(line)], length: 40.0, depart_angle: 0.0,
+    ///     arrive_angle: 0.0, passes: Vec::new(), jog: None,
+    /// };
+    /// let none = HullIndex::new(Vec::new());
+    /// let jogged = direct.lengthened(2.0, 4.0, &none, None).unwrap();
+    /// let grown = jogged.grown(1.0, 4.0, &none, None).unwrap();
+    /// assert!((grown.length - 43.0).abs() < 1e-9);
+    /// assert_eq!(grown.jog.unwrap().extra, 3.0);
+    /// assert!(direct.grown(1.0, 4.0, &none, None).is_none());
+    /// ```
+    pub fn grown(
+        &self,
+        more: f64,
+        radius: f64,
+        hulls: &HullIndex,
+        boundary: Option<&Rect>,
+    ) -> Option<Alternative> {
+        let jog = self.jog?;
+        let arcs = self.segments.get(jog.first_arc..jog.first_arc + 3)?;
+        let Segment::Arc(first_sweep) = arcs[0] else {
+            return None;
+        };
+        let enter = arcs[0].start_pose().position;
+        let leave = arcs[2].end_pose().position;
+        let first = if first_sweep.sweep > 0.0 {
+            Rotation::CounterClockwise
+        } else {
+            Rotation::Clockwise
+        };
+        let base = self.without_jog(jog);
+        let index = jog.first_arc
+            - usize::from(matches!(
+                jog.first_arc
+                    .checked_sub(1)
+                    .and_then(|i| self.segments.get(i)),
+                Some(Segment::Line(_))
+            ));
+        let Some(Segment::Line(line)) = base.segments.get(index) else {
+            return None;
+        };
+        let at = line.from.distance((enter + leave) * 0.5);
+        let extra = jog.extra + more;
+        let pieces = datamule_geometry::jogged_line(line, extra, radius, first, at)?;
+        let free = |piece: &Segment| {
+            hulls.is_clear(piece)
+                && boundary.is_none_or(|field| field.excursion(piece) <= BOUNDARY_TOLERANCE)
+        };
+        if !pieces
+            .iter()
+            .filter(|piece| matches!(piece, Segment::Arc(_)))
+            .all(free)
+        {
+            return None;
+        }
+        let first_arc = index
+            + pieces
+                .iter()
+                .take_while(|p| matches!(p, Segment::Line(_)))
+                .count();
+        let mut segments = base.segments[..index].to_vec();
+        segments.extend(pieces);
+        segments.extend_from_slice(&base.segments[index + 1..]);
+        Some(Alternative {
+            length: segments.iter().map(Segment::length).sum(),
+            segments,
+            depart_angle: self.depart_angle,
+            arrive_angle: self.arrive_angle,
+            passes: self.passes.clone(),
+            jog: Some(Jog { first_arc, extra }),
+        })
+    }
+
     /// This alternative with `jog`'s three arcs (and the two parts of the line around them)
     /// replaced by the line they were cut from.
     fn without_jog(&self, jog: Jog) -> Alternative {

@@ -98,7 +98,7 @@ pub use plan::{
     plan_sub_path_with_legs, plan_sub_path_with_rng, retime_sub_path, time_sub_path,
     time_sub_path_with_legs,
 };
-pub use problem::{EndStop, SensorStop, StartStop, SubPathProblem};
+pub use problem::{BufferEstimate, EndStop, SensorStop, StartStop, StayTolerances, SubPathProblem};
 pub use route::MIN_SEGMENT_LENGTH;
 pub use shared::{HullSet, SLICE_TREE_MIN_HULLS, SharedHulls};
 pub use team::{TeamProblem, TeamSensor};

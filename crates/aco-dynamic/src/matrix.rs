@@ -73,6 +73,7 @@ pub fn expected_download(rates: &RateModel, radius: f64, bytes: f64) -> f64 {
 ///     starts: vec![StartStop::new("s", circle(0.0)?, 0.0)],
 ///     sensors: Vec::new(),
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle(50.0)?, 0.0, 4.0)? }],
+///     tolerances: Default::default(),
 /// };
 /// let mut timer = RouteTimer::new(&team, AlternativeParams::paper(), 2);
 /// let matrix = leg_cost_matrix(&mut timer, 30, 1e6);

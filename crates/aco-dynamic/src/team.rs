@@ -6,7 +6,7 @@ use std::ops::Range;
 use datamule_geometry::DirectedCircle;
 use datamule_transmission::RateModel;
 
-use crate::{EndStop, SensorStop, SharedHulls, StartStop, SubPathProblem};
+use crate::{EndStop, SensorStop, SharedHulls, StartStop, StayTolerances, SubPathProblem};
 
 /// A sensor node of a [`TeamProblem`]: the stop and its priority.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +38,7 @@ pub struct TeamSensor {
 ///     starts: vec![StartStop::new("s", circle, 0.0)],
 ///     sensors: Vec::new(),
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle, 0.0, 4.0)? }],
+///     tolerances: Default::default(),
 /// };
 /// assert_eq!((team.len(), team.ends()), (2, 1..2));
 /// assert_eq!(team.sub_path(&[0, 1]).end.id, "e");
@@ -57,6 +58,8 @@ pub struct TeamProblem<'a> {
     pub sensors: Vec<TeamSensor>,
     /// The end nodes.
     pub ends: Vec<EndStop>,
+    /// The timing errors every stay must survive ([`StayTolerances::EXACT`]: none).
+    pub tolerances: StayTolerances,
 }
 
 impl TeamProblem<'_> {
@@ -134,5 +137,7 @@ impl TeamProblem<'_> {
             .collect();
         let end = &self.ends[self.end(route[route.len() - 1]).unwrap_or(0)];
         SubPathProblem::new(self.speed, self.rates, start.clone(), stops, end.clone())
+            .with_tolerances(self.tolerances)
+            .with_buffer_estimate(self.tolerances.buffer_estimate())
     }
 }

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use datamule_timing::NodeMotion;
 
 use crate::fast_stay::PhaseZones;
+use crate::problem::travel_time;
 use crate::walk::{arrival_after, start_motion, start_stay};
 use crate::{AlternativeParams, TeamProblem, leg_alternatives};
 
@@ -64,6 +65,7 @@ pub struct RouteTime {
 ///     starts: vec![StartStop::new("s", circle(0.0, 0.0)?, 0.0)],
 ///     sensors: vec![TeamSensor { stop: sensor, priority: 1, priority_weight: 1.0 }],
 ///     ends: vec![EndStop { id: "e".into(), motion: NodeMotion::new(circle(60.0, 40.0)?, 0.0, v)? }],
+///     tolerances: Default::default(),
 /// };
 /// let alternatives = AlternativeParams::paper();
 /// let mut timer = RouteTimer::new(&team, alternatives, 2);
@@ -220,6 +222,7 @@ impl<'a> RouteTimer<'a> {
         }
         let problem = self.problem;
         let speed = problem.speed;
+        let estimate = problem.tolerances.buffer_estimate();
         let legs = route.len() - 1;
         for pair in route.windows(2) {
             self.ensure_leg(pair[0], pair[1]);
@@ -253,10 +256,17 @@ impl<'a> RouteTimer<'a> {
         if arrival.is_empty() {
             for a in 0..keep {
                 let time = leg(0).get(a).map_or(f64::INFINITY, |option| {
-                    start_stay(&problem.rates, &start_motion, start, option.depart_angle, 0)
-                        .map_or(f64::INFINITY, |stay| {
-                            arrival_after(&stay, option.length, speed)
-                        })
+                    start_stay(
+                        &problem.rates,
+                        problem.tolerances.start,
+                        &start_motion,
+                        start,
+                        option.depart_angle,
+                        0,
+                    )
+                    .map_or(f64::INFINITY, |stay| {
+                        arrival_after(&stay, option.length, speed, estimate)
+                    })
                 });
                 arrival.push(time);
                 back.push(0);
@@ -277,6 +287,7 @@ impl<'a> RouteTimer<'a> {
                         stays += 1;
                         let Ok(departure) = zones.sensor_departure(
                             &problem.rates,
+                            problem.tolerances.visit,
                             sensor.data_bytes,
                             incoming.arrive_angle,
                             time,
@@ -285,7 +296,8 @@ impl<'a> RouteTimer<'a> {
                             continue;
                         };
                         // As `arrival_after`.
-                        let next = departure + option.length / speed;
+                        let next = departure
+                            + travel_time(estimate, false, departure - time, option.length, speed);
                         if next < best.0 {
                             best = (next, b);
                         }
@@ -309,9 +321,13 @@ impl<'a> RouteTimer<'a> {
             if !time.is_finite() {
                 continue;
             }
-            let Ok(departure) =
-                end_zones.end_departure(&problem.rates, total, incoming.arrive_angle, time)
-            else {
+            let Ok(departure) = end_zones.end_departure(
+                &problem.rates,
+                problem.tolerances.visit,
+                total,
+                incoming.arrive_angle,
+                time,
+            ) else {
                 continue;
             };
             if departure < best.0 {

@@ -6,11 +6,12 @@
 //! [`arrival_after`]) are the one timing of a circle: the walker, the exact search and the
 //! route timer ([`crate::RouteTimer`]) all call them.
 
-use datamule_timing::{NodeMotion, TimingError, Visit};
+use datamule_timing::{NodeMotion, StayTolerance, TimingError, Visit, VisitKind};
 use datamule_transmission::{RateModel, TransmissionError};
 
+use crate::problem::travel_time;
 use crate::waiting::moves_phase;
-use crate::{Alternative, DynamicError, StartStop, SubPathProblem};
+use crate::{Alternative, BufferEstimate, DynamicError, StartStop, SubPathProblem};
 
 /// One stay on a circle of the sequence, with the radio numbers that decided it.
 #[derive(Debug, Clone, Copy)]
@@ -177,7 +178,12 @@ impl<'a> Walker<'a> {
             return self.start_stay_waiting(first.depart_angle, waits[0]);
         }
         let incoming = &self.legs[circle - 1][choice[circle - 1]];
-        let time = arrival_after(&stays[circle - 1], incoming.length, self.problem.speed);
+        let time = arrival_after(
+            &stays[circle - 1],
+            incoming.length,
+            self.problem.speed,
+            self.problem.buffer_estimate,
+        );
         if circle == self.legs.len() {
             return self.end_stay(incoming.arrive_angle, time);
         }
@@ -201,6 +207,7 @@ impl<'a> Walker<'a> {
         let start = &self.problem.start;
         start_stay(
             &self.problem.rates,
+            self.problem.stay_tolerance(0),
             &self.start_motion,
             start,
             depart_angle,
@@ -234,6 +241,7 @@ impl<'a> Walker<'a> {
         let sensor = &self.problem.stops[stop];
         sensor_stay(
             &self.problem.rates,
+            self.problem.stay_tolerance(stop + 1),
             &sensor.motion,
             sensor.data_bytes,
             arrival_angle,
@@ -250,6 +258,7 @@ impl<'a> Walker<'a> {
         let end = &self.problem.end;
         end_stay(
             &self.problem.rates,
+            self.problem.stay_tolerance(self.problem.stops.len() + 1),
             &end.motion,
             self.total_data,
             arrival_angle,
@@ -321,9 +330,17 @@ pub(crate) fn start_motion(start: &StartStop, speed: f64) -> Result<NodeMotion, 
 }
 
 /// When the robot joins the next circle after leaving `stay` along a leg of `length` metres
-/// at `speed`.
-pub(crate) fn arrival_after(stay: &Stay, length: f64, speed: f64) -> f64 {
-    stay.visit.departure_time + length / speed
+/// at `speed`, with the jog of its time buffer when `estimate` is set.
+pub(crate) fn arrival_after(
+    stay: &Stay,
+    length: f64,
+    speed: f64,
+    estimate: Option<BufferEstimate>,
+) -> f64 {
+    let visit = &stay.visit;
+    let first = visit.kind == VisitKind::Start;
+    let dwell = visit.departure_time - visit.arrival_time;
+    visit.departure_time + travel_time(estimate, first, dwell, length, speed)
 }
 
 /// The stay on a start circle (`motion` from [`start_motion`]), the one timing of every start
@@ -333,6 +350,7 @@ pub(crate) fn arrival_after(stay: &Stay, length: f64, speed: f64) -> f64 {
 /// distance all the same (Table 2 counts it).
 pub(crate) fn start_stay(
     rates: &RateModel,
+    tolerance: StayTolerance,
     motion: &NodeMotion,
     start: &StartStop,
     depart_angle: f64,
@@ -340,17 +358,29 @@ pub(crate) fn start_stay(
 ) -> Result<Stay, StayError> {
     let (zone, rate, download_time) =
         contact(rates, motion, start.data_bytes, start.start_angle, 0.0)?;
-    let visit = motion
-        .start_reading(start.start_angle, download_time, depart_angle, waiting)
+    let needed = stay_time(
+        rates,
+        tolerance,
+        motion,
+        start.data_bytes,
+        start.start_angle,
+        0.0,
+        download_time,
+    )?;
+    let mut visit = motion
+        .start_reading(start.start_angle, needed, depart_angle, waiting)
         .map_err(StayError::Timing)?;
+    visit.download_time = download_time;
     Ok(Stay { visit, zone, rate })
 }
 
 /// The stay on a sensor's circle: joined at `arrival_angle` at `arrival_time` (which fix the
 /// phase, hence the distance, zone and rate), long enough to download `bytes` (whole loops
 /// added as needed, then `waiting` more), left at `depart_angle`.
+#[allow(clippy::too_many_arguments)] // The stay's inputs, each a number of its own.
 pub(crate) fn sensor_stay(
     rates: &RateModel,
+    tolerance: StayTolerance,
     motion: &NodeMotion,
     bytes: f64,
     arrival_angle: f64,
@@ -359,15 +389,19 @@ pub(crate) fn sensor_stay(
     waiting: u32,
 ) -> Result<Stay, StayError> {
     let (zone, rate, download_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
-    let visit = motion
-        .visit_waiting(
-            arrival_angle,
-            arrival_time,
-            download_time,
-            depart_angle,
-            waiting,
-        )
+    let needed = stay_time(
+        rates,
+        tolerance,
+        motion,
+        bytes,
+        arrival_angle,
+        arrival_time,
+        download_time,
+    )?;
+    let mut visit = motion
+        .visit_waiting(arrival_angle, arrival_time, needed, depart_angle, waiting)
         .map_err(StayError::Timing)?;
+    visit.download_time = download_time;
     Ok(Stay { visit, zone, rate })
 }
 
@@ -375,16 +409,93 @@ pub(crate) fn sensor_stay(
 /// upload of `bytes` (its departure is `t_full`).
 pub(crate) fn end_stay(
     rates: &RateModel,
+    tolerance: StayTolerance,
     motion: &NodeMotion,
     bytes: f64,
     arrival_angle: f64,
     arrival_time: f64,
 ) -> Result<Stay, StayError> {
     let (zone, rate, upload_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
-    let visit = motion
-        .finish(arrival_angle, arrival_time, upload_time)
+    // The robot circles until the upload is done: no `1 + E` for leaving sooner.
+    let needed = if tolerance.is_exact() {
+        upload_time
+    } else {
+        worst_transfer_time(
+            rates,
+            tolerance,
+            motion,
+            bytes,
+            arrival_angle,
+            arrival_time,
+            upload_time,
+        )?
+    };
+    let mut visit = motion
+        .finish(arrival_angle, arrival_time, needed)
         .map_err(StayError::Timing)?;
+    visit.download_time = upload_time;
     Ok(Stay { visit, zone, rate })
+}
+
+/// How long a sensor or start stay must last to move `bytes` for every timing error within
+/// `tolerance` (`docs/model.md`, Time buffers, stay rule): `(1 + E) t*`, as a fast robot
+/// leaves its planned arc sooner; `nominal` itself (bit for bit) under exact timing.
+pub(crate) fn stay_time(
+    rates: &RateModel,
+    tolerance: StayTolerance,
+    motion: &NodeMotion,
+    bytes: f64,
+    arrival_angle: f64,
+    arrival_time: f64,
+    nominal: f64,
+) -> Result<f64, StayError> {
+    if tolerance.is_exact() || bytes == 0.0 {
+        return Ok(nominal);
+    }
+    let worst = worst_transfer_time(
+        rates,
+        tolerance,
+        motion,
+        bytes,
+        arrival_angle,
+        arrival_time,
+        nominal,
+    )?;
+    Ok((1.0 + tolerance.speed) * worst)
+}
+
+/// The stay rule's fixed point `t*`: the transfer time of `bytes` at the worst distance over
+/// the phase window that `tolerance` opens during the transfer itself, from `nominal` (the
+/// on-time transfer time) up, a zone at a time.
+fn worst_transfer_time(
+    rates: &RateModel,
+    tolerance: StayTolerance,
+    motion: &NodeMotion,
+    bytes: f64,
+    arrival_angle: f64,
+    arrival_time: f64,
+    nominal: f64,
+) -> Result<f64, StayError> {
+    if bytes == 0.0 {
+        return Ok(0.0);
+    }
+    let mut time = nominal;
+    // The time grows only when the worst zone does: at most one step per zone, and one more
+    // to see it settle.
+    for _ in 0..=usize::from(rates.zones()) + 1 {
+        let width = tolerance.half_width(motion.angular_speed(), time);
+        let distance = motion
+            .worst_phase_distance(arrival_angle, arrival_time, width)
+            .map_err(StayError::Timing)?;
+        let next = rates
+            .contact_time(bytes, distance)
+            .map_err(StayError::Transmission)?;
+        if next <= time {
+            return Ok(time);
+        }
+        time = next;
+    }
+    Ok(time)
 }
 
 /// Zone, rate and transfer time of `bytes` for a robot joining `motion`'s circle at

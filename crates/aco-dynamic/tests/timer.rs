@@ -32,6 +32,7 @@ impl Field {
             starts: self.starts.clone(),
             sensors: self.sensors.clone(),
             ends: self.ends.clone(),
+            tolerances: Default::default(),
         }
     }
 }
@@ -181,6 +182,7 @@ proptest! {
                 priority_weight: 1.0,
             }).collect(),
             ends: vec![problem.end.clone()],
+            tolerances: Default::default(),
         };
         let params = DynamicParams::new().solver(Solver::Exact);
         let Ok(planned) = plan_sub_path(&problem, &hulls, &params) else {

@@ -104,6 +104,19 @@ pub enum PlanError {
         /// Which scenario fields to change.
         advice: &'static str,
     },
+    /// An agent's legs leave no room for the time buffers its tolerances need (issue 29):
+    /// lower `robot.start_delay_tolerance` or `robot.speed_tolerance` (the `plan` flags
+    /// `--start-delay-tolerance`, `--speed-tolerance`).
+    #[error(
+        "agent {number}: no time buffer fits: {source}; lower robot.start_delay_tolerance or robot.speed_tolerance (plan --start-delay-tolerance, --speed-tolerance)",
+        number = agent + 1
+    )]
+    TimeBuffer {
+        /// The agent (0-based; the message counts from 1).
+        agent: usize,
+        /// The leg without room.
+        source: DynamicError,
+    },
     /// No waiting loops keep two robots `robot.min_separation` apart: move their start nodes,
     /// give the shared end node a radius other than the circles before it, or lower the
     /// separation.

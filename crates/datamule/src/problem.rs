@@ -139,6 +139,7 @@ pub fn team_problem(scenario: &Scenario, k: usize) -> TeamProblem<'_> {
                 motion: end.motion,
             })
             .collect(),
+        tolerances: scenario.stay_tolerances(),
     }
 }
 

@@ -54,9 +54,10 @@ pub use plan::{
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
     AfterUpload, AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE,
-    DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SEED, DEFAULT_SPEED, DEFAULT_TIMING_RESIDUAL, DEFAULT_ZONES,
-    DynamicOverrides, FieldSpec, Format, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice,
-    MAX_SPEED_TOLERANCE, RADIUS_TOLERANCE, RateSpec, RobotSpec, RobotTiming, ScenarioFile, SolverChoice, SolverSpec,
+    DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SEED, DEFAULT_SPEED,
+    DEFAULT_TIMING_RESIDUAL, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format,
+    MAX_SPEED_TOLERANCE, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice, RADIUS_TOLERANCE,
+    RateSpec, RobotSpec, RobotTiming, ScenarioFile, SolverChoice, SolverSpec,
 };
 
 /// The example in the crate's README, run as a doctest.

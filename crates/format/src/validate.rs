@@ -132,8 +132,11 @@ impl Checks<'_> {
             "start_delay_tolerance",
             model.robot.start_delay_tolerance,
         );
-        if self.non_negative(&Subject::Robot, "speed_tolerance", model.robot.speed_tolerance)
-            && model.robot.speed_tolerance >= MAX_SPEED_TOLERANCE
+        if self.non_negative(
+            &Subject::Robot,
+            "speed_tolerance",
+            model.robot.speed_tolerance,
+        ) && model.robot.speed_tolerance >= MAX_SPEED_TOLERANCE
         {
             self.problems.push(ScenarioProblem::OutOfRange {
                 subject: Subject::Robot,
@@ -573,7 +576,11 @@ mod tests {
             .collect();
         assert_eq!(
             fields,
-            ["start_delay_tolerance", "speed_tolerance", "timing_residual"]
+            [
+                "start_delay_tolerance",
+                "speed_tolerance",
+                "timing_residual"
+            ]
         );
     }
 

@@ -83,6 +83,19 @@ pub(crate) fn plan_agents(
         .collect();
     let robot = scenario.robot();
     let room = crate::plan::separation::JogRoom::new(scenario, team.hulls.index());
+    let planned = match room.buffers {
+        None => planned,
+        Some(_) => planned
+            .iter()
+            .zip(&problems)
+            .enumerate()
+            .map(|(agent, (sub_path, problem))| {
+                let none = datamule_team::Delays::none(sub_path.legs.len());
+                crate::plan::separation::delayed(problem, sub_path, &none, room)
+                    .map_err(|source| PlanError::TimeBuffer { agent, source })
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+    };
     let planned = if finish_sooner {
         crate::plan::tune::finish_all_sooner(scenario, &problems, planned, room)
     } else {
@@ -105,7 +118,18 @@ pub(crate) fn plan_agents(
         .zip(&clustering.routes)
         .enumerate()
         .map(|(agent, ((sub_path, problem), route))| {
-            agent_plan(agent, problem, sub_path, route.length / speed)
+            let mut plan = agent_plan(agent, problem, sub_path, route.length / speed);
+            if let Some(rule) = &room.buffers {
+                let buffers = rule
+                    .ledger(sub_path, room)
+                    .into_iter()
+                    .map(|leg| leg.buffer);
+                let visits = plan.visits.iter_mut().chain([&mut plan.end_visit]);
+                for (visit, buffer) in visits.zip(buffers) {
+                    visit.buffer = Some(buffer);
+                }
+            }
+            plan
         })
         .collect();
     Ok(PlannedTeam {

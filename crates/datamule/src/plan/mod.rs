@@ -13,6 +13,7 @@
 //!    not finish; `progress` tells a progress bar how far a run has got.
 
 pub(crate) mod agents;
+pub(crate) mod buffers;
 pub(crate) mod context;
 pub mod improved;
 pub(crate) mod margin;
@@ -87,7 +88,13 @@ pub fn plan_with_progress(
         preset: options.preset,
         agents: planned.agents,
         metrics,
-        timing: None,
+        timing: scenario
+            .timing()
+            .map(|timing| datamule_format::TimingTolerances {
+                start_delay_tolerance: timing.start_delay,
+                speed_tolerance: timing.speed,
+                residual: timing.residual,
+            }),
     })
 }
 

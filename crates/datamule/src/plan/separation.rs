@@ -13,6 +13,7 @@ use datamule_team::{
 
 use crate::Scenario;
 use crate::error::PlanError;
+use crate::plan::buffers::{BufferRule, settle};
 use crate::record::record_segment;
 
 /// What a jog may use: the hulls to keep clear of, the field to stay in and the turning radius.
@@ -24,6 +25,8 @@ pub(crate) struct JogRoom<'a> {
     pub boundary: Option<Rect>,
     /// The jog's arc radius, `Rmin`.
     pub radius: f64,
+    /// The time-buffer rule when the scenario sets timing tolerances.
+    pub buffers: Option<BufferRule>,
 }
 
 impl<'a> JogRoom<'a> {
@@ -33,6 +36,10 @@ impl<'a> JogRoom<'a> {
             hulls,
             boundary: scenario.field().boundary_rect(),
             radius: scenario.r_min(),
+            buffers: scenario.timing().map(|timing| BufferRule {
+                timing,
+                speed: scenario.robot().speed,
+            }),
         }
     }
 }
@@ -76,7 +83,8 @@ pub(crate) fn separate_sub_paths(
 }
 
 /// `sub_path` driven with `delays`' waiting loops on top of its own and its legs lengthened by
-/// `delays`' jogs.
+/// `delays`' jogs; with timing tolerances, the jogs grown further until every leg carries its
+/// time buffer ([`crate::plan::buffers::settle`]).
 pub(crate) fn delayed(
     problem: &SubPathProblem,
     sub_path: &SubPath,
@@ -88,17 +96,34 @@ pub(crate) fn delayed(
     let waits = (0..circles)
         .map(|c| sub_path.waits.get(c).copied().unwrap_or(0) + extra.get(c).copied().unwrap_or(0))
         .collect();
-    let mut jogged = sub_path.clone();
-    for (leg, &metres) in delays.jogs.iter().enumerate() {
-        if metres > 0.0 {
-            let no_room = DynamicError::NoJogRoom { leg, extra: metres };
-            let original = sub_path.legs.get(leg).ok_or(no_room.clone())?;
-            jogged.legs[leg] = original
-                .lengthened(metres, room.radius, room.hulls, room.boundary.as_ref())
-                .ok_or(no_room)?;
+    // Real jogs from here on: no estimated ones on top.
+    let problem = problem.clone().with_waits(waits).with_buffer_estimate(None);
+    let retime = |jogs: &[f64], slack: &[f64]| {
+        let mut jogged = sub_path.clone();
+        for (leg, &metres) in jogs.iter().enumerate() {
+            if metres > 0.0 {
+                let no_room = DynamicError::NoJogRoom { leg, extra: metres };
+                let original = sub_path.legs.get(leg).ok_or(no_room.clone())?;
+                jogged.legs[leg] = original
+                    .lengthened(metres, room.radius, room.hulls, room.boundary.as_ref())
+                    .ok_or(no_room)?;
+            }
+        }
+        if slack.is_empty() {
+            retime_sub_path(&problem, &jogged)
+        } else {
+            retime_sub_path(&problem.clone().with_arrival_slack(slack.to_vec()), &jogged)
+        }
+    };
+    match &room.buffers {
+        None => retime(&delays.jogs, &[]),
+        Some(rule) => {
+            let jogs = (0..sub_path.legs.len())
+                .map(|leg| delays.jogs.get(leg).copied().unwrap_or(0.0))
+                .collect();
+            settle(rule, room, &sub_path.legs, jogs, retime)
         }
     }
-    retime_sub_path(&problem.clone().with_waits(waits), &jogged)
 }
 
 /// The resolver's view of a sub-path: its timed pieces and when it leaves each circle it may

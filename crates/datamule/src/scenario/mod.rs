@@ -139,6 +139,24 @@ impl Scenario {
         self.robot
     }
 
+    /// The timing errors the plans must survive (`robot.start_delay_tolerance`,
+    /// `robot.speed_tolerance`, `robot.timing_residual`), `None` when none is set.
+    pub fn timing(&self) -> Option<datamule_format::RobotTiming> {
+        self.model.robot.timing()
+    }
+
+    /// The stays' share of [`Scenario::timing`] (exact when none is set).
+    pub fn stay_tolerances(&self) -> datamule_aco_dynamic::StayTolerances {
+        self.timing()
+            .map_or(datamule_aco_dynamic::StayTolerances::EXACT, |timing| {
+                datamule_aco_dynamic::StayTolerances::new(
+                    timing.start_delay,
+                    timing.speed,
+                    timing.residual,
+                )
+            })
+    }
+
     /// The minimum turning radius `Rmin = v / u_M` (Eq. 2), metres.
     pub fn r_min(&self) -> f64 {
         self.robot.r_min()
