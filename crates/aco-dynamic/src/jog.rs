@@ -83,7 +83,13 @@ impl Alternative {
             if room < 0.0 {
                 continue;
             }
+            let last = self.segments.len() - 1;
             for share in PLACES {
+                // A jog flush with the circle it leaves or joins could end on that circle's
+                // own arc (same radius, same sense): the stay would seem to begin early.
+                if (share == 0.0 && index == 0) || (share == 1.0 && index == last) {
+                    continue;
+                }
                 for first in [Rotation::CounterClockwise, Rotation::Clockwise] {
                     let at = 0.5 * footprint + share * room;
                     let Some(pieces) = jogged_line_turning(&line, turn, radius, first, at) else {

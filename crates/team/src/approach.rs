@@ -262,12 +262,14 @@ fn same_circle_rate(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Opt
     }
 }
 
+/// The robots' distance at `time`, at its worst over their reaches ([`Trajectory::with_reach`]).
 fn sample(a: &Trajectory, b: &Trajectory, time: f64) -> Approach {
+    let (piece_a, piece_b) = (a.piece_at(time), b.piece_at(time));
     Approach {
-        distance: a.position(time).distance(b.position(time)),
+        distance: a.position(time).distance(b.position(time)) - a.reach(piece_a) - b.reach(piece_b),
         time,
-        piece_a: a.piece_at(time),
-        piece_b: b.piece_at(time),
+        piece_a,
+        piece_b,
     }
 }
 

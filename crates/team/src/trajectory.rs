@@ -33,12 +33,39 @@ pub struct TimedPiece {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     pieces: Vec<TimedPiece>,
+    reach: Vec<f64>,
 }
 
 impl Trajectory {
     /// The trajectory of `pieces`, in time order (each starting when the previous ends).
     pub fn new(pieces: Vec<TimedPiece>) -> Self {
-        Self { pieces }
+        Self {
+            pieces,
+            reach: Vec::new(),
+        }
+    }
+
+    /// The trajectory of `pieces` for a robot that may be up to `reach[i]` metres from its
+    /// planned position while it drives piece `i` (timing error, issue 29): every distance to
+    /// it is taken at its worst, `reach` less. Missing entries are 0.
+    ///
+    /// ```
+    /// use datamule_geometry::{Line, Segment};
+    /// use datamule_team::{TimedPiece, Trajectory, closest_approach};
+    /// use glam::DVec2;
+    /// let line = |y: f64| vec![TimedPiece {
+    ///     segment: Segment::Line(Line { from: DVec2::new(0.0, y), to: DVec2::new(40.0, y) }),
+    ///     start_time: 0.0, end_time: 10.0 }];
+    /// let (a, b) = (Trajectory::new(line(0.0)), Trajectory::with_reach(line(5.0), vec![1.5]));
+    /// assert!((closest_approach(&a, &b, 10.0, 1e-9).distance - 3.5).abs() < 1e-9);
+    /// ```
+    pub fn with_reach(pieces: Vec<TimedPiece>, reach: Vec<f64>) -> Self {
+        Self { pieces, reach }
+    }
+
+    /// How far from its planned position the robot may be on piece `index`, metres.
+    pub fn reach(&self, index: usize) -> f64 {
+        self.reach.get(index).copied().unwrap_or(0.0)
     }
 
     /// The pieces.

@@ -4,7 +4,7 @@
 //! for an early one. [`crate::plan::separation::delayed`] applies the rule every time it
 //! re-times a sub-path, so the tuning and the separation only ever see buffered sub-paths.
 
-use datamule_aco_dynamic::{Alternative, DynamicError, SubPath};
+use datamule_aco_dynamic::{Alternative, DynamicError, PathPart, SubPath};
 use datamule_format::{RobotTiming, TimeBuffer};
 
 use crate::plan::separation::JogRoom;
@@ -84,6 +84,65 @@ impl BufferRule {
                     in_early,
                     out: out_late.max(out_early),
                 }
+            })
+            .collect()
+    }
+
+    /// How far (metres) a robot driving `sub_path` under the tolerances may be from its
+    /// planned position on each of its segments (the separation rule): `v (1 + E) δ`, with
+    /// `δ` the start delay plus the build-up on the start stay, what can be off before the
+    /// correction on a leg, the residual, the slack and the build-up on a stay.
+    pub fn reaches(&self, sub_path: &SubPath, room: JogRoom<'_>) -> Vec<f64> {
+        let e = self.timing.speed;
+        let build_up = |seconds: f64| seconds * e / (1.0 - e);
+        let ledger = self.ledger(sub_path, room);
+        let stays: Vec<(f64, f64)> = std::iter::once(&sub_path.start_visit)
+            .chain(&sub_path.visits)
+            .chain(std::iter::once(&sub_path.end_visit))
+            .map(|visit| (visit.arrival_time, visit.leave_time))
+            .collect();
+        // On a stay the offset grows from the arrival (the start stay's from the delay); on a
+        // leg the correction is spread over the leg, so the offset goes from at most `in`
+        // at the departure to at most `out` at the arrival, linearly: each segment is taken
+        // at the worse of its two ends.
+        let stay_offset = |circle: usize, end: f64| {
+            let (arrival, _) = stays[circle];
+            if circle == 0 {
+                self.timing.start_delay + build_up(end)
+            } else {
+                let slack = ledger.get(circle - 1).map_or(0.0, |leg| leg.out);
+                self.timing.residual + slack + build_up(end - arrival)
+            }
+        };
+        let leg_offset = |leg: usize, from: f64, to: f64| {
+            ledger.get(leg).map_or(0.0, |entry| {
+                let (depart, arrive) = (stays[leg].1, stays[leg + 1].0);
+                let share = |t: f64| {
+                    if arrive > depart {
+                        ((t - depart) / (arrive - depart)).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    }
+                };
+                let before = entry.in_late.max(entry.in_early);
+                let at = |t: f64| (1.0 - share(t)) * before + share(t) * entry.out;
+                self.timing.residual + at(from).max(at(to))
+            })
+        };
+        sub_path
+            .segments
+            .iter()
+            .map(|segment| {
+                let offset = match segment.part {
+                    PathPart::OnCircle { circle } => {
+                        stay_offset(circle.min(stays.len() - 1), segment.end_time)
+                    }
+                    PathPart::Leg { leg } | PathPart::Jog { leg } if leg + 1 < stays.len() => {
+                        leg_offset(leg, segment.start_time, segment.end_time)
+                    }
+                    PathPart::Leg { .. } | PathPart::Jog { .. } => 0.0,
+                };
+                self.metres(offset)
             })
             .collect()
     }

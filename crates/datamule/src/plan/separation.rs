@@ -60,9 +60,9 @@ pub(crate) fn separate_sub_paths(
     if separation <= 0.0 || sub_paths.len() < 2 {
         return Ok(sub_paths);
     }
-    let robots: Vec<Timed> = sub_paths.iter().map(timed).collect();
+    let robots: Vec<Timed> = sub_paths.iter().map(|sub_path| timed(sub_path, room)).collect();
     let retimed = |agent: usize, delays: &Delays| {
-        delayed(&problems[agent], &sub_paths[agent], delays, room).map(|sub_path| timed(&sub_path))
+        delayed(&problems[agent], &sub_paths[agent], delays, room).map(|sub_path| timed(&sub_path, room))
     };
     let Separated { delays, .. } =
         separate(&robots, separation, after, retimed).map_err(PlanError::Separation)?;
@@ -126,10 +126,11 @@ pub(crate) fn delayed(
     }
 }
 
-/// The resolver's view of a sub-path: its timed pieces and when it leaves each circle it may
-/// wait on (the start, then every sensor node).
-fn timed(sub_path: &SubPath) -> Timed {
-    let pieces = sub_path
+/// The resolver's view of a sub-path: its timed pieces (each with its reach under the time
+/// buffers' separation rule, when the scenario sets tolerances) and when it leaves each
+/// circle it may wait on (the start, then every sensor node).
+fn timed(sub_path: &SubPath, room: JogRoom<'_>) -> Timed {
+    let pieces: Vec<TimedPiece> = sub_path
         .segments
         .iter()
         .map(|timed| TimedPiece {
@@ -141,8 +142,15 @@ fn timed(sub_path: &SubPath) -> Timed {
     let departures = std::iter::once(sub_path.start_visit.leave_time)
         .chain(sub_path.visits.iter().map(|visit| visit.leave_time))
         .collect();
+    let trajectory = match &room.buffers {
+        None => Trajectory::new(pieces),
+        Some(rule) => {
+            let reach = rule.reaches(sub_path, room);
+            Trajectory::with_reach(pieces, reach)
+        }
+    };
     Timed {
-        trajectory: Trajectory::new(pieces),
+        trajectory,
         departures,
     }
 }
