@@ -151,6 +151,36 @@ pub struct HullModel {
     pub obstacle: usize,
 }
 
+/// The timing errors a plan must survive (issue 29, docs/model.md "Time buffers"): the
+/// scenario's `robot.start_delay_tolerance` `D`, `robot.speed_tolerance` `E` and residual `ρ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimingModel {
+    /// The largest start delay `D`, seconds.
+    pub start_delay: f64,
+    /// The largest relative speed error `E`, a fraction below 0.5.
+    pub speed: f64,
+    /// The residual `ρ`: how far from its planned arrival a robot using the buffers may join a
+    /// circle, seconds.
+    pub residual: f64,
+}
+
+impl TimingModel {
+    /// `E / (1 − E)`: the seconds a slowest robot loses per planned second.
+    pub fn late_rate(&self) -> f64 {
+        self.speed / (1.0 - self.speed)
+    }
+
+    /// `E / (1 + E)`: the seconds a fastest robot gains per planned second.
+    pub fn early_rate(&self) -> f64 {
+        self.speed / (1.0 + self.speed)
+    }
+
+    /// `1 + E`: the fastest robot's speed factor.
+    pub fn fastest(&self) -> f64 {
+        1.0 + self.speed
+    }
+}
+
 /// Everything the verifier needs from a scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioModel {
@@ -180,6 +210,8 @@ pub struct ScenarioModel {
     pub obstacles: Vec<Vec<DVec2>>,
     /// The safety hulls, one per obstacle.
     pub hulls: Vec<HullModel>,
+    /// The timing errors the plan must survive, `None` when the scenario sets none (issue 29).
+    pub timing: Option<TimingModel>,
 }
 
 impl ScenarioModel {

@@ -11,7 +11,7 @@ use crate::distance::convex_hull;
 use crate::hull::safety_hulls;
 use crate::model::{
     AgentPlanModel, HullModel, NodeModel, NodeRole, Orbit, PlanModel, ScenarioModel, Staircase,
-    TimedSegment, VisitClaim,
+    TimedSegment, TimingModel, VisitClaim,
 };
 use crate::options::VerifyOptions;
 use crate::path::Segment;
@@ -76,6 +76,18 @@ pub fn verify_plan_with(
         options,
         &mut violations,
     );
+    // Issue 29: the timing block, the buffers and the stays under the scenario's tolerances.
+    crate::checks::buffers::check_timing_claim(model.timing, plan.timing.as_ref(), &mut violations);
+    if let Some(timing) = &model.timing {
+        crate::checks::buffers::check_time_buffers(
+            &model,
+            &plan_model,
+            plan,
+            &outcomes,
+            timing,
+            &mut violations,
+        );
+    }
     if let Some(claimed) = plan.metrics.timing_margin {
         crate::checks::margin::check_timing_margin(
             &model,
@@ -181,6 +193,11 @@ pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Opti
         start_angles,
         obstacles: raw.iter().map(|points| convex_hull(points)).collect(),
         hulls,
+        timing: scenario.robot.timing().map(|timing| TimingModel {
+            start_delay: timing.start_delay,
+            speed: timing.speed,
+            residual: timing.residual,
+        }),
     };
     (model, problem)
 }

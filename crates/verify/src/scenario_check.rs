@@ -4,7 +4,7 @@
 
 use std::collections::BTreeSet;
 
-use datamule_format::{ScenarioFile, Subject};
+use datamule_format::{MAX_SPEED_TOLERANCE, ScenarioFile, Subject};
 
 use crate::violation::Violation;
 
@@ -29,6 +29,36 @@ pub fn scenario_problems(scenario: &ScenarioFile) -> Vec<Violation> {
             "robot d_safe".into(),
             format!("must be finite and not negative, got {}", robot.d_safe),
         );
+    }
+    // Issue 29: the timing tolerances (the buffer and stay rules divide by `1 − E`).
+    for (field, value, below) in [
+        (
+            "start_delay_tolerance",
+            robot.start_delay_tolerance,
+            f64::INFINITY,
+        ),
+        (
+            "speed_tolerance",
+            robot.speed_tolerance,
+            MAX_SPEED_TOLERANCE,
+        ),
+        (
+            "timing_residual",
+            robot.timing_residual.unwrap_or(0.0),
+            f64::INFINITY,
+        ),
+    ] {
+        if !(value.is_finite() && value >= 0.0 && value < below) {
+            let bound = if below.is_finite() {
+                format!(" and below {below}")
+            } else {
+                String::new()
+            };
+            problem(
+                format!("robot {field}"),
+                format!("must be finite, not negative{bound}, got {value}"),
+            );
+        }
     }
     if !is_positive(scenario.rate.base_rate) {
         problem(

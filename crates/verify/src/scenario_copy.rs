@@ -54,6 +54,22 @@ pub fn scenario_mismatch(copy: &ScenarioFile, given: &ScenarioFile) -> Option<Vi
         &given.robot.max_turn_rate,
     );
     diff.value("robot d_safe", &copy.robot.d_safe, &given.robot.d_safe);
+    // Issue 29: the timing errors a plan must survive are part of the problem.
+    diff.value(
+        "robot start_delay_tolerance",
+        &copy.robot.start_delay_tolerance,
+        &given.robot.start_delay_tolerance,
+    );
+    diff.value(
+        "robot speed_tolerance",
+        &copy.robot.speed_tolerance,
+        &given.robot.speed_tolerance,
+    );
+    diff.value(
+        "robot timing_residual",
+        &copy.robot.timing_residual,
+        &given.robot.timing_residual,
+    );
     diff.value(
         "rate base_rate",
         &copy.rate.base_rate,
@@ -230,6 +246,15 @@ mod tests {
             (|s| s.field.height = 81.0, "field height"),
             (|s| s.robot.speed = 5.0, "robot speed"),
             (|s| s.robot.d_safe = 2.0, "robot d_safe"),
+            (
+                |s| s.robot.start_delay_tolerance = 1.0,
+                "robot start_delay_tolerance",
+            ),
+            (|s| s.robot.speed_tolerance = 0.01, "robot speed_tolerance"),
+            (
+                |s| s.robot.timing_residual = Some(0.1),
+                "robot timing_residual",
+            ),
             (|s| s.rate.zones = 6, "rate zones"),
             (
                 |s| s.agents[1].circle.rotation = RotationSpec::CounterClockwise,

@@ -331,6 +331,184 @@ pub enum Violation {
         /// The plan's claimed margin, seconds.
         claimed: f64,
     },
+    /// Issue 29: the plan's `timing` block does not state the scenario's timing tolerances
+    /// (absent although the scenario sets them, different, or present although it sets none).
+    #[error("plan: timing is {reported}, but the scenario's tolerances give {expected}")]
+    TimingClaimMismatch {
+        /// The plan's block, e.g. `absent` or `(start_delay_tolerance 1, speed_tolerance 0.01,
+        /// residual 0.1)`.
+        reported: String,
+        /// What the scenario's `robot` section gives, in the same form.
+        expected: String,
+    },
+    /// Issue 29: the travel into a visit (or the upload) has no `buffer` although the buffer
+    /// rule asks for one.
+    #[error(
+        "agent {agent_number} node {node}: no time buffer on the travel into it, but the \
+         tolerances need late {late:.6} s and early {early:.6} s",
+        agent_number = .agent + 1
+    )]
+    BufferMissing {
+        /// Agent index.
+        agent: usize,
+        /// The node the travel leads to (a sensor or the end node).
+        node: String,
+        /// The buffer rule's bound on `late`, seconds.
+        late: f64,
+        /// The buffer rule's bound on `early`, seconds.
+        early: f64,
+    },
+    /// Issue 29: a buffer is below the buffer rule's bound
+    /// (`late ≥ D·[first leg] + ΔA·E/(1−E)`, `early ≥ ΔA·E/(1+E)`).
+    #[error(
+        "agent {agent_number} node {node}: buffer {which} is {reported:.6} s, the tolerances \
+         need at least {bound:.6} s",
+        agent_number = .agent + 1
+    )]
+    BufferTooSmall {
+        /// Agent index.
+        agent: usize,
+        /// The node the travel leads to.
+        node: String,
+        /// `"late"` or `"early"`.
+        which: &'static str,
+        /// The buffer's value, seconds.
+        reported: f64,
+        /// The rule's bound, seconds.
+        bound: f64,
+    },
+    /// Issue 29: the travel into a node has a buffer to take out (`late > 0`) but no S-jog to
+    /// shorten or grow.
+    #[error(
+        "agent {agent_number} node {node}: the travel into it needs a buffer of {late:.6} s \
+         but has no jog (three arcs of role jog)",
+        agent_number = .agent + 1
+    )]
+    BufferWithoutJog {
+        /// Agent index.
+        agent: usize,
+        /// The node the travel leads to.
+        node: String,
+        /// The late buffer needed (the larger of the record's and the bound), seconds.
+        late: f64,
+    },
+    /// Issue 29: shortening the leg's jogs to nothing saves less than `late` at the fastest
+    /// speed: `late · v (1 + E)` exceeds the jogs' extra length `X`.
+    #[error(
+        "agent {agent_number} node {node}: buffer late {late:.6} s needs {needed:.6} m of jog \
+         to take out at the fastest speed, but the jogs of the travel add {extra:.6} m",
+        agent_number = .agent + 1
+    )]
+    BufferExceedsJog {
+        /// Agent index.
+        agent: usize,
+        /// The node the travel leads to.
+        node: String,
+        /// The buffer's `late`, seconds.
+        late: f64,
+        /// `late · v (1 + E)`, metres.
+        needed: f64,
+        /// `X`, the jogs' arc length minus their footprint, metres.
+        extra: f64,
+    },
+    /// Issue 29: the leg's jog cannot be shortened or grown as its buffer needs: the grown jog
+    /// (same base line, centre and side, extra `X + early · v (1 + E)`) needs a turn beyond
+    /// 0.9π, does not fit on the line around it, enters a safety hull or leaves the field, or
+    /// the shortened jog's footprint line enters a hull or leaves the field.
+    #[error(
+        "agent {agent_number} segment {segment_number} (the jog into node {node}): {reason}",
+        agent_number = .agent + 1,
+        segment_number = .segment + 1
+    )]
+    JogNotRealizable {
+        /// Agent index.
+        agent: usize,
+        /// Index of the jog's first arc.
+        segment: usize,
+        /// The node the travel leads to.
+        node: String,
+        /// Why.
+        reason: String,
+    },
+    /// Issue 29: three arcs of role `jog` that are not an S-jog (equal radii, turns `θ`, `2θ`,
+    /// `θ` in alternating senses, `0 < θ ≤ π`), on a plan with timing tolerances.
+    #[error(
+        "agent {agent_number} segment {segment_number}: the jog is malformed ({reason})",
+        agent_number = .agent + 1,
+        segment_number = .segment + 1
+    )]
+    JogMalformed {
+        /// Agent index.
+        agent: usize,
+        /// Index of the first arc of the group.
+        segment: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Issue 29 (stay rule): a stay is shorter than a robot within the tolerances needs to
+    /// read (or upload) everything at the worst phase its arrival and drift allow.
+    #[error(
+        "agent {agent_number} node {node}: the {what} lasts {stay:.6} s, but a robot within the \
+         timing tolerances needs {required:.6} s",
+        agent_number = .agent + 1
+    )]
+    StayNotRobust {
+        /// Agent index.
+        agent: usize,
+        /// Node id (start, sensor or end node).
+        node: String,
+        /// `"stay"` (start or sensor: leave − arrival) or `"upload"` (`t_full` − arrival).
+        what: &'static str,
+        /// The planned duration, seconds.
+        stay: f64,
+        /// `(1 + E) t*` for a stay, `t*` for the upload, seconds.
+        required: f64,
+    },
+    /// Issue 29 (stay rule): the worst phase a robot within the tolerances may meet puts the
+    /// node beyond the last zone (rate 0), so no stay is long enough.
+    #[error(
+        "agent {agent_number} node {node}: a robot within the timing tolerances may be \
+         {distance:.6} m from the node, beyond the last zone",
+        agent_number = .agent + 1
+    )]
+    StayOutOfRange {
+        /// Agent index.
+        agent: usize,
+        /// Node id.
+        node: String,
+        /// The worst distance, metres.
+        distance: f64,
+    },
+    /// Issue 29 (separation rule): two robots, each within its timing slack of its planned
+    /// position, may come closer than `min_separation`: their planned distance is below
+    /// `min_separation + v (1 + E) (δ_a + δ_b)`.
+    #[error(
+        "agents {} and {} are {distance:.3} m apart at t = {time:.2} s, but robots within the \
+         timing tolerances need {required:.3} m (sampled to within {resolution:.4} m), on their \
+         segments {} and {}",
+        first + 1,
+        second + 1,
+        first_segment + 1,
+        second_segment + 1
+    )]
+    RobotsTooCloseForTolerances {
+        /// The first agent's index.
+        first: usize,
+        /// The second agent's index.
+        second: usize,
+        /// When the shortfall is largest, seconds.
+        time: f64,
+        /// Their planned distance then, metres.
+        distance: f64,
+        /// `min_separation + v (1 + E) (δ_a + δ_b)` then, metres.
+        required: f64,
+        /// The segment the first agent drives then.
+        first_segment: usize,
+        /// The segment the second agent drives then.
+        second_segment: usize,
+        /// The sampling's bound on the error of `distance`, metres.
+        resolution: f64,
+    },
     /// A reported metric disagrees with the plan.
     #[error("metric {metric}: reported {reported:.6}, expected {expected:.6}")]
     MetricMismatch {
@@ -543,6 +721,98 @@ mod tests {
                     expected: 2.0,
                 },
                 &["agent 4", "segment 8", "duration"],
+            ),
+            (
+                Violation::BufferMissing {
+                    agent: 3,
+                    node: node(),
+                    late: 1.0,
+                    early: 0.5,
+                },
+                &["agent 4", "node N9", "no time buffer"],
+            ),
+            (
+                Violation::BufferTooSmall {
+                    agent: 3,
+                    node: node(),
+                    which: "late",
+                    reported: 0.5,
+                    bound: 1.0,
+                },
+                &["agent 4", "node N9", "late is 0.500000 s", "1.000000 s"],
+            ),
+            (
+                Violation::BufferWithoutJog {
+                    agent: 3,
+                    node: node(),
+                    late: 1.0,
+                },
+                &["agent 4", "node N9", "no jog"],
+            ),
+            (
+                Violation::BufferExceedsJog {
+                    agent: 3,
+                    node: node(),
+                    late: 1.0,
+                    needed: 4.04,
+                    extra: 2.0,
+                },
+                &["agent 4", "node N9", "4.040000 m", "2.000000 m"],
+            ),
+            (
+                Violation::JogNotRealizable {
+                    agent: 3,
+                    segment: 7,
+                    node: node(),
+                    reason: "r".into(),
+                },
+                &["agent 4", "segment 8", "node N9"],
+            ),
+            (
+                Violation::JogMalformed {
+                    agent: 3,
+                    segment: 7,
+                    reason: "r".into(),
+                },
+                &["agent 4", "segment 8"],
+            ),
+            (
+                Violation::StayNotRobust {
+                    agent: 3,
+                    node: node(),
+                    what: "stay",
+                    stay: 6.0,
+                    required: 8.08,
+                },
+                &["agent 4", "node N9", "6.000000 s", "8.080000 s"],
+            ),
+            (
+                Violation::StayOutOfRange {
+                    agent: 3,
+                    node: node(),
+                    distance: 17.0,
+                },
+                &["agent 4", "node N9", "17.000000 m"],
+            ),
+            (
+                Violation::RobotsTooCloseForTolerances {
+                    first: 0,
+                    second: 3,
+                    time: 1.0,
+                    distance: 2.0,
+                    required: 3.0,
+                    first_segment: 1,
+                    second_segment: 7,
+                    resolution: 0.01,
+                },
+                &["agents 1 and 4", "2.000 m", "3.000 m", "segments 2 and 8"],
+            ),
+            (
+                Violation::TimingClaimMismatch {
+                    reported: "absent".into(),
+                    expected: "x".into(),
+                },
+                &["plan: timing is absent"],
             ),
             (
                 Violation::MetricMismatch {

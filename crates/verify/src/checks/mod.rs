@@ -3,6 +3,8 @@
 //! [`PlanModel`](crate::model::PlanModel)); each appends the violations it finds. The contact
 //! time checks (condition 3 and the stays) are in [`contact`](mod@crate::checks::contact).
 
+/// Time buffers and robust stays (issue 29).
+pub mod buffers;
 /// Condition 3: the stays on the nodes' circles and the transfers integrated over them.
 pub mod contact;
 /// The claimed timing margin against delays that break it (issue 29).
@@ -92,7 +94,31 @@ pub fn verify_model(
         }
     }
     check_coverage(scenario, plan, &mut violations);
-    team::check_separation(scenario, plan, &mut violations);
+    match scenario.timing {
+        // Issue 29: with timing tolerances the separation grows with each robot's slack.
+        Some(timing) => {
+            let slacks: Vec<team::TimingSlack> = plan
+                .agents
+                .iter()
+                .zip(&outcomes)
+                .map(|(agent, outcome)| {
+                    let end = agent.segments.last().map_or(agent.t_full, |s| s.end_time);
+                    let stays: Vec<(f64, f64)> =
+                        agent.visits.iter().map(|v| (v.arrival, v.leave)).collect();
+                    team::TimingSlack::of(
+                        &timing,
+                        outcome.start.map_or(0.0, |start| start.leave),
+                        &stays,
+                        outcome.upload.map_or(end, |upload| upload.arrival),
+                        end,
+                    )
+                })
+                .collect();
+            let reach = scenario.speed * timing.fastest();
+            team::check_robust_separation(scenario, plan, &slacks, reach, &mut violations);
+        }
+        None => team::check_separation(scenario, plan, &mut violations),
+    }
     (violations, outcomes)
 }
 

@@ -45,7 +45,7 @@ pub fn check_field(
 
 /// How far `segment` leaves the field: its endpoints and, for an arc, the points of its circle
 /// at polar angles 0, π/2, π, 3π/2 that it passes.
-fn excursion(segment: &Segment, (width, height): (f64, f64)) -> f64 {
+pub(crate) fn excursion(segment: &Segment, (width, height): (f64, f64)) -> f64 {
     let outside = |p: DVec2| (-p.x).max(p.x - width).max(-p.y).max(p.y - height).max(0.0);
     match segment {
         Segment::Line(line) => outside(line.from).max(outside(line.to)),
@@ -119,6 +119,143 @@ pub fn check_separation(
                     time,
                     distance,
                     separation,
+                    first_segment: segment_at(&plan.agents[first].segments, time),
+                    second_segment: segment_at(&plan.agents[second].segments, time),
+                    resolution: speed * step,
+                });
+            }
+        }
+    }
+}
+
+/// One robot's timing slack `δ(t)` (issue 29, docs/model.md "Time buffers", separation rule):
+/// pieces `(until, δ)` in time order, `δ` holding from the previous piece's `until` to this
+/// one's, the last one holding on after its end.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TimingSlack {
+    /// The pieces `(until, δ)`, seconds.
+    pub pieces: Vec<(f64, f64)>,
+}
+
+impl TimingSlack {
+    /// The slack of a robot with the timetable given: the start stay ends at `start_leave`,
+    /// the sensor stays are `(arrival, leave)` in order, the upload runs from
+    /// `upload_arrival` to `end` (`t_full`):
+    /// - start stay: `D + L_0 E/(1−E)`;
+    /// - leg `c`: `ρ + D·[c = 1] + (A_c − A_{c−1}) E/(1−E)` (`A_0 = 0`);
+    /// - stay `c`: `ρ + (L_c − A_c) E/(1−E)`;
+    /// - upload (and after it): `ρ + (end − A_end) E/(1−E)`.
+    ///
+    /// ```
+    /// use datamule_verify::checks::team::TimingSlack;
+    /// use datamule_verify::model::TimingModel;
+    /// let timing = TimingModel { start_delay: 1.0, speed: 0.5, residual: 0.1 };
+    /// let slack = TimingSlack::of(&timing, 2.0, &[(10.0, 14.0)], 20.0, 23.0);
+    /// assert_eq!(slack.at(1.0), 1.0 + 2.0);          // D + L_0 E/(1−E), E/(1−E) = 1
+    /// assert_eq!(slack.at(5.0), 0.1 + 1.0 + 10.0);   // ρ + D + A_1 E/(1−E)
+    /// assert_eq!(slack.at(12.0), 0.1 + 4.0);         // ρ + (L_1 − A_1) E/(1−E)
+    /// assert_eq!(slack.at(17.0), 0.1 + 10.0);        // ρ + (A_end − A_1) E/(1−E)
+    /// assert_eq!(slack.at(99.0), 0.1 + 3.0);         // the upload's, holding on
+    /// ```
+    pub fn of(
+        timing: &crate::model::TimingModel,
+        start_leave: f64,
+        stays: &[(f64, f64)],
+        upload_arrival: f64,
+        end: f64,
+    ) -> TimingSlack {
+        let late = timing.late_rate();
+        let rho = timing.residual;
+        let mut pieces = vec![(start_leave, timing.start_delay + start_leave * late)];
+        let mut previous = 0.0;
+        let mut first = true;
+        let mut leg = |pieces: &mut Vec<(f64, f64)>, arrival: f64| {
+            let delay = if first { timing.start_delay } else { 0.0 };
+            pieces.push((arrival, rho + delay + (arrival - previous) * late));
+            first = false;
+            previous = arrival;
+        };
+        for &(arrival, leave) in stays {
+            leg(&mut pieces, arrival);
+            pieces.push((leave, rho + (leave - arrival) * late));
+        }
+        leg(&mut pieces, upload_arrival);
+        pieces.push((end, rho + (end - upload_arrival) * late));
+        TimingSlack { pieces }
+    }
+
+    /// `δ(t)`, seconds (0 without pieces).
+    pub fn at(&self, t: f64) -> f64 {
+        let index = self.pieces.partition_point(|&(until, _)| until < t);
+        self.pieces
+            .get(index)
+            .or(self.pieces.last())
+            .map_or(0.0, |&(_, slack)| slack)
+    }
+}
+
+/// The separation rule of issue 29: every pair of robots at least
+/// `min_separation + reach (δ_a(t) + δ_b(t))` apart at every sampled instant while both are
+/// in the field (`reach = v (1 + E)`, `slacks` one per agent), sampled as
+/// [`check_separation`]; one violation per pair, at the sample of the largest shortfall.
+/// Nothing is checked when `min_separation` is 0 (the check is off).
+pub fn check_robust_separation(
+    scenario: &ScenarioModel,
+    plan: &PlanModel,
+    slacks: &[TimingSlack],
+    reach: f64,
+    violations: &mut Vec<Violation>,
+) {
+    let separation = scenario.min_separation;
+    if separation.is_nan() || separation <= 0.0 || plan.agents.len() < 2 {
+        return;
+    }
+    let ends: Vec<f64> = plan
+        .agents
+        .iter()
+        .map(|agent| agent.segments.last().map_or(0.0, |s| s.end_time))
+        .collect();
+    let horizon = ends.iter().copied().fold(0.0, f64::max) + 1.0;
+    let speed = scenario.speed;
+    let step = (SEPARATION_RESOLUTION * separation / speed).max(horizon / MAX_SEPARATION_SAMPLES);
+    let samples = (horizon / step).ceil() as usize;
+    let tracks: Vec<Vec<DVec2>> = plan
+        .agents
+        .iter()
+        .map(|agent| track(&agent.segments, step, samples))
+        .collect();
+    let slack_tracks: Vec<Vec<f64>> = (0..tracks.len())
+        .map(|agent| {
+            let slack = slacks.get(agent);
+            (0..=samples)
+                .map(|i| slack.map_or(0.0, |s| s.at(i as f64 * step)))
+                .collect()
+        })
+        .collect();
+    for first in 0..tracks.len() {
+        for second in first + 1..tracks.len() {
+            let together = if scenario.circles_after_upload {
+                samples
+            } else {
+                ((ends[first].min(ends[second]) / step).floor() as usize).min(samples)
+            };
+            let required =
+                |i: usize| separation + reach * (slack_tracks[first][i] + slack_tracks[second][i]);
+            let worst = (0..=together)
+                .map(|i| {
+                    let distance = tracks[first][i].distance(tracks[second][i]);
+                    (i, distance, required(i))
+                })
+                .filter(|(_, distance, required)| distance < required)
+                .max_by(|a, b| (a.2 - a.1).total_cmp(&(b.2 - b.1)));
+            if let Some((i, distance, required)) = worst {
+                let time = i as f64 * step;
+                violations.push(Violation::RobotsTooCloseForTolerances {
+                    first,
+                    second,
+                    time,
+                    distance,
+                    required,
                     first_segment: segment_at(&plan.agents[first].segments, time),
                     second_segment: segment_at(&plan.agents[second].segments, time),
                     resolution: speed * step,
