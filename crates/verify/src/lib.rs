@@ -32,6 +32,11 @@
 //! 6. reported times agree with `length / v`, visit records (loops included) and metrics with
 //!    the plan, and the plan's scenario copy with the scenario given ([`scenario_mismatch`]).
 //!
+//! Beyond Definition 1: the field boundary, the robots' separation, a claimed timing margin,
+//! and, when the scenario sets timing tolerances (issue 29), the time buffers, the jogs that
+//! realise them, the stays under the stay rule and the separation grown by each robot's
+//! timing slack ([`checks::buffers`], [`checks::team::check_robust_separation`]).
+//!
 //! ```
 //! use datamule_verify::{VerifyReport, Violation};
 //! let report = VerifyReport { violations: vec![Violation::NodeMissing { node: "N3".into() }] };
