@@ -416,19 +416,21 @@ pub(crate) fn end_stay(
     arrival_time: f64,
 ) -> Result<Stay, StayError> {
     let (zone, rate, upload_time) = contact(rates, motion, bytes, arrival_angle, arrival_time)?;
-    // The robot circles until the upload is done: no `1 + E` for leaving sooner.
+    // The robot circles until the upload is done, so no `1 + E` for leaving sooner; one that
+    // joins up to `tolerance.arrival` late still ends it by the planned end.
     let needed = if tolerance.is_exact() {
         upload_time
     } else {
-        worst_transfer_time(
-            rates,
-            tolerance,
-            motion,
-            bytes,
-            arrival_angle,
-            arrival_time,
-            upload_time,
-        )?
+        tolerance.arrival
+            + worst_transfer_time(
+                rates,
+                tolerance,
+                motion,
+                bytes,
+                arrival_angle,
+                arrival_time,
+                upload_time,
+            )?
     };
     let mut visit = motion
         .finish(arrival_angle, arrival_time, needed)

@@ -341,42 +341,6 @@ pub enum Violation {
         /// What the scenario's `robot` section gives, in the same form.
         expected: String,
     },
-    /// Issue 29: the travel into a visit (or the upload) has no `buffer` although the buffer
-    /// rule asks for one.
-    #[error(
-        "agent {agent_number} node {node}: no time buffer on the travel into it, but the \
-         tolerances need late {late:.6} s and early {early:.6} s",
-        agent_number = .agent + 1
-    )]
-    BufferMissing {
-        /// Agent index.
-        agent: usize,
-        /// The node the travel leads to (a sensor or the end node).
-        node: String,
-        /// The buffer rule's bound on `late`, seconds.
-        late: f64,
-        /// The buffer rule's bound on `early`, seconds.
-        early: f64,
-    },
-    /// Issue 29: a buffer is below the buffer rule's bound
-    /// (`late ≥ D·[first leg] + ΔA·E/(1−E)`, `early ≥ ΔA·E/(1+E)`).
-    #[error(
-        "agent {agent_number} node {node}: buffer {which} is {reported:.6} s, the tolerances \
-         need at least {bound:.6} s",
-        agent_number = .agent + 1
-    )]
-    BufferTooSmall {
-        /// Agent index.
-        agent: usize,
-        /// The node the travel leads to.
-        node: String,
-        /// `"late"` or `"early"`.
-        which: &'static str,
-        /// The buffer's value, seconds.
-        reported: f64,
-        /// The rule's bound, seconds.
-        bound: f64,
-    },
     /// Issue 29: the travel into a node has a buffer to take out (`late > 0`) but no S-jog to
     /// shorten or grow.
     #[error(
@@ -721,25 +685,6 @@ mod tests {
                     expected: 2.0,
                 },
                 &["agent 4", "segment 8", "duration"],
-            ),
-            (
-                Violation::BufferMissing {
-                    agent: 3,
-                    node: node(),
-                    late: 1.0,
-                    early: 0.5,
-                },
-                &["agent 4", "node N9", "no time buffer"],
-            ),
-            (
-                Violation::BufferTooSmall {
-                    agent: 3,
-                    node: node(),
-                    which: "late",
-                    reported: 0.5,
-                    bound: 1.0,
-                },
-                &["agent 4", "node N9", "late is 0.500000 s", "1.000000 s"],
             ),
             (
                 Violation::BufferWithoutJog {

@@ -199,7 +199,10 @@ fn build(params: &Params) -> (ScenarioFile, PlanFile) {
         let l1 = path.t;
         let extra2 = path.leg(y, 80.0, 140.0, params.jogs[1], params.side, 20.0);
         let a2 = path.t;
-        let upload = (DATA + start_data) / zone_rate(params.end_chord).1;
+        // With tolerances the upload lasts `ρ` longer: a robot that joins the circle up to `ρ`
+        // late still ends it by `t_full`.
+        let upload = (DATA + start_data) / zone_rate(params.end_chord).1
+            + if params.tolerances { RHO } else { 0.0 };
         path.arc(
             DVec2::new(140.0, centre),
             -FRAC_PI_2,
@@ -329,10 +332,6 @@ fn only(report: &VerifyReport, expected: impl Fn(&Violation) -> bool) {
     }
 }
 
-fn late_bound(plan: &PlanFile) -> f64 {
-    D + plan.agents[0].visits[0].arrival * E / (1.0 - E)
-}
-
 #[test]
 fn the_fixture_is_viable_with_and_without_tolerances() {
     viable(&Params::default());
@@ -365,27 +364,34 @@ fn a_late_buffer_beyond_the_jog_is_caught() {
 }
 
 #[test]
-fn a_buffer_below_the_rule_is_caught() {
+fn a_buffer_below_the_rule_leaves_its_stay_a_wider_window() {
+    // Without its late buffer the first leg carries the start delay into N1 (and, the next
+    // buffer covering only its own leg, on to the upload): the stays there must then survive
+    // a robot up to a second late, and they were timed for 0.1 s.
     let (scenario, mut plan) = viable(&Params::default());
-    let bound = late_bound(&plan);
-    plan.agents[0].visits[0].buffer.as_mut().unwrap().late = bound - 0.01;
-    only(
-        &verify(&scenario, &plan),
-        |v| matches!(v, Violation::BufferTooSmall { which: "late", node, .. } if node == "N1"),
+    plan.agents[0].visits[0].buffer.as_mut().unwrap().late = 0.0;
+    let report = verify(&scenario, &plan);
+    only(&report, |v| matches!(v, Violation::StayNotRobust { .. }));
+    assert!(
+        report.violations.iter().any(
+            |v| matches!(v, Violation::StayNotRobust { what: "stay", node, .. } if node == "N1")
+        )
     );
+    // Half the early buffer into the end circle: the upload must then survive an earlier
+    // arrival than it was timed for.
     let (scenario, mut plan) = viable(&Params::default());
     let buffer = plan.agents[0].end_visit.buffer.as_mut().unwrap();
     buffer.early *= 0.5;
     only(
         &verify(&scenario, &plan),
-        |v| matches!(v, Violation::BufferTooSmall { which: "early", node, .. } if node == "E1"),
+        |v| matches!(v, Violation::StayNotRobust { what: "upload", node, .. } if node == "E1"),
     );
-    // A missing buffer.
+    // No buffer at all into the end circle: the same.
     let (scenario, mut plan) = viable(&Params::default());
     plan.agents[0].end_visit.buffer = None;
     only(
         &verify(&scenario, &plan),
-        |v| matches!(v, Violation::BufferMissing { node, .. } if node == "E1"),
+        |v| matches!(v, Violation::StayNotRobust { what: "upload", node, .. } if node == "E1"),
     );
 }
 
@@ -417,14 +423,19 @@ fn a_removed_or_shortened_jog_is_caught() {
         &verify(&scenario, &plan),
         |v| matches!(v, Violation::BufferExceedsJog { node, .. } if node == "N1"),
     );
-    // A jog too small for the rule, its buffer all it can give: below the bound.
+    // A jog too small for the rule, its buffer all it can give: the rest is carried into N1,
+    // whose stay was timed without it.
     let (scenario, plan) = build(&Params {
         jogs: [Some(1.0), Some(0.75)],
         ..Params::default()
     });
-    only(
-        &verify(&scenario, &plan),
-        |v| matches!(v, Violation::BufferTooSmall { which: "late", node, .. } if node == "N1"),
+    let report = verify(&scenario, &plan);
+    only(&report, |v| matches!(v, Violation::StayNotRobust { .. }));
+    assert!(
+        report
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::StayNotRobust { node, .. } if node == "N1"))
     );
 }
 
@@ -602,7 +613,7 @@ fn the_start_stay_is_timed_with_the_start_delay() {
 #[test]
 fn the_upload_is_timed_from_its_arrival() {
     // 3.9 m from the end node is zone 1 (4 s), 0.14 rad later it is zone 2 (6 s): the plan's
-    // 4 s upload is too short for a robot within the tolerances.
+    // 4.1 s upload (4 s and the residual) is too short for a robot within the tolerances.
     let near_border = Params {
         end_chord: 3.9,
         ..Params::default()
@@ -610,7 +621,7 @@ fn the_upload_is_timed_from_its_arrival() {
     let (scenario, plan) = build(&near_border);
     only(&verify(&scenario, &plan), |v| {
         matches!(v, Violation::StayNotRobust { node, what: "upload", stay, required, .. }
-            if node == "E1" && (*stay - 4.0).abs() < 1e-6 && (*required - 6.0).abs() < 1e-6)
+            if node == "E1" && (*stay - 4.1).abs() < 1e-6 && (*required - 6.1).abs() < 1e-6)
     });
     viable(&Params {
         tolerances: false,

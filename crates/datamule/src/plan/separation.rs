@@ -60,9 +60,13 @@ pub(crate) fn separate_sub_paths(
     if separation <= 0.0 || sub_paths.len() < 2 {
         return Ok(sub_paths);
     }
-    let robots: Vec<Timed> = sub_paths.iter().map(|sub_path| timed(sub_path, room)).collect();
+    let robots: Vec<Timed> = sub_paths
+        .iter()
+        .map(|sub_path| timed(sub_path, room))
+        .collect();
     let retimed = |agent: usize, delays: &Delays| {
-        delayed(&problems[agent], &sub_paths[agent], delays, room).map(|sub_path| timed(&sub_path, room))
+        delayed(&problems[agent], &sub_paths[agent], delays, room)
+            .map(|sub_path| timed(&sub_path, room))
     };
     let Separated { delays, .. } =
         separate(&robots, separation, after, retimed).map_err(PlanError::Separation)?;

@@ -16,6 +16,7 @@ use glam::DVec2;
 use crate::angle::angle_difference;
 use crate::checks::AgentOutcome;
 use crate::checks::contact::runs_on_orbit;
+use crate::checks::team::TimingSlack;
 use crate::checks::team::excursion;
 use crate::distance::distance_segment_polygon;
 use crate::model::{NodeModel, ScenarioModel, Staircase, TimedSegment, TimingModel};
@@ -415,26 +416,30 @@ pub fn worst_transfer(
 }
 
 /// One leg as the buffer rule sees it.
-struct Leg<'a> {
+pub(crate) struct Leg<'a> {
     /// The node the leg leads to.
-    node: &'a NodeModel,
+    pub(crate) node: &'a NodeModel,
     /// The visit record at its end (the buffer is on it).
-    record: &'a VisitRecord,
+    pub(crate) record: &'a VisitRecord,
+    /// The index of that visit among the agent's claims, `None` for the upload.
+    pub(crate) claim: Option<usize>,
     /// `A_{c−1}`, the previous stay's planned arrival (0 for the start).
-    previous_arrival: f64,
+    pub(crate) previous_arrival: f64,
     /// `L_{c−1}`, when the previous stay ends.
-    previous_leave: f64,
+    pub(crate) previous_leave: f64,
     /// `A_c`.
-    arrival: f64,
+    pub(crate) arrival: f64,
+    /// `L_c`, when the stay it leads to ends (the upload's: the path's end).
+    pub(crate) leave: f64,
     /// Whether this is leg 1 (the start delay adds to it).
-    first: bool,
+    pub(crate) first: bool,
 }
 
-/// The buffer rule and the stay rule for every agent (call only when the scenario sets
-/// tolerances): [`Violation::BufferMissing`], [`Violation::BufferTooSmall`],
-/// [`Violation::BufferWithoutJog`], [`Violation::BufferExceedsJog`],
-/// [`Violation::JogNotRealizable`], [`Violation::JogMalformed`], [`Violation::StayNotRobust`],
-/// [`Violation::StayOutOfRange`].
+/// The buffer ledger, the stay rule and the separation rule for every agent (call only when
+/// the scenario sets tolerances): [`Violation::BufferWithoutJog`],
+/// [`Violation::BufferExceedsJog`], [`Violation::JogNotRealizable`], [`Violation::JogMalformed`],
+/// [`Violation::StayNotRobust`], [`Violation::StayOutOfRange`],
+/// [`Violation::RobotsTooCloseForTolerances`].
 pub fn check_time_buffers(
     scenario: &ScenarioModel,
     plan_model: &crate::model::PlanModel,
@@ -443,6 +448,7 @@ pub fn check_time_buffers(
     timing: &TimingModel,
     violations: &mut Vec<Violation>,
 ) {
+    let mut slacks = Vec::with_capacity(plan_model.agents.len());
     for (agent, ((agent_model, agent_file), outcome)) in plan_model
         .agents
         .iter()
@@ -453,13 +459,14 @@ pub fn check_time_buffers(
         let segments = &agent_model.segments;
         if segments.is_empty() || outcome == &AgentOutcome::default() {
             // Empty or malformed: already reported, nothing to re-derive.
+            slacks.push(TimingSlack::default());
             continue;
         }
         let roles: Vec<SegmentRole> = agent_file.segments.iter().map(|s| s.role()).collect();
         let start_leave = outcome.start.map_or(0.0, |start| start.leave);
         let mut legs = Vec::new();
         let (mut previous_arrival, mut previous_leave) = (0.0, start_leave);
-        for claim in &agent_model.visits {
+        for (claim_index, claim) in agent_model.visits.iter().enumerate() {
             let (Some(node), Some(record)) = (
                 scenario.nodes.get(claim.node),
                 agent_file.visits.get(claim.record),
@@ -469,93 +476,124 @@ pub fn check_time_buffers(
             legs.push(Leg {
                 node,
                 record,
+                claim: Some(claim_index),
                 previous_arrival,
                 previous_leave,
                 arrival: record.arrival,
+                leave: record.leave,
                 first: legs.is_empty(),
             });
             previous_arrival = record.arrival;
             previous_leave = record.leave;
         }
+        let end = segments.last().map_or(agent_model.t_full, |s| s.end_time);
         if let Some(upload) = &outcome.upload {
             legs.push(Leg {
                 node: &scenario.nodes[upload.node],
                 record: &agent_file.end_visit,
+                claim: None,
                 previous_arrival,
                 previous_leave,
                 arrival: agent_file.end_visit.arrival,
+                leave: end,
                 first: legs.is_empty(),
             });
         }
+        let mut carry = LegLedger::default();
+        let mut ledgers = Vec::with_capacity(legs.len());
         for leg in &legs {
-            check_leg(agent, leg, segments, &roles, scenario, timing, violations);
+            carry = check_leg(
+                agent, leg, carry, segments, &roles, scenario, timing, violations,
+            );
+            ledgers.push(carry);
         }
-        check_robust_stays(agent, agent_model, outcome, scenario, timing, violations);
+        check_robust_stays(
+            agent,
+            agent_model,
+            outcome,
+            &legs,
+            &ledgers,
+            scenario,
+            timing,
+            violations,
+        );
+        slacks.push(TimingSlack::of(timing, start_leave, &legs, &ledgers));
+    }
+    let reach = scenario.speed * timing.fastest();
+    crate::checks::team::check_robust_separation(scenario, plan_model, &slacks, reach, violations);
+}
+
+/// What the buffer of a leg leaves (docs/model.md, Time buffers): how late and how early a
+/// robot within the tolerances can be before the leg's correction (`in`) and after it (`out`,
+/// beyond the residual), seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LegLedger {
+    /// `in_late_c`.
+    pub in_late: f64,
+    /// `in_early_c`.
+    pub in_early: f64,
+    /// `out_late_c`.
+    pub out_late: f64,
+    /// `out_early_c`.
+    pub out_early: f64,
+}
+
+impl LegLedger {
+    /// `max(in_late, in_early)`: the offset bound as the leg starts.
+    pub fn before(&self) -> f64 {
+        self.in_late.max(self.in_early)
+    }
+
+    /// `max(out_late, out_early)`: the arrival slack of the circle the leg enters.
+    pub fn after(&self) -> f64 {
+        self.out_late.max(self.out_early)
     }
 }
 
-/// The buffer rule on one leg.
+/// One leg's ledger, from what the leg before it left (`carry`), and its buffer's
+/// realizability.
+#[allow(clippy::too_many_arguments)]
 fn check_leg(
     agent: usize,
     leg: &Leg<'_>,
+    carry: LegLedger,
     segments: &[TimedSegment],
     roles: &[SegmentRole],
     scenario: &ScenarioModel,
     timing: &TimingModel,
     violations: &mut Vec<Violation>,
-) {
+) -> LegLedger {
     let scale = scenario.scale();
     let node = leg.node.id.clone();
     let span = leg.arrival - leg.previous_arrival;
     let delay = if leg.first { timing.start_delay } else { 0.0 };
-    let late_bound = delay + span * timing.late_rate();
-    let early_bound = span * timing.early_rate();
+    let in_late = carry.out_late + delay + span * timing.late_rate();
+    let in_early = carry.out_early + span * timing.early_rate();
     let tolerance = scale.time(leg.arrival);
-    let buffer = match leg.record.buffer {
-        Some(buffer) => buffer,
-        None if late_bound > tolerance || early_bound > tolerance => {
-            violations.push(Violation::BufferMissing {
-                agent,
-                node,
-                late: late_bound,
-                early: early_bound,
-            });
-            return;
-        }
-        None => TimeBuffer {
-            late: 0.0,
-            early: 0.0,
-        },
+    let buffer = leg.record.buffer.unwrap_or(TimeBuffer {
+        late: 0.0,
+        early: 0.0,
+    });
+    let ledger = LegLedger {
+        in_late,
+        in_early,
+        out_late: (in_late - buffer.late.max(0.0)).max(0.0),
+        out_early: (in_early - buffer.early.max(0.0)).max(0.0),
     };
-    for (which, reported, bound) in [
-        ("late", buffer.late, late_bound),
-        ("early", buffer.early, early_bound),
-    ] {
-        if reported.is_nan() || reported < bound - tolerance {
-            violations.push(Violation::BufferTooSmall {
-                agent,
-                node: node.clone(),
-                which,
-                reported,
-                bound,
-            });
-        }
-    }
     // The leg: the segments after the previous stay and before this one.
     let lo = segments.partition_point(|s| s.start_time < leg.previous_leave - tolerance);
     let hi = segments.partition_point(|s| s.end_time <= leg.arrival + tolerance);
     let jogs = jogs_in(agent, segments, roles, lo..hi.max(lo), scale, violations);
-    let needed = buffer.late.max(late_bound);
     let fastest = scenario.speed * timing.fastest();
     if jogs.is_empty() {
-        if needed > tolerance || buffer.early > tolerance {
+        if buffer.late > tolerance || buffer.early > tolerance {
             violations.push(Violation::BufferWithoutJog {
                 agent,
                 node,
-                late: needed,
+                late: buffer.late.max(buffer.early),
             });
         }
-        return;
+        return ledger;
     }
     let extra: f64 = jogs.iter().map(Jog::extra).sum();
     let take_out = buffer.late.max(0.0) * fastest;
@@ -587,7 +625,7 @@ fn check_leg(
         let mut first_problem = None;
         for jog in &jogs {
             match grown_jog_problem(segments, jog, grow, scenario) {
-                None => return,
+                None => return ledger,
                 Some(reason) => {
                     first_problem.get_or_insert((jog.first, reason));
                 }
@@ -602,19 +640,32 @@ fn check_leg(
             });
         }
     }
+    ledger
 }
 
-/// The stay rule: every stay with data lasts `(1 + E) t*` (start and sensors) or `t*` from
-/// its arrival (the upload).
+/// The stay rule: every stay with data lasts `(1 + E) t*` (start and sensors) or
+/// `a + t*` from its arrival (the upload), `a` its arrival tolerance (`ρ` plus what the leg
+/// into it leaves, `D` for the start stay).
+#[allow(clippy::too_many_arguments)]
 fn check_robust_stays(
     agent: usize,
     agent_model: &crate::model::AgentPlanModel,
     outcome: &AgentOutcome,
+    legs: &[Leg<'_>],
+    ledgers: &[LegLedger],
     scenario: &ScenarioModel,
     timing: &TimingModel,
     violations: &mut Vec<Violation>,
 ) {
     let segments = &agent_model.segments;
+    let joined = |claim: Option<usize>| {
+        let after = legs
+            .iter()
+            .zip(ledgers)
+            .find(|(leg, _)| leg.claim == claim)
+            .map_or(0.0, |(_, ledger)| ledger.after());
+        timing.residual + after
+    };
     let mut collected = 0.0;
     if let Some(start) = &outcome.start {
         let node = &scenario.nodes[start.node];
@@ -652,7 +703,7 @@ fn check_robust_stays(
             agent,
             node,
             phase,
-            timing.residual,
+            joined(Some(visit.claim)),
             visit.leave - visit.arrival,
             visit.arrival,
             true,
@@ -675,7 +726,7 @@ fn check_robust_stays(
                 agent,
                 &needed,
                 phase,
-                timing.residual,
+                joined(None),
                 end - upload.arrival,
                 upload.arrival,
                 false,
@@ -728,10 +779,11 @@ fn robust_stay(
         timing.speed,
     ) {
         Ok(worst) => {
+            // A robot joining the end circle up to `joined` late still uploads by the end.
             let required = if leaves {
                 timing.fastest() * worst
             } else {
-                worst
+                worst + joined
             };
             if stay < required - scenario.scale().time(arrival + required) {
                 violations.push(Violation::StayNotRobust {

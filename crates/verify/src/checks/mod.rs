@@ -94,30 +94,10 @@ pub fn verify_model(
         }
     }
     check_coverage(scenario, plan, &mut violations);
-    match scenario.timing {
-        // Issue 29: with timing tolerances the separation grows with each robot's slack.
-        Some(timing) => {
-            let slacks: Vec<team::TimingSlack> = plan
-                .agents
-                .iter()
-                .zip(&outcomes)
-                .map(|(agent, outcome)| {
-                    let end = agent.segments.last().map_or(agent.t_full, |s| s.end_time);
-                    let stays: Vec<(f64, f64)> =
-                        agent.visits.iter().map(|v| (v.arrival, v.leave)).collect();
-                    team::TimingSlack::of(
-                        &timing,
-                        outcome.start.map_or(0.0, |start| start.leave),
-                        &stays,
-                        outcome.upload.map_or(end, |upload| upload.arrival),
-                        end,
-                    )
-                })
-                .collect();
-            let reach = scenario.speed * timing.fastest();
-            team::check_robust_separation(scenario, plan, &slacks, reach, &mut violations);
-        }
-        None => team::check_separation(scenario, plan, &mut violations),
+    // Issue 29: with timing tolerances the separation grows with each robot's slack, which
+    // its buffers decide: `buffers::check_time_buffers` checks it.
+    if scenario.timing.is_none() {
+        team::check_separation(scenario, plan, &mut violations);
     }
     (violations, outcomes)
 }

@@ -129,68 +129,65 @@ pub fn check_separation(
 }
 
 /// One robot's timing slack `δ(t)` (issue 29, docs/model.md "Time buffers", separation rule):
-/// pieces `(until, δ)` in time order, `δ` holding from the previous piece's `until` to this
-/// one's, the last one holding on after its end.
+/// knots `(t, δ)` in time order, `δ` linear between two knots (a jump where two share a time)
+/// and holding on after the last.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TimingSlack {
-    /// The pieces `(until, δ)`, seconds.
-    pub pieces: Vec<(f64, f64)>,
+    /// The knots `(t, δ)`, seconds.
+    pub knots: Vec<(f64, f64)>,
 }
 
 impl TimingSlack {
-    /// The slack of a robot with the timetable given: the start stay ends at `start_leave`,
-    /// the sensor stays are `(arrival, leave)` in order, the upload runs from
-    /// `upload_arrival` to `end` (`t_full`):
-    /// - start stay: `D + L_0 E/(1−E)`;
-    /// - leg `c`: `ρ + D·[c = 1] + (A_c − A_{c−1}) E/(1−E)` (`A_0 = 0`);
-    /// - stay `c`: `ρ + (L_c − A_c) E/(1−E)`;
-    /// - upload (and after it): `ρ + (end − A_end) E/(1−E)`.
-    ///
-    /// ```
-    /// use datamule_verify::checks::team::TimingSlack;
-    /// use datamule_verify::model::TimingModel;
-    /// let timing = TimingModel { start_delay: 1.0, speed: 0.5, residual: 0.1 };
-    /// let slack = TimingSlack::of(&timing, 2.0, &[(10.0, 14.0)], 20.0, 23.0);
-    /// assert_eq!(slack.at(1.0), 1.0 + 2.0);          // D + L_0 E/(1−E), E/(1−E) = 1
-    /// assert_eq!(slack.at(5.0), 0.1 + 1.0 + 10.0);   // ρ + D + A_1 E/(1−E)
-    /// assert_eq!(slack.at(12.0), 0.1 + 4.0);         // ρ + (L_1 − A_1) E/(1−E)
-    /// assert_eq!(slack.at(17.0), 0.1 + 10.0);        // ρ + (A_end − A_1) E/(1−E)
-    /// assert_eq!(slack.at(99.0), 0.1 + 3.0);         // the upload's, holding on
-    /// ```
-    pub fn of(
+    /// The slack of a robot with the timetable and ledger given (`legs[c]` and `ledgers[c]`
+    /// the travel into stay `c + 1`; the start stay ends at `start_leave`):
+    /// - the start stay: `D + t E/(1−E)`;
+    /// - leg `c`: from `ρ + max(in_late, in_early)` as it starts to `ρ + max(out_late,
+    ///   out_early)` on arrival, linearly;
+    /// - stay `c` (the upload too, and on after it): `ρ + out + (t − A_c) E/(1−E)`.
+    pub(crate) fn of(
         timing: &crate::model::TimingModel,
         start_leave: f64,
-        stays: &[(f64, f64)],
-        upload_arrival: f64,
-        end: f64,
+        legs: &[crate::checks::buffers::Leg<'_>],
+        ledgers: &[crate::checks::buffers::LegLedger],
     ) -> TimingSlack {
         let late = timing.late_rate();
         let rho = timing.residual;
-        let mut pieces = vec![(start_leave, timing.start_delay + start_leave * late)];
-        let mut previous = 0.0;
-        let mut first = true;
-        let mut leg = |pieces: &mut Vec<(f64, f64)>, arrival: f64| {
-            let delay = if first { timing.start_delay } else { 0.0 };
-            pieces.push((arrival, rho + delay + (arrival - previous) * late));
-            first = false;
-            previous = arrival;
-        };
-        for &(arrival, leave) in stays {
-            leg(&mut pieces, arrival);
-            pieces.push((leave, rho + (leave - arrival) * late));
+        let mut knots = vec![
+            (0.0, timing.start_delay),
+            (start_leave, timing.start_delay + start_leave * late),
+        ];
+        for (leg, ledger) in legs.iter().zip(ledgers) {
+            knots.push((leg.previous_leave, rho + ledger.before()));
+            knots.push((leg.arrival, rho + ledger.after()));
+            knots.push((leg.arrival, rho + ledger.after()));
+            knots.push((
+                leg.leave,
+                rho + ledger.after() + (leg.leave - leg.arrival) * late,
+            ));
         }
-        leg(&mut pieces, upload_arrival);
-        pieces.push((end, rho + (end - upload_arrival) * late));
-        TimingSlack { pieces }
+        TimingSlack { knots }
     }
 
-    /// `δ(t)`, seconds (0 without pieces).
+    /// `δ(t)`, seconds (0 without knots).
+    ///
+    /// ```
+    /// use datamule_verify::checks::team::TimingSlack;
+    /// let slack = TimingSlack { knots: vec![(0.0, 1.0), (2.0, 3.0), (2.0, 0.5), (4.0, 0.5)] };
+    /// assert_eq!(slack.at(1.0), 2.0);
+    /// assert_eq!(slack.at(3.0), 0.5);
+    /// assert_eq!(slack.at(9.0), 0.5);
+    /// ```
     pub fn at(&self, t: f64) -> f64 {
-        let index = self.pieces.partition_point(|&(until, _)| until < t);
-        self.pieces
-            .get(index)
-            .or(self.pieces.last())
-            .map_or(0.0, |&(_, slack)| slack)
+        let index = self.knots.partition_point(|&(time, _)| time <= t);
+        match (
+            index.checked_sub(1).map(|i| self.knots[i]),
+            self.knots.get(index),
+        ) {
+            (Some((t0, d0)), Some(&(t1, d1))) if t1 > t0 => d0 + (d1 - d0) * (t - t0) / (t1 - t0),
+            (Some((_, d0)), _) => d0,
+            (None, Some(&(_, d1))) => d1,
+            (None, None) => 0.0,
+        }
     }
 }
 
