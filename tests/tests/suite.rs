@@ -17,6 +17,7 @@ mod suite {
     pub mod properties;
     pub mod start_data;
     pub mod team;
+    pub mod time_buffers;
     pub mod timing_margin;
     pub mod verifier_agreement;
 }

@@ -148,6 +148,8 @@ struct PlanArgs {
     no_animation: bool,
     #[command(flatten)]
     geojson: crate::geo::GeoJsonArgs,
+    #[command(flatten)]
+    timing: crate::input::TimingArgs,
 }
 
 #[derive(Debug, Args)]
@@ -259,6 +261,7 @@ impl PlanArgs {
 
 fn run_plan(args: &PlanArgs, out: &mut impl Write) -> Result<(), CliError> {
     let (origin, scenario) = load_scenario(args.scenario.as_deref())?;
+    let scenario = args.timing.apply(&origin, scenario)?;
     args.geojson.check()?;
     let dt = args.dt.unwrap_or(DEFAULT_DT);
     if !(dt.is_finite() && dt > 0.0) {

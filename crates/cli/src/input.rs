@@ -30,6 +30,57 @@ pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError
     }
 }
 
+/// The `plan` flags that set the scenario's timing tolerances (issue 29; docs/model.md, Time
+/// buffers): each overrides the scenario's `robot` field of the same name.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct TimingArgs {
+    /// Plan time buffers for robots that start up to S seconds late (`robot.start_delay_tolerance`).
+    #[arg(long, value_name = "S")]
+    pub start_delay_tolerance: Option<f64>,
+    /// Plan time buffers for robots up to PCT percent faster or slower than planned
+    /// (`robot.speed_tolerance`, a fraction in the scenario).
+    #[arg(long, value_name = "PCT")]
+    pub speed_tolerance: Option<f64>,
+    /// How far from its timetable a robot using the buffers may still arrive, seconds
+    /// (`robot.timing_residual`) [default: 0.1 when a tolerance is set].
+    #[arg(long, value_name = "S")]
+    pub timing_residual: Option<f64>,
+}
+
+impl TimingArgs {
+    /// `scenario` with the flags' tolerances in its `robot` section (itself when none is
+    /// given), validated again.
+    ///
+    /// # Errors
+    /// [`CliError::InvalidScenario`] naming the field when a value is out of range.
+    pub fn apply(&self, origin: &str, scenario: Scenario) -> Result<Scenario, CliError> {
+        if self.start_delay_tolerance.is_none()
+            && self.speed_tolerance.is_none()
+            && self.timing_residual.is_none()
+        {
+            return Ok(scenario);
+        }
+        let mut model = scenario.model().clone();
+        if let Some(seconds) = self.start_delay_tolerance {
+            model.robot.start_delay_tolerance = seconds;
+        }
+        if let Some(percent) = self.speed_tolerance {
+            model.robot.speed_tolerance = percent / 100.0;
+        }
+        if let Some(seconds) = self.timing_residual {
+            model.robot.timing_residual = Some(seconds);
+        }
+        match Scenario::from_file_model(model) {
+            Ok(scenario) => Ok(scenario),
+            Err(ScenarioError::Invalid(problems)) => Err(CliError::InvalidScenario {
+                origin: format!("{origin} with the timing flags"),
+                problems,
+            }),
+            Err(error) => Err(CliError::Scenario(error)),
+        }
+    }
+}
+
 pub(crate) fn read_plan(path: &Path) -> Result<PlanFile, CliError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {

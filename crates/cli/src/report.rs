@@ -65,16 +65,28 @@ pub fn summary_tables(origin: &str, plans: &[PlanFile], out_dir: &Path) -> Strin
             ),
             None => "one robot".to_string(),
         };
+        let buffers = match &plan.timing {
+            Some(timing) => format!(
+                "; buffered for start delays up to {} s and speeds off by up to {} %, arrivals within {} s",
+                timing.start_delay_tolerance,
+                timing.speed_tolerance * 100.0,
+                timing.residual
+            ),
+            None => String::new(),
+        };
         let margin = match plan.metrics.timing_margin {
             Some(margin) if margin >= plan.metrics.full_time => {
                 "; no start delay leaves a download short".to_string()
             }
+            Some(margin) if plan.timing.is_some() => format!(
+                "; open loop, without the buffers, a start delay over {margin:.2} s leaves a download short"
+            ),
             Some(margin) => format!("; a start delay over {margin:.2} s leaves a download short"),
             None => String::new(),
         };
         let _ = writeln!(
             text,
-            "k = {}: {} ({separation}{margin})",
+            "k = {}: {} ({separation}{buffers}{margin})",
             plan.k,
             out_dir.join(format!("plan-k{}.json", plan.k)).display()
         );
