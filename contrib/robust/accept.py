@@ -38,12 +38,20 @@ def run(*args):
 
 
 def plans(scenario, preset, tag, extra):
-    out = OUT / tag / preset
-    args = ["plan", *([scenario] if scenario else []), "--preset", preset, "--agents", "2..5",
-            "--out", str(out), "--no-svg", "--no-animation", *extra]
-    run(*args)
-    folder = next(out.iterdir())
-    return {k: folder / f"plan-k{k}.json" for k in KS}
+    """The plan files per k (planned one k at a time), `None` for a k that fails to plan."""
+    found = {}
+    for k in KS:
+        out = OUT / tag / preset / f"k{k}"
+        args = ["plan", *([scenario] if scenario else []), "--preset", preset, "--agents",
+                str(k), "--out", str(out), "--no-svg", "--no-animation", *extra]
+        done = subprocess.run([BIN, *args], capture_output=True, text=True)
+        if done.returncode != 0:
+            print(f"{tag} {preset} k = {k}: {done.stderr.strip()}", file=sys.stderr, flush=True)
+            found[k] = None
+            continue
+        folder = next(out.iterdir())
+        found[k] = folder / f"plan-k{k}.json"
+    return found
 
 
 def simulate(plan, policy, *extra):
@@ -68,6 +76,9 @@ def main():
             base = plans(scenario, preset, f"{name}/base", [])
             buffered = plans(scenario, preset, f"{name}/buffered", TOLERANCES)
             for k in KS:
+                if base[k] is None or buffered[k] is None:
+                    failures.append(dict(field=name, preset=preset, k=k, planned=False))
+                    continue
                 plain = json.loads(base[k].read_text())
                 safe = json.loads(buffered[k].read_text())
                 verdict = run("verify", str(buffered[k]))
@@ -98,6 +109,8 @@ def main():
     for preset in ["paper", "improved"]:
         for k in KS:
             group = [r for r in rows if r["preset"] == preset and r["k"] == k]
+            if not group:
+                continue
             costs = [r["buffered"] / r["base"] - 1 for r in group]
             print(f"| {preset} | {k} | {len(group)} | {statistics.mean(r['base'] for r in group):.1f} s | "
                   f"{statistics.mean(r['buffered'] for r in group):.1f} s | "
@@ -121,6 +134,9 @@ def main():
                   f"{100 * p50:+.1f} % / {100 * p95:+.1f} % (median over fields) | "
                   f"{sum(r['separation'] for r in group)} of {RUNS * len(group)} | "
                   f"{min(r['closest'] for r in group):.3f} m |")
+    unplanned = [f for f in failures if f.get("planned") is False]
+    refused = ", ".join("{field} {preset} k = {k}".format(**f) for f in unplanned)
+    print(f"\nPlans refused: {len(unplanned)} of {len(fields) * 2 * len(KS)} ({refused})")
     if failures:
         sys.exit(f"{len(failures)} plans failed: {failures[:5]}")
 

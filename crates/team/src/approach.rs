@@ -154,11 +154,13 @@ impl Window {
         let middle = sample(a, b, 0.5 * (from + to));
         let rate = same_circle_rate(a, middle.piece_a, b, middle.piece_b).unwrap_or(speed);
         let reach = 0.5 * rate * (to - from);
+        // Two robots confined to two circles for the whole window are at least their gap apart.
+        let gap = confined_gap(a, middle.piece_a, b, middle.piece_b).unwrap_or(f64::NEG_INFINITY);
         Window {
             from,
             to,
             middle,
-            lower_bound: middle.distance - reach,
+            lower_bound: (middle.distance - reach).max(gap),
         }
     }
 }
@@ -262,11 +264,25 @@ fn same_circle_rate(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Opt
     }
 }
 
-/// The robots' distance at `time`, at its worst over their reaches ([`Trajectory::with_reach`]).
+/// The robots' distance at `time`, at its worst over their reaches ([`Trajectory::with_reach`]),
+/// but never below the gap of two different circles both are confined to
+/// ([`Trajectory::with_confinement`]).
+/// The gap between the two different circles robots `a` (on piece `pa`) and `b` (on `pb`) are
+/// confined to, if both are.
+fn confined_gap(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Option<f64> {
+    let ((ca, ra), (cb, rb)) = (a.confinement(pa)?, b.confinement(pb)?);
+    (ca != cb).then(|| ca.distance(cb) - ra - rb)
+}
+
 fn sample(a: &Trajectory, b: &Trajectory, time: f64) -> Approach {
     let (piece_a, piece_b) = (a.piece_at(time), b.piece_at(time));
+    let nominal = a.position(time).distance(b.position(time));
+    let mut distance = nominal - a.reach(piece_a) - b.reach(piece_b);
+    if let Some(gap) = confined_gap(a, piece_a, b, piece_b) {
+        distance = distance.max(gap);
+    }
     Approach {
-        distance: a.position(time).distance(b.position(time)) - a.reach(piece_a) - b.reach(piece_b),
+        distance,
         time,
         piece_a,
         piece_b,

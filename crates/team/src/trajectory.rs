@@ -34,6 +34,7 @@ pub struct TimedPiece {
 pub struct Trajectory {
     pieces: Vec<TimedPiece>,
     reach: Vec<f64>,
+    confined: Vec<bool>,
 }
 
 impl Trajectory {
@@ -42,6 +43,7 @@ impl Trajectory {
         Self {
             pieces,
             reach: Vec::new(),
+            confined: Vec::new(),
         }
     }
 
@@ -60,12 +62,36 @@ impl Trajectory {
     /// assert!((closest_approach(&a, &b, 10.0, 1e-9).distance - 3.5).abs() < 1e-9);
     /// ```
     pub fn with_reach(pieces: Vec<TimedPiece>, reach: Vec<f64>) -> Self {
-        Self { pieces, reach }
+        Self {
+            pieces,
+            reach,
+            confined: Vec::new(),
+        }
+    }
+
+    /// The same trajectory with `confined[i]` saying that, whatever its timing error, the
+    /// robot is on the circle of piece `i` (an arc) all the while it drives it: two robots
+    /// confined to two circles are at least the circles' gap apart. Missing entries are
+    /// `false`.
+    pub fn with_confinement(mut self, confined: Vec<bool>) -> Self {
+        self.confined = confined;
+        self
     }
 
     /// How far from its planned position the robot may be on piece `index`, metres.
     pub fn reach(&self, index: usize) -> f64 {
         self.reach.get(index).copied().unwrap_or(0.0)
+    }
+
+    /// The circle (centre, radius) the robot cannot leave while on piece `index`, if any.
+    pub fn confinement(&self, index: usize) -> Option<(DVec2, f64)> {
+        if !self.confined.get(index).copied().unwrap_or(false) {
+            return None;
+        }
+        match self.pieces.get(index)?.segment {
+            Segment::Arc(arc) => Some((arc.center, arc.radius)),
+            Segment::Line(_) => None,
+        }
     }
 
     /// The pieces.

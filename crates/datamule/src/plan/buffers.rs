@@ -88,63 +88,17 @@ impl BufferRule {
             .collect()
     }
 
-    /// How far (metres) a robot driving `sub_path` under the tolerances may be from its
-    /// planned position on each of its segments (the separation rule): `v (1 + E) δ`, with
-    /// `δ` the start delay plus the build-up on the start stay, what can be off before the
-    /// correction on a leg, the residual, the slack and the build-up on a stay.
-    pub fn reaches(&self, sub_path: &SubPath, room: JogRoom<'_>) -> Vec<f64> {
-        let e = self.timing.speed;
-        let build_up = |seconds: f64| seconds * e / (1.0 - e);
-        let ledger = self.ledger(sub_path, room);
-        let stays: Vec<(f64, f64)> = std::iter::once(&sub_path.start_visit)
-            .chain(&sub_path.visits)
-            .chain(std::iter::once(&sub_path.end_visit))
-            .map(|visit| (visit.arrival_time, visit.leave_time))
-            .collect();
-        // On a stay the offset grows from the arrival (the start stay's from the delay); on a
-        // leg the correction is spread over the leg, so the offset goes from at most `in`
-        // at the departure to at most `out` at the arrival, linearly: each segment is taken
-        // at the worse of its two ends.
-        let stay_offset = |circle: usize, end: f64| {
-            let (arrival, _) = stays[circle];
-            if circle == 0 {
-                self.timing.start_delay + build_up(end)
-            } else {
-                let slack = ledger.get(circle - 1).map_or(0.0, |leg| leg.out);
-                self.timing.residual + slack + build_up(end - arrival)
-            }
-        };
-        let leg_offset = |leg: usize, from: f64, to: f64| {
-            ledger.get(leg).map_or(0.0, |entry| {
-                let (depart, arrive) = (stays[leg].1, stays[leg + 1].0);
-                let share = |t: f64| {
-                    if arrive > depart {
-                        ((t - depart) / (arrive - depart)).clamp(0.0, 1.0)
-                    } else {
-                        1.0
-                    }
-                };
-                let before = entry.in_late.max(entry.in_early);
-                let at = |t: f64| (1.0 - share(t)) * before + share(t) * entry.out;
-                self.timing.residual + at(from).max(at(to))
-            })
-        };
-        sub_path
-            .segments
-            .iter()
-            .map(|segment| {
-                let offset = match segment.part {
-                    PathPart::OnCircle { circle } => {
-                        stay_offset(circle.min(stays.len() - 1), segment.end_time)
-                    }
-                    PathPart::Leg { leg } | PathPart::Jog { leg } if leg + 1 < stays.len() => {
-                        leg_offset(leg, segment.start_time, segment.end_time)
-                    }
-                    PathPart::Leg { .. } | PathPart::Jog { .. } => 0.0,
-                };
-                self.metres(offset)
-            })
-            .collect()
+    /// The separation rule's view of `sub_path` ([`Slack`]).
+    pub fn slack(&self, sub_path: &SubPath, room: JogRoom<'_>) -> Slack {
+        Slack {
+            rule: *self,
+            ledger: self.ledger(sub_path, room),
+            stays: std::iter::once(&sub_path.start_visit)
+                .chain(&sub_path.visits)
+                .chain(std::iter::once(&sub_path.end_visit))
+                .map(|visit| (visit.arrival_time, visit.leave_time))
+                .collect(),
+        }
     }
 
     /// The seconds, up to `wanted`, by which `alternative`'s jog can grow in place
@@ -203,6 +157,85 @@ pub(crate) struct LegBuffer {
     /// How far off its timetable it can still arrive after the correction (beyond the
     /// residual), seconds: the arrival slack of the circle the leg enters.
     pub out: f64,
+}
+
+/// Where a robot driving a sub-path under the tolerances can be (the separation rule,
+/// `docs/model.md`, Time buffers): how far from its planned position, and when it cannot have
+/// left the circle it is planned on.
+#[derive(Debug, Clone)]
+pub(crate) struct Slack {
+    rule: BufferRule,
+    ledger: Vec<LegBuffer>,
+    /// `(A_c, L_c)` per circle: the start (`A_0 = 0`), the sensors, the upload.
+    stays: Vec<(f64, f64)>,
+}
+
+impl Slack {
+    fn late(&self, seconds: f64) -> f64 {
+        let e = self.rule.timing.speed;
+        seconds * e / (1.0 - e)
+    }
+
+    /// The arrival tolerance `a_c` of circle `circle` beyond the residual: what the leg into it
+    /// leaves (0 for the start).
+    fn out(&self, circle: usize) -> f64 {
+        circle
+            .checked_sub(1)
+            .and_then(|leg| self.ledger.get(leg))
+            .map_or(0.0, |leg| leg.out)
+    }
+
+    /// How far (metres) from its planned position the robot may be while it drives `part`
+    /// from `from` to `to`: `v (1 + E) δ`, `δ` taken at the worse end (it grows on a stay
+    /// from the arrival, and on a leg goes linearly from what can be off at its start to what
+    /// it leaves on arrival).
+    pub fn reach(&self, part: PathPart, from: f64, to: f64) -> f64 {
+        let timing = &self.rule.timing;
+        let last = self.stays.len() - 1;
+        let offset = match part {
+            PathPart::OnCircle { circle: 0 } => timing.start_delay + self.late(to),
+            PathPart::OnCircle { circle } => {
+                let circle = circle.min(last);
+                let (arrival, _) = self.stays[circle];
+                timing.residual + self.out(circle) + self.late(to - arrival)
+            }
+            PathPart::Leg { leg } | PathPart::Jog { leg } if leg < last => {
+                let entry = &self.ledger[leg];
+                let (depart, arrive) = (self.stays[leg].1, self.stays[leg + 1].0);
+                let share = |t: f64| {
+                    if arrive > depart {
+                        ((t - depart) / (arrive - depart)).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    }
+                };
+                let before = entry.in_late.max(entry.in_early);
+                let at = |t: f64| (1.0 - share(t)) * before + share(t) * entry.out;
+                timing.residual + at(from).max(at(to))
+            }
+            PathPart::Leg { .. } | PathPart::Jog { .. } => 0.0,
+        };
+        self.rule.metres(offset)
+    }
+
+    /// When the robot is surely on circle `circle` whatever its timing error: from the latest
+    /// it can join (its arrival tolerance after `A_c`; the start from 0) to the earliest it
+    /// can leave (its early offset and what a fast robot gains on the stay before `L_c`; the
+    /// upload: never).
+    pub fn confined(&self, circle: usize) -> (f64, f64) {
+        let e = self.rule.timing.speed;
+        let last = self.stays.len() - 1;
+        let circle = circle.min(last);
+        let (arrival, leave) = self.stays[circle];
+        if circle == 0 {
+            return (0.0, leave - leave * e / (1.0 + e));
+        }
+        let joined = self.rule.timing.residual + self.out(circle);
+        if circle == last {
+            return (arrival + joined, f64::INFINITY);
+        }
+        (arrival + joined, leave - joined - (leave - arrival) * e / (1.0 + e))
+    }
 }
 
 /// `retime(jogs, slack)` re-times the sub-path with `jogs[leg]` metres of jog on top of its

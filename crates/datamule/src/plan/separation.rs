@@ -3,7 +3,10 @@
 //! instant (`datamule-team`'s prioritized planning), and the plan reports the least distance
 //! reached.
 
-use datamule_aco_dynamic::{DynamicError, SubPath, SubPathProblem, retime_sub_path};
+use datamule_aco_dynamic::{
+    DynamicError, PathPart, SubPath, SubPathProblem, TimedSegment, retime_sub_path,
+};
+use datamule_geometry::{Arc, Segment};
 use datamule_format::AgentPlan;
 use datamule_geometry::{HullIndex, Rect};
 use datamule_team::{
@@ -134,29 +137,76 @@ pub(crate) fn delayed(
 /// buffers' separation rule, when the scenario sets tolerances) and when it leaves each
 /// circle it may wait on (the start, then every sensor node).
 fn timed(sub_path: &SubPath, room: JogRoom<'_>) -> Timed {
-    let pieces: Vec<TimedPiece> = sub_path
-        .segments
-        .iter()
-        .map(|timed| TimedPiece {
-            segment: timed.segment,
-            start_time: timed.start_time,
-            end_time: timed.end_time,
-        })
-        .collect();
     let departures = std::iter::once(sub_path.start_visit.leave_time)
         .chain(sub_path.visits.iter().map(|visit| visit.leave_time))
         .collect();
+    let piece = |timed: &TimedSegment| TimedPiece {
+        segment: timed.segment,
+        start_time: timed.start_time,
+        end_time: timed.end_time,
+    };
     let trajectory = match &room.buffers {
-        None => Trajectory::new(pieces),
+        None => Trajectory::new(sub_path.segments.iter().map(piece).collect()),
         Some(rule) => {
-            let reach = rule.reaches(sub_path, room);
-            Trajectory::with_reach(pieces, reach)
+            // Each stay's arc cut where the robot is surely on its circle, so that two robots
+            // surely on two circles are taken at the circles' gap.
+            let slack = rule.slack(sub_path, room);
+            let (mut pieces, mut reach, mut confined) = (Vec::new(), Vec::new(), Vec::new());
+            for timed in &sub_path.segments {
+                let cuts = match (timed.part, timed.segment) {
+                    (PathPart::OnCircle { circle }, Segment::Arc(arc)) => {
+                        let (from, to) = slack.confined(circle);
+                        split_arc(arc, timed.start_time, timed.end_time, from, to)
+                    }
+                    _ => vec![(piece(timed), false)],
+                };
+                for (cut, surely_on) in cuts {
+                    reach.push(slack.reach(timed.part, cut.start_time, cut.end_time));
+                    confined.push(surely_on);
+                    pieces.push(cut);
+                }
+            }
+            Trajectory::with_reach(pieces, reach).with_confinement(confined)
         }
     };
     Timed {
         trajectory,
         departures,
     }
+}
+
+/// `arc`, driven from `start` to `end`, cut at `from` and `to` (where they fall inside): the
+/// pieces in order, each marked whether it lies within `[from, to]`.
+fn split_arc(arc: Arc, start: f64, end: f64, from: f64, to: f64) -> Vec<(TimedPiece, bool)> {
+    let mut times = vec![start];
+    times.extend([from, to].into_iter().filter(|&t| t > start && t < end));
+    times.push(end);
+    let duration = end - start;
+    let angle_at = |t: f64| {
+        if duration > 0.0 {
+            arc.start_angle + arc.sweep * (t - start) / duration
+        } else {
+            arc.start_angle
+        }
+    };
+    times
+        .windows(2)
+        .filter(|w| w[1] > w[0] || duration <= 0.0)
+        .map(|w| {
+            let piece = TimedPiece {
+                segment: Segment::Arc(Arc {
+                    center: arc.center,
+                    radius: arc.radius,
+                    start_angle: angle_at(w[0]),
+                    sweep: angle_at(w[1]) - angle_at(w[0]),
+                }),
+                start_time: w[0],
+                end_time: w[1],
+            };
+            let middle = 0.5 * (w[0] + w[1]);
+            (piece, middle >= from && middle <= to)
+        })
+        .collect()
 }
 
 /// The least distance between two robots of the plan while both are in the field (see

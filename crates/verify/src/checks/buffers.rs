@@ -517,7 +517,10 @@ pub fn check_time_buffers(
             timing,
             violations,
         );
-        slacks.push(TimingSlack::of(timing, start_leave, &legs, &ledgers));
+        let start = outcome
+            .start
+            .map(|start| (start.leave, &scenario.nodes[start.node].orbit));
+        slacks.push(TimingSlack::of(timing, start, &legs, &ledgers));
     }
     let reach = scenario.speed * timing.fastest();
     crate::checks::team::check_robust_separation(scenario, plan_model, &slacks, reach, violations);

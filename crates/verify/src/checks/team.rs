@@ -135,6 +135,10 @@ pub fn check_separation(
 pub struct TimingSlack {
     /// The knots `(t, δ)`, seconds.
     pub knots: Vec<(f64, f64)>,
+    /// `(from, to, centre, radius)`: while `from ≤ t ≤ to` the robot is on that circle
+    /// whatever its timing error (its stay there, shrunk by how late it can join and how early
+    /// it can leave).
+    pub confined: Vec<(f64, f64, DVec2, f64)>,
 }
 
 impl TimingSlack {
@@ -146,33 +150,53 @@ impl TimingSlack {
     /// - stay `c` (the upload too, and on after it): `ρ + out + (t − A_c) E/(1−E)`.
     pub(crate) fn of(
         timing: &crate::model::TimingModel,
-        start_leave: f64,
+        start: Option<(f64, &crate::model::Orbit)>,
         legs: &[crate::checks::buffers::Leg<'_>],
         ledgers: &[crate::checks::buffers::LegLedger],
     ) -> TimingSlack {
         let late = timing.late_rate();
+        let early = timing.early_rate();
         let rho = timing.residual;
+        let start_leave = start.map_or(0.0, |(leave, _)| leave);
         let mut knots = vec![
             (0.0, timing.start_delay),
             (start_leave, timing.start_delay + start_leave * late),
         ];
-        for (leg, ledger) in legs.iter().zip(ledgers) {
+        let mut confined = Vec::new();
+        if let Some((leave, orbit)) = start {
+            confined.push((0.0, leave - leave * early, orbit.center, orbit.radius));
+        }
+        for (index, (leg, ledger)) in legs.iter().zip(ledgers).enumerate() {
             knots.push((leg.previous_leave, rho + ledger.before()));
             knots.push((leg.arrival, rho + ledger.after()));
             knots.push((leg.arrival, rho + ledger.after()));
-            knots.push((
-                leg.leave,
-                rho + ledger.after() + (leg.leave - leg.arrival) * late,
-            ));
+            knots.push((leg.leave, rho + ledger.after() + (leg.leave - leg.arrival) * late));
+            let joined = rho + ledger.after();
+            let leaves = if index + 1 == legs.len() && leg.claim.is_none() {
+                f64::INFINITY
+            } else {
+                leg.leave - joined - (leg.leave - leg.arrival) * early
+            };
+            let orbit = &leg.node.orbit;
+            confined.push((leg.arrival + joined, leaves, orbit.center, orbit.radius));
         }
-        TimingSlack { knots }
+        TimingSlack { knots, confined }
+    }
+
+    /// The circle the robot surely is on at `t`, if any.
+    pub fn confined_at(&self, t: f64) -> Option<(DVec2, f64)> {
+        self.confined
+            .iter()
+            .find(|&&(from, to, _, _)| from <= t && t <= to)
+            .map(|&(_, _, centre, radius)| (centre, radius))
     }
 
     /// `δ(t)`, seconds (0 without knots).
     ///
     /// ```
     /// use datamule_verify::checks::team::TimingSlack;
-    /// let slack = TimingSlack { knots: vec![(0.0, 1.0), (2.0, 3.0), (2.0, 0.5), (4.0, 0.5)] };
+    /// let knots = vec![(0.0, 1.0), (2.0, 3.0), (2.0, 0.5), (4.0, 0.5)];
+    /// let slack = TimingSlack { knots, confined: Vec::new() };
     /// assert_eq!(slack.at(1.0), 2.0);
     /// assert_eq!(slack.at(3.0), 0.5);
     /// assert_eq!(slack.at(9.0), 0.5);
@@ -238,7 +262,18 @@ pub fn check_robust_separation(
             };
             let required =
                 |i: usize| separation + reach * (slack_tracks[first][i] + slack_tracks[second][i]);
+            // Two robots surely on two different circles are at least the circles' gap apart.
+            let apart_by_circles = |i: usize| {
+                let t = i as f64 * step;
+                let circles = slacks.get(first).and_then(|s| s.confined_at(t)).zip(
+                    slacks.get(second).and_then(|s| s.confined_at(t)),
+                );
+                circles.is_some_and(|((ca, ra), (cb, rb))| {
+                    ca != cb && ca.distance(cb) - ra - rb >= separation
+                })
+            };
             let worst = (0..=together)
+                .filter(|&i| !apart_by_circles(i))
                 .map(|i| {
                     let distance = tracks[first][i].distance(tracks[second][i]);
                     (i, distance, required(i))
