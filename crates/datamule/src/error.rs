@@ -44,6 +44,35 @@ pub enum PlanError {
         /// Sensor nodes listed.
         sensors: usize,
     },
+    /// Algorithm 2's `n' × n'` tables (distances, heuristic, pheromone, the improved preset's
+    /// obstacle-aware matrix) would need more memory than [`crate::plan::MATRIX_MEMORY_LIMIT`]:
+    /// plan fewer sensor nodes at once (split the field).
+    #[error(
+        "{sensors} sensor nodes: with {k} start nodes and {ends} end nodes algorithm 2 holds \
+         {nodes} × {nodes} tables needing about {bytes_gb:.1} GB, more than the limit of \
+         {limit_gb:.1} GB ({max_nodes} nodes); plan at most {max_sensors} sensor nodes at once \
+         (split the field into parts)",
+        bytes_gb = *bytes / 1e9,
+        limit_gb = *limit / 1e9,
+    )]
+    TooManyNodes {
+        /// Sensor nodes in the scenario.
+        sensors: usize,
+        /// Agents (start nodes) of the run.
+        k: usize,
+        /// End nodes in the scenario.
+        ends: usize,
+        /// `n'`: start, sensor and end nodes of the clustering's indexing.
+        nodes: usize,
+        /// The estimated bytes ([`crate::plan::MATRIX_BYTES_PER_ENTRY`] · `n'²`).
+        bytes: f64,
+        /// [`crate::plan::MATRIX_MEMORY_LIMIT`].
+        limit: f64,
+        /// The largest `n'` within the limit.
+        max_nodes: usize,
+        /// The most sensor nodes within the limit with these start and end nodes.
+        max_sensors: usize,
+    },
     /// Algorithm 2 would run far too long with these parameters (the paper's `m = n'/2` teams
     /// and 20 % candidate lists grow as `n³` per cycle): lower `solver.cluster.cycles`,
     /// `solver.cluster.teams` or `solver.cluster.candidate_fraction`.

@@ -75,7 +75,8 @@ pub struct LowerBoundParts {
     /// A bound on the time by which every top-priority node has been read (the plan's
     /// `priority_time`): `max_i [reach_i/v + g_i/r1]` over the top-priority nodes, seconds.
     pub priority: f64,
-    /// The total travel of all agents together by assignment on the circle gaps, metres: the
+    /// The total travel of all agents together by assignment on the circle gaps, metres (0, not
+    /// computed, with more than [`ASSIGNMENT_MAX_NODES`] start and sensor nodes): the
     /// cheapest way to give every start and every sensor one successor (a different sensor or
     /// an end node) and every sensor one predecessor, each link costing the gap between its
     /// circles (see `docs/lower-bound.md`).
@@ -86,6 +87,11 @@ pub struct LowerBoundParts {
     /// seconds; [`LowerBoundParts::single_node`] is the largest.
     pub node_times: Vec<f64>,
 }
+
+/// The most start and sensor nodes (`k + n`) whose assignment term [`lower_bound`] computes:
+/// the Hungarian algorithm takes `O((k + n)³)` time and `(k + n)²` 8-byte costs, about 1 s at the
+/// limit; `datamule plan` on 10 000 nodes spent hours in it after planning.
+pub const ASSIGNMENT_MAX_NODES: usize = 1000;
 
 /// Why a lower bound could not be computed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -147,7 +153,8 @@ pub fn ratio(makespan: f64, bound: f64) -> f64 {
 ///    with one hub joined at `min(reach_i, home_i)`;
 /// 4. shared work `= (travel/v + 2 Σ g_i/r1) / k`; the bound is the larger of 2 and 4.
 ///
-/// `O(n² + n k)` time, `O(n)` memory.
+/// `O(n² + n k)` time, `O(n)` memory, plus the assignment term's `O((k + n)³)` time and
+/// `O((k + n)²)` memory up to [`ASSIGNMENT_MAX_NODES`] nodes (left out above).
 pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBoundError> {
     if k == 0 {
         return Err(LowerBoundError::NoAgents);
@@ -236,7 +243,13 @@ pub fn lower_bound(scenario: &Scenario, k: usize) -> Result<LowerBound, LowerBou
             .map(|start| transfer_of(start.data))
             .sum::<f64>();
     let shared_work = (travel / speed + transfer) / k as f64;
-    let assignment_travel = gap_assignment(&poses, &circles, &home, &direct);
+    // The Hungarian algorithm is cubic in time and quadratic in memory: above the limit the
+    // assignment term is left out (0, so `assignment` is `value`).
+    let assignment_travel = if k + circles.len() <= ASSIGNMENT_MAX_NODES {
+        gap_assignment(&poses, &circles, &home, &direct)
+    } else {
+        0.0
+    };
     let assignment_work = (assignment_travel / speed + transfer) / k as f64;
     let value = single_node.max(shared_work);
     Ok(LowerBound {
@@ -455,6 +468,27 @@ mod tests {
         // N2: 32 m from the pose, 32 m from E1: 64 / 4 + 4 = 20 s (N1 and N3 tie with it).
         assert!((bound.parts.single_node - 20.0).abs() < 1e-9);
         assert_eq!(bound.value, bound.parts.shared_work);
+    }
+
+    #[test]
+    fn the_assignment_term_is_left_out_above_its_node_limit() {
+        // Before the limit, `datamule plan` on a 10 000-node field ran the cubic Hungarian
+        // algorithm for hours after planning, for the bound table.
+        let grid = |n: usize| {
+            let file = crate::generate::generate(
+                &crate::generate::GenerateParams::new(n, 0, 2)
+                    .seed(1)
+                    .field_size(1200.0),
+            )
+            .expect("generated");
+            Scenario::from_file_model(file).expect("valid")
+        };
+        let small = lower_bound(&grid(20), 2).expect("bound");
+        assert!(small.parts.assignment_travel > 0.0);
+        let large = grid(ASSIGNMENT_MAX_NODES - 1);
+        let bound = lower_bound(&large, 2).expect("bound");
+        assert_eq!(bound.parts.assignment_travel, 0.0);
+        assert_eq!(bound.assignment, bound.value);
     }
 
     #[test]

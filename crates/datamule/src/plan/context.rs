@@ -7,6 +7,7 @@ use datamule_format::Preset;
 
 use crate::error::PlanError;
 use crate::plan::options::PlanOptions;
+use crate::plan::work::check_matrix_memory;
 use crate::preset::{ImproveParams, cluster_params, dynamic_params, improve_params};
 use crate::problem::{check_counts, cluster_problem, node_count, team_problem};
 use crate::scenario::Scenario;
@@ -42,6 +43,7 @@ impl<'a> PlanContext<'a> {
     pub fn new(scenario: &'a Scenario, options: &PlanOptions) -> Result<Self, PlanError> {
         let k = options.k;
         check_counts(scenario, k)?;
+        check_matrix_memory(k, scenario.sensors().len(), scenario.end_nodes().len())?;
         Ok(PlanContext {
             scenario,
             k,

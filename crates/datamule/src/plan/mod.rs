@@ -34,7 +34,7 @@ use context::PlanContext;
 pub use crate::error::PlanError;
 pub use options::PlanOptions;
 pub use progress::Progress;
-pub use work::CLUSTER_WORK_LIMIT;
+pub use work::{CLUSTER_WORK_LIMIT, MATRIX_BYTES_PER_ENTRY, MATRIX_MEMORY_LIMIT};
 
 /// Plans `options.k` agents on `scenario` (Algorithm 1).
 ///

@@ -10,6 +10,39 @@ use crate::error::PlanError;
 /// paper scenario needs about 2·10^7; 1000 nodes with the paper's parameters would need 2·10^14.
 pub const CLUSTER_WORK_LIMIT: f64 = 2e10;
 
+/// The most memory that `plan` lets Algorithm 2's `n' × n'` tables take, bytes (4 GB). The
+/// tables are sized by the input alone, so without this a 10 MB scenario of 135 000 sensor
+/// nodes asked for 146 GB at once and aborted; the 10 000-node grid of the suite needs 3.2 GB.
+pub const MATRIX_MEMORY_LIMIT: f64 = 4e9;
+
+/// Bytes per entry of `n'²` that a plan holds at its peak: four tables of 8-byte numbers (the
+/// distances, Algorithm 2's heuristic and pheromone, and the improved preset's obstacle-aware
+/// matrix or the copy the paper preset's problem takes); 3.1 GB measured for `n'` = 10 003.
+pub const MATRIX_BYTES_PER_ENTRY: f64 = 32.0;
+
+/// Refuses a plan whose `n' × n'` tables would need more than [`MATRIX_MEMORY_LIMIT`], before
+/// any of them is allocated.
+pub(crate) fn check_matrix_memory(k: usize, sensors: usize, ends: usize) -> Result<(), PlanError> {
+    let nodes = k + sensors + ends;
+    let bytes = MATRIX_BYTES_PER_ENTRY * (nodes as f64) * (nodes as f64);
+    if bytes > MATRIX_MEMORY_LIMIT {
+        let max_nodes = (MATRIX_MEMORY_LIMIT / MATRIX_BYTES_PER_ENTRY)
+            .sqrt()
+            .floor() as usize;
+        return Err(PlanError::TooManyNodes {
+            sensors,
+            k,
+            ends,
+            nodes,
+            bytes,
+            limit: MATRIX_MEMORY_LIMIT,
+            max_nodes,
+            max_sensors: max_nodes.saturating_sub(k + ends),
+        });
+    }
+    Ok(())
+}
+
 /// Refuses Algorithm 2 runs whose estimated work exceeds [`CLUSTER_WORK_LIMIT`], so that `plan`
 /// never hangs on a huge scenario.
 pub(crate) fn check_cluster_work(
@@ -105,6 +138,66 @@ mod tests {
         scenario = Scenario::from_file_model(model).expect("valid");
         let params = cluster_params(scenario.solver(), Preset::Paper, 0);
         assert!(check_cluster_work(&params, n_prime, 1000).is_ok());
+    }
+
+    #[test]
+    fn refuses_tables_larger_than_the_memory_limit_before_allocating_them() {
+        // 135 000 sensor nodes: the 146 GB a 10 MB scenario once asked for in one allocation.
+        let error = check_matrix_memory(2, 135_000, 1).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("135000 sensor nodes"), "{message}");
+        assert!(message.contains("135003 × 135003"), "{message}");
+        assert!(message.contains("583.2 GB"), "{message}");
+        assert!(
+            message.contains("limit of 4.0 GB (11180 nodes)"),
+            "{message}"
+        );
+        assert!(message.contains("at most 11177 sensor nodes"), "{message}");
+        assert!(check_matrix_memory(2, 11_177, 1).is_ok());
+        assert!(check_matrix_memory(2, 11_178, 1).is_err());
+        // The suite's 10 000-node grid stays within it.
+        assert!(check_matrix_memory(2, 10_000, 1).is_ok());
+    }
+
+    #[test]
+    fn a_plan_call_refuses_a_huge_field_before_building_its_matrix() {
+        // 20 000 sensor nodes: before the bound, the paper preset built a 3.2 GB distance
+        // matrix (12 s) and Algorithm 2's tables before refusing on its work limit, and the
+        // improved preset more; now both refuse before any table exists.
+        let sensors: Vec<String> = (0..20_000)
+            .map(|i| {
+                format!(
+                    "(id: \"N{i}\", center: ({}.0, {}.0), radius: 4.0, rotation: clockwise, \
+                     initial_angle: 0.0, data: 1.0, priority: 1)",
+                    (i % 200) * 20 + 10,
+                    (i / 200) * 20 + 10
+                )
+            })
+            .collect();
+        let text = format!(
+            "(field: (width: 4100.0, height: 2000.0), \
+             agents: [(id: \"S1\", center: (4050.0, 20.0), radius: 4.0, rotation: clockwise, start_angle: 0.0), \
+                      (id: \"S2\", center: (4050.0, 60.0), radius: 4.0, rotation: clockwise, start_angle: 0.0)], \
+             end_nodes: [(id: \"E1\", center: (4050.0, 1000.0), radius: 4.0, rotation: clockwise, initial_angle: 0.0)], \
+             sensors: [{}])",
+            sensors.join(", ")
+        );
+        let scenario = Scenario::from_ron_str(&text).expect("valid");
+        for preset in [Preset::Paper, Preset::Improved] {
+            let options = crate::PlanOptions::new(2).preset(preset);
+            let error = crate::plan(&scenario, &options).unwrap_err();
+            assert!(
+                matches!(
+                    error,
+                    PlanError::TooManyNodes {
+                        sensors: 20_000,
+                        nodes: 20_003,
+                        ..
+                    }
+                ),
+                "{error}"
+            );
+        }
     }
 
     #[test]
