@@ -26,6 +26,12 @@ pub const HULL_GAP: f64 = 1.0;
 /// How many random positions are tried for one circle or obstacle before giving up.
 pub const MAX_ATTEMPTS: usize = 20_000;
 
+/// The field area one generated obstacle needs, m²: the square around its largest outline
+/// (18 m across). A field of side `s` holds at most `s² / OBSTACLE_AREA` obstacles (123 in the
+/// paper's 200 m field); more are refused before any is placed, since they would only pile up
+/// into one hull (100 000 obstacles in a 200 m field ran for minutes merging them).
+pub const OBSTACLE_AREA: f64 = 324.0;
+
 /// What to generate.
 ///
 /// # Examples
@@ -75,6 +81,22 @@ pub enum GenerateError {
         what: String,
         /// Attempts made.
         attempts: usize,
+    },
+    /// More obstacles than the field holds ([`OBSTACLE_AREA`] each): ask for fewer obstacles
+    /// or a bigger field.
+    #[error(
+        "{obstacles} obstacles do not fit a {field_size} m field: it holds at most {most} \
+         ({OBSTACLE_AREA} m² each); lower --obstacles or raise --field (at least {needed:.0} m)"
+    )]
+    TooManyObstacles {
+        /// Obstacles requested.
+        obstacles: usize,
+        /// Field side requested.
+        field_size: f64,
+        /// The most obstacles the field holds.
+        most: usize,
+        /// The smallest field side that holds them, metres.
+        needed: f64,
     },
     /// The generated scenario failed validation (a generator bug).
     #[error("the generated scenario is invalid")]
@@ -134,6 +156,15 @@ pub fn generate(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> 
             nodes: params.nodes,
             agents: params.agents,
             field_size: size,
+        });
+    }
+    let most = (size * size / OBSTACLE_AREA).floor() as usize;
+    if params.obstacles > most {
+        return Err(GenerateError::TooManyObstacles {
+            obstacles: params.obstacles,
+            field_size: size,
+            most,
+            needed: (params.obstacles as f64 * OBSTACLE_AREA).sqrt().ceil(),
         });
     }
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
@@ -400,6 +431,30 @@ mod tests {
     }
 
     #[test]
+    fn more_obstacles_than_the_field_holds_are_refused_naming_both_knobs() {
+        // Before, 100 000 obstacles in the 200 m field ran for minutes (merging their hulls).
+        let error = generate(&GenerateParams::new(40, 100_000, 5)).unwrap_err();
+        let message = error.to_string();
+        assert!(
+            matches!(error, GenerateError::TooManyObstacles { most: 123, .. }),
+            "{message}"
+        );
+        for part in [
+            "100000 obstacles",
+            "at most 123",
+            "--obstacles",
+            "--field (at least 5693 m)",
+        ] {
+            assert!(message.contains(part), "`{part}` not in: {message}");
+        }
+        // At the limit the count is accepted (the placement may still find the field crowded).
+        assert!(!matches!(
+            generate(&GenerateParams::new(5, 123, 1)),
+            Err(GenerateError::TooManyObstacles { .. })
+        ));
+    }
+
+    #[test]
     fn impossible_requests_are_errors() {
         assert!(matches!(
             generate(&GenerateParams::new(0, 0, 1)),
@@ -416,7 +471,7 @@ mod tests {
         // A field too small for anything is an error, not a panic.
         assert!(matches!(
             generate(&GenerateParams::new(1, 2, 1).field_size(5.0)),
-            Err(GenerateError::Crowded { .. })
+            Err(GenerateError::TooManyObstacles { most: 0, .. })
         ));
     }
 }

@@ -194,6 +194,21 @@ pub enum ScenarioProblem {
         /// The vertex read.
         vertex: [f64; 2],
     },
+    /// An obstacle's safety hull has more corners than the planner handles in bounded time
+    /// (every tangent and collision query walks them): simplify the obstacle's outline.
+    #[error(
+        "{subject}: its safety hull has {corners} corners, more than the limit of {limit} \
+         (the planner's work grows with their square); simplify the obstacle's outline to fewer \
+         vertices on its convex hull"
+    )]
+    HullTooDetailed {
+        /// The obstacle (always [`Subject::Obstacle`]; a merged hull is named by its first).
+        subject: Subject,
+        /// Corners of its safety hull.
+        corners: usize,
+        /// The limit (`datamule::scenario::MAX_HULL_CORNERS`).
+        limit: usize,
+    },
     /// A node's circle enters an obstacle's safety hull: move the node or the obstacle.
     #[error("{subject}: circle enters the safety hull of {obstacle}")]
     CircleEntersHull {

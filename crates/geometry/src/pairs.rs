@@ -64,7 +64,7 @@ pub fn meeting_pairs(boxes: &[(DVec2, DVec2)]) -> Vec<(usize, usize)> {
 }
 
 /// Whether two boxes share a point.
-fn meet((low_a, high_a): (DVec2, DVec2), (low_b, high_b): (DVec2, DVec2)) -> bool {
+pub(crate) fn meet((low_a, high_a): (DVec2, DVec2), (low_b, high_b): (DVec2, DVec2)) -> bool {
     low_a.x <= high_b.x && low_b.x <= high_a.x && low_a.y <= high_b.y && low_b.y <= high_a.y
 }
 

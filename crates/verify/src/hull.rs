@@ -14,6 +14,7 @@
 //!    [`TOUCH_TOLERANCE`](crate::hull::TOUCH_TOLERANCE)) are replaced, first pair in index order first, by the hull of the
 //!    union of their obstacles, until none overlap.
 
+use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use glam::DVec2;
@@ -155,12 +156,7 @@ fn clean_convex_hull(points: &[DVec2]) -> Vec<DVec2> {
         .iter()
         .fold(0.0_f64, |largest, p| largest.max(p.abs().max_element()));
     let merge = POINT_MERGE_TOLERANCE * (1.0 + largest);
-    let mut distinct: Vec<DVec2> = Vec::with_capacity(points.len());
-    for &point in points {
-        if distinct.iter().all(|kept| kept.distance(point) > merge) {
-            distinct.push(point);
-        }
-    }
+    let distinct = distinct_points(points, merge);
     let mut hull = convex_hull(&distinct);
     // Drop the flattest vertex (the smallest height over its neighbours' chord) while it is
     // within the tolerance, so a sliver of nearly collinear points becomes its two ends.
@@ -188,6 +184,35 @@ fn clean_convex_hull(points: &[DVec2]) -> Vec<DVec2> {
         }
     }
     hull
+}
+
+/// The points in order, each dropped when it is within `merge` of a point kept before it.
+///
+/// The kept points are filed in square cells of side `merge`, so a point is compared only with
+/// the kept points of the cells around its own (two cells each way, a margin for the rounding
+/// of the cell index): the same points as comparing with every kept point, in `O(n)` instead of
+/// `O(n²)` (before, an obstacle of 100 000 points took 30 s, three times per plan).
+fn distinct_points(points: &[DVec2], merge: f64) -> Vec<DVec2> {
+    // |coordinate| / merge < 1e12 (merge is 1e-12 of the largest coordinate plus one), so the
+    // cell indices fit an i64.
+    let cell = |p: DVec2| ((p.x / merge).floor() as i64, (p.y / merge).floor() as i64);
+    let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    let mut distinct: Vec<DVec2> = Vec::with_capacity(points.len());
+    for &point in points {
+        let (x, y) = cell(point);
+        let near = (x - 2..=x + 2).any(|cx| {
+            (y - 2..=y + 2).any(|cy| {
+                cells
+                    .get(&(cx, cy))
+                    .is_some_and(|kept| kept.iter().any(|&k| distinct[k].distance(point) <= merge))
+            })
+        });
+        if !near {
+            cells.entry((x, y)).or_default().push(distinct.len());
+            distinct.push(point);
+        }
+    }
+    distinct
 }
 
 /// The vertices of the mitred outward offset of a clean convex polygon, segment or point.
@@ -257,6 +282,33 @@ fn outward_normal(from: DVec2, to: DVec2) -> DVec2 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn distinct_points_keep_what_comparing_with_every_kept_point_keeps() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Clusters of points a fraction of the tolerance apart, around cell borders.
+        let merge = 0.25;
+        let points: Vec<DVec2> = (0..2000)
+            .map(|i| {
+                let base = DVec2::new((i % 7) as f64 * 0.25, (i % 5) as f64 * 0.25);
+                base + DVec2::new(next() - 0.5, next() - 0.5) * 0.3
+            })
+            .collect();
+        let mut reference: Vec<DVec2> = Vec::new();
+        for &point in &points {
+            if reference.iter().all(|kept| kept.distance(point) > merge) {
+                reference.push(point);
+            }
+        }
+        assert!(reference.len() > 10);
+        assert_eq!(distinct_points(&points, merge), reference);
+    }
+
     use super::*;
     use crate::distance::{distance_segment_polygon, point_in_polygon};
     use crate::path::{Line, Segment};

@@ -386,3 +386,117 @@ fn large_scenarios_validate_within_the_bound() {
         assert!(message.contains(part), "`{part}` not in: {message}");
     }
 }
+
+/// Issue 26: one obstacle of 100 000 points in a disc (a point cloud whose hull is small): the
+/// verifier merged the points within its tolerance by comparing each with every point kept
+/// (30 s a plan in a release build, three times per obstacle); the plan is now made, verified
+/// and rendered within the bound, and its outputs stay small (the figures draw the hull).
+#[test]
+fn an_obstacle_of_100_000_points_plans_verifies_and_renders_within_the_bound() {
+    let text = point_obstacle_scenario(100_000, false);
+    let outcome = bounded("an obstacle of 100 000 points", move || {
+        let scenario = Scenario::from_ron_str(&text).map_err(|e| chain(&e))?;
+        let plan_file = plan(&scenario, &PlanOptions::new(2)).map_err(|e| chain(&e))?;
+        let report = verify_plan(scenario.model(), &plan_file);
+        assert!(report.is_viable(), "not viable:\n{report}");
+        check_outputs(&scenario, &plan_file, "an obstacle of 100 000 points");
+        let svg = datamule_cli::svg::plan_svg(&scenario, &plan_file);
+        let html = datamule_cli::animation::plan_html(&scenario, &plan_file);
+        Ok::<_, String>((svg.len(), html.len()))
+    });
+    let (svg, html) = outcome.expect("plans");
+    assert!(
+        svg < 100_000 && html < 200_000,
+        "figure {svg} B, page {html} B"
+    );
+}
+
+/// Issue 26: a round obstacle of 10 000 points has a safety hull of 10 000 corners, and
+/// planning around it grows with their square (1000 corners: 14 s, 3000: minutes in a release
+/// build); validation now refuses it, naming the obstacle, the corners and the limit.
+#[test]
+fn a_hull_with_more_corners_than_the_limit_is_refused_naming_the_obstacle() {
+    let text = point_obstacle_scenario(10_000, true);
+    let error = bounded("a round obstacle of 10 000 points", move || {
+        Scenario::from_ron_str(&text)
+            .map(|_| ())
+            .map_err(|e| chain(&e))
+    })
+    .expect_err("too many corners");
+    for part in [
+        "obstacle 1",
+        "10000 corners",
+        &format!("limit of {}", datamule::scenario::MAX_HULL_CORNERS),
+        "simplify",
+    ] {
+        assert!(error.contains(part), "`{part}` not in: {error}");
+    }
+    // At the limit it still plans.
+    let text = point_obstacle_scenario(datamule::scenario::MAX_HULL_CORNERS, true);
+    let scenario = Scenario::from_ron_str(&text).expect("valid at the limit");
+    assert_eq!(
+        scenario.hulls()[0].corners.len(),
+        datamule::scenario::MAX_HULL_CORNERS
+    );
+}
+
+/// Issue 26: `generate --obstacles 20000 --field 6000` merged the overlapping hulls by testing
+/// every candidate pair again after each merge (more than a minute in a release build, 2.5 s
+/// now); 100 000 obstacles in the 200 m field are refused before any is placed.
+#[test]
+fn twenty_thousand_generated_obstacles_generate_and_validate_within_the_bound() {
+    use datamule::generate::{GenerateError, GenerateParams, generate};
+    let hulls = bounded("20 000 generated obstacles", || {
+        let model = generate(&GenerateParams::new(40, 20_000, 5).field_size(6000.0))
+            .map_err(|e| e.to_string())?;
+        let scenario = Scenario::from_file_model(model).map_err(|e| chain(&e))?;
+        Ok::<_, String>(scenario.hulls().len())
+    })
+    .expect("generates");
+    assert!(hulls < 20_000, "{hulls} hulls: some obstacles merge");
+    let crowded = generate(&GenerateParams::new(40, 100_000, 5));
+    assert!(
+        matches!(crowded, Err(GenerateError::TooManyObstacles { .. })),
+        "{crowded:?}"
+    );
+}
+
+/// Four sensor nodes and two start nodes around one obstacle of `points` points in the middle
+/// of a 200 m field: on a circle of radius 30 m (`round`), else spread over that disc.
+fn point_obstacle_scenario(points: usize, round: bool) -> String {
+    use std::fmt::Write as _;
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut vertices = String::new();
+    for index in 0..points {
+        let (angle, radius) = if round {
+            (std::f64::consts::TAU * index as f64 / points as f64, 30.0)
+        } else {
+            (std::f64::consts::TAU * next(), 30.0 * next().sqrt())
+        };
+        let _ = write!(
+            vertices,
+            "({:.6}, {:.6}),",
+            100.0 + radius * angle.cos(),
+            100.0 + radius * angle.sin()
+        );
+    }
+    format!(
+        "(field: (width: 200.0, height: 200.0),\n\
+         agents: [(id: \"S1\", center: (20.0, 180.0), radius: 4.0, rotation: cw),\n\
+                  (id: \"S2\", center: (180.0, 180.0), radius: 4.0, rotation: cw)],\n\
+         end_nodes: [(id: \"E1\", center: (10.0, 10.0), radius: 4.0, rotation: ccw)],\n\
+         sensors: [\n\
+           (id: \"N1\", center: (20.0, 100.0), radius: 5.0, rotation: cw, data: 500000.0),\n\
+           (id: \"N2\", center: (180.0, 100.0), radius: 5.0, rotation: cw, initial_angle: 1.0, data: 500000.0),\n\
+           (id: \"N3\", center: (100.0, 180.0), radius: 5.0, rotation: ccw, initial_angle: 2.0, data: 500000.0, priority: 2),\n\
+           (id: \"N4\", center: (100.0, 20.0), radius: 5.0, rotation: ccw, initial_angle: 3.0, data: 500000.0, priority: 2),\n\
+         ],\n\
+         obstacles: [(vertices: [{vertices}])],\n)\n"
+    )
+}

@@ -19,6 +19,8 @@ use datamule_aco_dynamic::SharedHulls;
 use datamule_format::{Format, ScenarioError, ScenarioFile, SolverSpec};
 use datamule_transmission::RateModel;
 
+pub use validate::MAX_HULL_CORNERS;
+
 pub use build::{
     EndNode, Field, Obstacle, Robot, SensorNode, StartNode, alternative_source, rotation,
     rotation_spec, solver,

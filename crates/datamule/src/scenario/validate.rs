@@ -29,6 +29,7 @@ pub(super) fn validate(model: &ScenarioFile) -> Result<Vec<SafetyHull>, Vec<Scen
     check_start_data(&mut geometric, model, &circles);
     let hulls = hulls(&mut geometric, model);
     if let Some((hulls, file_index)) = &hulls {
+        check_hull_corners(&mut geometric, hulls, file_index);
         check_hull_entries(&mut geometric, &circles, hulls, file_index);
     }
     let solver_at = problems
@@ -178,6 +179,36 @@ fn hulls(
             });
             None
         }
+    }
+}
+
+/// The most corners a safety hull may have: every tangent and collision query of the planner
+/// walks a hull's corners, and the number of queries grows with them too, so planning around a
+/// hull grows with the square of its corners (a round obstacle of 300 points planned in 0.9 s,
+/// 1000 in 14 s, 3000 not within minutes, release build). A scenario with a hull beyond it is
+/// invalid ([`datamule_format::ScenarioProblem::HullTooDetailed`], naming the obstacle).
+pub const MAX_HULL_CORNERS: usize = 256;
+
+/// No safety hull may have more than [`MAX_HULL_CORNERS`] corners (a round pond drawn with
+/// 10 000 points: planning around it took minutes).
+fn check_hull_corners(
+    problems: &mut Vec<ScenarioProblem>,
+    hulls: &[SafetyHull],
+    file_index: &[usize],
+) {
+    for hull in hulls
+        .iter()
+        .filter(|hull| hull.corners.len() > MAX_HULL_CORNERS)
+    {
+        let index = hull
+            .sources
+            .first()
+            .map_or(0, |&s| file_index.get(s).copied().unwrap_or(s));
+        problems.push(ScenarioProblem::HullTooDetailed {
+            subject: Subject::Obstacle { index },
+            corners: hull.corners.len(),
+            limit: MAX_HULL_CORNERS,
+        });
     }
 }
 

@@ -131,25 +131,11 @@ pub fn safety_hulls(
         })?;
         hulls.push(hull);
     }
-    while let Some((first, second)) = first_overlapping_pair(&hulls) {
-        let absorbed = hulls.remove(second);
-        let kept = &hulls[first];
-        let mut points = kept.obstacle.clone();
-        points.extend_from_slice(&absorbed.obstacle);
-        let mut sources = kept.sources.clone();
-        sources.extend_from_slice(&absorbed.sources);
-        sources.sort_unstable();
-        // The points are finite and non-empty, so building cannot fail; keep the pair apart
-        // rather than panic if it ever did.
-        match build(&points, d_safe, r_min, sources) {
-            Ok(merged) => hulls[first] = merged,
-            Err(_) => {
-                hulls.insert(second, absorbed);
-                break;
-            }
-        }
-    }
-    Ok(hulls)
+    Ok(super::merge::merge_overlapping(
+        hulls,
+        |points, sources| build(points, d_safe, r_min, sources).ok(),
+        hulls_overlap,
+    ))
 }
 
 /// Whether two hulls' interiors overlap by more than [`TOUCH_TOLERANCE`].
@@ -375,26 +361,6 @@ fn remove_flat_vertices(polygon: &mut Vec<DVec2>, eps: f64) {
             }
         }
     }
-}
-
-/// The first pair `(first, second)` in index order whose hulls overlap.
-///
-/// Overlapping hulls have meeting bounding boxes, so only the pairs [`crate::meeting_pairs`]
-/// gives (boxes grown by [`TOUCH_TOLERANCE`] and a relative `1e-9` for rounding) are tested, in
-/// the same order as a scan of every pair: `O(h log h + pairs)` instead of `O(h²)`.
-fn first_overlapping_pair(hulls: &[SafetyHull]) -> Option<(usize, usize)> {
-    let boxes: Vec<(DVec2, DVec2)> = hulls
-        .iter()
-        .map(|hull| {
-            let (low, high) = hull.aabb();
-            let scale = 1.0 + low.abs().max_element().max(high.abs().max_element());
-            let pad = DVec2::splat(TOUCH_TOLERANCE + 1e-9 * scale);
-            (low - pad, high + pad)
-        })
-        .collect();
-    crate::meeting_pairs(&boxes)
-        .into_iter()
-        .find(|&(first, second)| hulls_overlap(&hulls[first], &hulls[second]))
 }
 
 #[cfg(test)]

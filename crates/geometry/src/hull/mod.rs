@@ -8,6 +8,7 @@
 mod build;
 mod core;
 pub(crate) mod index;
+mod merge;
 mod query;
 mod tangent;
 mod unique;
