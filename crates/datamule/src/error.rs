@@ -146,6 +146,20 @@ pub enum PlanError {
         /// The leg without room.
         source: DynamicError,
     },
+    /// Under the timing tolerances no waiting loops or jogs keep two robots apart once each
+    /// may be off its timetable by what the tolerances allow (docs/model.md, Time buffers,
+    /// separation rule): lower the tolerances, move the start nodes apart, or lower the
+    /// separation.
+    #[error(
+        "{}",
+        match .0 {
+            datamule_team::SeparationError::Unresolved { first, second, time, position, separation, .. } => format!(
+                "agents {} and {} cannot be kept {separation} m apart when each may be as far off its timetable as the tolerances allow (at t = {time:.2} s near ({:.2}, {:.2})); lower robot.start_delay_tolerance or robot.speed_tolerance (plan --start-delay-tolerance, --speed-tolerance), move their start nodes apart or lower robot.min_separation",
+                first + 1, second + 1, position.x, position.y
+            ),
+        }
+    )]
+    SeparationUnderTolerances(datamule_team::SeparationError),
     /// No waiting loops keep two robots `robot.min_separation` apart: move their start nodes,
     /// give the shared end node a radius other than the circles before it, or lower the
     /// separation.

@@ -131,17 +131,36 @@ fn preset_of(name: &str) -> PyResult<Preset> {
 }
 
 /// Plans `scenario` with `k` agents (Algorithm 1) and returns the plan as the Python value of its
-/// plan JSON. `preset` and `seed` default to the scenario's.
+/// plan JSON. `preset` and `seed` default to the scenario's. `start_delay_tolerance` (seconds),
+/// `speed_tolerance` (a fraction: 0.01 is 1 %) and `timing_residual` (seconds) override the
+/// scenario's `robot` fields of those names: the plan then carries time buffers (issue 29).
 #[pyfunction]
-#[pyo3(signature = (scenario=None, k=3, preset=None, seed=None))]
+#[pyo3(signature = (scenario=None, k=3, preset=None, seed=None, start_delay_tolerance=None, speed_tolerance=None, timing_residual=None))]
+#[allow(clippy::too_many_arguments)] // Python keyword arguments, each with its default.
 fn plan(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     k: usize,
     preset: Option<&str>,
     seed: Option<u64>,
+    start_delay_tolerance: Option<f64>,
+    speed_tolerance: Option<f64>,
+    timing_residual: Option<f64>,
 ) -> PyResult<Py<PyAny>> {
-    let scenario = read_scenario(py, scenario)?;
+    let mut scenario = read_scenario(py, scenario)?;
+    if start_delay_tolerance.is_some() || speed_tolerance.is_some() || timing_residual.is_some() {
+        let mut model = scenario.model().clone();
+        if let Some(seconds) = start_delay_tolerance {
+            model.robot.start_delay_tolerance = seconds;
+        }
+        if let Some(fraction) = speed_tolerance {
+            model.robot.speed_tolerance = fraction;
+        }
+        if timing_residual.is_some() {
+            model.robot.timing_residual = timing_residual;
+        }
+        scenario = datamule::Scenario::from_file_model(model).map_err(|e| bad(&e))?;
+    }
     let preset = preset.map_or(Ok(scenario.solver().preset), preset_of)?;
     let options = PlanOptions::new(k)
         .seed(seed.unwrap_or(scenario.seed()))

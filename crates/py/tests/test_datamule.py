@@ -173,6 +173,23 @@ def test_simulate_reproduces_the_plan_without_errors_and_is_deterministic(small_
         datamule.simulate(small_plan, runs=0)
 
 
+def test_a_plan_with_time_buffers_survives_the_errors_it_was_made_for(small):
+    buffered = datamule.plan(small, k=2, preset="paper", seed=2,
+                             start_delay_tolerance=1.0, speed_tolerance=0.01)
+    assert buffered["timing"] == {"start_delay_tolerance": 1.0, "speed_tolerance": 0.01,
+                                  "residual": 0.1}
+    assert all(v["buffer"]["late"] >= 0.0 for a in buffered["agents"] for v in a["visits"])
+    assert datamule.verify(buffered) == []
+    errors = dict(runs=100, start_delay=1.0, speed_error=1.0, seed=5, policy="resync")
+    survived = datamule.simulate(buffered, **errors)
+    assert survived["runs_all_data"] == 100 and survived["separation_violations"] == 0
+    plain = datamule.plan(small, k=2, preset="paper", seed=2)
+    assert "timing" not in plain
+    assert datamule.simulate(plain, **errors)["runs_all_data"] < 100
+    with pytest.raises(datamule.DatamuleError, match="speed_tolerance"):
+        datamule.plan(small, k=2, speed_tolerance=0.7)
+
+
 def test_export_gives_the_cli_formats_as_bytes(small_plan):
     files = datamule.export(small_plan, "waypoints", stem="small", origin=(51.98, 5.66))
     assert sorted(files) == ["small-robot1.waypoints", "small-robot2.waypoints"]

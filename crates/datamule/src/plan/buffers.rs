@@ -234,7 +234,10 @@ impl Slack {
         if circle == last {
             return (arrival + joined, f64::INFINITY);
         }
-        (arrival + joined, leave - joined - (leave - arrival) * e / (1.0 + e))
+        (
+            arrival + joined,
+            leave - joined - (leave - arrival) * e / (1.0 + e),
+        )
     }
 }
 

@@ -6,8 +6,8 @@
 use datamule_aco_dynamic::{
     DynamicError, PathPart, SubPath, SubPathProblem, TimedSegment, retime_sub_path,
 };
-use datamule_geometry::{Arc, Segment};
 use datamule_format::AgentPlan;
+use datamule_geometry::{Arc, Segment};
 use datamule_geometry::{HullIndex, Rect};
 use datamule_team::{
     AfterUpload, DISTANCE_TOLERANCE, Delays, Separated, Timed, TimedPiece, Trajectory,
@@ -72,7 +72,10 @@ pub(crate) fn separate_sub_paths(
             .map(|sub_path| timed(&sub_path, room))
     };
     let Separated { delays, .. } =
-        separate(&robots, separation, after, retimed).map_err(PlanError::Separation)?;
+        separate(&robots, separation, after, retimed).map_err(|error| match room.buffers {
+            None => PlanError::Separation(error),
+            Some(_) => PlanError::SeparationUnderTolerances(error),
+        })?;
     sub_paths
         .iter()
         .zip(problems)

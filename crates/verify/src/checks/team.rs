@@ -170,7 +170,10 @@ impl TimingSlack {
             knots.push((leg.previous_leave, rho + ledger.before()));
             knots.push((leg.arrival, rho + ledger.after()));
             knots.push((leg.arrival, rho + ledger.after()));
-            knots.push((leg.leave, rho + ledger.after() + (leg.leave - leg.arrival) * late));
+            knots.push((
+                leg.leave,
+                rho + ledger.after() + (leg.leave - leg.arrival) * late,
+            ));
             let joined = rho + ledger.after();
             let leaves = if index + 1 == legs.len() && leg.claim.is_none() {
                 f64::INFINITY
@@ -265,9 +268,10 @@ pub fn check_robust_separation(
             // Two robots surely on two different circles are at least the circles' gap apart.
             let apart_by_circles = |i: usize| {
                 let t = i as f64 * step;
-                let circles = slacks.get(first).and_then(|s| s.confined_at(t)).zip(
-                    slacks.get(second).and_then(|s| s.confined_at(t)),
-                );
+                let circles = slacks
+                    .get(first)
+                    .and_then(|s| s.confined_at(t))
+                    .zip(slacks.get(second).and_then(|s| s.confined_at(t)));
                 circles.is_some_and(|((ca, ra), (cb, rb))| {
                     ca != cb && ca.distance(cb) - ra - rb >= separation
                 })
