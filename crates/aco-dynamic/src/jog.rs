@@ -3,7 +3,7 @@
 //! paper: its only delay is a whole waiting loop, which moves the phase at the next circle by
 //! a fixed step.
 
-use datamule_geometry::{HullIndex, Rect, Rotation, Segment, jogged_line_turning};
+use datamule_geometry::{HullIndex, JOG_SLIVER, Rect, Rotation, Segment, jogged_line_turning};
 use serde::{Deserialize, Serialize};
 
 use crate::{Alternative, BOUNDARY_TOLERANCE};
@@ -85,13 +85,16 @@ impl Alternative {
             }
             let last = self.segments.len() - 1;
             for share in PLACES {
-                // A jog flush with the circle it leaves or joins could end on that circle's
-                // own arc (same radius, same sense): the stay would seem to begin early.
-                if (share == 0.0 && index == 0) || (share == 1.0 && index == last) {
+                let at = 0.5 * footprint + share * room;
+                // A jog flush with the circle it leaves or joins could have its first or last
+                // arc on that circle (same radius, same sense): the stay would seem to begin
+                // early or end late.
+                let flush_start = index == 0 && at - 0.5 * footprint <= JOG_SLIVER;
+                let flush_end = index == last && at + 0.5 * footprint >= line.length() - JOG_SLIVER;
+                if flush_start || flush_end {
                     continue;
                 }
                 for first in [Rotation::CounterClockwise, Rotation::Clockwise] {
-                    let at = 0.5 * footprint + share * room;
                     let Some(pieces) = jogged_line_turning(&line, turn, radius, first, at) else {
                         continue;
                     };
@@ -248,7 +251,7 @@ impl Alternative {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use datamule_geometry::{Line, Path, safety_hull};
+    use datamule_geometry::{Line, Path, jog_turn, safety_hull};
     use glam::DVec2;
 
     fn straight(length: f64) -> Alternative {
@@ -310,6 +313,24 @@ mod tests {
                 .is_none()
         );
         assert!(straight(5.0).lengthened(2.0, 4.0, &hulls, None).is_none());
+    }
+
+    #[test]
+    fn no_jog_is_flush_with_the_circle_a_leg_leaves_or_joins() {
+        let none = HullIndex::new(Vec::new());
+        let footprint = datamule_geometry::jog_footprint(4.0, jog_turn(4.0, 2.0).unwrap());
+        // A leg exactly one footprint long has no place that keeps off both circles.
+        assert!(
+            straight(footprint)
+                .lengthened(2.0, 4.0, &none, None)
+                .is_none()
+        );
+        // With room, the jog keeps off both ends.
+        let jogged = straight(footprint + 1.0)
+            .lengthened(2.0, 4.0, &none, None)
+            .unwrap();
+        let jog = jogged.jog.unwrap();
+        assert!(jog.first_arc > 0 && jog.first_arc + 3 < jogged.segments.len());
     }
 
     #[test]

@@ -42,6 +42,8 @@ pub mod plan;
 pub mod problem;
 /// The scenario file model.
 pub mod scenario;
+/// The robots' timing tolerances (issue 29).
+pub mod timing;
 /// Field-level validation of scenario files (everything that needs no geometry).
 mod validate;
 
@@ -54,11 +56,11 @@ pub use plan::{
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{
     AfterUpload, AlternativeChoice, ClusterOverrides, DEFAULT_BASE_RATE, DEFAULT_D_SAFE,
-    DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SEED, DEFAULT_SPEED,
-    DEFAULT_TIMING_RESIDUAL, DEFAULT_ZONES, DynamicOverrides, FieldSpec, Format,
-    MAX_SPEED_TOLERANCE, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice, RADIUS_TOLERANCE,
-    RateSpec, RobotSpec, RobotTiming, ScenarioFile, SolverChoice, SolverSpec,
+    DEFAULT_MAX_TURN_RATE, DEFAULT_MIN_SEPARATION, DEFAULT_SEED, DEFAULT_SPEED, DEFAULT_ZONES,
+    DynamicOverrides, FieldSpec, Format, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice,
+    RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
 };
+pub use timing::{DEFAULT_TIMING_RESIDUAL, MAX_SPEED_TOLERANCE, RobotTiming};
 
 /// The example in the crate's README, run as a doctest.
 #[doc = include_str!("../README.md")]

@@ -23,13 +23,6 @@ pub const DEFAULT_MAX_TURN_RATE: f64 = 1.0;
 pub const DEFAULT_D_SAFE: f64 = 1.0;
 /// Default least distance between two robots, metres. Not in the paper: our choice.
 pub const DEFAULT_MIN_SEPARATION: f64 = 1.0;
-/// Default residual of a plan with timing tolerances, seconds: how far from its timetable a robot
-/// that uses the plan's time buffers may still arrive at a circle (issue 29). Our choice: a tenth
-/// of a second, the resolution of a robot's clock and GPS fix.
-pub const DEFAULT_TIMING_RESIDUAL: f64 = 0.1;
-/// [`RobotSpec::speed_tolerance`] must be below this fraction: a robot half again as fast or
-/// slow as planned is not one a timetable can be kept for.
-pub const MAX_SPEED_TOLERANCE: f64 = 0.5;
 /// Default base transmission rate `r1` in bytes/s (the transmission crate's paper preset).
 pub const DEFAULT_BASE_RATE: f64 = 250_000.0;
 /// Default number of transmission zones (paper, Table 1).
@@ -129,50 +122,10 @@ pub struct RobotSpec {
     #[serde(skip_serializing_if = "is_zero")]
     pub speed_tolerance: f64,
     /// How far from its planned time a robot within the tolerances may still arrive at a circle
-    /// when it uses the buffers, seconds (default [`DEFAULT_TIMING_RESIDUAL`] when a tolerance is
+    /// when it uses the buffers, seconds (default [`crate::DEFAULT_TIMING_RESIDUAL`] when a tolerance is
     /// set; setting it alone makes every stay survive that arrival error, with no buffers).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timing_residual: Option<f64>,
-}
-
-/// The timing errors a scenario's plans must survive (issue 29), read from its `robot` section
-/// by [`RobotSpec::timing`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RobotTiming {
-    /// [`RobotSpec::start_delay_tolerance`], seconds.
-    pub start_delay: f64,
-    /// [`RobotSpec::speed_tolerance`], a fraction.
-    pub speed: f64,
-    /// The residual, seconds ([`RobotSpec::timing_residual`] or its default).
-    pub residual: f64,
-}
-
-impl RobotSpec {
-    /// The timing errors the plans must survive, `None` when the scenario sets none (plans
-    /// exact for robots that are always on time, as in the paper).
-    ///
-    /// ```
-    /// use datamule_format::{RobotSpec, DEFAULT_TIMING_RESIDUAL};
-    /// assert_eq!(RobotSpec::default().timing(), None);
-    /// let robot = RobotSpec { start_delay_tolerance: 1.0, ..RobotSpec::default() };
-    /// let timing = robot.timing().unwrap();
-    /// assert_eq!((timing.start_delay, timing.speed, timing.residual), (1.0, 0.0, DEFAULT_TIMING_RESIDUAL));
-    /// ```
-    pub fn timing(&self) -> Option<RobotTiming> {
-        let residual = self.timing_residual.unwrap_or(DEFAULT_TIMING_RESIDUAL);
-        let set = self.start_delay_tolerance > 0.0
-            || self.speed_tolerance > 0.0
-            || self.timing_residual.is_some_and(|r| r > 0.0);
-        set.then_some(RobotTiming {
-            start_delay: self.start_delay_tolerance,
-            speed: self.speed_tolerance,
-            residual,
-        })
-    }
-}
-
-fn is_zero(value: &f64) -> bool {
-    *value == 0.0
 }
 
 /// What a robot does once its upload at the end node is complete.
@@ -364,6 +317,12 @@ pub enum AlternativeChoice {
     Visibility,
     /// The union of both.
     Both,
+}
+
+/// Whether a tolerance is unset (serde's `skip_serializing_if`: plans without tolerances keep
+/// their bytes).
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 impl Default for RobotSpec {

@@ -10,9 +10,9 @@
 use crate::node::CircleSpec;
 use crate::problem::{ScenarioProblem, Subject};
 use crate::scenario::{
-    FieldSpec, MAX_SPEED_TOLERANCE, ObstacleSpec, RADIUS_TOLERANCE, RobotSpec, ScenarioFile,
-    SolverSpec,
+    FieldSpec, ObstacleSpec, RADIUS_TOLERANCE, RobotSpec, ScenarioFile, SolverSpec,
 };
+use crate::timing::MAX_SPEED_TOLERANCE;
 
 impl ScenarioFile {
     /// Every field-level problem, in file order: field, robot, rate, counts, ids, the nodes

@@ -12,7 +12,7 @@ use datamule_format::{
     AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, Preset, ScenarioFile, SegmentRecord,
     SegmentRole, TimeBuffer, TimingTolerances, VisitRecord,
 };
-use datamule_verify::checks::buffers::{jog_arcs, jog_extra};
+use datamule_verify::checks::jogs::{jog_arcs, jog_extra};
 use datamule_verify::path::Segment;
 use datamule_verify::{VerifyReport, Violation, verify_plan};
 use glam::DVec2;

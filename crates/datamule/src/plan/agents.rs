@@ -82,7 +82,7 @@ pub(crate) fn plan_agents(
         .map(|route| team.sub_path(&route.nodes))
         .collect();
     let robot = scenario.robot();
-    let room = crate::plan::separation::JogRoom::new(scenario, team.hulls.index());
+    let room = crate::plan::buffers::JogRoom::new(scenario, team.hulls.index());
     let planned = match room.buffers {
         None => planned,
         Some(_) => planned

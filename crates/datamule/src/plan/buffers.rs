@@ -7,7 +7,9 @@
 use datamule_aco_dynamic::{Alternative, DynamicError, PathPart, SubPath};
 use datamule_format::{RobotTiming, TimeBuffer};
 
-use crate::plan::separation::JogRoom;
+use datamule_geometry::{HullIndex, Rect};
+
+use crate::Scenario;
 
 /// Rounds of "measure the buffers, lengthen the short jogs, re-time" before giving up: each
 /// round solves a leg's own growth exactly, so only phase changes downstream need another.
@@ -16,6 +18,34 @@ pub(crate) const BUFFER_ROUNDS: usize = 8;
 /// Metres added to every buffer jog beyond the rule's bound, so that rounding never leaves
 /// one a hair short.
 const JOG_MARGIN: f64 = 1e-6;
+
+/// What a jog may use: the hulls to keep clear of, the field to stay in and the turning radius.
+#[derive(Clone, Copy)]
+pub(crate) struct JogRoom<'a> {
+    /// The safety hulls.
+    pub hulls: &'a HullIndex,
+    /// The field boundary, `None` when it is switched off.
+    pub boundary: Option<Rect>,
+    /// The jog's arc radius, `Rmin`.
+    pub radius: f64,
+    /// The time-buffer rule when the scenario sets timing tolerances.
+    pub buffers: Option<BufferRule>,
+}
+
+impl<'a> JogRoom<'a> {
+    /// The room on `scenario`'s field around `hulls` (its safety hulls), with arcs of `Rmin`.
+    pub fn new(scenario: &Scenario, hulls: &'a HullIndex) -> Self {
+        Self {
+            hulls,
+            boundary: scenario.field().boundary_rect(),
+            radius: scenario.r_min(),
+            buffers: scenario.timing().map(|timing| BufferRule {
+                timing,
+                speed: scenario.robot().speed,
+            }),
+        }
+    }
+}
 
 /// The buffer rule of a scenario with timing tolerances, for robots at speed `speed`.
 #[derive(Debug, Clone, Copy, PartialEq)]

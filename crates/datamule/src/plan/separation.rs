@@ -8,44 +8,14 @@ use datamule_aco_dynamic::{
 };
 use datamule_format::AgentPlan;
 use datamule_geometry::{Arc, Segment};
-use datamule_geometry::{HullIndex, Rect};
 use datamule_team::{
     AfterUpload, DISTANCE_TOLERANCE, Delays, Separated, Timed, TimedPiece, Trajectory,
     closest_approach, pair_horizon, separate,
 };
 
-use crate::Scenario;
 use crate::error::PlanError;
-use crate::plan::buffers::{BufferRule, settle};
+use crate::plan::buffers::{JogRoom, settle};
 use crate::record::record_segment;
-
-/// What a jog may use: the hulls to keep clear of, the field to stay in and the turning radius.
-#[derive(Clone, Copy)]
-pub(crate) struct JogRoom<'a> {
-    /// The safety hulls.
-    pub hulls: &'a HullIndex,
-    /// The field boundary, `None` when it is switched off.
-    pub boundary: Option<Rect>,
-    /// The jog's arc radius, `Rmin`.
-    pub radius: f64,
-    /// The time-buffer rule when the scenario sets timing tolerances.
-    pub buffers: Option<BufferRule>,
-}
-
-impl<'a> JogRoom<'a> {
-    /// The room on `scenario`'s field around `hulls` (its safety hulls), with arcs of `Rmin`.
-    pub fn new(scenario: &Scenario, hulls: &'a HullIndex) -> Self {
-        Self {
-            hulls,
-            boundary: scenario.field().boundary_rect(),
-            radius: scenario.r_min(),
-            buffers: scenario.timing().map(|timing| BufferRule {
-                timing,
-                speed: scenario.robot().speed,
-            }),
-        }
-    }
-}
 
 /// The sub-paths re-timed so that no two robots come closer than `separation` metres (no
 /// change when `separation` is 0 or there is one robot).

@@ -9,7 +9,8 @@ use datamule_geometry::{MAX_JOG_TURN, jog_extra};
 use datamule_team::Delays;
 
 use crate::Scenario;
-use crate::plan::separation::{JogRoom, delayed};
+use crate::plan::buffers::JogRoom;
+use crate::plan::separation::delayed;
 use crate::preset::{JOG_STEP, TUNE_CIRCLES, TUNE_ROUNDS};
 
 /// Every sub-path (of `problems`, in order) made to finish as early as [`finish_sooner`]

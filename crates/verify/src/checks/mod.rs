@@ -7,6 +7,8 @@
 pub mod buffers;
 /// Condition 3: the stays on the nodes' circles and the transfers integrated over them.
 pub mod contact;
+/// The S-jogs that realise the time buffers.
+pub mod jogs;
 /// The claimed timing margin against delays that break it (issue 29).
 pub mod margin;
 /// The field boundary and robot separation.
@@ -95,7 +97,7 @@ pub fn verify_model(
     }
     check_coverage(scenario, plan, &mut violations);
     // Issue 29: with timing tolerances the separation grows with each robot's slack, which
-    // its buffers decide: `buffers::check_time_buffers` checks it.
+    // its buffers decide: the time-buffer checks check it.
     if scenario.timing.is_none() {
         team::check_separation(scenario, plan, &mut violations);
     }

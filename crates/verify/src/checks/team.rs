@@ -142,50 +142,6 @@ pub struct TimingSlack {
 }
 
 impl TimingSlack {
-    /// The slack of a robot with the timetable and ledger given (`legs[c]` and `ledgers[c]`
-    /// the travel into stay `c + 1`; the start stay ends at `start_leave`):
-    /// - the start stay: `D + t E/(1−E)`;
-    /// - leg `c`: from `ρ + max(in_late, in_early)` as it starts to `ρ + max(out_late,
-    ///   out_early)` on arrival, linearly;
-    /// - stay `c` (the upload too, and on after it): `ρ + out + (t − A_c) E/(1−E)`.
-    pub(crate) fn of(
-        timing: &crate::model::TimingModel,
-        start: Option<(f64, &crate::model::Orbit)>,
-        legs: &[crate::checks::buffers::Leg<'_>],
-        ledgers: &[crate::checks::buffers::LegLedger],
-    ) -> TimingSlack {
-        let late = timing.late_rate();
-        let early = timing.early_rate();
-        let rho = timing.residual;
-        let start_leave = start.map_or(0.0, |(leave, _)| leave);
-        let mut knots = vec![
-            (0.0, timing.start_delay),
-            (start_leave, timing.start_delay + start_leave * late),
-        ];
-        let mut confined = Vec::new();
-        if let Some((leave, orbit)) = start {
-            confined.push((0.0, leave - leave * early, orbit.center, orbit.radius));
-        }
-        for (index, (leg, ledger)) in legs.iter().zip(ledgers).enumerate() {
-            knots.push((leg.previous_leave, rho + ledger.before()));
-            knots.push((leg.arrival, rho + ledger.after()));
-            knots.push((leg.arrival, rho + ledger.after()));
-            knots.push((
-                leg.leave,
-                rho + ledger.after() + (leg.leave - leg.arrival) * late,
-            ));
-            let joined = rho + ledger.after();
-            let leaves = if index + 1 == legs.len() && leg.claim.is_none() {
-                f64::INFINITY
-            } else {
-                leg.leave - joined - (leg.leave - leg.arrival) * early
-            };
-            let orbit = &leg.node.orbit;
-            confined.push((leg.arrival + joined, leaves, orbit.center, orbit.radius));
-        }
-        TimingSlack { knots, confined }
-    }
-
     /// The circle the robot surely is on at `t`, if any.
     pub fn confined_at(&self, t: f64) -> Option<(DVec2, f64)> {
         self.confined
