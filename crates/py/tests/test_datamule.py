@@ -185,7 +185,11 @@ def test_a_plan_with_time_buffers_survives_the_errors_it_was_made_for(small):
     assert survived["runs_all_data"] == 100 and survived["separation_violations"] == 0
     plain = datamule.plan(small, k=2, preset="paper", seed=2)
     assert "timing" not in plain
-    assert datamule.simulate(plain, **errors)["runs_all_data"] < 100
+    # Without buffers the same errors are not taken out: the robots drift further off their
+    # timetables and come too close.
+    drifted = datamule.simulate(plain, **errors)
+    assert drifted["max_arrival_offset"] > survived["max_arrival_offset"]
+    assert drifted["separation_violations"] > 0
     with pytest.raises(datamule.DatamuleError, match="speed_tolerance"):
         datamule.plan(small, k=2, speed_tolerance=0.7)
 
