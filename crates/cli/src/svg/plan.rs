@@ -304,7 +304,7 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
         }
         y += 3.0;
     }
-    let lines = [
+    let mut lines = vec![
         format!("full collection time: {:.1} s", plan.metrics.full_time),
         format!(
             "top-priority (P = {}) read by: {:.1} s",
@@ -312,6 +312,18 @@ fn legend(scenario: &Scenario, plan: &PlanFile, frame: &Frame, field_width: f64)
         ),
         format!("Algorithm 2 estimate: {:.1} s", plan.metrics.estimated_time),
     ];
+    if let Some(timing) = &plan.timing {
+        // The jogs of such a plan are its time buffers (docs/model.md, Time buffers).
+        lines.push(format!(
+            "time buffers (jogs): start up to {} s late,",
+            timing.start_delay_tolerance
+        ));
+        lines.push(format!(
+            "speed ±{} %, arrivals within {} s",
+            timing.speed_tolerance * 100.0,
+            timing.residual
+        ));
+    }
     for line in lines {
         let _ = writeln!(svg, r#"<text x="{x:.1}" y="{y:.1}">{line}</text>"#);
         y += 16.0;
@@ -490,6 +502,25 @@ fn wrap_words(text: &str, width: usize, max_lines: usize) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::wrap_words;
+
+    #[test]
+    fn a_plan_with_time_buffers_says_so_in_its_legend() {
+        let scenario = datamule::Scenario::from_ron_str(datamule::PAPER_SCENARIO).expect("valid");
+        let plain = datamule::plan(&scenario, &datamule::PlanOptions::new(2)).expect("plans");
+        assert!(!super::plan_svg(&scenario, &plain).contains("time buffers"));
+        let mut buffered = plain;
+        buffered.timing = Some(datamule::format::TimingTolerances {
+            start_delay_tolerance: 1.0,
+            speed_tolerance: 0.01,
+            residual: 0.1,
+        });
+        let svg = super::plan_svg(&scenario, &buffered);
+        assert!(
+            svg.contains("time buffers (jogs): start up to 1 s late,"),
+            "{svg}"
+        );
+        assert!(svg.contains("speed ±1 %, arrivals within 0.1 s"));
+    }
 
     #[test]
     fn every_jog_gets_a_label_with_its_delay() {
