@@ -25,6 +25,20 @@ impl Jog {
     }
 }
 
+/// Whether the jogged line `pieces` has its three arcs, none entering a hull of `hulls` or
+/// leaving `boundary`.
+fn arcs_free(pieces: &[Segment], hulls: &HullIndex, boundary: Option<&Rect>) -> bool {
+    let arcs: Vec<&Segment> = pieces
+        .iter()
+        .filter(|piece| matches!(piece, Segment::Arc(_)))
+        .collect();
+    arcs.len() == 3
+        && arcs.iter().all(|piece| {
+            hulls.is_clear(piece)
+                && boundary.is_none_or(|field| field.excursion(piece) <= BOUNDARY_TOLERANCE)
+        })
+}
+
 /// Where on a line a jog is tried, as shares of the room left beside its footprint: the
 /// middle first.
 const PLACES: [f64; 5] = [0.5, 0.25, 0.75, 0.0, 1.0];
@@ -72,10 +86,6 @@ impl Alternative {
             })
             .collect();
         lines.sort_by(|a, b| b.1.length().total_cmp(&a.1.length()).then(a.0.cmp(&b.0)));
-        let free = |piece: &Segment| {
-            hulls.is_clear(piece)
-                && boundary.is_none_or(|field| field.excursion(piece) <= BOUNDARY_TOLERANCE)
-        };
         let turn = datamule_geometry::jog_turn(radius, extra)?;
         let footprint = datamule_geometry::jog_footprint(radius, turn);
         for (index, line) in lines {
@@ -98,29 +108,10 @@ impl Alternative {
                     let Some(pieces) = jogged_line_turning(&line, turn, radius, first, at) else {
                         continue;
                     };
-                    let arcs: Vec<&Segment> = pieces
-                        .iter()
-                        .filter(|piece| matches!(piece, Segment::Arc(_)))
-                        .collect();
-                    if arcs.len() != 3 || !arcs.iter().all(|arc| free(arc)) {
+                    if !arcs_free(&pieces, hulls, boundary) {
                         continue;
                     }
-                    let first_arc = index
-                        + pieces
-                            .iter()
-                            .take_while(|p| matches!(p, Segment::Line(_)))
-                            .count();
-                    let mut segments = self.segments[..index].to_vec();
-                    segments.extend(pieces);
-                    segments.extend_from_slice(&self.segments[index + 1..]);
-                    return Some(Alternative {
-                        length: segments.iter().map(Segment::length).sum(),
-                        segments,
-                        depart_angle: self.depart_angle,
-                        arrive_angle: self.arrive_angle,
-                        passes: self.passes.clone(),
-                        jog: Some(Jog { first_arc, extra }),
-                    });
+                    return Some(self.with_jogged_line(index, pieces, extra));
                 }
             }
         }
@@ -183,33 +174,28 @@ impl Alternative {
         let at = line.from.distance((enter + leave) * 0.5);
         let extra = jog.extra + more;
         let pieces = datamule_geometry::jogged_line(line, extra, radius, first, at)?;
-        let free = |piece: &Segment| {
-            hulls.is_clear(piece)
-                && boundary.is_none_or(|field| field.excursion(piece) <= BOUNDARY_TOLERANCE)
-        };
-        if !pieces
-            .iter()
-            .filter(|piece| matches!(piece, Segment::Arc(_)))
-            .all(free)
-        {
-            return None;
-        }
+        arcs_free(&pieces, hulls, boundary).then(|| base.with_jogged_line(index, pieces, extra))
+    }
+
+    /// This alternative with its line `index` replaced by `pieces` (that line with a jog of
+    /// `extra` metres, [`datamule_geometry::jogged_line`]).
+    fn with_jogged_line(&self, index: usize, pieces: Vec<Segment>, extra: f64) -> Alternative {
         let first_arc = index
             + pieces
                 .iter()
                 .take_while(|p| matches!(p, Segment::Line(_)))
                 .count();
-        let mut segments = base.segments[..index].to_vec();
+        let mut segments = self.segments[..index].to_vec();
         segments.extend(pieces);
-        segments.extend_from_slice(&base.segments[index + 1..]);
-        Some(Alternative {
+        segments.extend_from_slice(&self.segments[index + 1..]);
+        Alternative {
             length: segments.iter().map(Segment::length).sum(),
             segments,
             depart_angle: self.depart_angle,
             arrive_angle: self.arrive_angle,
             passes: self.passes.clone(),
             jog: Some(Jog { first_arc, extra }),
-        })
+        }
     }
 
     /// This alternative with `jog`'s three arcs (and the two parts of the line around them)

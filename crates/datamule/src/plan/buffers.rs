@@ -110,6 +110,7 @@ impl BufferRule {
                         late: late_cap,
                         early: early_cap,
                     },
+                    own: (late, early),
                     in_late,
                     in_early,
                     out: out_late.max(out_early),
@@ -180,6 +181,9 @@ pub(crate) struct LegBuffer {
     /// What the leg's jog gives: `late` all of it, `early` what it can grow in place (up to
     /// `in_early`).
     pub buffer: TimeBuffer,
+    /// The `(late, early)` offsets the leg's own stretch builds up (the start delay too on
+    /// the first leg), before anything carried from the legs before it, seconds.
+    pub own: (f64, f64),
     /// How late a robot can be before the leg's correction, seconds.
     pub in_late: f64,
     /// How early, seconds.
@@ -300,15 +304,7 @@ pub(crate) fn settle(
         let (mut late_carry, mut early_carry) = (0.0_f64, 0.0_f64);
         let mut wanted_slack = vec![0.0; slack.len()];
         for (leg, entry) in ledger.iter().enumerate() {
-            let (bound_late, bound_early) = if leg == 0 {
-                (entry.in_late, entry.in_early)
-            } else {
-                let before = &ledger[leg - 1];
-                (
-                    entry.in_late - (before.in_late - before.buffer.late).max(0.0),
-                    entry.in_early - (before.in_early - before.buffer.early).max(0.0),
-                )
-            };
+            let (bound_late, bound_early) = entry.own;
             let in_late = bound_late + late_carry;
             let in_early = bound_early + early_carry;
             let mut cap = entry.buffer.late;

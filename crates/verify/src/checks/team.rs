@@ -74,6 +74,56 @@ fn passes(start: f64, sweep: f64, angle: f64) -> bool {
     travelled <= sweep.abs()
 }
 
+/// The robots' positions sampled for the separation checks: every `step` seconds up to a
+/// second after the last robot's end; `None` when the check is off or there is one robot.
+struct SampledTeam {
+    separation: f64,
+    ends: Vec<f64>,
+    step: f64,
+    samples: usize,
+    tracks: Vec<Vec<DVec2>>,
+}
+
+impl SampledTeam {
+    fn of(scenario: &ScenarioModel, plan: &PlanModel) -> Option<SampledTeam> {
+        let separation = scenario.min_separation;
+        if separation.is_nan() || separation <= 0.0 || plan.agents.len() < 2 {
+            return None;
+        }
+        let ends: Vec<f64> = plan
+            .agents
+            .iter()
+            .map(|agent| agent.segments.last().map_or(0.0, |s| s.end_time))
+            .collect();
+        let horizon = ends.iter().copied().fold(0.0, f64::max) + 1.0;
+        let step = (SEPARATION_RESOLUTION * separation / scenario.speed)
+            .max(horizon / MAX_SEPARATION_SAMPLES);
+        let samples = (horizon / step).ceil() as usize;
+        let tracks = plan
+            .agents
+            .iter()
+            .map(|agent| track(&agent.segments, step, samples))
+            .collect();
+        Some(SampledTeam {
+            separation,
+            ends,
+            step,
+            samples,
+            tracks,
+        })
+    }
+
+    /// The last sample at which robots `first` and `second` are both in the field.
+    fn together(&self, scenario: &ScenarioModel, first: usize, second: usize) -> usize {
+        if scenario.circles_after_upload {
+            self.samples
+        } else {
+            ((self.ends[first].min(self.ends[second]) / self.step).floor() as usize)
+                .min(self.samples)
+        }
+    }
+}
+
 /// Every pair of robots at least `scenario.min_separation` apart at every sampled instant;
 /// one violation per pair, at the closest sample.
 pub fn check_separation(
@@ -81,31 +131,19 @@ pub fn check_separation(
     plan: &PlanModel,
     violations: &mut Vec<Violation>,
 ) {
-    let separation = scenario.min_separation;
-    if separation.is_nan() || separation <= 0.0 || plan.agents.len() < 2 {
+    let Some(team) = SampledTeam::of(scenario, plan) else {
         return;
-    }
-    let ends: Vec<f64> = plan
-        .agents
-        .iter()
-        .map(|agent| agent.segments.last().map_or(0.0, |s| s.end_time))
-        .collect();
-    let horizon = ends.iter().copied().fold(0.0, f64::max) + 1.0;
+    };
+    let SampledTeam {
+        separation,
+        step,
+        ref tracks,
+        ..
+    } = team;
     let speed = scenario.speed;
-    let step = (SEPARATION_RESOLUTION * separation / speed).max(horizon / MAX_SEPARATION_SAMPLES);
-    let samples = (horizon / step).ceil() as usize;
-    let tracks: Vec<Vec<DVec2>> = plan
-        .agents
-        .iter()
-        .map(|agent| track(&agent.segments, step, samples))
-        .collect();
     for first in 0..tracks.len() {
         for second in first + 1..tracks.len() {
-            let together = if scenario.circles_after_upload {
-                samples
-            } else {
-                ((ends[first].min(ends[second]) / step).floor() as usize).min(samples)
-            };
+            let together = team.together(scenario, first, second);
             let closest = (0..=together)
                 .map(|i| (i, tracks[first][i].distance(tracks[second][i])))
                 .min_by(|a, b| a.1.total_cmp(&b.1));
@@ -186,24 +224,17 @@ pub fn check_robust_separation(
     reach: f64,
     violations: &mut Vec<Violation>,
 ) {
-    let separation = scenario.min_separation;
-    if separation.is_nan() || separation <= 0.0 || plan.agents.len() < 2 {
+    let Some(team) = SampledTeam::of(scenario, plan) else {
         return;
-    }
-    let ends: Vec<f64> = plan
-        .agents
-        .iter()
-        .map(|agent| agent.segments.last().map_or(0.0, |s| s.end_time))
-        .collect();
-    let horizon = ends.iter().copied().fold(0.0, f64::max) + 1.0;
+    };
+    let SampledTeam {
+        separation,
+        step,
+        samples,
+        ref tracks,
+        ..
+    } = team;
     let speed = scenario.speed;
-    let step = (SEPARATION_RESOLUTION * separation / speed).max(horizon / MAX_SEPARATION_SAMPLES);
-    let samples = (horizon / step).ceil() as usize;
-    let tracks: Vec<Vec<DVec2>> = plan
-        .agents
-        .iter()
-        .map(|agent| track(&agent.segments, step, samples))
-        .collect();
     let slack_tracks: Vec<Vec<f64>> = (0..tracks.len())
         .map(|agent| {
             let slack = slacks.get(agent);
@@ -214,11 +245,7 @@ pub fn check_robust_separation(
         .collect();
     for first in 0..tracks.len() {
         for second in first + 1..tracks.len() {
-            let together = if scenario.circles_after_upload {
-                samples
-            } else {
-                ((ends[first].min(ends[second]) / step).floor() as usize).min(samples)
-            };
+            let together = team.together(scenario, first, second);
             let required =
                 |i: usize| separation + reach * (slack_tracks[first][i] + slack_tracks[second][i]);
             // Two robots surely on two different circles are at least the circles' gap apart.
