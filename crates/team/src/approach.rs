@@ -154,8 +154,13 @@ impl Window {
         let middle = sample(a, b, 0.5 * (from + to));
         let rate = same_circle_rate(a, middle.piece_a, b, middle.piece_b).unwrap_or(speed);
         let reach = 0.5 * rate * (to - from);
-        // Two robots confined to two circles for the whole window are at least their gap apart.
-        let gap = confined_gap(a, middle.piece_a, b, middle.piece_b).unwrap_or(f64::NEG_INFINITY);
+        // Two robots confined to two circles for the whole window are at least their gap apart;
+        // two driving arcs of two circles (the window lies in one piece of each) are at least
+        // the circles' distance apart, less their reaches, however long they circle.
+        let gap = confined_gap(a, middle.piece_a, b, middle.piece_b)
+            .into_iter()
+            .chain(arc_gap(a, middle.piece_a, b, middle.piece_b))
+            .fold(f64::NEG_INFINITY, f64::max);
         Window {
             from,
             to,
@@ -264,9 +269,19 @@ fn same_circle_rate(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Opt
     }
 }
 
-/// The robots' distance at `time`, at its worst over their reaches ([`Trajectory::with_reach`]),
-/// but never below the gap of two different circles both are confined to
-/// ([`Trajectory::with_confinement`]).
+/// The least distance of robots `a` on piece `pa` and `b` on piece `pb` when both pieces are
+/// arcs: the distance between the arcs' two circles as point sets, less both reaches.
+fn arc_gap(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Option<f64> {
+    let (Segment::Arc(x), Segment::Arc(y)) =
+        (a.pieces().get(pa)?.segment, b.pieces().get(pb)?.segment)
+    else {
+        return None;
+    };
+    let apart = x.center.distance(y.center);
+    let circles = (apart - x.radius - y.radius).max((x.radius - y.radius).abs() - apart);
+    Some(circles.max(0.0) - a.reach(pa) - b.reach(pb))
+}
+
 /// The gap between the two different circles robots `a` (on piece `pa`) and `b` (on `pb`) are
 /// confined to, if both are.
 fn confined_gap(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Option<f64> {
@@ -274,6 +289,9 @@ fn confined_gap(a: &Trajectory, pa: usize, b: &Trajectory, pb: usize) -> Option<
     (ca != cb).then(|| ca.distance(cb) - ra - rb)
 }
 
+/// The robots' distance at `time`, at its worst over their reaches ([`Trajectory::with_reach`]),
+/// but never below the gap of two different circles both are confined to
+/// ([`Trajectory::with_confinement`]).
 fn sample(a: &Trajectory, b: &Trajectory, time: f64) -> Approach {
     let (piece_a, piece_b) = (a.piece_at(time), b.piece_at(time));
     let nominal = a.position(time).distance(b.position(time));
@@ -326,5 +344,39 @@ mod tests {
         );
         // A looser question is answered exactly, well within the budget.
         assert!(first_conflict(&a, &b, 0.5, 100.0, DISTANCE_TOLERANCE).is_none());
+    }
+
+    /// A robot circling `center` (radius 5 m, 1 m/s) from polar angle `start_angle` for `seconds`.
+    fn circling(center: DVec2, start_angle: f64, seconds: f64) -> Trajectory {
+        let sweep = seconds / 5.0;
+        Trajectory::new(vec![TimedPiece {
+            segment: Segment::Arc(datamule_geometry::Arc {
+                center,
+                radius: 5.0,
+                start_angle,
+                sweep,
+            }),
+            start_time: 0.0,
+            end_time: seconds,
+        }])
+    }
+
+    /// Two robots circling two circles 4 m apart for four months (a download of millions of
+    /// loops, issue 26): the circles' distance bounds every window, so the answer comes at
+    /// once and exactly, where halving the whole stretch would run out of windows and call it
+    /// a conflict.
+    #[test]
+    fn robots_circling_two_circles_for_months_are_their_gap_apart_at_once() {
+        let seconds = 1e7;
+        let a = circling(DVec2::ZERO, 0.0, seconds);
+        let b = circling(DVec2::new(14.0, 0.0), 0.0, seconds);
+        assert!(first_conflict(&a, &b, 1.0, seconds, DISTANCE_TOLERANCE).is_none());
+        let closest = closest_approach(&a, &b, seconds, DISTANCE_TOLERANCE);
+        assert!(closest.distance >= 4.0 - DISTANCE_TOLERANCE, "{closest:?}");
+        // Closer than the circles allow is still found: 1 m apart at the start, 2 m wanted.
+        let near = circling(DVec2::new(11.0, 0.0), std::f64::consts::PI, seconds);
+        let conflict = first_conflict(&a, &near, 2.0, seconds, DISTANCE_TOLERANCE)
+            .expect("the circles are 1 m apart");
+        assert!(conflict.distance < 2.0);
     }
 }

@@ -138,6 +138,8 @@ pub const CASES: &[(&str, Expect)] = &[
     ("huge_speed.ron", Plan),
     // Issue 17: 1e8 loops on one stay; every output stays small (one circle, a count label).
     ("tiny_base_rate.ron", Plan),
+    // Issue 26: two robots circling for months at once, a few tens of metres apart.
+    ("many_loops_two_robots.ron", Plan),
     // Issue 17: a byte-order mark is skipped.
     ("bom.ron", Plan),
     ("bom.json", Plan),
