@@ -21,9 +21,9 @@ venv_python=$work/venv/bin/python
 "$venv_python" -m pip install --quiet --disable-pip-version-check \
     -r "$root/contrib/python/requirements-ci.txt"
 
-# The release wheel a user installs (target/release; `--profile test` cannot share the test
-# build: `cargo rustc --profile test` compiles the test harness, not the library).
-"$work/venv/bin/maturin" build --quiet --release \
+# The wheel of the dev profile (`PROFILE=release` for the one `pip install` builds): the dev and
+# test profiles are one (Cargo.toml), so after `cargo test` only pyo3 and the bindings compile.
+"$work/venv/bin/maturin" build --quiet --profile "${PROFILE:-dev}" \
     --manifest-path "$root/crates/py/Cargo.toml" --interpreter "$venv_python" --out "$work/wheels"
 "$venv_python" -m pip install --quiet --disable-pip-version-check --no-index \
     "$work"/wheels/datamule_py-*.whl
