@@ -40,7 +40,8 @@ fn small_scenario(
 }
 
 proptest! {
-    #![proptest_config(datamule_testkit::proptest_config(24))]
+    // 12 cases here (about 1.4 s each in the test build); `just soak` runs 256 in release.
+    #![proptest_config(datamule_testkit::proptest_config(12))]
 
     /// Never above a verified plan, for both presets and every k the scenario allows.
     #[test]
