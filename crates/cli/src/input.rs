@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use datamule::{PAPER_SCENARIO, PlanFile, Scenario, ScenarioError};
+use datamule::{PAPER_SCENARIO, PlanFile, Scenario, ScenarioError, ScenarioFile};
 
 use crate::error::CliError;
 
@@ -30,9 +30,9 @@ pub fn load_scenario(path: Option<&Path>) -> Result<(String, Scenario), CliError
     }
 }
 
-/// The `plan` flags that set the scenario's timing tolerances (issue 29; docs/model.md, Time
-/// buffers): each overrides the scenario's `robot` field of the same name.
-#[derive(Debug, Clone, Default, clap::Args)]
+/// The `plan` and `sweep` flags that set the scenario's timing tolerances (issue 29;
+/// docs/model.md, Time buffers): each overrides the scenario's `robot` field of the same name.
+#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
 pub struct TimingArgs {
     /// Plan time buffers for robots that start up to S seconds late (`robot.start_delay_tolerance`).
     #[arg(long, value_name = "S")]
@@ -54,13 +54,29 @@ impl TimingArgs {
     /// # Errors
     /// [`CliError::InvalidScenario`] naming the field when a value is out of range.
     pub fn apply(&self, origin: &str, scenario: Scenario) -> Result<Scenario, CliError> {
-        if self.start_delay_tolerance.is_none()
-            && self.speed_tolerance.is_none()
-            && self.timing_residual.is_none()
-        {
+        if self.is_empty() {
             return Ok(scenario);
         }
         let mut model = scenario.model().clone();
+        self.set(&mut model);
+        match Scenario::from_file_model(model) {
+            Ok(scenario) => Ok(scenario),
+            Err(ScenarioError::Invalid(problems)) => Err(CliError::InvalidScenario {
+                origin: format!("{origin} with the timing flags"),
+                problems,
+            }),
+            Err(error) => Err(CliError::Scenario(error)),
+        }
+    }
+
+    /// No flag given.
+    pub fn is_empty(&self) -> bool {
+        self == &Self::default()
+    }
+
+    /// Writes the flags given into `model`'s `robot` section (not validated: build the
+    /// [`Scenario`] from it).
+    pub fn set(&self, model: &mut ScenarioFile) {
         if let Some(seconds) = self.start_delay_tolerance {
             model.robot.start_delay_tolerance = seconds;
         }
@@ -69,14 +85,6 @@ impl TimingArgs {
         }
         if let Some(seconds) = self.timing_residual {
             model.robot.timing_residual = Some(seconds);
-        }
-        match Scenario::from_file_model(model) {
-            Ok(scenario) => Ok(scenario),
-            Err(ScenarioError::Invalid(problems)) => Err(CliError::InvalidScenario {
-                origin: format!("{origin} with the timing flags"),
-                problems,
-            }),
-            Err(error) => Err(CliError::Scenario(error)),
         }
     }
 }

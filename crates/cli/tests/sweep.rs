@@ -370,3 +370,94 @@ fn resuming_another_sweep_is_refused_issue_26() {
     assert!(message.contains("journal of another sweep"), "{message}");
     std::fs::remove_dir_all(&dir).expect("removed");
 }
+
+/// Issue 29: `sweep` takes `plan`'s tolerance flags and sets them on generated and fixed
+/// scenarios alike: each run is the plan `plan` makes of that scenario with the same flags,
+/// time buffers included, and a tolerance out of range is refused naming its field.
+#[test]
+fn sweep_tolerance_flags_plan_as_plan_does() {
+    let dir = scratch("tolerances");
+    let tolerances = ["--start-delay-tolerance", "1", "--speed-tolerance", "1"];
+    let out = dir.join("sweep").display().to_string();
+    let mut args = vec![
+        "sweep",
+        "--generate",
+        "6,1",
+        "--field",
+        "120",
+        "--seeds",
+        "2",
+        "--agents",
+        "2",
+        "--preset",
+        "paper",
+        "--no-timing",
+        "--out",
+        &out,
+    ];
+    args.extend_from_slice(&tolerances);
+    run(&args);
+    let text = std::fs::read_to_string(dir.join("sweep").join("sweep.jsonl")).expect("read");
+    let records = read_records(&text).expect("records");
+    assert_eq!(records.len(), 1);
+    // The same field generated and planned on its own, with the same flags.
+    let field = dir.join("field.ron").display().to_string();
+    run(&[
+        "generate",
+        "--nodes",
+        "6",
+        "--obstacles",
+        "1",
+        "--field",
+        "120",
+        "--start-nodes",
+        "2",
+        "--seed",
+        "2",
+        "--out",
+        &field,
+    ]);
+    let plans = dir.join("plans").display().to_string();
+    let mut args = vec![
+        "plan",
+        &field,
+        "--agents",
+        "2",
+        "--seed",
+        "2",
+        "--no-svg",
+        "--no-animation",
+        "--out",
+        &plans,
+    ];
+    args.extend_from_slice(&tolerances);
+    run(&args);
+    let plan = std::fs::read_to_string(dir.join("plans/field/plan-k2.json")).expect("plan");
+    let plan = datamule_format::PlanFile::from_json_str(&plan, "plan").expect("a plan");
+    let timing = plan.timing.expect("the plan carries time buffers");
+    assert_eq!(
+        (timing.start_delay_tolerance, timing.speed_tolerance),
+        (1.0, 0.01)
+    );
+    assert_eq!(records[0].full_time, Some(plan.metrics.full_time));
+    // A fixed scenario (the embedded one) gets them too: a bad value names the field.
+    let out = dir.join("bad").display().to_string();
+    let error = datamule_cli::cli::run(
+        [
+            "sweep",
+            "--seeds",
+            "1",
+            "--agents",
+            "2",
+            "--speed-tolerance",
+            "80",
+            "--out",
+            &out,
+        ],
+        &mut Vec::new(),
+    )
+    .expect_err("a speed tolerance of 80 % is out of range");
+    let message = datamule::error::error_chain(&error);
+    assert!(message.contains("speed_tolerance"), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

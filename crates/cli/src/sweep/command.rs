@@ -69,6 +69,10 @@ pub struct SweepArgs {
     /// (with `--no-timing` on the shards, byte-identical to it) instead of running a sweep.
     #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with_all = ["charts", "shard"])]
     pub merge: Vec<std::path::PathBuf>,
+    /// Time buffers in every plan (`--start-delay-tolerance S`, `--speed-tolerance PCT`,
+    /// `--timing-residual S`, as for `plan`): set on every scenario, generated ones too.
+    #[command(flatten)]
+    pub tolerances: crate::input::TimingArgs,
 }
 
 /// Why `datamule sweep` failed.
@@ -386,6 +390,18 @@ fn sweep_spec(args: &SweepArgs) -> Result<SweepSpec, SweepCommandError> {
                 .collect::<Result<Vec<_>, _>>()?,
         ),
     };
+    let scenarios = match scenarios {
+        ScenarioSource::Fixed(list) if !args.tolerances.is_empty() => ScenarioSource::Fixed(
+            list.into_iter()
+                .map(|(label, scenario)| {
+                    let mut model = scenario.model().clone();
+                    args.tolerances.set(&mut model);
+                    Scenario::from_file_model(model).map(|scenario| (label, scenario))
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        other => other,
+    };
     let shard = match &args.shard {
         Some(text) => text.parse()?,
         None => Shard::WHOLE,
@@ -397,5 +413,6 @@ fn sweep_spec(args: &SweepArgs) -> Result<SweepSpec, SweepCommandError> {
         presets,
         shard,
         timing: !args.no_timing,
+        tolerances: args.tolerances.clone(),
     })
 }

@@ -46,6 +46,8 @@ pub struct SweepSpec {
     pub shard: Shard,
     /// Record wall-clock seconds per run (`false`: 0, for byte-identical outputs).
     pub timing: bool,
+    /// Timing tolerances set on every generated scenario (fixed ones carry them already).
+    pub tolerances: crate::input::TimingArgs,
 }
 
 impl SweepSpec {
@@ -70,10 +72,15 @@ impl SweepSpec {
                 field,
             } => format!("generated {nodes},{obstacles} field {field}"),
         };
-        format!(
+        let key = format!(
             "scenarios {scenarios}; seeds {:?}; agents {:?}; presets {:?}; shard {}; timing {}",
             self.seeds, self.agents, self.presets, self.shard, self.timing
-        )
+        );
+        if self.tolerances.is_empty() {
+            key
+        } else {
+            format!("{key}; tolerances {:?}", self.tolerances)
+        }
     }
 }
 
@@ -182,6 +189,8 @@ pub fn run_sweep_journaled(
                     seed: run.seed,
                     source,
                 })?;
+                let mut model = model;
+                spec.tolerances.set(&mut model);
                 let scenario =
                     Scenario::from_file_model(model).map_err(|source| SweepError::Scenario {
                         seed: run.seed,

@@ -16,6 +16,7 @@ fn small_spec(shard: Shard) -> SweepSpec {
         presets: vec![Preset::Paper],
         shard,
         timing: false,
+        tolerances: Default::default(),
     }
 }
 
