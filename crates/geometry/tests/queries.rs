@@ -38,11 +38,11 @@ proptest! {
         // (signed distance is 1-Lipschitz along the arc length).
         prop_assert!(penetration >= sampled.max(0.0) - 1e-9, "{} < sampled {}", penetration, sampled);
         prop_assert!(penetration <= sampled.max(0.0) + step / 2.0 + 1e-9, "{} > sampled {} (step {})", penetration, sampled, step);
-        prop_assert_eq!(hull.enters(&piece), penetration > TOUCH_TOLERANCE);
+        prop_assert_eq!(hull.enters(&piece), penetration > hull.touch_tolerance());
         if sampled > TOUCH_TOLERANCE {
             prop_assert!(hull.enters(&piece));
         }
-        if sampled + step / 2.0 < TOUCH_TOLERANCE {
+        if sampled + step / 2.0 < hull.touch_tolerance() {
             prop_assert!(!hull.enters(&piece));
         }
     }

@@ -94,7 +94,7 @@ pub enum Violation {
     },
     /// Condition 2: a segment enters a safety hull.
     #[error(
-        "agent {agent_number} segment {segment_number}: enters the safety hull of obstacle {hull_number} by {depth:.6} m", agent_number = .agent + 1, segment_number = .segment + 1, hull_number = .hull + 1)]
+        "agent {agent_number} segment {segment_number}: enters the safety hull of obstacle {hull_number} by {depth:.3e} m", agent_number = .agent + 1, segment_number = .segment + 1, hull_number = .hull + 1)]
     HullPenetration {
         /// Agent index.
         agent: usize,

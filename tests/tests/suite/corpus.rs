@@ -133,6 +133,8 @@ pub const CASES: &[(&str, Expect)] = &[
     ),
     // Issue 17: tolerances relative to the scenario's scale, at Rmin = 1 µm and 1 km.
     ("tiny_r_min.ron", Plan),
+    // Issue 26, found by fuzzing: the planner's touch tolerance on hulls scales with Rmin.
+    ("fuzz_micro_hull.ron", Plan),
     ("huge_r_min.ron", Plan),
     ("tiny_speed.ron", Plan),
     ("huge_speed.ron", Plan),

@@ -26,10 +26,27 @@ impl SafetyHull {
         self.core().signed_distance_to_point(p) - self.corner_radius
     }
 
-    /// Whether `p` lies inside the hull deeper than [`TOUCH_TOLERANCE`] (points on the boundary
-    /// are outside).
+    /// How deep (metres) a path may reach into this hull and still count as outside:
+    /// [`TOUCH_TOLERANCE`], scaled down with the corner radius (`Rmin`) below one metre, so a
+    /// field of micrometre robots is held to the same relative tolerance as the verifier's.
+    ///
+    /// ```
+    /// use datamule_geometry::{TOUCH_TOLERANCE, safety_hull};
+    /// use glam::DVec2;
+    /// let metres = safety_hull(&[DVec2::ZERO], 4.0, 1.0)?;
+    /// let micro = safety_hull(&[DVec2::ZERO], 1e-6, 1e-6)?;
+    /// assert_eq!(metres.touch_tolerance(), TOUCH_TOLERANCE);
+    /// assert_eq!(micro.touch_tolerance(), TOUCH_TOLERANCE * 1e-6);
+    /// # Ok::<(), datamule_geometry::GeometryError>(())
+    /// ```
+    pub fn touch_tolerance(&self) -> f64 {
+        TOUCH_TOLERANCE * self.corner_radius.min(1.0)
+    }
+
+    /// Whether `p` lies inside the hull deeper than [`Self::touch_tolerance`] (points on the
+    /// boundary are outside).
     pub fn contains_point(&self, p: DVec2) -> bool {
-        self.signed_distance(p) < -TOUCH_TOLERANCE
+        self.signed_distance(p) < -self.touch_tolerance()
     }
 
     /// How deep (metres) the piece reaches into the hull: the largest `−signed_distance` over its
@@ -44,8 +61,8 @@ impl SafetyHull {
         (self.corner_radius - min_signed(&self.core(), piece)).max(0.0)
     }
 
-    /// Whether the piece gets deeper than [`TOUCH_TOLERANCE`] into the hull (paper, Definition 1
-    /// condition 2). A tangent or a wrap that only touches the boundary does not enter.
+    /// Whether the piece gets deeper than [`Self::touch_tolerance`] into the hull (paper,
+    /// Definition 1 condition 2). A tangent or a wrap that only touches the boundary does not enter.
     ///
     /// # Examples
     /// ```
@@ -60,7 +77,7 @@ impl SafetyHull {
     /// ```
     pub fn enters(&self, piece: &Segment) -> bool {
         !self.clearly_misses(piece)
-            && min_signed(&self.core(), piece) < self.corner_radius - TOUCH_TOLERANCE
+            && min_signed(&self.core(), piece) < self.corner_radius - self.touch_tolerance()
     }
 
     /// Distance from the piece to the raw obstacle `conv(obstacle)` (0 when it touches or

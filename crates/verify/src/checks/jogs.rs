@@ -245,7 +245,7 @@ fn blocked(pieces: &[Segment], scenario: &ScenarioModel) -> Option<String> {
             let depth = hull.inflation - distance_segment_polygon(piece, &hull.core);
             if depth > scale.hull() {
                 return Some(format!(
-                    "enters the safety hull of obstacle {} by {depth:.6} m",
+                    "enters the safety hull of obstacle {} by {depth:.3e} m",
                     hull.obstacle + 1
                 ));
             }
