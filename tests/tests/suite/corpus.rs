@@ -138,6 +138,8 @@ pub const CASES: &[(&str, Expect)] = &[
     ("huge_r_min.ron", Plan),
     ("tiny_speed.ron", Plan),
     ("huge_speed.ron", Plan),
+    // Issue 26, found by fuzzing: the verifier's margin check spans one node period at most.
+    ("fuzz_fast_robot_margin.ron", Plan),
     // Issue 17: 1e8 loops on one stay; every output stays small (one circle, a count label).
     ("tiny_base_rate.ron", Plan),
     // Issue 26: two robots circling for months at once, a few tens of metres apart.

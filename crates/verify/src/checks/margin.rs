@@ -100,7 +100,10 @@ fn first_short_delay(
     let limit = claimed - scenario.scale().time(claimed);
     // Robot minus node angle at the planned arrival; a delay turns it back by `ω δ`.
     let phase = theta - orbit.angle_at(outcome.arrival);
-    let mut delays = vec![0.0, limit.max(0.0)];
+    // A delay of one whole period of the node finds it where it was: the reads repeat, so one
+    // period holds the first short delay if any (a fast robot's margin spans millions of them).
+    let horizon = limit.min(TAU / omega);
+    let mut delays = vec![0.0, horizon.max(0.0)];
     for zone in 1..=rates.zones {
         let border = (f64::from(zone) + 1.0) / 2.0 * rates.r_min;
         if border >= 2.0 * orbit.radius {
@@ -109,7 +112,7 @@ fn first_short_delay(
         let half = (border / (2.0 * orbit.radius)).asin();
         for target in [2.0 * half, -2.0 * half] {
             let mut delay = (sign * (phase - target)).rem_euclid(TAU) / omega;
-            while delay < limit {
+            while delay < horizon {
                 delays.push(delay);
                 delay += TAU / omega;
             }
