@@ -157,10 +157,10 @@ impl Window {
         // Two robots confined to two circles for the whole window are at least their gap apart;
         // two driving arcs of two circles (the window lies in one piece of each) are at least
         // the circles' distance apart, less their reaches, however long they circle.
-        let gap = confined_gap(a, middle.piece_a, b, middle.piece_b)
-            .into_iter()
-            .chain(arc_gap(a, middle.piece_a, b, middle.piece_b))
-            .fold(f64::NEG_INFINITY, f64::max);
+        let (pa, pb) = (middle.piece_a, middle.piece_b);
+        let gap = confined_gap(a, pa, b, pb)
+            .unwrap_or(f64::NEG_INFINITY)
+            .max(arc_gap(a, pa, b, pb).unwrap_or(f64::NEG_INFINITY));
         Window {
             from,
             to,

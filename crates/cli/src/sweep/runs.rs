@@ -180,7 +180,7 @@ pub fn run_sweep_journaled(
     {
         for (_, run) in &mine {
             if let std::collections::btree_map::Entry::Vacant(entry) = generated.entry(run.seed) {
-                let model = generate(
+                let mut model = generate(
                     &GenerateParams::new(*nodes, *obstacles, max_k)
                         .seed(run.seed)
                         .field_size(*field),
@@ -189,7 +189,6 @@ pub fn run_sweep_journaled(
                     seed: run.seed,
                     source,
                 })?;
-                let mut model = model;
                 spec.tolerances.set(&mut model);
                 let scenario =
                     Scenario::from_file_model(model).map_err(|source| SweepError::Scenario {
