@@ -15,6 +15,7 @@ mod suite {
     pub mod mutation;
     pub mod priorities;
     pub mod properties;
+    pub mod replan;
     pub mod start_data;
     pub mod team;
     pub mod time_buffers;

@@ -34,6 +34,9 @@ pub struct StartStop {
     pub node_angle: f64,
     /// The data to read at the start node, bytes, finite and `>= 0`.
     pub data_bytes: f64,
+    /// Data the robot already carries when it starts here, bytes (0 but for a robot replanned
+    /// mid-mission): uploaded at the end node with the rest, never read here.
+    pub carried_bytes: f64,
 }
 
 impl StartStop {
@@ -45,6 +48,7 @@ impl StartStop {
             start_angle,
             node_angle: start_angle,
             data_bytes: 0.0,
+            carried_bytes: 0.0,
         }
     }
 
@@ -53,6 +57,18 @@ impl StartStop {
         self.node_angle = node_angle;
         self.data_bytes = data_bytes;
         self
+    }
+
+    /// The same start with the robot carrying `carried_bytes` already (a replanned robot).
+    pub fn carrying(mut self, carried_bytes: f64) -> Self {
+        self.carried_bytes = carried_bytes;
+        self
+    }
+
+    /// The bytes this start puts into the upload: the start node's data and what the robot
+    /// carries (`data_bytes + carried_bytes`).
+    pub fn upload_bytes(&self) -> f64 {
+        self.data_bytes + self.carried_bytes
     }
 }
 
@@ -300,10 +316,13 @@ impl SubPathProblem {
         circles
     }
 
-    /// Σ g_i, the bytes uploaded at the end node: the start node's data, then every sensor's.
+    /// Σ g_i, the bytes uploaded at the end node: the start node's data (with anything the
+    /// robot carried from before a replan), then every sensor's.
     pub fn total_data(&self) -> f64 {
         self.stops
             .iter()
-            .fold(self.start.data_bytes, |total, stop| total + stop.data_bytes)
+            .fold(self.start.upload_bytes(), |total, stop| {
+                total + stop.data_bytes
+            })
     }
 }

@@ -312,7 +312,7 @@ impl<'a> RouteTimer<'a> {
         let total = route[1..legs]
             .iter()
             .filter_map(|&node| problem.sensor(node))
-            .fold(start.data_bytes, |total, index| {
+            .fold(start.upload_bytes(), |total, index| {
                 total + problem.sensors[index].stop.data_bytes
             });
         let mut best = (f64::INFINITY, 0);

@@ -80,6 +80,10 @@ enum Command {
     /// speed (Monte Carlo): data collected, visits short, mission times, separation.
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
     Simulate(crate::simulate::SimulateArgs),
+    /// Replan a plan at time T from where the team is: a robot lost (--lost N) or late (--late
+    /// N:S), sensor nodes added (--add FILE) or removed (--remove ID); writes a version 2 plan.
+    #[command(after_help = crate::error::EXIT_CODES_HELP)]
+    Replan(crate::replan::ReplanArgs),
     /// Export a plan for the robots: MAVLink missions (QGroundControl .plan, QGC WPL 110
     /// waypoints), ROS 2 MCAP or CSV waypoints (see docs/export.md).
     #[command(after_help = crate::error::EXIT_CODES_HELP)]
@@ -176,7 +180,7 @@ struct GenerateArgs {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum PresetArg {
+pub(crate) enum PresetArg {
     /// The paper's values (section 5).
     Paper,
     /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 4 times
@@ -239,6 +243,7 @@ where
         }
         Some(Command::Simulate(args)) => crate::simulate::run_simulate(&args, out),
         Some(Command::Export(args)) => crate::export::run_export(&args, out),
+        Some(Command::Replan(args)) => crate::replan::run_replan(&args, out),
         Some(Command::Verify { scenario, plans }) => {
             crate::check::run_verify(scenario.as_deref(), &plans, out)
         }

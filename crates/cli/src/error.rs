@@ -111,6 +111,9 @@ pub enum CliError {
         #[source]
         source: datamule_simulate::SimulationError,
     },
+    /// `replan` refused (the message names the option, robot, node or time at fault).
+    #[error(transparent)]
+    Replan(#[from] crate::replan::ReplanCommandError),
     /// A GeoJSON field could not be imported or a plan not exported (the message names the
     /// feature).
     #[error(transparent)]

@@ -33,6 +33,8 @@ mod input;
 pub mod mtsp;
 /// Progress bars on standard error.
 mod progress;
+/// The `replan` command: a plan replanned from where the team is.
+pub mod replan;
 /// The tables `datamule plan` prints.
 pub mod report;
 pub mod self_check;

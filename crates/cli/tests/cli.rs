@@ -835,3 +835,52 @@ fn simulate_rejects_bad_arguments_and_plans() {
         error.message()
     );
 }
+
+#[test]
+fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
+    let dir = temp_dir("replan");
+    let root = dir.display().to_string();
+    run_ok(&[
+        "plan",
+        "--agents",
+        "3",
+        "--out",
+        &root,
+        "--no-svg",
+        "--no-animation",
+    ]);
+    let plan = dir.join("paper/plan-k3.json").display().to_string();
+    let added = dir.join("added.ron");
+    std::fs::write(
+        &added,
+        "[(id: \"NEW\", center: (100.0, 20.0), radius: 5.0, rotation: ccw, data: 400000.0)]",
+    )
+    .expect("writes");
+    let out = dir.join("late").display().to_string();
+    let args = ["replan", &plan, "--at", "50", "--late", "2:1.5", "--add"];
+    let mut args = args.to_vec();
+    let added = added.display().to_string();
+    args.extend([added.as_str(), "--out", &out]);
+    let printed = run_ok(&args);
+    assert!(printed.contains("verifier: viable"), "{printed}");
+    let text = std::fs::read_to_string(dir.join("late/plan-replanned.json")).expect("written");
+    let replanned = PlanFile::from_json_str(&text, "replanned").expect("a version 2 plan");
+    let info = replanned.replan.as_ref().expect("replan record");
+    assert_eq!((replanned.version, info.at), (2, 50.0));
+    assert_eq!(info.restarts[1].late, 1.5);
+    let reads_new = replanned
+        .agents
+        .iter()
+        .flat_map(|a| &a.visits)
+        .filter(|v| v.node == "NEW")
+        .count();
+    assert_eq!(reads_new, 1);
+    // Bad input is refused naming what is wrong.
+    let error = run_err(&["replan", &plan, "--at", "50", "--lost", "7"]).to_string();
+    assert!(
+        error.contains("robot 7") && error.contains("1 to 3"),
+        "{error}"
+    );
+    let error = run_err(&["replan", &plan, "--at", "1e9", "--lost", "1"]).to_string();
+    assert!(error.contains("--at"), "{error}");
+}

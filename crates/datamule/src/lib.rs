@@ -54,6 +54,7 @@ pub mod plan;
 pub mod preset;
 pub mod problem;
 pub mod record;
+pub mod replan;
 pub mod scenario;
 
 pub use plan::{PlanError, PlanOptions, Progress, plan, plan_with_progress};

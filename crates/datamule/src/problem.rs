@@ -115,6 +115,7 @@ pub fn team_problem(scenario: &Scenario, k: usize) -> TeamProblem<'_> {
             .map(|start| {
                 StartStop::new(start.id.clone(), start.circle, start.start_angle)
                     .with_node(start.node_angle, start.data)
+                    .carrying(start.carried)
             })
             .collect(),
         sensors: scenario

@@ -33,7 +33,7 @@
 //!     timing_margin: None };
 //! let plan = datamule_format::PlanFile { format: "datamule-plan".into(), version: 1, scenario,
 //!     k: 1, seed: 0, preset: datamule_format::Preset::Paper, agents: vec![agent], metrics,
-//!     timing: None };
+//!     timing: None, replan: None };
 //! // Without a geographic reference the MAVLink formats need an origin.
 //! assert!(export_plan(&plan, "plan-k1", Format::Waypoints, &ExportOptions::default()).is_err());
 //! let origin = Some(datamule_export::georef::LatLon { lat: 52.0, lon: 5.0 });

@@ -229,6 +229,7 @@ pub fn role_name(role: SegmentRole) -> &'static str {
         SegmentRole::Travel => "travel",
         SegmentRole::Obstacle => "obstacle",
         SegmentRole::Jog => "jog",
+        SegmentRole::Turn => "turn",
         SegmentRole::Visit => "visit",
         SegmentRole::Upload => "upload",
     }

@@ -50,8 +50,9 @@ mod validate;
 pub use geo::{GeoReference, ProjectionKind};
 pub use node::{CircleSpec, DEFAULT_NODE_DATA, EndSpec, RotationSpec, SensorSpec, StartSpec};
 pub use plan::{
-    AgentPlan, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError, SegmentRecord,
-    SegmentRole, TimeBuffer, TimingTolerances, VisitRecord,
+    AgentPlan, LostAgent, LostData, Metrics, PLAN_FORMAT, PLAN_VERSION, PlanFile, PlanFileError,
+    REPLANNED_PLAN_VERSION, Replan, Restart, SegmentRecord, SegmentRole, TimeBuffer,
+    TimingTolerances, VisitRecord,
 };
 pub use problem::{ScenarioError, ScenarioProblem, Subject, list_problems};
 pub use scenario::{

@@ -13,6 +13,9 @@ use crate::scenario::{Preset, ScenarioFile};
 pub const PLAN_FORMAT: &str = "datamule-plan";
 /// The schema version written by this crate, the value of [`PlanFile::version`].
 pub const PLAN_VERSION: u32 = 1;
+/// The schema version of a replanned plan (one with a [`PlanFile::replan`] section, issue 25):
+/// version 1 readers refuse it rather than misread it.
+pub const REPLANNED_PLAN_VERSION: u32 = 2;
 
 /// A complete plan for `k` agents on one scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -21,7 +24,8 @@ pub const PLAN_VERSION: u32 = 1;
 pub struct PlanFile {
     /// Always [`PLAN_FORMAT`] (`"datamule-plan"`).
     pub format: String,
-    /// The schema version, [`PLAN_VERSION`] (1).
+    /// The schema version: [`PLAN_VERSION`] (1), or [`REPLANNED_PLAN_VERSION`] (2) for a
+    /// replanned plan.
     pub version: u32,
     /// The scenario the plan was made for, as read (with its defaults filled in).
     pub scenario: ScenarioFile,
@@ -39,6 +43,77 @@ pub struct PlanFile {
     /// (absent in plans made without tolerances; the execution simulator reads `residual`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub timing: Option<TimingTolerances>,
+    /// What a replanned plan executed before the replan time and what it replanned (version 2
+    /// only; absent in a plan made from the start nodes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan: Option<Replan>,
+}
+
+/// A replanned plan's record of the replan (issue 25): `agents` hold the surviving robots,
+/// each its executed prefix up to `at` (the original plan's segments, the one under way at `at`
+/// cut there) followed by the continuation planned from its pose at `at`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Replan {
+    /// The replan time, seconds on the mission clock.
+    pub at: f64,
+    /// How many robots set out (the original plan's `k`; `agents` hold the survivors).
+    pub original_k: usize,
+    /// The original plan's full time, seconds.
+    pub original_full_time: f64,
+    /// One entry per surviving agent, in the order of `agents`.
+    pub restarts: Vec<Restart>,
+    /// The robots that stopped at `at`, with what they had driven and read.
+    pub lost: Vec<LostAgent>,
+    /// Ids of the sensor nodes added at `at` (they are in the plan's scenario).
+    pub added: Vec<String>,
+    /// Ids of the sensor nodes removed at `at` (unread then, and no longer in the scenario).
+    pub removed: Vec<String>,
+}
+
+/// Where a surviving agent's continuation starts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Restart {
+    /// The agent's index (0-based, as [`AgentPlan::agent`]).
+    pub agent: usize,
+    /// The index (0-based) of the agent's first replanned segment: the ones before it are the
+    /// executed prefix; `segments.len()` when the agent keeps its plan (its upload had begun).
+    pub segment: usize,
+    /// Seconds the robot was behind its timetable at `at`: the prefix ends at the planned pose
+    /// of `at - late` and the continuation starts there at `at` (0: on time).
+    pub late: f64,
+}
+
+/// A robot that stopped at the replan time: the data it downloaded was never uploaded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct LostAgent {
+    /// The agent's index (0-based).
+    pub agent: usize,
+    /// Where it stopped, `[x, y]`, metres.
+    pub position: [f64; 2],
+    /// What it drove, up to the replan time.
+    pub segments: Vec<SegmentRecord>,
+    /// The downloads it had begun by then, by node.
+    pub lost_data: Vec<LostData>,
+}
+
+/// Data a lost robot downloaded from one node and never uploaded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct LostData {
+    /// The node's id.
+    pub node: String,
+    /// The bytes downloaded and lost.
+    pub bytes: f64,
+    /// Whether the download was complete: a complete one took the node's data with it (the
+    /// node is not read again); an incomplete one left the node to be read in full by another.
+    pub complete: bool,
 }
 
 /// The timing errors a plan was made to survive (issue 29), in the plan's top level.
@@ -116,6 +191,9 @@ pub enum SegmentRole {
     Visit,
     /// Driving on the end node's circle while uploading.
     Upload,
+    /// An arc of minimum radius on which a replanned robot turns from its pose at the replan
+    /// time onto its new route (issue 25; only in replanned plans).
+    Turn,
 }
 
 /// One timed piece of a sub-path: a `line` or an `arc`.
@@ -253,7 +331,7 @@ pub enum PlanFileError {
         found: String,
     },
     /// The schema version is not one this build reads: regenerate the plan.
-    #[error("{origin}: plan version {found} is not supported (this build reads version 1)")]
+    #[error("{origin}: plan version {found} is not supported (this build reads versions 1 and 2)")]
     UnsupportedVersion {
         /// The file name.
         origin: String,
@@ -301,7 +379,12 @@ impl PlanFile {
                 found: plan.format,
             });
         }
-        if plan.version != PLAN_VERSION {
+        let expected = if plan.replan.is_some() {
+            REPLANNED_PLAN_VERSION
+        } else {
+            PLAN_VERSION
+        };
+        if plan.version != expected {
             return Err(PlanFileError::UnsupportedVersion {
                 origin: origin.to_string(),
                 found: plan.version,

@@ -272,6 +272,10 @@ pub struct AgentPlanModel {
     pub end_node: Option<usize>,
     /// The reported completion time `t_full` of this agent, seconds.
     pub t_full: f64,
+    /// A replanned robot that was late: at segment `.0` its timetable jumps ahead by `.1`
+    /// seconds (the executed prefix ends at its planned pose of `at - late`, the continuation
+    /// starts there at `at`).
+    pub late: Option<(usize, f64)>,
 }
 
 /// A plan as the verifier reads it.
@@ -281,6 +285,12 @@ pub struct PlanModel {
     pub agents: Vec<AgentPlanModel>,
     /// Reported metrics by name, with their values.
     pub metrics: Vec<(String, f64)>,
+    /// Each agent's start node, an index into the scenario's start nodes (the agent's own index
+    /// but in a replanned plan, whose survivors keep their start nodes).
+    pub starts: Vec<usize>,
+    /// A replanned plan: the sensor nodes (indices into the nodes) whose data a lost robot took,
+    /// with that robot's agent index: not to be read again.
+    pub lost: Vec<(usize, usize)>,
 }
 
 #[cfg(test)]

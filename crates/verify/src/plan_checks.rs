@@ -61,10 +61,19 @@ pub fn verify_plan_with(
         });
     }
     // More agent plans than start nodes is reported by the model check (`AgentCount`).
-    let (model, hull_problem) = scenario_model(scenario, k.min(scenario.agents.len()));
+    let starts = agent_start_nodes(scenario, plan, &mut violations);
+    let (model, hull_problem) = scenario_model_for(scenario, &starts);
     violations.extend(hull_problem);
     let ids = node_ids(&model);
-    let plan_model = plan_model(&model, &ids, plan, &mut violations);
+    let mut plan_model = plan_model(&model, &ids, plan, &mut violations);
+    plan_model.starts = starts;
+    if let Some(replan) = &plan.replan {
+        for (agent, restart) in plan_model.agents.iter_mut().zip(&replan.restarts) {
+            if restart.late > 0.0 && restart.late.is_finite() {
+                agent.late = Some((restart.segment, restart.late));
+            }
+        }
+    }
     let (checked, outcomes) = verify_model(&model, &plan_model, options);
     violations.extend(checked);
     check_records(
@@ -101,6 +110,40 @@ pub fn verify_plan_with(
     VerifyReport { violations }
 }
 
+/// The start node (index into the scenario's) of each agent plan: the first `k` in order, or,
+/// in a replanned plan, the survivors' own (its `restarts`, which must match the agents).
+fn agent_start_nodes(
+    scenario: &ScenarioFile,
+    plan: &PlanFile,
+    violations: &mut Vec<Violation>,
+) -> Vec<usize> {
+    let k = plan.agents.len().min(scenario.agents.len());
+    let Some(replan) = &plan.replan else {
+        return (0..k).collect();
+    };
+    let starts: Vec<usize> = replan.restarts.iter().map(|r| r.agent).collect();
+    let ordered = starts.windows(2).all(|pair| pair[0] < pair[1]);
+    let lost_apart = replan
+        .lost
+        .iter()
+        .all(|lost| !starts.contains(&lost.agent) && lost.agent < replan.original_k);
+    if starts.len() != plan.agents.len()
+        || !ordered
+        || !lost_apart
+        || starts.iter().any(|&start| start >= scenario.agents.len())
+    {
+        violations.push(Violation::Replan {
+            reason: format!(
+                "restarts name agents {starts:?} for {} agent plans (increasing, distinct from \
+                 the lost robots, each a start node of the scenario)",
+                plan.agents.len()
+            ),
+        });
+        return (0..k).collect();
+    }
+    starts
+}
+
 /// Verifies `plan` against the copy of the scenario it carries (`plan.scenario`), for plan
 /// files that travel without their scenario.
 pub fn verify_plan_self(plan: &PlanFile) -> VerifyReport {
@@ -115,6 +158,17 @@ pub fn verify_plan_self(plan: &PlanFile) -> VerifyReport {
 /// hull check is skipped. On a scenario that breaks the facts [`verify_plan`] checks first the
 /// model is still built (never a panic), but its numbers may be NaN or infinite.
 pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Option<Violation>) {
+    let starts: Vec<usize> = (0..k.min(scenario.agents.len())).collect();
+    scenario_model_for(scenario, &starts)
+}
+
+/// The verifier's model of `scenario` for a run whose agents start on the start nodes `starts`
+/// (indices into the scenario's start nodes, one per agent in order; a replanned plan's
+/// survivors keep their start nodes).
+pub fn scenario_model_for(
+    scenario: &ScenarioFile,
+    starts: &[usize],
+) -> (ScenarioModel, Option<Violation>) {
     let speed = scenario.robot.speed;
     let r_min = speed / scenario.robot.max_turn_rate;
     let d_safe = scenario.robot.d_safe;
@@ -139,7 +193,10 @@ pub fn scenario_model(scenario: &ScenarioFile, k: usize) -> (ScenarioModel, Opti
     }
     let mut agent_starts = Vec::new();
     let mut start_angles = Vec::new();
-    for start in scenario.agents.iter().take(k) {
+    for start in starts
+        .iter()
+        .filter_map(|&index| scenario.agents.get(index))
+    {
         agent_starts.push(nodes.len());
         start_angles.push(start.circle.angle);
         // The start node moves on the start circle from its own angle (by default the robot's).
@@ -277,11 +334,26 @@ fn plan_model(
             visits,
             end_node,
             t_full: agent_plan.t_full,
+            late: None,
         });
     }
+    let lost = plan
+        .replan
+        .iter()
+        .flat_map(|replan| &replan.lost)
+        .flat_map(|robot| {
+            robot
+                .lost_data
+                .iter()
+                .filter(|data| data.complete)
+                .filter_map(|data| ids.get(data.node.as_str()).map(|&node| (node, robot.agent)))
+        })
+        .collect();
     PlanModel {
         agents,
         metrics: Vec::new(),
+        starts: (0..plan.agents.len()).collect(),
+        lost,
     }
 }
 
@@ -302,15 +374,16 @@ fn check_records(
     let top_priority = scenario.sensors.iter().map(|s| s.priority).min();
     let mut priority_time: f64 = 0.0;
     for (agent, (agent_plan, outcome)) in plan.agents.iter().zip(outcomes).enumerate() {
-        if agent_plan.agent != agent {
+        let start_node = plan_model.starts.get(agent).copied().unwrap_or(agent);
+        if agent_plan.agent != start_node {
             violations.push(Violation::RecordMismatch {
                 agent,
                 field: "agent",
                 reported: agent_plan.agent.to_string(),
-                expected: agent.to_string(),
+                expected: start_node.to_string(),
             });
         }
-        if let Some(start) = scenario.agents.get(agent)
+        if let Some(start) = scenario.agents.get(start_node)
             && agent_plan.start != start.circle.id
         {
             violations.push(Violation::RecordMismatch {
@@ -322,7 +395,7 @@ fn check_records(
         }
         if let (Some(record), Some(start), Some(read)) = (
             &agent_plan.start_visit,
-            scenario.agents.get(agent),
+            scenario.agents.get(start_node),
             &outcome.start,
         ) && record_names_start(agent, record, start, violations)
             && let Some(zone) =

@@ -282,6 +282,27 @@ pub enum Violation {
         /// The visiting agents, one entry per visit.
         agents: Vec<usize>,
     },
+    /// A replanned plan: a survivor claims a node whose data was lost with a lost robot.
+    #[error(
+        "node {node}: its data was lost with robot {lost_number}, but agent {agent_number} claims to read it",
+        lost_number = .lost + 1,
+        agent_number = .agent + 1
+    )]
+    LostDataClaimed {
+        /// Node id.
+        node: String,
+        /// The lost robot's agent index.
+        lost: usize,
+        /// The claiming agent's index.
+        agent: usize,
+    },
+    /// A replanned plan's record disagrees with its agents, or (against the original plan) a
+    /// segment of an executed prefix was changed.
+    #[error("replan: {reason}")]
+    Replan {
+        /// What is wrong, naming the agent (1-based) and segment.
+        reason: String,
+    },
     /// The plan names a node that is not a sensor node of the scenario.
     #[error("agent {agent_number}: visit of unknown or non-sensor node {node}", agent_number = .agent + 1)]
     UnknownNode {

@@ -303,6 +303,7 @@ fn build(params: &Params) -> (ScenarioFile, PlanFile) {
             speed_tolerance: E,
             residual: RHO,
         }),
+        replan: None,
     };
     (scenario, plan)
 }

@@ -203,6 +203,7 @@ pub fn build_plan(scenario: &Scenario, sequences: &[&[&str]], options: BuildOpti
             timing_margin: None,
         },
         timing: None,
+        replan: None,
     }
 }
 

@@ -25,6 +25,22 @@ pub(crate) fn metrics(
     agents: &[AgentPlan],
 ) -> Metrics {
     let speed = scenario.robot().speed;
+    let estimated_time = clustering
+        .routes
+        .iter()
+        .map(|r| r.length / speed)
+        .fold(0.0, f64::max);
+    measured(scenario, agents, estimated_time, clustering.cost)
+}
+
+/// The metrics of `agents` on `scenario`, with Algorithm 2's estimate and cost as given (a
+/// replanned plan takes them from its continuation's clustering).
+pub(crate) fn measured(
+    scenario: &Scenario,
+    agents: &[AgentPlan],
+    estimated_time: f64,
+    cluster_cost: f64,
+) -> Metrics {
     let full_time = full_time(agents);
     let top_priority = scenario.top_priority().unwrap_or(1);
     let priority_time = priority_time(scenario, agents);
@@ -33,11 +49,6 @@ pub(crate) fn metrics(
     let start_zone_counts =
         count_zones(zones, agents.iter().filter_map(|a| a.start_visit.as_ref()));
     let end_zone_counts = count_zones(zones, agents.iter().map(|a| &a.end_visit));
-    let estimated_time = clustering
-        .routes
-        .iter()
-        .map(|r| r.length / speed)
-        .fold(0.0, f64::max);
     Metrics {
         full_time,
         top_priority,
@@ -46,7 +57,7 @@ pub(crate) fn metrics(
         start_zone_counts,
         end_zone_counts,
         estimated_time,
-        cluster_cost: clustering.cost,
+        cluster_cost,
         min_separation: super::separation::min_separation(agents, scenario.robot().after_upload),
         timing_margin: Some(super::margin::timing_margin(scenario, agents, full_time)),
     }

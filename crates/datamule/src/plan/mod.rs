@@ -95,6 +95,7 @@ pub fn plan_with_progress(
                 speed_tolerance: timing.speed,
                 residual: timing.residual,
             }),
+        replan: None,
     })
 }
 

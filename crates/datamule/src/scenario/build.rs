@@ -59,6 +59,9 @@ pub struct StartNode {
     pub node_angle: f64,
     /// Data stored at the start node, bytes (0: nothing to read).
     pub data: f64,
+    /// Data the robot already carries when it starts, bytes: 0 in a scenario read from a file,
+    /// what was read before the replan time in a replan's continuation ([`crate::replan`]).
+    pub carried: f64,
 }
 
 /// A validated end node.
@@ -179,6 +182,7 @@ pub(super) fn build(model: &ScenarioFile, hulls: Vec<SafetyHull>) -> Option<Part
             start_angle: start.circle.angle,
             node_angle: start.node_angle(),
             data: start.data,
+            carried: 0.0,
         })
     });
     let end_nodes = model.end_nodes.iter().filter_map(|end| {

@@ -70,6 +70,14 @@ impl Scenario {
         })
     }
 
+    /// Sets what the robot of start node `index` carries when it starts (a replan's
+    /// continuation, [`crate::replan`]); an index past the start nodes is ignored.
+    pub(crate) fn set_carried(&mut self, index: usize, bytes: f64) {
+        if let Some(start) = self.starts.get_mut(index) {
+            start.carried = bytes;
+        }
+    }
+
     /// Parses and validates RON text.
     ///
     /// # Errors

@@ -108,6 +108,7 @@ pub fn one_node_plan() -> PlanFile {
             timing_margin: None,
         },
         timing: None,
+        replan: None,
     }
 }
 

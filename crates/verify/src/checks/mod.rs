@@ -300,6 +300,11 @@ pub fn check_times(
 ) {
     let mut expected_start = 0.0;
     for (index, timed) in agent_plan.segments.iter().enumerate() {
+        if let Some((segment, late)) = agent_plan.late
+            && segment == index
+        {
+            expected_start += late;
+        }
         if (timed.start_time - expected_start).abs() > scale.time(expected_start) {
             violations.push(Violation::TimeMismatch {
                 agent,
@@ -350,8 +355,16 @@ pub fn check_coverage(scenario: &ScenarioModel, plan: &PlanModel, violations: &m
             }
         }
     }
-    for (node, agents) in scenario.nodes.iter().zip(&visitors) {
+    for (index, (node, agents)) in scenario.nodes.iter().zip(&visitors).enumerate() {
         if node.role != NodeRole::Sensor {
+            continue;
+        }
+        if let Some(&(_, lost)) = plan.lost.iter().find(|&&(lost_node, _)| lost_node == index) {
+            violations.extend(agents.iter().map(|&agent| Violation::LostDataClaimed {
+                node: node.id.clone(),
+                lost,
+                agent,
+            }));
             continue;
         }
         match agents.len() {
