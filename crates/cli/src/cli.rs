@@ -9,11 +9,12 @@ use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use rayon::prelude::*;
 
 pub use crate::error::CliError;
 use crate::error::usage;
+use crate::input::PresetArg;
 pub use crate::input::load_scenario;
 use crate::input::{embedded_scenario, read_plan};
 use crate::report;
@@ -177,24 +178,6 @@ struct GenerateArgs {
     /// Write to this file instead of standard output (`.json` writes JSON).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum PresetArg {
-    /// The paper's values (section 5).
-    Paper,
-    /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 4 times
-    /// the paper preset's CPU on the paper scenario, on both cores).
-    Improved,
-}
-
-impl From<PresetArg> for Preset {
-    fn from(preset: PresetArg) -> Preset {
-        match preset {
-            PresetArg::Paper => Preset::Paper,
-            PresetArg::Improved => Preset::Improved,
-        }
-    }
 }
 
 /// Runs the command line `args` (without the program name), writing to `out`.

@@ -113,7 +113,7 @@ pub enum CliError {
     },
     /// `replan` refused (the message names the option, robot, node or time at fault).
     #[error(transparent)]
-    Replan(#[from] crate::replan::ReplanCommandError),
+    Replan(#[from] ReplanCommandError),
     /// A GeoJSON field could not be imported or a plan not exported (the message names the
     /// feature).
     #[error(transparent)]
@@ -133,6 +133,41 @@ pub enum CliError {
         total: usize,
         /// `plan` or `scenario`.
         noun: &'static str,
+    },
+}
+
+/// Why `replan` could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplanCommandError {
+    /// `--late` is not `N:S`.
+    #[error("--late {0}: write the robot (1-based) and the seconds as N:S, e.g. 2:1.5")]
+    Late(String),
+    /// `--lost 0` or `--late 0:S`: robots are numbered from 1.
+    #[error("robot 0: robots are numbered from 1, as `plan` prints them")]
+    RobotZero,
+    /// The `--add` file is not a list of sensor entries.
+    #[error("--add {path}: {message}")]
+    Add {
+        /// The file.
+        path: String,
+        /// What the parser said (with line and column).
+        message: String,
+    },
+    /// The replanned plan failed the independent verifier (a planner bug: please report it
+    /// with the plan and the command).
+    #[error("{path}: the replanned plan is not viable (the verifier's findings are above)")]
+    NotViable {
+        /// The plan written.
+        path: String,
+    },
+    /// The library refused the replan.
+    #[error("{origin}: {source}")]
+    Replan {
+        /// The plan file.
+        origin: String,
+        /// Why.
+        #[source]
+        source: datamule::replan::ReplanError,
     },
 }
 

@@ -118,3 +118,22 @@ pub(crate) fn embedded_scenario(plan: &PlanFile, path: &Path) -> Result<Scenario
         other => CliError::Scenario(other),
     })
 }
+
+/// The `--preset` values of `plan` and `replan`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum PresetArg {
+    /// The paper's values (section 5).
+    Paper,
+    /// Tuned values beyond the paper: shorter plans, but planning takes longer (about 4 times
+    /// the paper preset's CPU on the paper scenario, on both cores).
+    Improved,
+}
+
+impl From<PresetArg> for datamule::Preset {
+    fn from(preset: PresetArg) -> datamule::Preset {
+        match preset {
+            PresetArg::Paper => datamule::Preset::Paper,
+            PresetArg::Improved => datamule::Preset::Improved,
+        }
+    }
+}

@@ -6,11 +6,10 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use datamule::format::{Format, SensorSpec};
-use datamule::replan::{Events, ReplanError, replan};
+use datamule::replan::{Events, replan};
 
-use crate::cli::PresetArg;
-use crate::error::CliError;
-use crate::input::read_plan;
+use crate::error::{CliError, ReplanCommandError};
+use crate::input::{PresetArg, read_plan};
 
 /// The arguments of `datamule replan`.
 #[derive(Debug, Args)]
@@ -41,41 +40,6 @@ pub struct ReplanArgs {
     /// Where to write `plan-replanned.json`.
     #[arg(long, value_name = "DIR", default_value = "plans/replan")]
     pub(crate) out: PathBuf,
-}
-
-/// Why `replan` could not run.
-#[derive(Debug, thiserror::Error)]
-pub enum ReplanCommandError {
-    /// `--late` is not `N:S`.
-    #[error("--late {0}: write the robot (1-based) and the seconds as N:S, e.g. 2:1.5")]
-    Late(String),
-    /// `--lost 0` or `--late 0:S`: robots are numbered from 1.
-    #[error("robot 0: robots are numbered from 1, as `plan` prints them")]
-    RobotZero,
-    /// The `--add` file is not a list of sensor entries.
-    #[error("--add {path}: {message}")]
-    Add {
-        /// The file.
-        path: String,
-        /// What the parser said (with line and column).
-        message: String,
-    },
-    /// The replanned plan failed the independent verifier (a planner bug: please report it
-    /// with the plan and the command).
-    #[error("{path}: the replanned plan is not viable (the verifier's findings are above)")]
-    NotViable {
-        /// The plan written.
-        path: String,
-    },
-    /// The library refused the replan.
-    #[error("{origin}: {source}")]
-    Replan {
-        /// The plan file.
-        origin: String,
-        /// Why.
-        #[source]
-        source: ReplanError,
-    },
 }
 
 /// Runs `datamule replan`: writes `OUT/plan-replanned.json` and prints what was replanned.

@@ -30,6 +30,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod events;
 mod splice;
 pub(crate) mod state;
 
@@ -44,44 +45,8 @@ use glam::DVec2;
 
 use crate::plan::{PlanError, PlanOptions};
 use crate::scenario::Scenario;
-use state::{AgentState, Doing, agent_state};
-
-/// What happened by the replan time.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Events {
-    /// The replan time `T`, seconds on the mission clock.
-    pub at: f64,
-    /// Robots (0-based agent indices) that stop at `T`.
-    pub lost: Vec<usize>,
-    /// Robots (0-based) behind their timetable at `T`, with by how many seconds.
-    pub late: Vec<(usize, f64)>,
-    /// Sensor nodes found by `T` (`initial_angle` at mission time 0).
-    pub added: Vec<SensorSpec>,
-    /// Ids of sensor nodes no longer to read.
-    pub removed: Vec<String>,
-}
-
-impl Events {
-    /// Nothing happened yet, at time `at`.
-    pub fn at(at: f64) -> Self {
-        Events {
-            at,
-            ..Events::default()
-        }
-    }
-
-    /// Robot `agent` (0-based) is lost at the replan time.
-    pub fn lose(mut self, agent: usize) -> Self {
-        self.lost.push(agent);
-        self
-    }
-
-    /// Robot `agent` (0-based) is `seconds` behind its timetable.
-    pub fn late(mut self, agent: usize, seconds: f64) -> Self {
-        self.late.push((agent, seconds));
-        self
-    }
-}
+pub use events::Events;
+use state::{AgentState, Doing, Replanned, StartKind, agent_state};
 
 /// Why a plan could not be replanned. Robots are named 1-based, as `plan` prints them.
 #[derive(Debug, thiserror::Error)]
@@ -167,14 +132,6 @@ pub enum ReplanError {
         /// Why.
         source: Box<PlanError>,
     },
-}
-
-/// A robot that is replanned: its index, its state and its start circle.
-struct Replanned {
-    agent: usize,
-    state: AgentState,
-    start: StartSpec,
-    kind: splice::StartKind,
 }
 
 /// Replans `plan` at `events.at` with `preset` (see the module docs).
@@ -345,7 +302,7 @@ fn start_circle(
     agent: usize,
     state: &AgentState,
     at: f64,
-) -> Result<(StartSpec, splice::StartKind), ReplanError> {
+) -> Result<(StartSpec, StartKind), ReplanError> {
     let speed = original.robot().speed;
     let pose = state.pose;
     let angle_of = |center: [f64; 2]| {
@@ -371,7 +328,7 @@ fn start_circle(
                     data: remaining,
                     initial_angle: (remaining > 0.0).then_some(node_angle),
                 },
-                splice::StartKind::StartCircle,
+                StartKind::StartCircle,
             ));
         }
         Doing::Visit { visit, remaining } => {
@@ -394,7 +351,7 @@ fn start_circle(
                         data: remaining,
                         initial_angle: reading.then_some(node_angle),
                     },
-                    splice::StartKind::Visit { visit },
+                    StartKind::Visit { visit },
                 ));
             }
         }
@@ -420,7 +377,7 @@ fn start_circle(
                 data: 0.0,
                 initial_angle: None,
             },
-            splice::StartKind::Turn,
+            StartKind::Turn,
         ));
     }
     for (start, kind) in candidates {

@@ -8,34 +8,9 @@ use datamule_format::{
     SegmentRecord, SegmentRole, VisitRecord,
 };
 
-use super::state::{AgentState, Doing, prefix, shifted};
-use super::{Events, Replanned};
+use super::events::Events;
+use super::state::{AgentState, Doing, Replanned, StartKind, prefix, shifted};
 use crate::scenario::Scenario;
-
-/// Which circle a replanned robot's continuation starts on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum StartKind {
-    /// Its own start circle (it had not left it).
-    StartCircle,
-    /// The circle of its visit `visit` (it was reading there, or waiting to leave).
-    Visit {
-        /// The visit's index in the agent's visits.
-        visit: usize,
-    },
-    /// A minimum-radius circle tangent to its heading.
-    Turn,
-}
-
-impl StartKind {
-    /// The role the continuation's first arcs (its "start" arcs) take in the joined plan.
-    fn role(self) -> SegmentRole {
-        match self {
-            StartKind::StartCircle => SegmentRole::Start,
-            StartKind::Visit { .. } => SegmentRole::Visit,
-            StartKind::Turn => SegmentRole::Turn,
-        }
-    }
-}
 
 /// The replanned plan: survivors in order, each its prefix and continuation; lost robots and
 /// their data in the [`Replan`] record.

@@ -3,7 +3,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use datamule_format::{AgentPlan, SegmentRecord, SegmentRole};
+use datamule_format::{AgentPlan, SegmentRecord, SegmentRole, StartSpec};
 use glam::DVec2;
 
 /// A robot's pose: position and heading (radians).
@@ -45,6 +45,43 @@ pub(crate) struct AgentState {
     /// The bytes it carries: every complete download, the start node's bytes read and the part
     /// of a download under way.
     pub carried: f64,
+}
+
+/// Which circle a replanned robot's continuation starts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StartKind {
+    /// Its own start circle (it had not left it).
+    StartCircle,
+    /// The circle of its visit `visit` (it was reading there, or waiting to leave).
+    Visit {
+        /// The visit's index in the agent's visits.
+        visit: usize,
+    },
+    /// A minimum-radius circle tangent to its heading.
+    Turn,
+}
+
+impl StartKind {
+    /// The role the continuation's first arcs (its "start" arcs) take in the joined plan.
+    pub(crate) fn role(self) -> SegmentRole {
+        match self {
+            StartKind::StartCircle => SegmentRole::Start,
+            StartKind::Visit { .. } => SegmentRole::Visit,
+            StartKind::Turn => SegmentRole::Turn,
+        }
+    }
+}
+
+/// A robot that is replanned: its index, its state and its start circle.
+pub(crate) struct Replanned {
+    /// The agent's index (0-based).
+    pub agent: usize,
+    /// Where it is at the replan time.
+    pub state: AgentState,
+    /// Its start circle in the continuation's scenario.
+    pub start: StartSpec,
+    /// Which circle that is.
+    pub kind: StartKind,
 }
 
 /// The state of `agent` at plan time `tau`.
