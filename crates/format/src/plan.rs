@@ -56,8 +56,11 @@ pub struct PlanFile {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Replan {
-    /// The replan time, seconds on the mission clock.
+    /// The replan time, seconds on the mission clock: the lost robots stop then.
     pub at: f64,
+    /// When the survivors' continuations start: `at`, or up to 10 s later when a robot had no
+    /// turning circle clear of the obstacles and circles at `at` and kept to its plan meanwhile.
+    pub resumed: f64,
     /// How many robots set out (the original plan's `k`; `agents` hold the survivors).
     pub original_k: usize,
     /// The original plan's full time, seconds.

@@ -627,7 +627,7 @@ fn check_visit_record(
     );
     let rate = zone.map_or(0.0, |zone| model.rates.zone_rate(zone));
     compare("rate", record.rate, rate, relative(rate));
-    if rate > 0.0 {
+    if rate > 0.0 && !outcome.time_jump {
         let transfer = data / rate;
         compare(
             "download_time",

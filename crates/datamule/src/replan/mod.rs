@@ -37,7 +37,8 @@ pub(crate) mod state;
 use std::collections::BTreeSet;
 
 use datamule_format::{
-    CircleSpec, PlanFile, Preset, RotationSpec, ScenarioError, ScenarioFile, SensorSpec, StartSpec,
+    CircleSpec, PlanFile, Preset, RotationSpec, ScenarioError, ScenarioFile, SegmentRecord,
+    SensorSpec, StartSpec,
 };
 use datamule_geometry::normalize_angle;
 use datamule_timing::NodeMotion;
@@ -121,6 +122,16 @@ pub enum ReplanError {
         /// The replan time.
         at: f64,
     },
+    /// A late robot has no unread node left to be replanned around, and its plan can only be
+    /// driven on time.
+    #[error(
+        "robot {robot} is late, but no unread node is left to replan it for: it cannot keep its \
+         plan late (replan without --late for it)"
+    )]
+    NothingLeftForLate {
+        /// The robot, 1-based.
+        robot: usize,
+    },
     /// The scenario with the added and without the removed nodes is invalid (naming the node).
     #[error("the scenario with the changes is invalid: {0}")]
     Scenario(#[from] ScenarioError),
@@ -150,35 +161,59 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
     let k = plan.agents.len();
     let late = lateness(events, k)?;
     let original = Scenario::from_file_model(plan.scenario.clone())?;
-    let mut states: Vec<AgentState> = plan
+    // A robot with no clear turning circle at `at` keeps to its plan a little longer: the
+    // survivors resume together at the first of these times at which every one has a circle.
+    let mut resume = at;
+    loop {
+        match replan_from(plan, &original, events, &late, preset, resume) {
+            Err(ReplanError::NoTurningCircle { .. })
+                if resume + RESUME_STEP <= at + RESUME_LIMIT
+                    && resume + RESUME_STEP < full_time =>
+            {
+                resume += RESUME_STEP;
+            }
+            result => return result,
+        }
+    }
+}
+
+/// How much later than the replan time the survivors may resume, seconds, and in what steps.
+const RESUME_LIMIT: f64 = 10.0;
+/// See [`RESUME_LIMIT`].
+const RESUME_STEP: f64 = 0.5;
+
+/// [`replan`] with the survivors resuming at `resume` (the lost robots stop at `events.at`).
+fn replan_from(
+    plan: &PlanFile,
+    original: &Scenario,
+    events: &Events,
+    late: &[f64],
+    preset: Preset,
+    resume: f64,
+) -> Result<PlanFile, ReplanError> {
+    let lost: BTreeSet<usize> = events.lost.iter().copied().collect();
+    let states: Vec<AgentState> = plan
         .agents
         .iter()
         .enumerate()
-        .map(|(agent, agent_plan)| agent_state(agent_plan, at - late[agent]))
+        .map(|(agent, agent_plan)| {
+            let time = if lost.contains(&agent) {
+                events.at
+            } else {
+                resume
+            };
+            agent_state(agent_plan, time - late[agent])
+        })
         .collect();
-    // A late robot's node has moved on meanwhile: a download under way is not continued (its
-    // record could not hold two distances) but the node is read again in full.
-    for (agent, state) in states.iter_mut().enumerate() {
-        if late[agent] > 0.0
-            && let Doing::Visit { visit, remaining } = state.doing
-            && remaining > 0.0
-        {
-            state.carried -= plan.agents[agent].visits[visit].data - remaining;
-            state.doing = Doing::Driving;
-        }
-    }
 
     // The nodes read, or being read, by the survivors, and those the lost robots read.
-    let lost: BTreeSet<usize> = events.lost.iter().copied().collect();
     let mut taken = BTreeSet::new();
     for (agent, state) in states.iter().enumerate() {
         let visits = &plan.agents[agent].visits;
-        let mine = state.read.iter().map(|&v| visits[v].node.clone());
+        taken.extend(state.read.iter().map(|&v| visits[v].node.clone()));
         if lost.contains(&agent) {
-            taken.extend(mine);
             continue;
         }
-        taken.extend(mine);
         if let Doing::Visit { visit, .. } = state.doing {
             taken.insert(visits[visit].node.clone());
         }
@@ -189,21 +224,56 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
     }
     let model = changed_scenario(&plan.scenario, events, &taken)?;
     let scenario = Scenario::from_file_model(model.clone())?;
-
+    let mut keeping: BTreeSet<usize> = (0..plan.agents.len())
+        .filter(|&agent| !lost.contains(&agent) && states[agent].doing == Doing::Uploading)
+        .collect();
+    // Every replanned robot needs a node: with fewer nodes left than robots, the on-time
+    // robots with the fewest nodes left keep their plans (and those nodes).
+    loop {
+        let unread = model
+            .sensors
+            .iter()
+            .filter(|s| !taken.contains(&s.circle.id))
+            .count();
+        let candidates: Vec<usize> = (0..plan.agents.len())
+            .filter(|agent| !lost.contains(agent) && !keeping.contains(agent))
+            .collect();
+        if unread >= candidates.len() {
+            break;
+        }
+        let remaining = |agent: usize| {
+            plan.agents[agent]
+                .visits
+                .iter()
+                .filter(|v| !taken.contains(&v.node))
+                .count()
+        };
+        let Some(&keeper) = candidates
+            .iter()
+            .filter(|&&agent| late[agent] == 0.0)
+            .min_by_key(|&&agent| (remaining(agent), agent))
+        else {
+            return Err(ReplanError::NothingLeftForLate {
+                robot: candidates[0] + 1,
+            });
+        };
+        keeping.insert(keeper);
+        taken.extend(plan.agents[keeper].visits.iter().map(|v| v.node.clone()));
+    }
     let unread: Vec<&SensorSpec> = model
         .sensors
         .iter()
         .filter(|s| !taken.contains(&s.circle.id))
         .collect();
-    let later = scenario_at(&model, &scenario, &unread, at);
+    let later = scenario_at(&model, &scenario, &unread, resume);
 
-    // The survivors that are replanned, each with its start circle at `at`.
+    // The survivors that are replanned, each with its start circle at `resume`.
     let mut replanned = Vec::new();
     for (agent, state) in states.iter().enumerate() {
-        if lost.contains(&agent) || state.doing == Doing::Uploading {
+        if lost.contains(&agent) || keeping.contains(&agent) {
             continue;
         }
-        let (start, kind) = start_circle(plan, &original, &later, agent, state, at)?;
+        let (start, kind) = start_circle(plan, original, &later, agent, state, resume)?;
         replanned.push(Replanned {
             agent,
             state: state.clone(),
@@ -220,7 +290,7 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
     let continuation = if replanned.is_empty() {
         None
     } else {
-        Some(plan_continuation(later, &replanned, plan, preset, at)?)
+        Some(plan_continuation(later, &replanned, plan, preset, resume)?)
     };
     Ok(splice::splice(
         plan,
@@ -229,7 +299,8 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
         &replanned,
         continuation.as_ref(),
         events,
-        &late,
+        late,
+        resume,
     ))
 }
 
@@ -360,11 +431,27 @@ fn start_circle(
     // Minimum-radius circles tangent to the heading: left (counter-clockwise), then right.
     let r_min = original.r_min();
     let left = DVec2::from_angle(pose.heading).perp();
+    // The arc the robot is on: a tangent circle that is that arc's own circle would continue a
+    // stay it is leaving (a late robot's download under way is read again in full later).
+    let on_arc = match plan.agents[agent].segments.get(state.segment) {
+        Some(&SegmentRecord::Arc { center, radius, .. }) => {
+            Some((DVec2::from_array(center), radius))
+        }
+        _ => None,
+    };
     for (side, rotation) in [
         (1.0, RotationSpec::CounterClockwise),
         (-1.0, RotationSpec::Clockwise),
     ] {
         let center = (pose.position + side * r_min * left).to_array();
+        let same_circle = on_arc.is_some_and(|(arc_center, radius)| {
+            let scale = 1e-6 * radius.max(1.0);
+            (arc_center - DVec2::from_array(center)).length() < scale
+                && (radius - r_min).abs() < scale
+        });
+        if same_circle && matches!(state.doing, Doing::Driving) {
+            continue;
+        }
         candidates.push((
             StartSpec {
                 circle: CircleSpec {

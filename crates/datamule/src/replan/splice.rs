@@ -22,8 +22,9 @@ pub(super) fn splice(
     continuation: Option<&PlanFile>,
     events: &Events,
     late: &[f64],
+    resume: f64,
 ) -> PlanFile {
-    let at = events.at;
+    let at = resume;
     let mut agents = Vec::new();
     let mut restarts = Vec::new();
     let mut lost = Vec::new();
@@ -75,7 +76,8 @@ pub(super) fn splice(
         metrics,
         timing: plan.timing,
         replan: Some(Replan {
-            at,
+            at: events.at,
+            resumed: resume,
             original_k: plan.agents.len(),
             original_full_time: plan.metrics.full_time,
             restarts,

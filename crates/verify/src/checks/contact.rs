@@ -39,6 +39,10 @@ pub struct VisitOutcome {
     /// How far `swept` may be off by rounding, radians: [`HEADING_TOLERANCE`] plus the
     /// [`heading_slack`] of every arc of the stay.
     pub swept_tolerance: f64,
+    /// Whether the stay crosses a jump in time (a replanned plan's late robot, which resumes
+    /// the download at its replan time from a node that moved on): it reads at two distances,
+    /// so its transfer time is not the data over one rate.
+    pub time_jump: bool,
 }
 
 impl VisitOutcome {
@@ -238,6 +242,9 @@ fn simulate_stay(
         required,
     );
     let (swept, swept_tolerance) = swept_angle(&segments[first..=last]);
+    let time_jump = segments[first..=last].windows(2).any(|pair| {
+        pair[1].start_time - pair[0].end_time > scenario.scale().time(pair[1].start_time)
+    });
     VisitOutcome {
         claim,
         node,
@@ -248,6 +255,7 @@ fn simulate_stay(
         completion,
         swept,
         swept_tolerance,
+        time_jump,
     }
 }
 
@@ -417,6 +425,7 @@ fn touch_outcome(
         completion: Some(t),
         swept: 0.0,
         swept_tolerance: HEADING_TOLERANCE,
+        time_jump: false,
     }
 }
 
