@@ -240,6 +240,49 @@ fn simulate(
     from_json(py, &simulation.summary_json())
 }
 
+/// Replans `plan` at time `at` from where the team is (issue 25): robots in `lost` (numbered
+/// from 1, as `plan` prints them) stop at `at`, robots in `late` (a dict robot -> seconds) are
+/// behind their timetable, `added` sensor entries (dicts as a scenario's `sensors`, their
+/// `initial_angle` at mission time 0) are read too and `removed` ids are not. Returns the
+/// replanned plan (version 2, its `replan` section says what was executed and lost).
+#[pyfunction]
+#[pyo3(signature = (plan, at, lost=Vec::new(), late=None, added=None, removed=Vec::new(), preset=None))]
+#[allow(clippy::too_many_arguments)] // Python keyword arguments, each with its default.
+fn replan(
+    py: Python<'_>,
+    plan: &Bound<'_, PyAny>,
+    at: f64,
+    lost: Vec<usize>,
+    late: Option<std::collections::BTreeMap<usize, f64>>,
+    added: Option<&Bound<'_, PyAny>>,
+    removed: Vec<String>,
+    preset: Option<&str>,
+) -> PyResult<Py<PyAny>> {
+    let plan = read_plan(py, plan)?;
+    let robot = |number: usize| {
+        number.checked_sub(1).ok_or_else(|| {
+            DatamuleError::new_err("robot 0: robots are numbered from 1, as `plan` prints them")
+        })
+    };
+    let mut events = datamule::replan::Events::at(at);
+    for number in lost {
+        events.lost.push(robot(number)?);
+    }
+    for (number, seconds) in late.unwrap_or_default() {
+        events.late.push((robot(number)?, seconds));
+    }
+    if let Some(added) = added.filter(|value| !value.is_none()) {
+        let text = to_json(py, added)?;
+        events.added = serde_json::from_str(&text).map_err(|e| bad(&e))?;
+    }
+    events.removed = removed;
+    let preset = preset.map_or(Ok(plan.preset), preset_of)?;
+    let replanned = py
+        .detach(|| datamule::replan::replan(&plan, &events, preset))
+        .map_err(|e| bad(&e))?;
+    from_json(py, &replanned.to_json_string())
+}
+
 /// The files of `plan` in `format` (`qgc-plan`, `waypoints`, `mcap`, `csv`, as `datamule
 /// export --format`), named after `stem`, as a dict of file name to bytes; robots are
 /// numbered from 1 in the names. `origin` is `(lat, lon)` of the field's corner `(0, 0)` for
@@ -329,5 +372,6 @@ fn _datamule(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(export, m)?)?;
+    m.add_function(wrap_pyfunction!(replan, m)?)?;
     Ok(())
 }

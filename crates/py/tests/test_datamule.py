@@ -207,3 +207,19 @@ def test_export_gives_the_cli_formats_as_bytes(small_plan):
         datamule.export(small_plan, "waypoints")
     with pytest.raises(datamule.DatamuleError, match="unknown format"):
         datamule.export(small_plan, "kml", origin=(0.0, 0.0))
+
+
+def test_replan_a_late_robot_and_an_added_node_then_a_lost_robot(small_plan):
+    at = round(small_plan["metrics"]["full_time"] / 4, 1)
+    added = [{"id": "NEW", "center": [60.0, 60.0], "radius": 5.0, "rotation": "ccw"}]
+    replanned = datamule.replan(small_plan, at=at, late={2: 1.0}, added=added)
+    assert replanned["version"] == 2 and datamule.verify(replanned) == []
+    info = replanned["replan"]
+    assert info["at"] == at and [r["late"] for r in info["restarts"]] == [0.0, 1.0]
+    visits = [v["node"] for a in replanned["agents"] for v in a["visits"]]
+    assert visits.count("NEW") == 1 and sorted(visits) == sorted(set(visits))
+    lost = datamule.replan(small_plan, at=at, lost=[1])
+    assert datamule.verify(lost) == [] and len(lost["agents"]) == 1
+    assert lost["replan"]["lost"][0]["agent"] == 0  # JSON indices are 0-based
+    with pytest.raises(datamule.DatamuleError, match="robot 3: the plan has robots 1 to 2"):
+        datamule.replan(small_plan, at=at, lost=[3])

@@ -299,7 +299,6 @@ fn replan_from(
         &replanned,
         continuation.as_ref(),
         events,
-        late,
         resume,
     ))
 }

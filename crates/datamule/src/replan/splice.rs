@@ -21,9 +21,15 @@ pub(super) fn splice(
     replanned: &[Replanned],
     continuation: Option<&PlanFile>,
     events: &Events,
-    late: &[f64],
     resume: f64,
 ) -> PlanFile {
+    let late = |agent: usize| {
+        events
+            .late
+            .iter()
+            .find(|&&(late, _)| late == agent)
+            .map_or(0.0, |&(_, seconds)| seconds)
+    };
     let at = resume;
     let mut agents = Vec::new();
     let mut restarts = Vec::new();
@@ -46,7 +52,7 @@ pub(super) fn splice(
                 restarts.push(Restart {
                     agent,
                     segment,
-                    late: late[agent],
+                    late: late(agent),
                 });
                 agents.push(agent_plan);
             }

@@ -22,6 +22,7 @@ from ._datamule import (
     generate,
     load_scenario,
     plan,
+    replan,
     simulate,
     verify,
 )
@@ -34,6 +35,7 @@ __all__ = [
     "generate",
     "load_scenario",
     "plan",
+    "replan",
     "simulate",
     "verify",
 ]

@@ -26,6 +26,21 @@ def plan(
 def verify(plan: Plan, scenario: Scenario = None) -> list[str]:
     """The violations of Definition 1 (empty: the plan is viable)."""
 
+def replan(
+    plan: Plan,
+    at: float,
+    lost: list[int] = ...,
+    late: dict[int, float] | None = None,
+    added: list[dict[str, Any]] | None = None,
+    removed: list[str] = ...,
+    preset: str | None = None,
+) -> dict[str, Any]:
+    """Replan ``plan`` at time ``at``: robots (numbered from 1) lost or late, sensors added or removed.
+
+    The result is a version 2 plan whose ``replan`` section lists the restarts (0-based agent
+    indices), the lost robots and the data lost with them.
+    """
+
 def simulate(
     plan: Plan,
     runs: int = 200,
