@@ -45,6 +45,13 @@ pub struct SimulateArgs {
     /// SVG; the data collected is in the title.
     #[arg(long, value_name = "FILE.svg")]
     pub chart: Option<PathBuf>,
+    /// Robot N (1-based) breaks down at T seconds: without --replan the others carry on and
+    /// its data is lost; with --replan the plan is replanned at T without it first.
+    #[arg(long, value_name = "N@T")]
+    pub fail: Option<String>,
+    /// With --fail: simulate the plan replanned at T without the robot (`datamule replan`).
+    #[arg(long, requires = "fail")]
+    pub replan: bool,
 }
 
 /// The `--policy` values.
@@ -87,12 +94,37 @@ struct PlanSummary<'a> {
 /// 100 % or more; [`CliError::Simulate`] for a plan the simulator cannot read; read and write
 /// errors.
 pub fn run_simulate(args: &SimulateArgs, out: &mut impl Write) -> Result<(), CliError> {
-    let params = params(args)?;
-    let plans = args
+    let mut params = params(args)?;
+    let failure = args.fail.as_deref().map(parse_failure).transpose()?;
+    let mut plans = args
         .plans
         .iter()
         .map(|path| read_plan(path))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some((agent, at)) = failure {
+        for (path, plan) in args.plans.iter().zip(plans.iter_mut()) {
+            if agent >= plan.agents.len() {
+                return Err(usage(format!(
+                    "--fail {}: {} has robots 1 to {}",
+                    agent + 1,
+                    path.display(),
+                    plan.agents.len()
+                )));
+            }
+            if args.replan {
+                let events = datamule::replan::Events::at(at).lose(agent);
+                *plan = datamule::replan::replan(plan, &events, plan.preset).map_err(|source| {
+                    crate::error::ReplanCommandError::Replan {
+                        origin: path.display().to_string(),
+                        source,
+                    }
+                })?;
+            }
+        }
+        if !args.replan {
+            params = params.failure(agent, at);
+        }
+    }
     let bar = crate::progress::progress_bar(plans.len() * params.runs);
     let mut summaries = Vec::new();
     for (path, plan) in args.plans.iter().zip(&plans) {
@@ -141,6 +173,22 @@ pub fn run_simulate(args: &SimulateArgs, out: &mut impl Write) -> Result<(), Cli
         text.push_str(&format!("wrote {}\n", file.display()));
     }
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
+}
+
+/// `--fail N@T` as a 0-based robot and a time.
+fn parse_failure(text: &str) -> Result<(usize, f64), CliError> {
+    let bad = || {
+        usage(format!(
+            "--fail {text}: write the robot (1-based) and the time as N@T, e.g. 2@60"
+        ))
+    };
+    let (robot, at) = text.split_once('@').ok_or_else(bad)?;
+    let robot: usize = robot.trim().parse().map_err(|_| bad())?;
+    let at: f64 = at.trim().parse().map_err(|_| bad())?;
+    if robot == 0 || !(at.is_finite() && at >= 0.0) {
+        return Err(bad());
+    }
+    Ok((robot - 1, at))
 }
 
 fn params(args: &SimulateArgs) -> Result<SimulationParams, CliError> {

@@ -281,6 +281,15 @@ impl SimModel {
             visits += stops.len();
             robots.push(RobotModel { segments, stays });
         }
+        // A replanned plan: the data lost with a robot was there to collect too.
+        total_data += plan
+            .replan
+            .iter()
+            .flat_map(|replan| &replan.lost)
+            .flat_map(|lost| &lost.lost_data)
+            .filter(|data| data.complete)
+            .map(|data| data.bytes)
+            .sum::<f64>();
         let residual = plan.timing.map(|timing| timing.residual);
         Ok(SimModel {
             speed,

@@ -57,6 +57,10 @@ pub struct SimulationParams {
     pub policy: Policy,
     /// The seed of the one random number generator of a simulation (default 0).
     pub seed: u64,
+    /// A robot that breaks down: `(agent, t)`, the agent's 0-based index in the plan and the
+    /// time it stops. Unless its upload was complete by then, its data is lost and it leaves the
+    /// mission (no mission time, no separation after it; default none).
+    pub failure: Option<(usize, f64)>,
 }
 
 impl SimulationParams {
@@ -69,7 +73,14 @@ impl SimulationParams {
             node_speed_error: 0.0,
             policy: Policy::Open,
             seed: 0,
+            failure: None,
         }
+    }
+
+    /// Sets the robot that breaks down (0-based agent index) and when (default none).
+    pub fn failure(mut self, agent: usize, at: f64) -> Self {
+        self.failure = Some((agent, at));
+        self
     }
 
     /// Sets the largest start delay, seconds (default 0).

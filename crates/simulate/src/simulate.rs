@@ -80,7 +80,7 @@ pub fn simulate_with_progress(
                 .node_speed_errors
                 .push(params.node_speed_error * (2.0 * rng.random::<f64>() - 1.0));
         }
-        let mut result = execute_run(&model, &noise, params.policy);
+        let mut result = execute_run(&model, &noise, params.policy, params.failure);
         result.run = run;
         runs.push(result);
         progress(run + 1);
@@ -127,7 +127,7 @@ pub fn run_once(
     for &error in noise.speed_errors.iter().chain(&noise.node_speed_errors) {
         check_fraction("speed error", error.abs())?;
     }
-    Ok(execute_run(&model, noise, policy))
+    Ok(execute_run(&model, noise, policy, None))
 }
 
 fn check_params(params: &SimulationParams) -> Result<(), SimulationError> {
@@ -163,7 +163,12 @@ fn check_fraction(name: &'static str, value: f64) -> Result<(), SimulationError>
     }
 }
 
-fn execute_run(model: &SimModel, noise: &RunNoise, policy: Policy) -> RunResult {
+fn execute_run(
+    model: &SimModel,
+    noise: &RunNoise,
+    policy: Policy,
+    failure: Option<(usize, f64)>,
+) -> RunResult {
     let node_factors: Vec<f64> = noise.node_speed_errors.iter().map(|e| 1.0 + e).collect();
     let robots: Vec<RobotRun> = model
         .robots
@@ -177,9 +182,16 @@ fn execute_run(model: &SimModel, noise: &RunNoise, policy: Policy) -> RunResult 
             execute(model, robot, robot_noise, &node_factors, policy)
         })
         .collect();
+    // A robot that broke down before its upload was complete takes its data with it.
+    let failed = failure
+        .filter(|&(agent, at)| robots.get(agent).is_some_and(|robot| robot.end_time > at))
+        .map(|(agent, _)| agent);
     let mut least = f64::INFINITY;
     for a in 0..robots.len() {
         for b in a + 1..robots.len() {
+            if failed == Some(a) || failed == Some(b) {
+                continue;
+            }
             let (ra, rb) = (&robots[a], &robots[b]);
             let horizon = if model.circles_after_upload {
                 ra.end_time.max(rb.end_time) + 1.0
@@ -190,7 +202,11 @@ fn execute_run(model: &SimModel, noise: &RunNoise, policy: Policy) -> RunResult 
         }
     }
     let min_separation = (robots.len() > 1).then_some(least);
-    let uploaded: f64 = robots.iter().map(|robot| robot.uploaded).sum();
+    let counted = |index: &usize| failed != Some(*index);
+    let uploaded: f64 = (0..robots.len())
+        .filter(counted)
+        .map(|index| robots[index].uploaded)
+        .sum();
     let data_collected = if model.total_data > 0.0 {
         uploaded / model.total_data
     } else {
@@ -200,9 +216,9 @@ fn execute_run(model: &SimModel, noise: &RunNoise, policy: Policy) -> RunResult 
         run: 0,
         start_delays: noise.start_delays.clone(),
         speed_errors: noise.speed_errors.clone(),
-        mission_time: robots
-            .iter()
-            .map(|robot| robot.end_time)
+        mission_time: (0..robots.len())
+            .filter(counted)
+            .map(|index| robots[index].end_time)
             .fold(0.0, f64::max),
         data_collected,
         all_data: data_collected >= 1.0 - DATA_TOLERANCE,
