@@ -889,22 +889,37 @@ fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
 fn simulate_fail_replan_collects_what_the_lost_robot_had_not_read_issue_25() {
     let dir = temp_dir("simulate-fail");
     let root = dir.display().to_string();
-    run_ok(&["plan", "--agents", "3", "--out", &root, "--no-svg", "--no-animation"]);
+    run_ok(&[
+        "plan",
+        "--agents",
+        "3",
+        "--out",
+        &root,
+        "--no-svg",
+        "--no-animation",
+    ]);
     let plan = dir.join("paper/plan-k3.json").display().to_string();
     let json = |name: &str, replan: bool| {
         let file = dir.join(name).display().to_string();
-        let mut args = vec!["simulate", &plan, "--runs", "5", "--fail", "2@60", "--json", &file];
+        let mut args = vec![
+            "simulate", &plan, "--runs", "5", "--fail", "2@60", "--json", &file,
+        ];
         if replan {
             args.push("--replan");
         }
         run_ok(&args);
         let text = std::fs::read_to_string(&file).expect("written");
         let value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-        value[0]["summary"]["data_collected"].as_f64().expect("a fraction")
+        value[0]["summary"]["data_collected"]
+            .as_f64()
+            .expect("a fraction")
     };
     let (carried_on, replanned) = (json("on.json", false), json("replanned.json", true));
     // Carrying on loses everything robot 2 was to read; replanning only what it had read.
-    assert!(carried_on < replanned && replanned < 1.0, "{carried_on} {replanned}");
+    assert!(
+        carried_on < replanned && replanned < 1.0,
+        "{carried_on} {replanned}"
+    );
     let error = run_err(&["simulate", &plan, "--fail", "9@60"]).to_string();
     assert!(error.contains("robots 1 to 3"), "{error}");
 }
