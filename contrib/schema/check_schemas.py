@@ -1,4 +1,4 @@
-"""docs/scenario.schema.json and docs/plan.schema.json checked by a reader of their own:
+"""docs/scenario.schema.json, docs/plan.schema.json and docs/status.schema.json checked by a reader of their own:
 python-jsonschema (Draft 2020-12), as a user's tool would read datamule's files.
 
     check_schemas.py SCENARIOS_DIR PLANS_DIR
@@ -31,9 +31,10 @@ def assert_valid(check, instance, what):
         sys.exit(f"{what}: {errors}")
 
 
-def main(scenarios, plans):
+def main(scenarios, plans, status):
     scenario_schema = validator("scenario.schema.json")
     plan_schema = validator("plan.schema.json")
+    status_schema = validator("status.schema.json")
     scenario_files = sorted(pathlib.Path(scenarios).glob("*.json"))
     for path in scenario_files:
         assert_valid(scenario_schema, json.loads(path.read_text()), str(path))
@@ -46,6 +47,18 @@ def main(scenarios, plans):
         assert_valid(plan_schema, plan, str(path))
         assert_valid(scenario_schema, plan["scenario"], f"{path}: its scenario")
 
+    # A replanned plan (version 2) and the status file it was replanned with.
+    replanned = sorted(pathlib.Path(plans).rglob("plan-replanned.json"))
+    if not replanned:
+        sys.exit("no replanned plan to check")
+    for path in replanned:
+        plan = json.loads(path.read_text())
+        assert_valid(plan_schema, plan, str(path))
+        if plan["version"] != 2 or not plan["replan"]["lost"]:
+            sys.exit(f"{path}: not a replanned plan with a lost robot")
+    status_file = json.loads(pathlib.Path(status).read_text())
+    assert_valid(status_schema, status_file, status)
+
     # What the readers reject, the schemas reject too.
     sample = json.loads(plan_files[0].read_text())
     rejected = [
@@ -55,14 +68,19 @@ def main(scenarios, plans):
         (plan_schema, {**sample, "k": "one"}, "a string for k"),
         (plan_schema, {**sample, "colour": 3}, "an unknown plan field"),
     ]
+    bad_status = copy.deepcopy(status_file)
+    bad_status["read"].append({"agent": 0, "node": "N1", "bytes": "all"})
+    rejected.append((status_schema, bad_status, "a string for the bytes read"))
+    rejected.append((status_schema, {**status_file, "robots": []}, "an unknown status field"))
     bad_visit = copy.deepcopy(sample)
     bad_visit["agents"][0]["visits"][0]["node"] = 7
     rejected.append((plan_schema, bad_visit, "a number for a node id"))
     for check, instance, what in rejected:
         if check.is_valid(instance):
             sys.exit(f"the schema accepts {what}")
-    print(f"check_schemas.py: {len(scenario_files)} JSON scenarios and {len(plan_files)} plans "
-          f"({len(stems)} scenarios) valid; {len(rejected)} bad files rejected")
+    print(f"check_schemas.py: {len(scenario_files)} JSON scenarios, {len(plan_files)} plans "
+          f"({len(stems)} scenarios), {len(replanned)} replanned plan(s) and a status file valid; "
+          f"{len(rejected)} bad files rejected")
 
 
 if __name__ == "__main__":

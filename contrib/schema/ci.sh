@@ -32,4 +32,12 @@ for scenario in scenarios/*.ron scenarios/*.json; do
     [[ $(basename "$scenario") == paper.ron ]] && agents=(--agents 2)
     "$DATAMULE" plan "$scenario" "${agents[@]}" --no-svg --no-animation --out "$work/plans" >/dev/null
 done
-"$work/venv/bin/python" "$root/contrib/schema/check_schemas.py" scenarios "$work/plans"
+# A replanned plan with a status file: robot 1 of the k = 2 plan lost at 40 s, robot 2's first
+# node read in full as the timetable says.
+first=$("$work/venv/bin/python" -c 'import json,sys; p=json.load(open(sys.argv[1])); v=p["agents"][1]["visits"][0]; print(v["node"], v["data"])' "$work/plans/paper/plan-k2.json")
+read -r node bytes <<<"$first"
+printf '{"format": "datamule-status", "version": 1, "read": [{"agent": 1, "node": "%s", "bytes": %s}]}\n' \
+    "$node" "$bytes" >"$work/status.json"
+"$DATAMULE" replan "$work/plans/paper/plan-k2.json" --at 40 --lost 1 --status "$work/status.json" \
+    --out "$work/plans/replanned" >/dev/null
+"$work/venv/bin/python" "$root/contrib/schema/check_schemas.py" scenarios "$work/plans" "$work/status.json"

@@ -32,6 +32,7 @@ pub(crate) fn run_validate(paths: &[PathBuf], out: &mut impl Write) -> Result<()
 /// `--scenario`, against `S` (and a copy that differs from `S` is reported as that alone).
 pub(crate) fn run_verify(
     scenario: Option<&Path>,
+    original: Option<&Path>,
     plans: &[PathBuf],
     out: &mut impl Write,
 ) -> Result<(), CliError> {
@@ -46,9 +47,16 @@ pub(crate) fn run_verify(
         )));
     }
     let reference = scenario.map(|path| load_scenario(Some(path))).transpose()?;
+    let original = original.map(read_plan).transpose()?;
     let mut tally = Tally::default();
     for path in plans {
-        let verdict = read_plan(path).and_then(|plan| verify_one(&plan, path, reference.as_ref()));
+        let verdict = read_plan(path).and_then(|plan| {
+            let verdict = verify_one(&plan, path, reference.as_ref())?;
+            Ok(match &original {
+                Some(original) => with_prefix_check(verdict, original, &plan),
+                None => verdict,
+            })
+        });
         match verdict {
             Ok(Verdict::Viable { k, full_time }) => {
                 writeln!(
@@ -97,6 +105,20 @@ enum Verdict {
         mismatch: datamule_verify::Violation,
     },
     Violations(Vec<datamule_verify::Violation>),
+}
+
+/// `verdict` with the violations of the plan's prefixes against `original` added.
+fn with_prefix_check(verdict: Verdict, original: &PlanFile, plan: &PlanFile) -> Verdict {
+    let prefix = datamule_verify::check_replan_prefix(original, plan);
+    match verdict {
+        Verdict::Viable { .. } if prefix.is_empty() => verdict,
+        Verdict::Viable { .. } => Verdict::Violations(prefix),
+        Verdict::Violations(mut violations) => {
+            violations.extend(prefix);
+            Verdict::Violations(violations)
+        }
+        other => other,
+    }
 }
 
 fn verify_one(

@@ -99,6 +99,9 @@ enum Command {
         /// Check every plan against this scenario file (RON or JSON).
         #[arg(long, value_name = "SCENARIO")]
         scenario: Option<PathBuf>,
+        /// Replanned plans: also check that every executed prefix is this original plan's.
+        #[arg(long, value_name = "PLAN")]
+        original: Option<PathBuf>,
         /// Plan files written by `datamule plan`.
         #[arg(value_name = "PLAN", required = true)]
         plans: Vec<PathBuf>,
@@ -227,9 +230,11 @@ where
         Some(Command::Simulate(args)) => crate::simulate::run_simulate(&args, out),
         Some(Command::Export(args)) => crate::export::run_export(&args, out),
         Some(Command::Replan(args)) => crate::replan::run_replan(&args, out),
-        Some(Command::Verify { scenario, plans }) => {
-            crate::check::run_verify(scenario.as_deref(), &plans, out)
-        }
+        Some(Command::Verify {
+            scenario,
+            original,
+            plans,
+        }) => crate::check::run_verify(scenario.as_deref(), original.as_deref(), &plans, out),
         Some(Command::Draw {
             plan,
             out: dir,

@@ -160,6 +160,9 @@ pub enum ReplanCommandError {
         /// The plan written.
         path: String,
     },
+    /// The `--status` file is not a status file.
+    #[error("--status {0}")]
+    Status(datamule::format::StatusFileError),
     /// The library refused the replan.
     #[error("{origin}: {source}")]
     Replan {

@@ -31,6 +31,10 @@ pub struct ReplanArgs {
     /// (RON, or JSON for `.json`), their `initial_angle` at mission time 0.
     #[arg(long, value_name = "FILE")]
     pub(crate) add: Option<PathBuf>,
+    /// What the robots read by T, from their logs: a `datamule-status` JSON file
+    /// (docs/status.schema.json); its entries override the plan's timetable.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) status: Option<PathBuf>,
     /// Sensor node ids no longer to read (they must be unread at T).
     #[arg(long, value_name = "ID", num_args = 1..)]
     pub(crate) remove: Vec<String>,
@@ -62,6 +66,16 @@ pub fn run_replan(args: &ReplanArgs, out: &mut dyn Write) -> Result<(), CliError
         events.added = read_sensors(path)?;
     }
     events.removed = args.remove.clone();
+    if let Some(path) = &args.status {
+        let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let status =
+            datamule::format::StatusFile::from_json_str(&text, &path.display().to_string())
+                .map_err(ReplanCommandError::Status)?;
+        events.status = status.read;
+    }
     let preset = args.preset.map_or(plan.preset, Into::into);
     let replanned =
         replan(&plan, &events, preset).map_err(|source| ReplanCommandError::Replan {

@@ -883,6 +883,31 @@ fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
     );
     let error = run_err(&["replan", &plan, "--at", "1e9", "--lost", "1"]).to_string();
     assert!(error.contains("--at"), "{error}");
+    // A status file: malformed (file, line and column named), then claiming too many bytes.
+    let status = dir.join("status.json");
+    std::fs::write(
+        &status,
+        "{\"format\": \"datamule-status\",\n \"version\": 1, \"read\": [}",
+    )
+    .expect("writes");
+    let status = status.display().to_string();
+    let error = run_err(&["replan", &plan, "--at", "50", "--status", &status]).to_string();
+    assert!(error.contains("status.json:2:"), "{error}");
+    let first = &replanned.agents[0].visits[0];
+    std::fs::write(
+        &status,
+        format!(
+            "{{\"format\": \"datamule-status\", \"version\": 1, \"read\": [{{\"agent\": 0, \"node\": \"{}\", \"bytes\": {}}}]}}",
+            first.node,
+            first.data * 3.0
+        ),
+    )
+    .expect("writes");
+    let error = run_err(&["replan", &plan, "--at", "50", "--status", &status]).to_string();
+    assert!(
+        error.contains("status entry 1") && error.contains(&first.node),
+        "{error}"
+    );
 }
 
 #[test]

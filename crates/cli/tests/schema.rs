@@ -53,3 +53,13 @@ fn plan_schema_is_current() {
     assert_eq!(schema["title"], "PlanFile");
     assert_eq!(schema["additionalProperties"], Value::Bool(false));
 }
+
+#[test]
+fn status_schema_is_current() {
+    let schema = check_current(
+        "docs/status.schema.json",
+        &generated::<datamule::format::StatusFile>(),
+    );
+    assert_eq!(schema["title"], "StatusFile");
+    assert_eq!(schema["additionalProperties"], Value::Bool(false));
+}

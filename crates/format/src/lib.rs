@@ -42,6 +42,8 @@ pub mod plan;
 pub mod problem;
 /// The scenario file model.
 pub mod scenario;
+/// The status file of `datamule replan --status`: what the robots read by the replan time.
+pub mod status;
 /// The robots' timing tolerances (issue 29).
 pub mod timing;
 /// Field-level validation of scenario files (everything that needs no geometry).
@@ -61,6 +63,7 @@ pub use scenario::{
     DynamicOverrides, FieldSpec, Format, NeverWorseIn, ObstacleSpec, Preset, PriorityModelChoice,
     RADIUS_TOLERANCE, RateSpec, RobotSpec, ScenarioFile, SolverChoice, SolverSpec,
 };
+pub use status::{NodeRead, STATUS_FORMAT, STATUS_VERSION, StatusFile, StatusFileError};
 pub use timing::{DEFAULT_TIMING_RESIDUAL, MAX_SPEED_TOLERANCE, RobotTiming};
 
 /// The example in the crate's README, run as a doctest.

@@ -63,6 +63,8 @@ mod options;
 pub mod path;
 /// Reading a scenario file and a plan file into the model, and the record/metric checks.
 mod plan_checks;
+/// A replanned plan's prefixes against the original plan.
+mod replan_prefix;
 /// The facts of a scenario file the verifier relies on, checked.
 mod scenario_check;
 /// The plan's scenario copy against the scenario given.
@@ -75,6 +77,7 @@ pub mod violation;
 pub use command::{VerifyError, verify_command, verify_plan_json};
 pub use options::VerifyOptions;
 pub use plan_checks::{scenario_model, verify_plan, verify_plan_self, verify_plan_with};
+pub use replan_prefix::check_replan_prefix;
 pub use scenario_copy::scenario_mismatch;
 pub use tolerance::{
     CLEARANCE_TOLERANCE, CURVATURE_RELATIVE_TOLERANCE, DEFAULT_DATA_TOLERANCE, DEFAULT_TIME_STEP,

@@ -19,6 +19,8 @@ fn robot_two_lost_at_sixty_seconds_is_replanned_viably_with_prefixes_kept() {
         assert!(report.is_viable(), "{preset:?}: {report}");
         let info = replanned.replan.as_ref().expect("replan record");
         assert_eq!(replanned.agents.len(), 3);
+        let prefix = datamule_verify::check_replan_prefix(&original, &replanned);
+        assert!(prefix.is_empty(), "{preset:?}: {prefix:?}");
         // Every segment that ended by 60 s is the original's, bit for bit.
         for (agent, restart) in replanned.agents.iter().zip(&info.restarts) {
             let before = &original.agents[restart.agent].segments;
@@ -47,4 +49,123 @@ fn robot_two_lost_at_sixty_seconds_is_replanned_viably_with_prefixes_kept() {
             );
         }
     }
+}
+
+#[test]
+fn a_status_that_cuts_a_read_short_has_the_node_read_again_and_bad_entries_are_named() {
+    let original = paper_plan(3, Preset::Paper);
+    // The first node robot 1 read in full by 60 s, by the timetable.
+    let first = original.agents[0]
+        .visits
+        .iter()
+        .find(|v| v.arrival + v.download_time <= 50.0)
+        .expect("robot 1 reads a node before 50 s");
+    let node = first.node.clone();
+    let mut events = Events::at(60.0);
+    events.status = vec![datamule::format::NodeRead {
+        agent: 0,
+        node: node.clone(),
+        bytes: first.data / 2.0,
+    }];
+    let replanned = replan(&original, &events, Preset::Paper).expect("replans");
+    let report = datamule_verify::verify_plan_self(&replanned);
+    assert!(report.is_viable(), "{report}");
+    // Read once in all: the cut-short read no longer counts, a continuation reads it after 60 s.
+    let reads: Vec<_> = replanned
+        .agents
+        .iter()
+        .flat_map(|a| &a.visits)
+        .filter(|v| v.node == node)
+        .collect();
+    assert_eq!(reads.len(), 1);
+    assert!(
+        reads[0].arrival >= 60.0,
+        "{node} read again at {}",
+        reads[0].arrival
+    );
+
+    // More bytes than the node holds, and a node robot 1 had not reached, are refused.
+    events.status[0].bytes = first.data * 2.0;
+    let error = replan(&original, &events, Preset::Paper)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("status entry 1") && error.contains(&node),
+        "{error}"
+    );
+    let unreached = original.agents[0]
+        .visits
+        .last()
+        .expect("visits")
+        .node
+        .clone();
+    events.status[0] = datamule::format::NodeRead {
+        agent: 0,
+        node: unreached.clone(),
+        bytes: 1.0,
+    };
+    let error = replan(&original, &events, Preset::Paper)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("had not begun") && error.contains(&unreached),
+        "{error}"
+    );
+}
+
+#[test]
+fn an_added_node_inside_a_safety_hull_is_refused_by_name() {
+    let original = paper_plan(3, Preset::Paper);
+    let obstacle = &original.scenario.obstacles[0].vertices;
+    let centre = obstacle
+        .iter()
+        .fold([0.0, 0.0], |sum, p| [sum[0] + p[0], sum[1] + p[1]]);
+    let centre = [
+        centre[0] / obstacle.len() as f64,
+        centre[1] / obstacle.len() as f64,
+    ];
+    let text = format!(
+        "[(id: \"INSIDE\", center: ({}, {}), radius: 5.0, rotation: ccw)]",
+        centre[0], centre[1]
+    );
+    let mut events = Events::at(60.0);
+    events.added = ron::from_str(&text).expect("a sensor entry");
+    let error = replan(&original, &events, Preset::Paper)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("INSIDE"), "{error}");
+}
+
+#[test]
+fn the_prefix_check_passes_a_replanned_plan_and_fails_a_changed_prefix() {
+    let original = paper_plan(3, Preset::Paper);
+    let events = Events::at(70.0).lose(2).late(0, 0.8);
+    let replanned = replan(&original, &events, Preset::Paper).expect("replans");
+    assert!(datamule_verify::verify_plan_self(&replanned).is_viable());
+    assert_eq!(
+        datamule_verify::check_replan_prefix(&original, &replanned),
+        vec![]
+    );
+    // A prefix segment moved by a millimetre, a lost robot's path changed, and the original
+    // checked against itself: each is reported.
+    let mut moved = replanned.clone();
+    let (datamule::SegmentRecord::Line { to, .. }
+    | datamule::SegmentRecord::Arc { center: to, .. }) = &mut moved.agents[1].segments[1];
+    to[0] += 1e-3;
+    let found = datamule_verify::check_replan_prefix(&original, &moved);
+    assert!(
+        found.len() == 1 && found[0].to_string().contains("agent 2 segment 2"),
+        "{found:?}"
+    );
+    let mut lost = replanned.clone();
+    let info = lost.replan.as_mut().expect("replan");
+    info.lost[0].segments.pop();
+    assert_eq!(
+        datamule_verify::check_replan_prefix(&original, &lost).len(),
+        1
+    );
+    assert_eq!(
+        datamule_verify::check_replan_prefix(&original, &original).len(),
+        1
+    );
 }

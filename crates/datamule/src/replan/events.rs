@@ -1,6 +1,6 @@
 //! What happened by the replan time: the input of [`super::replan`].
 
-use datamule_format::SensorSpec;
+use datamule_format::{NodeRead, SensorSpec};
 
 /// What happened by the replan time.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -15,6 +15,9 @@ pub struct Events {
     pub added: Vec<SensorSpec>,
     /// Ids of sensor nodes no longer to read.
     pub removed: Vec<String>,
+    /// What the robots' logs say they read by `at` (a status file's entries): each overrides
+    /// the timetable for its node and robot.
+    pub status: Vec<NodeRead>,
 }
 
 impl Events {

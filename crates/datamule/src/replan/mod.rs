@@ -33,6 +33,7 @@
 mod events;
 mod splice;
 pub(crate) mod state;
+mod status;
 
 use std::collections::BTreeSet;
 
@@ -132,6 +133,14 @@ pub enum ReplanError {
         /// The robot, 1-based.
         robot: usize,
     },
+    /// An entry of the status (`--status`, 1-based) that the plan cannot hold.
+    #[error("status entry {entry}: {reason}")]
+    Status {
+        /// The entry, 1-based.
+        entry: usize,
+        /// What is wrong, naming the robot (1-based) and node.
+        reason: String,
+    },
     /// The scenario with the added and without the removed nodes is invalid (naming the node).
     #[error("the scenario with the changes is invalid: {0}")]
     Scenario(#[from] ScenarioError),
@@ -192,7 +201,7 @@ fn replan_from(
     resume: f64,
 ) -> Result<PlanFile, ReplanError> {
     let lost: BTreeSet<usize> = events.lost.iter().copied().collect();
-    let states: Vec<AgentState> = plan
+    let mut states: Vec<AgentState> = plan
         .agents
         .iter()
         .enumerate()
@@ -205,6 +214,7 @@ fn replan_from(
             agent_state(agent_plan, time - late[agent])
         })
         .collect();
+    status::apply_status(plan, &mut states, &events.status)?;
 
     // The nodes read, or being read, by the survivors, and those the lost robots read.
     let mut taken = BTreeSet::new();

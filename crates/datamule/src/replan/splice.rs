@@ -111,20 +111,20 @@ fn joined(
         leading &= record.role() == SegmentRole::Start;
         segments.push(shifted(record, at, leading.then_some(role)));
     }
-    let begun = original
-        .visits
-        .iter()
-        .enumerate()
-        .take_while(|&(index, visit)| {
-            visit.arrival <= state.tau
-                && (state.read.contains(&index) || robot.kind == StartKind::Visit { visit: index })
+    // The visits of the prefix: those read, and the one the continuation goes on with.
+    let kept: Vec<usize> = (0..original.visits.len())
+        .filter(|&index| {
+            state.read.contains(&index) || robot.kind == (StartKind::Visit { visit: index })
         })
-        .count();
-    let mut visits: Vec<VisitRecord> = original.visits[..begun].to_vec();
+        .collect();
+    let mut visits: Vec<VisitRecord> = kept.iter().map(|&i| original.visits[i].clone()).collect();
     let mut start_visit = original.start_visit.clone();
     let restart_stay = continuation.start_visit.as_ref();
     let stay_record = match robot.kind {
-        StartKind::Visit { visit } => visits.get_mut(visit),
+        StartKind::Visit { visit } => kept
+            .iter()
+            .position(|&index| index == visit)
+            .and_then(|at| visits.get_mut(at)),
         StartKind::StartCircle => start_visit.as_mut(),
         StartKind::Turn => None,
     };
@@ -137,8 +137,8 @@ fn joined(
         record.leave = stay.leave + at;
         record.loops = whole_turns(&segments, record, role);
     }
+    let mut sequence: Vec<String> = visits.iter().map(|v| v.node.clone()).collect();
     visits.extend(continuation.visits.iter().map(|v| moved(v, at)));
-    let mut sequence: Vec<String> = original.sequence[..begun].to_vec();
     sequence.extend(continuation.sequence.iter().cloned());
     let agent_plan = AgentPlan {
         agent: original.agent,
@@ -194,6 +194,11 @@ fn lost_agent(agent: usize, original: &AgentPlan, state: &AgentState) -> LostAge
             complete: true,
         })
         .collect();
+    lost_data.extend(state.short.iter().map(|&(visit, bytes)| LostData {
+        node: original.visits[visit].node.clone(),
+        bytes,
+        complete: false,
+    }));
     if let Doing::Visit { visit, remaining } = state.doing
         && remaining > 0.0
     {

@@ -45,6 +45,9 @@ pub(crate) struct AgentState {
     /// The bytes it carries: every complete download, the start node's bytes read and the part
     /// of a download under way.
     pub carried: f64,
+    /// Visits (indices) the timetable has complete but the robots' status says were cut short,
+    /// with the bytes read: the node is read again in full, the part read does not count.
+    pub short: Vec<(usize, f64)>,
 }
 
 /// Which circle a replanned robot's continuation starts on.
@@ -142,6 +145,7 @@ pub(crate) fn agent_state(agent: &AgentPlan, tau: f64) -> AgentState {
         doing,
         read,
         carried,
+        short: Vec::new(),
     }
 }
 
