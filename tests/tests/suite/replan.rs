@@ -169,3 +169,17 @@ fn the_prefix_check_passes_a_replanned_plan_and_fails_a_changed_prefix() {
         1
     );
 }
+
+#[test]
+fn a_plan_with_time_buffers_is_refused_rather_than_replanned_unchecked() {
+    let text = datamule::PAPER_SCENARIO.replace(
+        "robot: (",
+        "robot: (start_delay_tolerance: 1.0, speed_tolerance: 0.01, ",
+    );
+    let scenario = Scenario::from_ron_str(&text).expect("tolerances parse");
+    let plan =
+        datamule::plan(&scenario, &PlanOptions::new(2).seed(scenario.seed())).expect("plans");
+    assert!(plan.timing.is_some());
+    let error = replan(&plan, &Events::at(30.0).lose(0), Preset::Paper).unwrap_err();
+    assert!(error.to_string().contains("timing tolerances"), "{error}");
+}

@@ -30,6 +30,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod error;
 mod events;
 mod splice;
 pub(crate) mod state;
@@ -38,121 +39,17 @@ mod status;
 use std::collections::BTreeSet;
 
 use datamule_format::{
-    CircleSpec, PlanFile, Preset, RotationSpec, ScenarioError, ScenarioFile, SegmentRecord,
-    SensorSpec, StartSpec,
+    CircleSpec, PlanFile, Preset, RotationSpec, ScenarioFile, SegmentRecord, SensorSpec, StartSpec,
 };
 use datamule_geometry::normalize_angle;
 use datamule_timing::NodeMotion;
 use glam::DVec2;
 
-use crate::plan::{PlanError, PlanOptions};
+use crate::plan::PlanOptions;
 use crate::scenario::Scenario;
+pub use error::ReplanError;
 pub use events::Events;
 use state::{AgentState, Doing, Replanned, StartKind, agent_state};
-
-/// Why a plan could not be replanned. Robots are named 1-based, as `plan` prints them.
-#[derive(Debug, thiserror::Error)]
-pub enum ReplanError {
-    /// The replan time is not inside the mission.
-    #[error("--at {at}: the replan time must lie in (0, {full_time}), the plan's mission")]
-    AtOutsideMission {
-        /// The time given.
-        at: f64,
-        /// The plan's full time.
-        full_time: f64,
-    },
-    /// A robot number that the plan does not have.
-    #[error("robot {robot}: the plan has robots 1 to {k}")]
-    NoSuchRobot {
-        /// The robot, 1-based.
-        robot: usize,
-        /// How many robots the plan has.
-        k: usize,
-    },
-    /// A robot named twice (lost twice, late twice, or lost and late).
-    #[error("robot {robot} is named twice in the events")]
-    RobotTwice {
-        /// The robot, 1-based.
-        robot: usize,
-    },
-    /// A lateness that is negative, not finite or more than the replan time.
-    #[error("robot {robot} late by {seconds} s: give a lateness in [0, {at}] s")]
-    BadLateness {
-        /// The robot, 1-based.
-        robot: usize,
-        /// The lateness given.
-        seconds: f64,
-        /// The replan time.
-        at: f64,
-    },
-    /// A node to remove that the scenario does not have, or that was read by the replan time.
-    #[error("--remove {id}: {reason}")]
-    BadRemoval {
-        /// The node id.
-        id: String,
-        /// Why.
-        reason: &'static str,
-    },
-    /// The plan is already a replanned one.
-    #[error("the plan is already replanned (at {at} s): replan the original plan")]
-    AlreadyReplanned {
-        /// When it was replanned.
-        at: f64,
-    },
-    /// Every robot is lost, or uploading, while nodes are left to read.
-    #[error("no robot is left to read {nodes} node(s) (first: {first})")]
-    NoRobotLeft {
-        /// How many nodes are unread.
-        nodes: usize,
-        /// The first of them.
-        first: String,
-    },
-    /// No start circle through a robot's pose passes validation (it is turning close to an
-    /// obstacle or a circle): replan a little earlier or later.
-    #[error(
-        "robot {robot} at ({x:.2}, {y:.2}) at t = {at} s: no turning circle through its pose is \
-         clear of the obstacles and circles; replan a little earlier or later"
-    )]
-    NoTurningCircle {
-        /// The robot, 1-based.
-        robot: usize,
-        /// Its position.
-        x: f64,
-        /// Its position.
-        y: f64,
-        /// The replan time.
-        at: f64,
-    },
-    /// A late robot has no unread node left to be replanned around, and its plan can only be
-    /// driven on time.
-    #[error(
-        "robot {robot} is late, but no unread node is left to replan it for: it cannot keep its \
-         plan late (replan without --late for it)"
-    )]
-    NothingLeftForLate {
-        /// The robot, 1-based.
-        robot: usize,
-    },
-    /// An entry of the status (`--status`, 1-based) that the plan cannot hold.
-    #[error("status entry {entry}: {reason}")]
-    Status {
-        /// The entry, 1-based.
-        entry: usize,
-        /// What is wrong, naming the robot (1-based) and node.
-        reason: String,
-    },
-    /// The scenario with the added and without the removed nodes is invalid (naming the node).
-    #[error("the scenario with the changes is invalid: {0}")]
-    Scenario(#[from] ScenarioError),
-    /// The continuation could not be planned.
-    #[error("the continuation from t = {at} s could not be planned: {source}")]
-    Plan {
-        /// The replan time.
-        at: f64,
-        /// Why.
-        source: Box<PlanError>,
-    },
-}
 
 /// Replans `plan` at `events.at` with `preset` (see the module docs).
 ///
@@ -161,6 +58,9 @@ pub enum ReplanError {
 pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFile, ReplanError> {
     if let Some(done) = &plan.replan {
         return Err(ReplanError::AlreadyReplanned { at: done.at });
+    }
+    if plan.timing.is_some() {
+        return Err(ReplanError::WithTimeBuffers);
     }
     let at = events.at;
     let full_time = plan.metrics.full_time;

@@ -3,7 +3,7 @@
 
 use datamule_format::{NodeRead, PlanFile};
 
-use super::ReplanError;
+use super::error::ReplanError;
 use super::state::{AgentState, Doing};
 
 /// Applies `status` to the robots' `states` (at their plan times).
