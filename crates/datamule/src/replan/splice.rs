@@ -66,10 +66,12 @@ pub(super) fn splice(
             }
         }
     }
-    let (estimated_time, cluster_cost) = continuation.map_or(
-        (plan.metrics.estimated_time, plan.metrics.cluster_cost),
-        |c| (c.metrics.estimated_time + at, c.metrics.cluster_cost),
-    );
+    // Algorithm 2's estimate of the joined plan: the latest agent's (a kept plan keeps its own).
+    let estimated_time = agents
+        .iter()
+        .map(|agent| agent.estimated_time)
+        .fold(0.0, f64::max);
+    let cluster_cost = continuation.map_or(plan.metrics.cluster_cost, |c| c.metrics.cluster_cost);
     let metrics = crate::plan::metrics::measured(scenario, &agents, estimated_time, cluster_cost);
     PlanFile {
         format: plan.format.clone(),
