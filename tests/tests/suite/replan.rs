@@ -183,3 +183,30 @@ fn a_plan_with_time_buffers_is_refused_rather_than_replanned_unchecked() {
     let error = replan(&plan, &Events::at(30.0).lose(0), Preset::Paper).unwrap_err();
     assert!(error.to_string().contains("timing tolerances"), "{error}");
 }
+
+#[test]
+fn robots_already_uploading_keep_their_plans_and_the_joined_plan_still_verifies() {
+    let original = paper_plan(4, Preset::Paper);
+    // Late in the mission: some robots are uploading already and keep their plans.
+    let replanned = replan(&original, &Events::at(201.8).lose(2), Preset::Paper).expect("replans");
+    let report = datamule_verify::verify_plan_self(&replanned);
+    assert!(report.is_viable(), "{report}");
+    let info = replanned.replan.as_ref().expect("replan record");
+    let kept: Vec<usize> = replanned
+        .agents
+        .iter()
+        .zip(&info.restarts)
+        .filter(|(agent, restart)| restart.segment == agent.segments.len())
+        .map(|(_, restart)| restart.agent)
+        .collect();
+    assert!(!kept.is_empty(), "no robot kept its plan at 201.8 s");
+    for agent in kept {
+        let position = info
+            .restarts
+            .iter()
+            .position(|r| r.agent == agent)
+            .expect("restart");
+        assert_eq!(replanned.agents[position], original.agents[agent]);
+    }
+    assert!(datamule_verify::check_replan_prefix(&original, &replanned).is_empty());
+}
