@@ -1,4 +1,4 @@
-//! The outputs `datamule plan` writes besides the plan JSON: `cargo bench -p datamule-cli`.
+//! The outputs `datamule plan` writes besides the plan JSON: `cargo bench -p datamule-bench --bench outputs`.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented function.
 

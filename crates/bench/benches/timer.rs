@@ -3,7 +3,7 @@
 //! asks for them, shared prefixes resumed), and one whole improved plan, k = 3 on the embedded
 //! scenario.
 //!
-//! `cargo bench -p datamule --bench timer`. On the loaded 2-core machine compare instruction
+//! `cargo bench -p datamule-bench --bench timer`. On the loaded 2-core machine compare instruction
 //! counts (`perf stat -e instructions:u`) rather than these wall times.
 #![allow(missing_docs)]
 

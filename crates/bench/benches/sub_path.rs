@@ -4,7 +4,7 @@
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented function.
 
-#[path = "../examples/support/field.rs"]
+#[path = "../../aco-dynamic/examples/support/field.rs"]
 mod field;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -2,7 +2,7 @@
 //! target: under 1 s in total with the paper parameters), generated fields of 100 and 200
 //! nodes, and the lower bound.
 //!
-//! `cargo bench -p datamule --bench stages` (add `-- <filter>` to run one group).
+//! `cargo bench -p datamule-bench --bench stages` (add `-- <filter>` to run one group).
 #![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

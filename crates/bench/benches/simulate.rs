@@ -1,7 +1,7 @@
 //! 1000 runs of the embedded scenario's k = 3 paper plan (40 nodes) with a start delay of up to
 //! 1 s and ±1 % speed error, per policy. Target (issue 29): under 2 s on one core, release.
 //!
-//! `cargo bench -p datamule-simulate --bench simulate`
+//! `cargo bench -p datamule-bench --bench simulate`
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented function.
 
