@@ -59,7 +59,8 @@ pub struct Replan {
     /// The replan time, seconds on the mission clock: the lost robots stop then.
     pub at: f64,
     /// When the survivors' continuations start: `at`, or up to 10 s later when a robot had no
-    /// turning circle clear of the obstacles and circles at `at` and kept to its plan meanwhile.
+    /// turning circle clear of the obstacles and circles at `at` (or the joined plan brought
+    /// robots too close); meanwhile every robot kept to its plan.
     pub resumed: f64,
     /// How many robots set out (the original plan's `k`; `agents` hold the survivors).
     pub original_k: usize,

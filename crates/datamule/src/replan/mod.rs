@@ -72,17 +72,30 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
     let original = Scenario::from_file_model(plan.scenario.clone())?;
     // A robot with no clear turning circle at `at` keeps to its plan a little longer: the
     // survivors resume together at the first of these times at which every one has a circle.
+    // The continuation keeps its own robots apart, not those that keep their plans: a joined
+    // plan whose robots come too close is tried again a step later too, and the first one
+    // kept if no later one does better.
+    let required = plan.scenario.robot.min_separation;
+    let too_close = |joined: &PlanFile| {
+        joined
+            .metrics
+            .min_separation
+            .is_some_and(|closest| closest < required)
+    };
     let mut resume = at;
+    let mut first_close = None;
     loop {
+        let more = resume + RESUME_STEP <= at + RESUME_LIMIT && resume + RESUME_STEP < full_time;
         match replan_from(plan, &original, events, &late, preset, resume) {
-            Err(ReplanError::NoTurningCircle { .. })
-                if resume + RESUME_STEP <= at + RESUME_LIMIT
-                    && resume + RESUME_STEP < full_time =>
-            {
-                resume += RESUME_STEP;
+            Err(ReplanError::NoTurningCircle { .. }) if more => {}
+            Ok(joined) if too_close(&joined) && more => {
+                first_close.get_or_insert(joined);
             }
+            Ok(joined) if too_close(&joined) => return Ok(first_close.unwrap_or(joined)),
+            Err(error) => return first_close.map_or(Err(error), Ok),
             result => return result,
         }
+        resume += RESUME_STEP;
     }
 }
 
