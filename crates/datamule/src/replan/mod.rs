@@ -92,7 +92,7 @@ pub fn replan(plan: &PlanFile, events: &Events, preset: Preset) -> Result<PlanFi
                 first_close.get_or_insert(joined);
             }
             Ok(joined) if too_close(&joined) => return Ok(first_close.unwrap_or(joined)),
-            Err(error) => return first_close.map_or(Err(error), Ok),
+            Err(error) => return first_close.ok_or(error),
             result => return result,
         }
         resume += RESUME_STEP;
