@@ -836,9 +836,8 @@ fn simulate_rejects_bad_arguments_and_plans() {
     );
 }
 
-#[test]
-fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
-    let dir = temp_dir("replan");
+/// Plans the embedded scenario for k = 3 into `dir` (no figures); the plan file's path.
+fn paper_plan_k3(dir: &Path) -> String {
     let root = dir.display().to_string();
     run_ok(&[
         "plan",
@@ -849,7 +848,13 @@ fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
         "--no-svg",
         "--no-animation",
     ]);
-    let plan = dir.join("paper/plan-k3.json").display().to_string();
+    dir.join("paper/plan-k3.json").display().to_string()
+}
+
+#[test]
+fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
+    let dir = temp_dir("replan");
+    let plan = paper_plan_k3(&dir);
     let added = dir.join("added.ron");
     std::fs::write(
         &added,
@@ -913,17 +918,7 @@ fn replan_continues_a_late_robot_and_reads_an_added_node_issue_25() {
 #[test]
 fn simulate_fail_replan_collects_what_the_lost_robot_had_not_read_issue_25() {
     let dir = temp_dir("simulate-fail");
-    let root = dir.display().to_string();
-    run_ok(&[
-        "plan",
-        "--agents",
-        "3",
-        "--out",
-        &root,
-        "--no-svg",
-        "--no-animation",
-    ]);
-    let plan = dir.join("paper/plan-k3.json").display().to_string();
+    let plan = paper_plan_k3(&dir);
     let json = |name: &str, replan: bool| {
         let file = dir.join(name).display().to_string();
         let mut args = vec![

@@ -6,8 +6,6 @@
 //! an arc's point at its start angle plus that fraction of its sweep (a robot drives at
 //! constant speed, so time and arc length are proportional).
 
-use std::f64::consts::FRAC_PI_2;
-
 use datamule_format::{AgentPlan, SegmentRecord, SegmentRole, VisitRecord};
 
 use crate::error::ExportError;
@@ -53,33 +51,12 @@ pub struct Sample {
 /// assert!((half.heading - std::f64::consts::PI).abs() < 1e-12);
 /// ```
 pub fn pose_at(segment: &SegmentRecord, t: f64) -> Pose {
-    let fraction = fraction_at(segment, t);
-    match *segment {
-        SegmentRecord::Line { from, to, .. } => {
-            let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
-            Pose {
-                position: [from[0] + fraction * dx, from[1] + fraction * dy],
-                heading: if dx == 0.0 && dy == 0.0 {
-                    0.0
-                } else {
-                    dy.atan2(dx)
-                },
-            }
-        }
-        SegmentRecord::Arc {
-            center,
-            radius,
-            start_angle,
-            sweep,
-            ..
-        } => {
-            let angle = start_angle + fraction * sweep;
-            Pose {
-                position: point_on_circle(center, radius, angle),
-                heading: wrap_angle(angle + sweep.signum() * FRAC_PI_2),
-            }
-        }
-    }
+    let (position, heading) = segment.pose_at(t);
+    let heading = match segment {
+        SegmentRecord::Line { .. } => heading,
+        SegmentRecord::Arc { .. } => wrap_angle(heading),
+    };
+    Pose { position, heading }
 }
 
 /// The point of the circle (`center`, `radius`) at polar angle `angle`.
@@ -256,16 +233,6 @@ fn turn_rate(segment: &SegmentRecord, speed: f64) -> f64 {
     match *segment {
         SegmentRecord::Line { .. } => 0.0,
         SegmentRecord::Arc { radius, sweep, .. } => sweep.signum() * speed / radius,
-    }
-}
-
-/// The fraction of `segment`'s time elapsed at `t`, in `[0, 1]`.
-fn fraction_at(segment: &SegmentRecord, t: f64) -> f64 {
-    let (start, end) = (segment.start_time(), segment.end_time());
-    if end > start {
-        ((t - start) / (end - start)).clamp(0.0, 1.0)
-    } else {
-        0.0
     }
 }
 

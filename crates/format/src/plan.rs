@@ -365,15 +365,11 @@ impl PlanFile {
     pub fn from_json_str(text: &str, origin: &str) -> Result<PlanFile, PlanFileError> {
         let text = crate::scenario::strip_bom(text);
         let plan: PlanFile = serde_json::from_str(text).map_err(|error| {
-            let message = error.to_string();
-            let message = match message.rfind(" at line ") {
-                Some(pos) => message[..pos].to_string(),
-                None => message,
-            };
+            let (line, column, message) = json_error_place(&error);
             PlanFileError::Parse {
                 origin: origin.to_string(),
-                line: error.line(),
-                column: error.column(),
+                line,
+                column,
                 message,
             }
         })?;
@@ -430,4 +426,66 @@ impl SegmentRecord {
             SegmentRecord::Line { end_time, .. } | SegmentRecord::Arc { end_time, .. } => end_time,
         }
     }
+
+    /// The fraction of the segment's time elapsed at `t`, in `[0, 1]` (0 for a segment that
+    /// takes no time).
+    pub fn fraction_at(&self, t: f64) -> f64 {
+        let (start, end) = (self.start_time(), self.end_time());
+        if end > start {
+            ((t - start) / (end - start)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The robot's position `[x, y]` and heading (radians; on an arc the polar angle plus or
+    /// minus `π/2`, not reduced) at time `t`, clamped to the segment's times.
+    ///
+    /// ```
+    /// use datamule_format::{SegmentRecord, SegmentRole};
+    /// let line = SegmentRecord::Line { role: SegmentRole::Travel, from: [0.0, 0.0],
+    ///     to: [4.0, 0.0], start_time: 1.0, end_time: 3.0 };
+    /// assert_eq!(line.pose_at(2.0), ([2.0, 0.0], 0.0));
+    /// ```
+    pub fn pose_at(&self, t: f64) -> ([f64; 2], f64) {
+        let fraction = self.fraction_at(t);
+        match *self {
+            SegmentRecord::Line { from, to, .. } => {
+                let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+                let heading = if dx == 0.0 && dy == 0.0 {
+                    0.0
+                } else {
+                    dy.atan2(dx)
+                };
+                ([from[0] + fraction * dx, from[1] + fraction * dy], heading)
+            }
+            SegmentRecord::Arc {
+                center,
+                radius,
+                start_angle,
+                sweep,
+                ..
+            } => {
+                let angle = start_angle + fraction * sweep;
+                (
+                    [
+                        center[0] + radius * angle.cos(),
+                        center[1] + radius * angle.sin(),
+                    ],
+                    angle + sweep.signum() * std::f64::consts::FRAC_PI_2,
+                )
+            }
+        }
+    }
+}
+
+/// Where a JSON parse error is: 1-based line and column and the message without serde_json's
+/// own " at line L column C" tail (the file readers name the place themselves).
+pub(crate) fn json_error_place(error: &serde_json::Error) -> (usize, usize, String) {
+    let message = error.to_string();
+    let message = match message.rfind(" at line ") {
+        Some(pos) => message[..pos].to_string(),
+        None => message,
+    };
+    (error.line(), error.column(), message)
 }

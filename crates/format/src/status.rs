@@ -80,15 +80,11 @@ impl StatusFile {
     pub fn from_json_str(text: &str, origin: &str) -> Result<StatusFile, StatusFileError> {
         let status: StatusFile =
             serde_json::from_str(crate::scenario::strip_bom(text)).map_err(|error| {
-                let message = error.to_string();
-                let message = match message.rfind(" at line ") {
-                    Some(pos) => message[..pos].to_string(),
-                    None => message,
-                };
+                let (line, column, message) = crate::plan::json_error_place(&error);
                 StatusFileError::Parse {
                     origin: origin.to_string(),
-                    line: error.line(),
-                    column: error.column(),
+                    line,
+                    column,
                     message,
                 }
             })?;

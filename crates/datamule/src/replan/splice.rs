@@ -211,18 +211,17 @@ fn lost_agent(agent: usize, original: &AgentPlan, state: &AgentState) -> LostAge
             complete: false,
         });
     }
-    if let Some(start) = &original.start_visit {
-        let read = (start.rate * (state.tau - start.arrival).max(0.0)).min(start.data);
-        if read > 0.0 {
-            lost_data.insert(
-                0,
-                LostData {
-                    node: start.node.clone(),
-                    bytes: read,
-                    complete: read >= start.data,
-                },
-            );
-        }
+    if let Some(start) = &original.start_visit
+        && state.start_read > 0.0
+    {
+        lost_data.insert(
+            0,
+            LostData {
+                node: start.node.clone(),
+                bytes: state.start_read,
+                complete: state.start_read >= start.data,
+            },
+        );
     }
     LostAgent {
         agent,

@@ -1,8 +1,6 @@
 //! Where each robot of a plan is at the replan time, and what it has read: read off the plan's
 //! own segments and visit records (the plan's timetable, shifted for a late robot).
 
-use std::f64::consts::FRAC_PI_2;
-
 use datamule_format::{AgentPlan, SegmentRecord, SegmentRole, StartSpec};
 use glam::DVec2;
 
@@ -45,6 +43,8 @@ pub(crate) struct AgentState {
     /// The bytes it carries: every complete download, the start node's bytes read and the part
     /// of a download under way.
     pub carried: f64,
+    /// The start node's bytes read by `tau` (0 when it holds none).
+    pub start_read: f64,
     /// Visits (indices) the timetable has complete but the robots' status says were cut short,
     /// with the bytes read: the node is read again in full, the part read does not count.
     pub short: Vec<(usize, f64)>,
@@ -145,40 +145,17 @@ pub(crate) fn agent_state(agent: &AgentPlan, tau: f64) -> AgentState {
         doing,
         read,
         carried,
+        start_read,
         short: Vec::new(),
     }
 }
 
 /// The pose on `record` at time `t` (within its times).
 pub(crate) fn pose_at(record: &SegmentRecord, t: f64) -> Pose {
-    let (start, end) = (record.start_time(), record.end_time());
-    let fraction = if end > start {
-        ((t - start) / (end - start)).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    match *record {
-        SegmentRecord::Line { from, to, .. } => {
-            let (from, to) = (DVec2::from_array(from), DVec2::from_array(to));
-            let direction = to - from;
-            Pose {
-                position: from + direction * fraction,
-                heading: direction.y.atan2(direction.x),
-            }
-        }
-        SegmentRecord::Arc {
-            center,
-            radius,
-            start_angle,
-            sweep,
-            ..
-        } => {
-            let angle = start_angle + sweep * fraction;
-            Pose {
-                position: DVec2::from_array(center) + radius * DVec2::from_angle(angle),
-                heading: angle + FRAC_PI_2.copysign(sweep),
-            }
-        }
+    let (position, heading) = record.pose_at(t);
+    Pose {
+        position: DVec2::from_array(position),
+        heading,
     }
 }
 
